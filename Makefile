@@ -1,0 +1,34 @@
+# grasp-opt: the two commands of the README, and the virtual environment they set up.
+#   make demo   - the main job: a demo grasp, end to end (scene, sensors, planner, harness, picture)
+#   make test   - lint, format check and the test suite, against a real (non-editable) install
+PYTHON ?= python3
+VENV   ?= .venv
+BIN     = $(VENV)/bin
+export MUJOCO_GL ?= egl
+
+.PHONY: demo test venv install lint clean
+
+$(BIN)/.deps-installed: pyproject.toml
+	$(PYTHON) -m venv $(VENV)
+	$(BIN)/python -m pip install --quiet --upgrade pip setuptools wheel
+	$(BIN)/python -m pip install --quiet ".[dev]"
+	touch $@
+
+venv: $(BIN)/.deps-installed
+
+# Reinstall the package itself (not its dependencies) so that tests and demo run what a user installs.
+install: venv
+	$(BIN)/python -m pip install --quiet --no-deps --no-build-isolation --force-reinstall .
+
+demo: install
+	$(BIN)/grasp-opt demo
+
+lint: venv
+	$(BIN)/ruff check .
+	$(BIN)/ruff format --check .
+
+test: install lint
+	cd tests && ../$(BIN)/pytest -q
+
+clean:
+	rm -rf $(VENV) build *.egg-info

@@ -1,0 +1,1 @@
+"""The ``grasp-opt`` command line. It may use every package (it drives the simulator for the demo)."""

@@ -1,0 +1,26 @@
+"""kinematics: robot models for grasp-opt (Pinocchio + coal), FK, IK, collision/distance and CasADi FK.
+
+Depends on nothing else of grasp-opt. Frames are spelled in names (``transform_hand_to_world``); units are
+metres and radians.
+"""
+
+from kinematics.collision import CollisionChecker, CollisionReport
+from kinematics.errors import InputError, KinematicsError, RobotModelError, RobotNotFoundError
+from kinematics.ik import IKResult, solve_ik
+from kinematics.metadata import HandMetadata
+from kinematics.robot import JointLimits, Robot, load_robot
+
+__all__ = [
+    "CollisionChecker",
+    "CollisionReport",
+    "HandMetadata",
+    "IKResult",
+    "InputError",
+    "JointLimits",
+    "KinematicsError",
+    "Robot",
+    "RobotModelError",
+    "RobotNotFoundError",
+    "load_robot",
+    "solve_ik",
+]

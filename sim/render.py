@@ -1,0 +1,67 @@
+"""Offscreen rendering with MuJoCo on the CPU (EGL by default; set MUJOCO_GL to change) and PNG output."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+
+__all__ = ["OrbitCamera", "render_rgb", "save_png"]
+
+from dataclasses import dataclass
+
+
+@dataclass(frozen=True)
+class OrbitCamera:
+    """A free camera looking at ``lookat`` (world, m) from ``distance`` (m), azimuth/elevation in degrees."""
+
+    lookat: tuple[float, float, float]
+    distance: float
+    azimuth: float = 135.0
+    elevation: float = -25.0
+
+
+_RENDERERS: dict[tuple[int, int, int], object] = {}
+
+
+def _renderer(model, height: int, width: int):
+    import mujoco
+
+    key = (id(model), height, width)
+    r = _RENDERERS.get(key)
+    if r is None:
+        if len(_RENDERERS) > 8:
+            for old in _RENDERERS.values():
+                old.close()
+            _RENDERERS.clear()
+        r = mujoco.Renderer(model, height, width)
+        _RENDERERS[key] = r
+    return r
+
+
+def render_rgb(model, data, camera: str | OrbitCamera, width: int = 640, height: int = 480) -> np.ndarray:
+    """RGB image ``(height, width, 3)`` uint8 of the current state, from a named camera or an orbit camera."""
+    import mujoco
+
+    r = _renderer(model, height, width)
+    if isinstance(camera, OrbitCamera):
+        cam = mujoco.MjvCamera()
+        cam.type = mujoco.mjtCamera.mjCAMERA_FREE
+        cam.lookat[:] = camera.lookat
+        cam.distance = camera.distance
+        cam.azimuth = camera.azimuth
+        cam.elevation = camera.elevation
+        r.update_scene(data, camera=cam)
+    else:
+        r.update_scene(data, camera=camera)
+    return r.render().copy()
+
+
+def save_png(image: np.ndarray, path: str | Path) -> Path:
+    """Write an RGB uint8 (or 16-bit grey) image as PNG, creating the folder; returns the path."""
+    from PIL import Image
+
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    Image.fromarray(image).save(path)
+    return path
