@@ -2,7 +2,8 @@
 
 The robot's model file is the single source: its bodies, equalities, contact excludes and actuators are
 copied verbatim into the scene; only keyframes are dropped (a scene has more joints). The floating hand is
-the subtree under the hand metadata's ``hand_root_body``, hung under a mocap body that the harness moves.
+the subtree under the hand metadata's ``hand_root_body`` on a free joint, welded to a mocap body that the
+harness moves.
 """
 
 from __future__ import annotations
@@ -62,7 +63,11 @@ class MjcfBuilder:
         self.robot_joint_names = [j.get("name") for j in base.iter("joint")]
 
     def add_floating_hand(self, robot: Robot, transform_root_to_world: np.ndarray) -> None:
-        """The hand subtree alone under a mocap body (:data:`FLOATING_MOCAP`) placed at the given pose."""
+        """The hand subtree alone, free-floating and welded to a mocap body (:data:`FLOATING_MOCAP`).
+
+        The hand is a dynamic body (a free joint), so contacts see its real velocity when the harness moves
+        the mocap body; the weld (between mocap and hand, never the object) carries it.
+        """
         root = ET.parse(robot.model_path).getroot()
         hand_root = next(
             (b for b in root.iter("body") if b.get("name") == robot.metadata.hand_root_body),
@@ -71,14 +76,18 @@ class MjcfBuilder:
         if hand_root is None:
             raise ValueError(f"{robot.model_path}: no body {robot.metadata.hand_root_body!r}")
         T = np.asarray(transform_root_to_world)
-        mocap = ET.Element(
-            "body", name=FLOATING_MOCAP, mocap="true", pos=_fmt(T[:3, 3]), quat=_fmt(mat_to_quat(T[:3, :3]))
-        )
+        pose = {"pos": _fmt(T[:3, 3]), "quat": _fmt(mat_to_quat(T[:3, :3]))}
+        self.worldbody.append(ET.Element("body", name=FLOATING_MOCAP, mocap="true", **pose))
         hand = copy.deepcopy(hand_root)
-        hand.set("pos", "0 0 0")
-        hand.attrib.pop("quat", None)
-        mocap.append(hand)
-        self.worldbody.append(mocap)
+        hand.attrib.update(pose)
+        hand.insert(0, ET.Element("freejoint", name=f"{FLOATING_MOCAP}/free"))
+        self.worldbody.append(hand)
+        self.equality.append(
+            ET.Element(
+                "weld", name=f"{FLOATING_MOCAP}/weld", body1=FLOATING_MOCAP, body2=hand.get("name"),
+                relpose="0 0 0 1 0 0 0", solref="0.01 1",
+            )
+        )  # fmt: skip
         joints = {j.get("name") for j in hand.iter("joint")}
         bodies = {b.get("name") for b in hand.iter("body")}
         for sec_name, dest in (("equality", self.equality), ("contact", self.contact), ("actuator", self.actuator)):

@@ -151,3 +151,19 @@ def test_hand_frame_axes_and_closing_directions(robot):
     np.testing.assert_allclose(f @ T[:3, 0], 0.0, atol=1e-12)
     tips = robot.fingertip_positions(theta)
     assert tips.shape == (len(robot.metadata.fingertip_frames), 3)
+
+
+def test_every_arm_joint_follows_its_position_actuator(robot):
+    """A commanded step of 0.25 rad on every arm joint (towards mid-range) is reached within 0.01 rad."""
+    model, data = _mujoco(robot)
+    mujoco.mj_resetDataKeyframe(model, data, model.key(robot.metadata.home_keyframe).id)
+    target = robot.theta_home.copy()
+    lo, hi = robot.limits.lower[: robot.n_arm], robot.limits.upper[: robot.n_arm]
+    home = target[: robot.n_arm]
+    target[: robot.n_arm] = home + np.where(home < (lo + hi) / 2, 0.25, -0.25)
+    for name, v in zip(robot.metadata.arm_actuators, target[: robot.n_arm], strict=True):
+        data.ctrl[model.actuator(name).id] = v
+    for _ in range(int(1.5 / model.opt.timestep)):
+        mujoco.mj_step(model, data)
+    q = np.array([data.qpos[model.joint(j).qposadr[0]] for j in robot.metadata.arm_joints])
+    np.testing.assert_allclose(q, target[: robot.n_arm], atol=0.01)

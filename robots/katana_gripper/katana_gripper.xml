@@ -8,7 +8,7 @@
   <option timestep="0.002" integrator="implicitfast" cone="elliptic" impratio="10"/>
   <worldbody>
     <body name="katana_base" pos="0 0 0" gravcomp="1">
-      <geom name="katana_base_column" type="cylinder" size="0.06 0.09" pos="0 0 0.09" rgba="0.25 0.25 0.28 1" condim="4" friction="0.6 0.02 0.0001"/>
+      <geom name="katana_base_column" type="cylinder" size="0.06 0.085" pos="0 0 0.085" rgba="0.25 0.25 0.28 1" condim="4" friction="0.6 0.02 0.0001"/>
       <body name="katana_link1" pos="0 0 0.2015" gravcomp="1">
         <joint name="katana_j1" type="hinge" axis="0 0 1" range="-2.95 2.95" damping="2" armature="0.05"/>
         <inertial pos="0 0 0" mass="0.75" diaginertia="0.0015 0.0015 0.0012"/>
@@ -56,6 +56,7 @@
   </equality>
   <contact>
     <exclude body1="katana_jaw_left" body2="katana_jaw_right"/>
+    <exclude body1="katana_base" body2="katana_link1"/>
   </contact>
   <actuator>
     <position name="katana_j1" joint="katana_j1" kp="400" kv="20" ctrlrange="-2.95 2.95" forcerange="-40 40"/>

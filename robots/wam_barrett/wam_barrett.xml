@@ -12,8 +12,8 @@
       <geom name="wam_base_box" type="box" size="0.12 0.12 0.11" pos="0 0 0.11" rgba="0.25 0.25 0.28 1" condim="4" friction="0.6 0.02 0.0001"/>
       <body name="wam_link1" pos="0 0 0.346" gravcomp="1">
         <joint name="wam_j1" type="hinge" axis="0 0 1" range="-2.6 2.6" damping="5" armature="0.3"/>
-        <inertial pos="0 0 -0.1" mass="10.77" diaginertia="0.14 0.12 0.09"/>
-        <geom name="wam_shoulder_housing" type="cylinder" size="0.1 0.06" pos="0 0 -0.1" rgba="0.8 0.8 0.82 1" condim="4" friction="0.6 0.02 0.0001"/>
+        <inertial pos="0 0 -0.07" mass="10.77" diaginertia="0.14 0.12 0.09"/>
+        <geom name="wam_shoulder_housing" type="cylinder" size="0.1 0.05" pos="0 0 -0.07" rgba="0.8 0.8 0.82 1" condim="4" friction="0.6 0.02 0.0001"/>
         <body name="wam_link2" pos="0 0 0" quat="0.70710678118654752 -0.70710678118654752 0 0" gravcomp="1">
           <joint name="wam_j2" type="hinge" axis="0 0 1" range="-2.0 2.0" damping="5" armature="0.3"/>
           <inertial pos="0 0 0" mass="3.87" diaginertia="0.02 0.02 0.015"/>
@@ -29,7 +29,7 @@
               <body name="wam_link5" pos="-0.045 0 0" quat="0.70710678118654752 0.70710678118654752 0 0" gravcomp="1">
                 <joint name="wam_j5" type="hinge" axis="0 0 1" range="-4.76 1.24" damping="0.5" armature="0.02"/>
                 <inertial pos="0 0 0.15" mass="0.124" diaginertia="0.001 0.001 0.0001"/>
-                <geom name="wam_forearm" type="capsule" size="0.04 0.1" pos="0 0 0.16" rgba="0.8 0.8 0.82 1" condim="4" friction="0.6 0.02 0.0001"/>
+                <geom name="wam_forearm" type="capsule" size="0.04 0.09" pos="0 0 0.15" rgba="0.8 0.8 0.82 1" condim="4" friction="0.6 0.02 0.0001"/>
                 <body name="wam_link6" pos="0 0 0.3" quat="0.70710678118654752 -0.70710678118654752 0 0" gravcomp="1">
                   <joint name="wam_j6" type="hinge" axis="0 0 1" range="-1.6 1.6" damping="0.5" armature="0.02"/>
                   <inertial pos="0 0 0" mass="0.418" diaginertia="0.0006 0.0006 0.0004"/>
@@ -108,6 +108,8 @@
     <exclude body1="bh_f1_spread" body2="bh_f2_spread"/>
     <exclude body1="wam_link7" body2="bh_palm"/>
     <exclude body1="wam_base" body2="wam_link2"/>
+    <exclude body1="wam_base" body2="wam_link1"/>
+    <exclude body1="wam_link5" body2="wam_link7"/>
   </contact>
   <actuator>
     <position name="wam_j1" joint="wam_j1" kp="1500" kv="60" ctrlrange="-2.6 2.6" forcerange="-150 150"/>
@@ -123,6 +125,6 @@
     <position name="bh_f3" joint="bh_f3_prox" kp="10" kv="0.1" ctrlrange="0 2.44" forcerange="-1.5 1.5"/>
   </actuator>
   <keyframe>
-    <key name="home" qpos="0 0.6 0 2.0 0 0.55 0  0 0 0 0 0 0 0 0" ctrl="0 0.6 0 2.0 0 0.55 0 0 0 0 0"/>
+    <key name="home" qpos="0 0 0 2.4 0 0.8 0  0 0 0 0 0 0 0 0" ctrl="0 0 0 2.4 0 0.8 0 0 0 0 0"/>
   </keyframe>
 </mujoco>

@@ -1,0 +1,19 @@
+"""grasp_opt's exceptions: one base class; each error names the input at fault and the fix."""
+
+from __future__ import annotations
+
+
+class GraspOptError(Exception):
+    """Base class of every error raised by :mod:`grasp_opt`."""
+
+
+class ObservationError(GraspOptError, ValueError):
+    """A point cloud, depth image, image, mask or camera pose that cannot be used as given."""
+
+
+class ModelFileError(GraspOptError, ValueError):
+    """A grasp-score or image-classifier model file that is malformed or of another feature version."""
+
+
+class PlannerInputError(GraspOptError, ValueError):
+    """A bad argument to the planner (budget, seed, method)."""

@@ -1,0 +1,246 @@
+"""What the robot sees: :class:`Observation` (a cloud in the world frame, and where it came from).
+
+Frames and units: ``points`` are ``(N, 3)`` float64 metres in the **world** frame. Cameras follow the OpenCV
+convention (x right, y down, z forward); ``transform_camera_to_world`` is the depth camera's pose. A depth
+image holds z-depth in metres along the optical axis, 0 (or NaN) where the sensor gave no return.
+``K`` is the 3x3 pinhole matrix with pixel centres at integer coordinates (u right, v down).
+
+Validation on construction: an empty cloud, NaN/inf in a point array, coordinates that look like
+millimetres, or an image/mask whose size does not match the intrinsics raise :class:`ObservationError`.
+Sensor holes in a depth image (0, NaN, inf) are not errors: they are dropped and counted in
+``dropped_invalid``.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+from grasp_opt.errors import ObservationError
+
+__all__ = ["Observation", "backproject", "project"]
+
+#: A cloud whose median distance from the world origin exceeds this many metres is taken for millimetres.
+MILLIMETRE_SUSPICION_M = 30.0
+
+
+def _check_K(K, name: str = "K") -> np.ndarray:
+    K = np.asarray(K, dtype=np.float64)
+    if K.shape != (3, 3) or not np.all(np.isfinite(K)):
+        raise ObservationError(f"{name} must be a finite 3x3 pinhole matrix [[fx,0,cx],[0,fy,cy],[0,0,1]]")
+    if K[0, 0] <= 0 or K[1, 1] <= 0 or not np.allclose(K[2], [0, 0, 1]):
+        raise ObservationError(f"{name} must have positive focal lengths and last row [0, 0, 1]; got {K.tolist()}")
+    return K
+
+
+def _check_transform(T, name: str) -> np.ndarray:
+    T = np.asarray(T, dtype=np.float64)
+    if T.shape != (4, 4) or not np.all(np.isfinite(T)):
+        raise ObservationError(f"{name} must be a finite 4x4 rigid transform (camera to world, metres)")
+    R = T[:3, :3]
+    if not np.allclose(R @ R.T, np.eye(3), atol=1e-5) or np.linalg.det(R) < 0 or not np.allclose(T[3], [0, 0, 0, 1]):
+        raise ObservationError(f"{name} must be a rigid transform: orthonormal rotation block, last row [0,0,0,1]")
+    if np.linalg.norm(T[:3, 3]) > MILLIMETRE_SUSPICION_M:
+        raise ObservationError(
+            f"{name} places the camera {np.linalg.norm(T[:3, 3]):.0f} m from the origin: is its translation in "
+            "millimetres? Give metres (divide by 1000)"
+        )
+    return T
+
+
+def _check_image_size(shape: tuple[int, int], K: np.ndarray, what: str, K_name: str) -> None:
+    h, w = shape
+    cx, cy = K[0, 2], K[1, 2]
+    if not (0.25 * w <= cx <= 0.75 * w and 0.25 * h <= cy <= 0.75 * h):
+        raise ObservationError(
+            f"{what} is {w}x{h} pixels but {K_name}'s principal point ({cx:.1f}, {cy:.1f}) is not near its centre: "
+            f"the image and the intrinsics do not match (resize one, or pass the intrinsics of this image)"
+        )
+
+
+def backproject(depth: np.ndarray, K: np.ndarray) -> np.ndarray:
+    """Depth image ``(H, W)`` (m) -> points ``(H*W, 3)`` in the camera frame (rows of pixels, u fastest)."""
+    h, w = depth.shape
+    u, v = np.meshgrid(np.arange(w, dtype=np.float64), np.arange(h, dtype=np.float64))
+    z = depth.reshape(-1)
+    x = (u.reshape(-1) - K[0, 2]) / K[0, 0] * z
+    y = (v.reshape(-1) - K[1, 2]) / K[1, 1] * z
+    return np.stack([x, y, z], axis=1)
+
+
+def project(points_camera: np.ndarray, K: np.ndarray) -> np.ndarray:
+    """Points ``(N, 3)`` in a camera frame -> pixel coordinates ``(N, 2)`` (u, v); z must be positive."""
+    z = points_camera[:, 2]
+    return np.stack([K[0, 0] * points_camera[:, 0] / z + K[0, 2], K[1, 1] * points_camera[:, 1] / z + K[1, 2]], 1)
+
+
+@dataclass
+class Observation:
+    """A validated observation. Build it with :meth:`from_depth`, :meth:`from_points` or :meth:`load`."""
+
+    points: np.ndarray  # (N, 3) world frame, metres
+    transform_camera_to_world: np.ndarray  # depth camera pose (OpenCV convention)
+    depth: np.ndarray | None = None  # (H, W) metres, 0 = no return
+    K: np.ndarray | None = None  # depth camera intrinsics
+    pixel_index: np.ndarray | None = None  # (N,) flat index of each point's depth pixel
+    rgb: np.ndarray | None = None  # (h, w, 3) uint8, registered to the depth camera
+    rgb_K: np.ndarray | None = None
+    transform_rgb_camera_to_world: np.ndarray | None = None
+    mask: np.ndarray | None = None  # (H, W) bool on the depth image: the target object's pixels
+    dropped_invalid: int = 0
+    metadata: dict = field(default_factory=dict)
+
+    # ------------------------------------------------------------------ constructors
+    @classmethod
+    def from_depth(
+        cls,
+        depth,
+        K,
+        transform_camera_to_world,
+        rgb=None,
+        mask=None,
+        rgb_K=None,
+        transform_rgb_camera_to_world=None,
+        max_range: float | None = None,
+    ) -> Observation:
+        """From a depth image (metres, z along the optical axis) + intrinsics + camera pose.
+
+        ``rgb`` is registered by ``rgb_K`` and ``transform_rgb_camera_to_world`` (default: the depth camera's).
+        Pixels with 0, NaN, inf (or beyond ``max_range`` m) are sensor holes: dropped and counted.
+        """
+        depth = np.asarray(depth, dtype=np.float64)
+        if depth.ndim != 2 or depth.size == 0:
+            raise ObservationError(f"depth must be a 2-D image (H, W) in metres; got shape {depth.shape}")
+        K = _check_K(K)
+        _check_image_size(depth.shape, K, "depth", "K")
+        T = _check_transform(transform_camera_to_world, "transform_camera_to_world")
+        finite = np.isfinite(depth) & (depth > 0)
+        if max_range is not None:
+            finite &= depth <= max_range
+        if finite.any() and np.median(depth[finite]) > MILLIMETRE_SUSPICION_M:
+            raise ObservationError(
+                f"depth has median {np.median(depth[finite]):.0f}: it looks like millimetres. Pass metres "
+                "(divide by 1000), or load a 16-bit PNG with Observation.load, which converts mm to m"
+            )
+        idx = np.flatnonzero(finite.reshape(-1))
+        pts_cam = backproject(np.where(finite, depth, 0.0), K)[idx]
+        pts = pts_cam @ T[:3, :3].T + T[:3, 3]
+        if mask is not None:
+            mask = np.asarray(mask, dtype=bool)
+            if mask.shape != depth.shape:
+                raise ObservationError(
+                    f"mask is {mask.shape[::-1]} (W, H) but depth is {depth.shape[::-1]}: the mask must be on the "
+                    "depth image's pixel grid"
+                )
+        obs = cls(
+            points=pts,
+            transform_camera_to_world=T,
+            depth=np.where(finite, depth, 0.0),
+            K=K,
+            pixel_index=idx,
+            mask=mask,
+            dropped_invalid=int(depth.size - len(idx)),
+        )
+        obs._attach_rgb(rgb, rgb_K, transform_rgb_camera_to_world)
+        obs._validate_points()
+        return obs
+
+    @classmethod
+    def from_points(
+        cls, points, transform_camera_to_world=None, rgb=None, rgb_K=None, transform_rgb_camera_to_world=None
+    ) -> Observation:
+        """From an ``(N, 3)`` array in the world frame (m). NaN/inf are an error here (not sensor holes).
+
+        ``transform_camera_to_world`` defaults to a camera at 1 m above the cloud's centre looking down.
+        """
+        pts = np.asarray(points, dtype=np.float64)
+        if pts.ndim != 2 or pts.shape[1] != 3:
+            raise ObservationError(f"points must be an (N, 3) array in metres; got shape {pts.shape}")
+        if len(pts) == 0:
+            raise ObservationError("points is empty: the observation needs at least one 3-D point")
+        bad = ~np.all(np.isfinite(pts), axis=1)
+        if bad.any():
+            raise ObservationError(
+                f"points has {int(bad.sum())} row(s) with NaN/inf (first at row {int(np.flatnonzero(bad)[0])}); "
+                "remove them (e.g. points[np.isfinite(points).all(1)]) or build from a depth image, where holes "
+                "are expected"
+            )
+        if transform_camera_to_world is None:
+            T = np.eye(4)
+            T[:3, :3] = np.diag([1.0, -1.0, -1.0])  # looking down the world -z
+            T[:3, 3] = np.median(pts, axis=0) + [0.0, 0.0, 1.0]
+            if np.linalg.norm(T[:3, 3]) > MILLIMETRE_SUSPICION_M:
+                T[:3, 3] = 0.0  # the millimetre check below names the real problem
+        else:
+            T = _check_transform(transform_camera_to_world, "transform_camera_to_world")
+        obs = cls(points=pts, transform_camera_to_world=T)
+        obs._attach_rgb(rgb, rgb_K, transform_rgb_camera_to_world)
+        obs._validate_points()
+        return obs
+
+    @classmethod
+    def load(cls, path, K=None, transform_camera_to_world=None, **kwargs) -> Observation:
+        """From a file: ``.npz`` (as written by :meth:`save`, or with a ``points`` array), ``.ply``/``.pcd``
+        (x y z in metres, world frame), or a 16-bit ``.png`` depth image in millimetres (needs ``K`` and
+        ``transform_camera_to_world``)."""
+        from grasp_opt import io
+
+        return io.load_observation(Path(path), K=K, transform_camera_to_world=transform_camera_to_world, **kwargs)
+
+    def save(self, path) -> Path:
+        """Write every field to an ``.npz`` that :meth:`load` reads back."""
+        from grasp_opt import io
+
+        return io.save_observation(self, Path(path))
+
+    # ------------------------------------------------------------------ validation and helpers
+    def _attach_rgb(self, rgb, rgb_K, transform_rgb_camera_to_world) -> None:
+        if rgb is None:
+            return
+        rgb = np.asarray(rgb)
+        if rgb.ndim != 3 or rgb.shape[2] != 3 or rgb.dtype != np.uint8:
+            raise ObservationError(f"rgb must be an (H, W, 3) uint8 image; got shape {rgb.shape} {rgb.dtype}")
+        if rgb_K is None:
+            if self.K is None:
+                raise ObservationError("rgb needs rgb_K (its intrinsics) when there is no depth image to share K")
+            rgb_K = self.K
+        rgb_K = _check_K(rgb_K, "rgb_K")
+        _check_image_size(rgb.shape[:2], rgb_K, "rgb", "rgb_K")
+        T = self.transform_camera_to_world if transform_rgb_camera_to_world is None else transform_rgb_camera_to_world
+        self.rgb, self.rgb_K = rgb, rgb_K
+        self.transform_rgb_camera_to_world = _check_transform(T, "transform_rgb_camera_to_world")
+
+    def _validate_points(self) -> None:
+        if len(self.points) == 0:
+            raise ObservationError(
+                "the observation has no valid 3-D point (every depth pixel is a hole): check the depth units "
+                "and max_range"
+            )
+        med = float(np.median(np.linalg.norm(self.points, axis=1)))
+        if med > MILLIMETRE_SUSPICION_M:
+            raise ObservationError(
+                f"points lie a median {med:.0f} m from the world origin: they look like millimetres. Pass metres "
+                "(divide by 1000)"
+            )
+
+    @property
+    def n_points(self) -> int:
+        return len(self.points)
+
+    @property
+    def point_mask(self) -> np.ndarray | None:
+        """Per-point target mask ``(N,)`` (the mask at each point's pixel), or None without a mask."""
+        if self.mask is None or self.pixel_index is None:
+            return None
+        return self.mask.reshape(-1)[self.pixel_index]
+
+    @property
+    def camera_position(self) -> np.ndarray:
+        return self.transform_camera_to_world[:3, 3]
+
+    def target_points(self) -> np.ndarray:
+        """The points of the target mask, or every point without a mask."""
+        m = self.point_mask
+        return self.points if m is None or not m.any() else self.points[m]
