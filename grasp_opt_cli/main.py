@@ -33,6 +33,14 @@ def cmd_render_robot(args: argparse.Namespace) -> int:
     return 0
 
 
+def cmd_objects(args: argparse.Namespace) -> int:
+    """Draw a gallery of every object class to a PNG."""
+    from sim.gallery import render_gallery
+
+    print(f"wrote {render_gallery(args.out, args.seed)}")
+    return 0
+
+
 def build_parser() -> argparse.ArgumentParser:
     p = argparse.ArgumentParser(prog="grasp-opt", description=__doc__)
     sub = p.add_subparsers(dest="command", required=True)
@@ -44,6 +52,10 @@ def build_parser() -> argparse.ArgumentParser:
     s.add_argument("--width", type=int, default=640)
     s.add_argument("--height", type=int, default=480)
     s.set_defaults(func=cmd_render_robot)
+    s = sub.add_parser("objects", help="draw a gallery of every object class")
+    s.add_argument("--out", default="objects.png", help="output PNG path")
+    s.add_argument("--seed", type=int, default=0)
+    s.set_defaults(func=cmd_objects)
     return p
 
 

@@ -257,10 +257,12 @@ def make_scene(
 ) -> Scene:
     """Build and settle a scene. ``single`` takes ``object_class`` (default: a random novel class) or a
     ``mesh_object`` (see :func:`sim.mesh_objects.load_mesh_object`); the clutter kinds take ``n_objects``
-    (default 6-8, always more than five). The robot's base is moved so the objects are in its workspace."""
+    (default 6-8, always more than five). The scene holds its own copy of the robot (``scene.robot``) with
+    its base placed so that the objects are in its workspace; the ``robot`` argument is left unchanged."""
     if kind not in SCENE_KINDS:
         raise SceneError(f"unknown scene kind {kind!r}; kinds: {', '.join(SCENE_KINDS)}")
     rng = np.random.default_rng([seed, SCENE_KINDS.index(kind)])
+    robot = Robot(robot.folder)  # the scene's own instance, placed at its base; the argument is not modified
     layout = layout_for(robot)
     robot.set_base(layout.transform_base_to_world)
     static: list[str] = []

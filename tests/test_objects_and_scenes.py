@@ -1,0 +1,57 @@
+"""Objects come to rest on the table, sizes are in range; every scene kind builds and observes."""
+
+from __future__ import annotations
+
+import mujoco
+import numpy as np
+import pytest
+
+from grasp_opt import Observation
+from sim.objects import CLASSES, NOVEL_CLASSES, TRAINING_CLASSES, make_object
+from sim.scene import SCENE_KINDS, make_scene
+
+
+def test_the_paper_classes_exist():
+    assert len(NOVEL_CLASSES) == 13 and set(TRAINING_CLASSES) == {"plate", "bowl", "block"}
+    assert not set(NOVEL_CLASSES) & set(TRAINING_CLASSES)
+
+
+@pytest.mark.parametrize("cls", sorted(CLASSES))
+def test_every_class_compiles_and_comes_to_rest(cls, wam):
+    for seed in (0, 1):
+        obj = make_object(cls, seed)
+        assert obj.size_class in CLASSES[cls].sizes, (obj.size_class, obj.extents)
+        assert 0.02 <= obj.mass <= 1.0
+    scene = make_scene("single", wam, seed=3, object_class=cls)
+    model, data = scene.model("arm"), scene.initial_data("arm")
+    body = model.body(scene.objects[0].body).id
+    for _ in range(250):
+        mujoco.mj_step(model, data)
+    assert all(w.number == 0 for w in data.warning)
+    assert np.linalg.norm(data.cvel[body]) < 0.05  # at rest (rad/s and m/s)
+    assert data.xpos[body][2] > 0.0  # on the table, not through it
+
+
+def test_same_seed_same_object_and_scene(katana):
+    a, b = make_object("helmet", 5), make_object("helmet", 5)
+    assert a == b or (a.extents == b.extents and a.mass == b.mass)
+    s1, s2 = make_scene("clutter_kitchen", katana, 4), make_scene("clutter_kitchen", katana, 4)
+    for o1, o2 in zip(s1.objects, s2.objects, strict=True):
+        np.testing.assert_array_equal(o1.transform_object_to_world, o2.transform_object_to_world)
+
+
+@pytest.mark.parametrize("kind", SCENE_KINDS)
+def test_every_scene_kind_builds_and_observes(kind, robot):
+    scene = make_scene(kind, robot, seed=1)
+    if kind.startswith("clutter"):
+        assert len(scene.objects) > 5
+    if kind == "dishwasher":
+        assert len(scene.objects) >= 3
+    obs, truth = scene.observe()
+    assert isinstance(obs, Observation) and obs.n_points > 1000
+    assert obs.rgb.shape == (480, 640, 3) and obs.depth.shape == (144, 176)
+    assert truth.target_mask().sum() > 20  # the target is seen
+    assert obs.point_mask.sum() == truth.target_mask()[obs.depth > 0].sum()
+    # the masked points are near the target object's true position
+    centre = truth.transform_object_to_world[truth.target][:3, 3]
+    assert np.linalg.norm(obs.target_points().mean(0) - centre) < 0.2
