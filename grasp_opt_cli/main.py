@@ -4,6 +4,9 @@ from __future__ import annotations
 
 import argparse
 import sys
+from pathlib import Path
+
+import numpy as np
 
 
 def cmd_robots(args: argparse.Namespace) -> int:
@@ -41,6 +44,98 @@ def cmd_objects(args: argparse.Namespace) -> int:
     return 0
 
 
+def cmd_dataset(args: argparse.Namespace) -> int:
+    """Label grasps in the harness (training classes only, unless --validation)."""
+    from sim.dataset import DatasetConfig, generate_dataset
+    from sim.objects import NOVEL_CLASSES, TRAINING_CLASSES
+
+    classes = (
+        tuple(args.classes.split(",")) if args.classes else (NOVEL_CLASSES if args.validation else TRAINING_CLASSES)
+    )
+    scenes = max(1, -(-args.trials // args.per_scene))
+    cfg = DatasetConfig(robot=args.robot, scenes=scenes, per_scene=args.per_scene, classes=classes,
+                        validation=args.validation, seed=args.seed, workers=args.workers)  # fmt: skip
+    summary = generate_dataset(cfg, args.out)
+    print(f"{args.out}: {summary['trials']} trials in {summary['scenes']} scenes, {summary['successes']} successes")
+    return 0
+
+
+def cmd_train(args: argparse.Namespace) -> int:
+    """Fit the grasp score and the image classifier; write the model JSON with its training summary."""
+    import json
+
+    from grasp_opt.features import feature_names
+    from grasp_opt.training import fit_model
+    from kinematics import load_robot
+    from sim.dataset import load_dataset
+
+    train = load_dataset(args.data)
+    if train["split"] != "training":
+        print(f"grasp-opt train: error: {args.data} is a {train['split']} dataset, not training data", file=sys.stderr)
+        return 2
+    robot_name = json.loads((Path(args.data) / "dataset.json").read_text())["config"]["robot"]
+    robot = load_robot(robot_name)
+    validation = load_dataset(args.validation) if args.validation else None
+    names = feature_names(len(robot.metadata.closing_directions))
+    model = fit_model(robot_name, train, names, validation, seed=args.seed)
+    model.training.update(
+        {"data": str(args.data), "validation_data": str(args.validation) if args.validation else None,
+         "classes": sorted(set(train["object_class"].tolist())),
+         "validation_classes": sorted(set(validation["object_class"].tolist())) if validation else []}
+    )  # fmt: skip
+    model.save(args.out)
+    print(json.dumps(model.training, indent=1))
+    print(f"wrote {args.out}")
+    return 0
+
+
+def cmd_demo(args: argparse.Namespace) -> int:
+    """The main job: scene -> sensors -> planner (shipped model) -> harness -> outcome, timings and a PNG."""
+    import time
+
+    from grasp_opt import GraspPlanner
+    from grasp_opt.visualize import save_grasp_figure
+    from kinematics import load_robot
+    from sim.harness import run_trial
+    from sim.scene import make_scene
+
+    t0 = time.perf_counter()
+    scene = make_scene(args.scene, load_robot(args.robot), seed=args.seed)
+    t_scene = time.perf_counter() - t0
+    t = time.perf_counter()
+    obs, truth = scene.observe()
+    t_obs = time.perf_counter() - t
+    target = truth.objects[truth.target]
+    print(f"scene {args.scene} (seed {args.seed}): {len(scene.objects)} objects; target {target.object_class} "
+          f"({target.size_class}, {target.mass:.2f} kg); cloud {obs.n_points} points")  # fmt: skip
+    planner = GraspPlanner(scene.robot)
+    result = planner.plan(obs, seed=args.seed)
+    print(result.summary())
+    strip = Path(args.out).with_suffix(".strip.png")
+    outcome = None
+    if result.ok:
+        outcome = run_trial(scene, result, path=result.path, mode=args.mode, strip_path=strip)
+        verdict = "SUCCESS" if outcome.success else f"FAILED ({outcome.failure_reason})"
+        print(f"execution ({args.mode} mode): {verdict}; lifted {outcome.lift_height * 100:.1f} cm, slip "
+              f"{outcome.slip_translation * 100:.1f} cm / {outcome.slip_rotation_deg:.1f} deg, strict "
+              f"{'yes' if outcome.strict_success else 'no'}, {len(outcome.contacts)} contacts")  # fmt: skip
+    timings = {"scene": t_scene, "observe": t_obs, **{f"plan.{k}": v for k, v in result.timings.items()}}
+    if outcome is not None:
+        timings["execute"] = outcome.wall_time
+    print("timings [s]: " + ", ".join(f"{k} {v:.3f}" for k, v in timings.items()))
+    extra = None
+    if strip.is_file():
+        from PIL import Image
+
+        extra = np.asarray(Image.open(strip))
+        strip.unlink()
+    title = f"{args.robot} on {args.scene} seed {args.seed}: " + (
+        "no grasp" if outcome is None else ("success" if outcome.success else f"failed ({outcome.failure_reason})")
+    )
+    print(f"wrote {save_grasp_figure(obs, result, scene.robot, args.out, extra, title)}")
+    return 0
+
+
 def build_parser() -> argparse.ArgumentParser:
     p = argparse.ArgumentParser(prog="grasp-opt", description=__doc__)
     sub = p.add_subparsers(dest="command", required=True)
@@ -56,16 +151,41 @@ def build_parser() -> argparse.ArgumentParser:
     s.add_argument("--out", default="objects.png", help="output PNG path")
     s.add_argument("--seed", type=int, default=0)
     s.set_defaults(func=cmd_objects)
+    s = sub.add_parser("dataset", help="label grasps in the simulated harness (training classes)")
+    s.add_argument("--robot", required=True)
+    s.add_argument("--out", required=True, help="output folder (resumable: rerun to continue)")
+    s.add_argument("--trials", type=int, required=True, help="number of grasps to execute")
+    s.add_argument("--per-scene", type=int, default=8, help="grasps executed per scene")
+    s.add_argument("--classes", default="", help="comma-separated object classes (default: plate,bowl,block)")
+    s.add_argument("--validation", action="store_true", help="held-out novel-class data (never used to fit)")
+    s.add_argument("--workers", type=int, default=2)
+    s.add_argument("--seed", type=int, default=0)
+    s.set_defaults(func=cmd_dataset)
+    s = sub.add_parser("train", help="fit the grasp score and image classifier from a dataset")
+    s.add_argument("--data", required=True, help="training dataset folder")
+    s.add_argument("--validation", default="", help="held-out validation dataset folder (novel classes)")
+    s.add_argument("--out", required=True, help="output model JSON")
+    s.add_argument("--seed", type=int, default=0)
+    s.set_defaults(func=cmd_train)
+    s = sub.add_parser("demo", help="the main job: a demo grasp, end to end")
+    s.add_argument("--robot", default="wam_barrett")
+    s.add_argument("--scene", default="clutter_kitchen", help="single, clutter_terrain, clutter_kitchen, dishwasher")
+    s.add_argument("--seed", type=int, default=0)
+    s.add_argument("--mode", default="arm", choices=["arm", "floating"])
+    s.add_argument("--out", default="demo.png", help="output PNG (scene image, cloud and chosen grasp)")
+    s.set_defaults(func=cmd_demo)
     return p
 
 
 def main(argv: list[str] | None = None) -> int:
     args = build_parser().parse_args(argv)
+    from grasp_opt.errors import GraspOptError
     from kinematics.errors import KinematicsError
+    from sim.errors import SimError
 
     try:
         return args.func(args)
-    except KinematicsError as exc:
+    except (KinematicsError, GraspOptError, SimError) as exc:
         print(f"grasp-opt {args.command}: error: {exc}", file=sys.stderr)
         return 2
 

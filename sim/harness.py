@@ -1,9 +1,10 @@
 """The grasp-and-lift harness (DESIGN.md section 6): executes a grasp in MuJoCo and judges the lift.
 
 Sequence: reach the pre-grasp (``arm`` mode: follow the given joint path, or a joint-space interpolation
-from home; ``floating`` mode: the hand alone is placed there), approach along the hand's approach axis,
-close until the fingers stall (force-limited actuators), lift 10 cm in 1 s, hold 2 s. Nothing holds the
-object but friction and the fingers.
+from home; ``floating`` mode: the hand alone is placed there), approach along the hand's approach axis
+(a guarded move, as on a real arm: it stops where the robot presses on anything harder than
+``guard_force``), close until the fingers stall (force-limited actuators), lift 10 cm in 1 s, hold 2 s.
+Nothing holds the object but friction and the fingers.
 
 Success: the object ends at least 5 cm above where it started and still touches the hand. Strict success
 adds a slip below 5 cm and 15 degrees relative to the hand frame from the end of closing to the end of the
@@ -45,8 +46,9 @@ class TrialConfig:
     strict_rotation_deg: float = 15.0
     reach_speed: float = 1.5  # rad/s, largest joint speed along the reach path
     settle_s: float = 0.2
-    max_speed: float = 20.0  # m/s; faster bodies mean the simulation diverged
+    max_speed: float = 200.0  # rad/s or m/s of any joint velocity; beyond it the simulation diverged
     disturbance_s: float = 2.0
+    guard_force: float = 20.0  # N: the approach stops where the palm or arm presses harder than this
 
 
 @dataclass(frozen=True)
@@ -115,16 +117,18 @@ class _Run:
         self.data = scene.initial_data(mode)
         m = self.model
         self.target_body = m.body(scene.objects[scene.target].body).id
-        robot_geoms = set()
-        hand_geoms = set()
-        hand_bodies = {self.robot.metadata.hand_root_body, *self.robot.metadata.finger_bodies}
+        robot_geoms, hand_geoms, finger_geoms = set(), set(), set()
+        fingers = set(self.robot.metadata.finger_bodies)
+        hand_bodies = {self.robot.metadata.hand_root_body, *fingers}
         for g in range(m.ngeom):
-            b = m.geom_bodyid[g]
+            name = m.body(m.geom_bodyid[g]).name
             if m.geom_group[g] == 2:
                 robot_geoms.add(g)
-                if m.body(b).name in hand_bodies:
+                if name in hand_bodies:
                     hand_geoms.add(g)
-        self.robot_geoms, self.hand_geoms = robot_geoms, hand_geoms
+                if name in fingers:
+                    finger_geoms.add(g)
+        self.robot_geoms, self.hand_geoms, self.finger_geoms = robot_geoms, hand_geoms, finger_geoms
         self.arm_contacts: list[tuple[str, str]] = []
         meta = self.robot.metadata
         self.hand_act = [m.actuator(d.actuator).id for d in meta.hand_dofs]
@@ -150,8 +154,8 @@ class _Run:
         d = self.data
         if any(w.number for w in d.warning) or not np.all(np.isfinite(d.qpos)) or not np.all(np.isfinite(d.qvel)):
             raise _Unstable("MuJoCo warning or NaN")
-        if np.abs(d.cvel[:, 3:]).max(initial=0.0) > self.cfg.max_speed:
-            raise _Unstable("a body moved faster than max_speed")
+        if np.abs(d.qvel).max(initial=0.0) > self.cfg.max_speed:
+            raise _Unstable(f"a joint velocity exceeded max_speed ({np.abs(d.qvel).max():.0f})")
 
     def _record_arm_contacts(self, phase: str) -> None:
         m, d = self.model, self.data
@@ -209,6 +213,25 @@ class _Run:
             self.mj.mj_contactForce(m, d, k, f6)
             out.append(ContactRecord(m.geom(hg).name, m.geom(og).name, tuple(c.pos), tuple(c.frame[:3]), float(f6[0])))
         return out
+
+    def robot_contact_force(self) -> float:
+        """Total normal force (N) of the contacts between the robot's non-finger links and everything else
+        (the fingers are force-limited and yield by themselves)."""
+        m, d = self.model, self.data
+        total = 0.0
+        f6 = np.zeros(6)
+        rigid = self.robot_geoms - self.finger_geoms
+        for k in range(d.ncon):
+            c = d.contact[k]
+            g1, g2 = int(c.geom1), int(c.geom2)
+            if (g1 in rigid and g2 not in self.robot_geoms) or (g2 in rigid and g1 not in self.robot_geoms):
+                self.mj.mj_contactForce(m, d, k, f6)
+                total += f6[0]
+        return total
+
+    def guard_tripped(self) -> bool:
+        """The approach is a guarded move: it stops where the hand presses harder than ``guard_force``."""
+        return self.data.ncon > 0 and self.robot_contact_force() > self.cfg.guard_force
 
     def close(self) -> None:
         """Drive the closing hand dofs to their closed values until every finger stalls."""
@@ -303,6 +326,9 @@ def _execute(run: _Run, theta: np.ndarray, path) -> TrialOutcome:
                 T[:3, 3] = T_pre[:3, 3] + s * (T_root_grasp[:3, 3] - T_pre[:3, 3])
                 _set_mocap(run, T)
                 run.step(1)
+                if k % 5 == 0 and run.guard_tripped():
+                    _set_mocap(run, _hand_root_pose(run))  # stop where the hand is
+                    break
         else:
             T_pre = T_grasp_hand.copy()
             T_pre[:3, 3] -= meta.pregrasp_standoff * approach
@@ -321,8 +347,8 @@ def _execute(run: _Run, theta: np.ndarray, path) -> TrialOutcome:
             if run.arm_contacts:
                 return _fail("approach_collision", f"contacts while reaching: {run.arm_contacts[:3]}")
             _follow(run, [ik.theta[: robot.n_arm], theta[: robot.n_arm]], watch="approach",
-                    duration=cfg.approach_s)  # fmt: skip
-            run.step(int(0.1 / dt), watch_arm="approach")
+                    duration=cfg.approach_s, guarded=True)  # fmt: skip
+            run.step(int(0.3 / dt), watch_arm="approach")
             if run.arm_contacts:
                 return _fail("approach_collision", f"arm contacts while approaching: {run.arm_contacts[:3]}")
         run.capture()
@@ -389,7 +415,7 @@ def _waypoints(robot, path, theta_pre) -> list[np.ndarray]:
     return list(P)
 
 
-def _follow(run: _Run, waypoints, watch: str, duration: float | None = None) -> None:
+def _follow(run: _Run, waypoints, watch: str, duration: float | None = None, guarded: bool = False) -> None:
     dt = run.model.opt.timestep
     d = run.data
     for q0, q1 in zip(waypoints[:-1], waypoints[1:], strict=True):
@@ -401,6 +427,11 @@ def _follow(run: _Run, waypoints, watch: str, duration: float | None = None) -> 
             for a, a0, a1 in zip(run.arm_act, q0, q1, strict=True):
                 d.ctrl[a] = a0 + s * (a1 - a0)
             run.step(1, watch_arm=watch)
+            if guarded and k % 5 == 0 and run.guard_tripped():
+                m = run.model
+                for a, j in zip(run.arm_act, run.robot.metadata.arm_joints, strict=True):
+                    d.ctrl[a] = d.qpos[m.joint(j).qposadr[0]]  # stop where the arm is
+                return
 
 
 def _set_mocap(run: _Run, T: np.ndarray, teleport: bool = False) -> None:
@@ -413,6 +444,14 @@ def _set_mocap(run: _Run, T: np.ndarray, teleport: bool = False) -> None:
         j = run.model.joint(f"{FLOATING_MOCAP}/free")
         run.data.qpos[j.qposadr[0] : j.qposadr[0] + 7] = np.r_[T[:3, 3], q]
         run.data.qvel[j.dofadr[0] : j.dofadr[0] + 6] = 0.0
+
+
+def _hand_root_pose(run: _Run) -> np.ndarray:
+    b = run.model.body(run.robot.metadata.hand_root_body).id
+    T = np.eye(4)
+    T[:3, :3] = run.data.xmat[b].reshape(3, 3)
+    T[:3, 3] = run.data.xpos[b]
+    return T
 
 
 def _get_mocap(run: _Run) -> np.ndarray:

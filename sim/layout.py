@@ -20,7 +20,7 @@ class Layout:
     transform_base_to_world: np.ndarray
     region_x: tuple[float, float]  # where object centres go
     region_y: tuple[float, float]
-    table_half_extents: tuple[float, float, float] = (0.45, 0.6, 0.02)
+    table_half_extents: tuple[float, float, float] = (0.45, 0.6, 0.05)
 
     @property
     def region_centre(self) -> np.ndarray:

@@ -85,7 +85,7 @@ class MjcfBuilder:
         self.equality.append(
             ET.Element(
                 "weld", name=f"{FLOATING_MOCAP}/weld", body1=FLOATING_MOCAP, body2=hand.get("name"),
-                relpose="0 0 0 1 0 0 0", solref="0.01 1",
+                relpose="0 0 0 1 0 0 0", solref="0.02 1",
             )
         )  # fmt: skip
         joints = {j.get("name") for j in hand.iter("joint")}

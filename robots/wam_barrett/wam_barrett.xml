@@ -116,9 +116,9 @@
     <position name="wam_j2" joint="wam_j2" kp="1500" kv="60" ctrlrange="-2.0 2.0" forcerange="-150 150"/>
     <position name="wam_j3" joint="wam_j3" kp="800" kv="30" ctrlrange="-2.8 2.8" forcerange="-80 80"/>
     <position name="wam_j4" joint="wam_j4" kp="800" kv="30" ctrlrange="-0.9 3.1" forcerange="-80 80"/>
-    <position name="wam_j5" joint="wam_j5" kp="100" kv="3" ctrlrange="-4.76 1.24" forcerange="-15 15"/>
-    <position name="wam_j6" joint="wam_j6" kp="100" kv="3" ctrlrange="-1.6 1.6" forcerange="-15 15"/>
-    <position name="wam_j7" joint="wam_j7" kp="40" kv="1" ctrlrange="-3.0 3.0" forcerange="-5 5"/>
+    <position name="wam_j5" joint="wam_j5" kp="300" kv="6" ctrlrange="-4.76 1.24" forcerange="-15 15"/>
+    <position name="wam_j6" joint="wam_j6" kp="300" kv="6" ctrlrange="-1.6 1.6" forcerange="-15 15"/>
+    <position name="wam_j7" joint="wam_j7" kp="150" kv="3" ctrlrange="-3.0 3.0" forcerange="-8 8"/>
     <position name="bh_spread" joint="bh_f1_spread" kp="5" kv="0.1" ctrlrange="0 3.14159265358979" forcerange="-2 2"/>
     <position name="bh_f1" joint="bh_f1_prox" kp="10" kv="0.1" ctrlrange="0 2.44" forcerange="-1.5 1.5"/>
     <position name="bh_f2" joint="bh_f2_prox" kp="10" kv="0.1" ctrlrange="0 2.44" forcerange="-1.5 1.5"/>

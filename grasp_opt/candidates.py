@@ -1,0 +1,153 @@
+"""Candidate hand centres: the image classifier's few high-probability points, back-projected to 3-D.
+
+With an RGB image and an image classifier: every cloud point (the target mask's points when a mask is
+given) is projected into the registered RGB image; the classifier's P(y=1 | I) at its pixel ranks it; a
+greedy non-maximum suppression in 3-D keeps the top ``k`` points at least ``nms_radius`` apart.
+
+Without an RGB image (or without a classifier) the image term is uniform, P = 0.5 everywhere, and the
+candidates come from the cloud alone: ``k`` points spread over the pool by farthest-point sampling.
+
+The pool leaves out the support surface: the dominant horizontal plane of the cloud (z up in the world
+frame; found from a histogram of point heights) and everything within 1 cm above it, unless that removes
+every point. Each candidate carries the local surface normal (PCA of its 3 cm neighbourhood), oriented
+towards the depth camera.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from grasp_opt.features import CloudIndex
+from grasp_opt.image_features import image_feature_maps, sample_maps
+from grasp_opt.model import LogisticModel
+from grasp_opt.observation import Observation, project
+
+__all__ = ["Candidates", "ImageTerm", "select_candidates", "support_height"]
+
+LOG_HALF = float(np.log(0.5))
+
+
+class ImageTerm:
+    """log P(y=1 | theta, I) at 3-D hand centres: the classifier where the centre projects into the image."""
+
+    def __init__(self, obs: Observation, model: LogisticModel | None):
+        self.available = obs.rgb is not None and model is not None
+        self.model = model
+        if self.available:
+            self.maps = image_feature_maps(obs.rgb)
+            self.T_world_to_rgb = np.linalg.inv(obs.transform_rgb_camera_to_world)
+            self.K = obs.rgb_K
+            self.shape = obs.rgb.shape[:2]
+
+    def pixels(self, points: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """RGB pixel coordinates ``(N, 2)`` of world points and whether each lies in front, inside the image."""
+        cam = points @ self.T_world_to_rgb[:3, :3].T + self.T_world_to_rgb[:3, 3]
+        ok = cam[:, 2] > 1e-3
+        uv = project(np.where(ok[:, None], cam, 1.0), self.K)
+        h, w = self.shape
+        ok &= (uv[:, 0] >= -0.5) & (uv[:, 0] <= w - 0.5) & (uv[:, 1] >= -0.5) & (uv[:, 1] <= h - 0.5)
+        return uv, ok
+
+    def features(self, points: np.ndarray) -> np.ndarray:
+        uv, _ = self.pixels(points)
+        return sample_maps(self.maps, uv, self.shape)
+
+    def log_prob(self, points: np.ndarray) -> np.ndarray:
+        """``(N,)``; uniform log 0.5 without image or classifier, and for points outside the image."""
+        points = np.asarray(points, dtype=np.float64).reshape(-1, 3)
+        if not self.available:
+            return np.full(len(points), LOG_HALF)
+        uv, ok = self.pixels(points)
+        out = np.full(len(points), LOG_HALF)
+        if ok.any():
+            out[ok] = self.model.log_prob(sample_maps(self.maps, uv[ok], self.shape))
+        return out
+
+
+@dataclass
+class Candidates:
+    points: np.ndarray  # (K, 3) world
+    normals: np.ndarray  # (K, 3) unit, towards the camera
+    log_p_image: np.ndarray  # (K,)
+    source: str  # "image" or "cloud"
+
+
+def support_height(points: np.ndarray, bin_m: float = 0.005, min_fraction: float = 0.15) -> float | None:
+    """Height (world z, m) of the dominant horizontal plane, or None when no height bin holds
+    ``min_fraction`` of the points."""
+    z = points[:, 2]
+    if len(z) < 50:
+        return None
+    edges = np.arange(z.min(), z.max() + 2 * bin_m, bin_m)
+    hist, edges = np.histogram(z, edges)
+    k = int(np.argmax(hist))
+    if hist[k] < min_fraction * len(z):
+        return None
+    return float((edges[k] + edges[k + 1]) / 2)
+
+
+def _normals(index: CloudIndex, points: np.ndarray, camera: np.ndarray, radius: float = 0.03) -> np.ndarray:
+    out = np.empty_like(points)
+    for i, p in enumerate(points):
+        nb = index.points[index.tree.query_ball_point(p, radius)]
+        if len(nb) < 3:
+            n = camera - p
+        else:
+            w, v = np.linalg.eigh(np.cov((nb - nb.mean(0)).T))
+            n = v[:, 0]
+        if n @ (camera - p) < 0:
+            n = -n
+        out[i] = n / max(np.linalg.norm(n), 1e-12)
+    return out
+
+
+def select_candidates(
+    obs: Observation,
+    index: CloudIndex,
+    image: ImageTerm,
+    k: int,
+    rng: np.random.Generator,
+    nms_radius: float = 0.025,
+    max_pool: int = 4000,
+) -> Candidates:
+    """The ``k`` candidate hand centres (see the module docstring)."""
+    pool = obs.target_points()
+    if obs.point_mask is None or not obs.point_mask.any():
+        h = support_height(obs.points)
+        if h is not None:
+            above = pool[:, 2] > h + 0.01
+            if above.sum() >= k:
+                pool = pool[above]
+    if len(pool) > max_pool:
+        pool = pool[rng.choice(len(pool), max_pool, replace=False)]
+    if image.available:
+        scores = image.log_prob(pool)
+        order = np.argsort(-scores, kind="stable")
+        chosen: list[int] = []
+        for i in order:
+            if all(np.sum((pool[i] - pool[j]) ** 2) >= nms_radius**2 for j in chosen):
+                chosen.append(int(i))
+                if len(chosen) == k:
+                    break
+        idx = np.array(chosen, dtype=int)
+        source = "image"
+        log_p = scores[idx]
+    else:
+        idx = _farthest_points(pool, k, rng)
+        source = "cloud"
+        log_p = np.full(len(idx), LOG_HALF)
+    pts = pool[idx]
+    return Candidates(pts, _normals(index, pts, obs.camera_position), log_p, source)
+
+
+def _farthest_points(points: np.ndarray, k: int, rng: np.random.Generator) -> np.ndarray:
+    k = min(k, len(points))
+    chosen = [int(rng.integers(len(points)))]
+    d = np.sum((points - points[chosen[0]]) ** 2, axis=1)
+    for _ in range(k - 1):
+        i = int(np.argmax(d))
+        chosen.append(i)
+        d = np.minimum(d, np.sum((points - points[i]) ** 2, axis=1))
+    return np.array(chosen, dtype=int)

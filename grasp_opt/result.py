@@ -1,0 +1,48 @@
+"""The planner's result: a grasp (or the reason there is none), its score and how it was found."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+__all__ = ["GraspResult"]
+
+
+@dataclass
+class GraspResult:
+    """Outcome of :meth:`GraspPlanner.plan`. ``status`` is ``"ok"`` or ``"no_grasp"`` (then ``reason`` says
+    why and the grasp fields are None). Poses are ``transform_hand_to_world`` (4x4, m); ``path`` holds joint
+    waypoints (arm joints) from the robot's home to the pre-grasp, collision-checked against the cloud."""
+
+    status: str
+    method: str
+    reason: str | None = None
+    theta: np.ndarray | None = None
+    transform_hand_to_world: np.ndarray | None = None
+    theta_pregrasp: np.ndarray | None = None
+    path: np.ndarray | None = None
+    score: float | None = None  # log P(y=1 | theta, R) + log P(y=1 | theta, I)
+    log_p_cloud: float | None = None
+    log_p_image: float | None = None
+    features: dict[str, float] = field(default_factory=dict)
+    candidates: np.ndarray = field(default_factory=lambda: np.zeros((0, 3)))
+    candidate_source: str = ""
+    n_samples: int = 0
+    n_feasible: int = 0
+    rejected: dict[str, int] = field(default_factory=dict)
+    timings: dict[str, float] = field(default_factory=dict)  # stage -> seconds
+
+    @property
+    def ok(self) -> bool:
+        return self.status == "ok"
+
+    def summary(self) -> str:
+        if not self.ok:
+            return f"no grasp ({self.method}): {self.reason}"
+        c = self.transform_hand_to_world[:3, 3]
+        return (
+            f"grasp ({self.method}) at ({c[0]:.3f}, {c[1]:.3f}, {c[2]:.3f}) m, score {self.score:.3f} "
+            f"(cloud {self.log_p_cloud:.3f}, image {self.log_p_image:.3f}); {self.n_feasible}/{self.n_samples} "
+            f"samples feasible; {sum(self.timings.values()):.2f} s"
+        )

@@ -1,0 +1,193 @@
+"""Labelled grasps from the harness: ``grasp-opt dataset``.
+
+Each shard is one scene: an object of a training class (plates, bowls, rectangular blocks; novel classes
+only with ``validation=True``, for held-out validation, never for fitting) on the table, observed with the
+simulated sensors. Configurations are drawn by the planner's own sampler around the target's points
+(candidates from the cloud, so that good and bad grasps alike are sampled), then ``per_scene`` of them,
+picked at random among the feasible ones, are executed in the floating-hand harness; every
+``arm_check_every``-th scene also runs its first grasp in arm mode (``arm_success``, NaN when not run).
+Stored per grasp: the features psi, the image features at the hand centre's pixel (the image patch the
+classifier needs), theta, the hand pose, and the outcome.
+
+Shards are written atomically (``shard_<seed>.npz``); a rerun skips the shards that exist, so an
+interrupted run loses only the scenes in flight. Scenes run in parallel over local processes.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import sys
+import time
+from dataclasses import asdict, dataclass
+from multiprocessing import get_context
+from pathlib import Path
+
+import numpy as np
+
+from sim.errors import SimError
+from sim.objects import NOVEL_CLASSES, TRAINING_CLASSES
+
+__all__ = ["DatasetConfig", "generate_dataset", "load_dataset"]
+
+
+@dataclass(frozen=True)
+class DatasetConfig:
+    robot: str
+    scenes: int
+    per_scene: int = 8
+    classes: tuple[str, ...] = TRAINING_CLASSES
+    validation: bool = False
+    seed: int = 0
+    sample_attempts: int = 120
+    arm_check_every: int = 10
+    workers: int = 2
+
+    def validate(self) -> DatasetConfig:
+        bad = [c for c in self.classes if c not in TRAINING_CLASSES + NOVEL_CLASSES]
+        if bad:
+            raise SimError(f"unknown classes {bad}; training classes: {TRAINING_CLASSES}")
+        test = [c for c in self.classes if c not in TRAINING_CLASSES]
+        if test and not self.validation:
+            raise SimError(
+                f"refusing to label test classes {test} for training: the models learn from plates, bowls and blocks "
+                "only (the paper's protocol). Pass --validation to write held-out validation data instead"
+            )
+        if self.scenes < 1 or self.per_scene < 1:
+            raise SimError("scenes and per_scene must be positive")
+        return self
+
+
+_ROBOTS: dict = {}
+
+
+def _label_scene(args) -> dict:
+    cfg_dict, scene_seed, out_dir = args
+    cfg = DatasetConfig(**cfg_dict)
+    import sim  # noqa: F401  (sets MUJOCO_GL in the worker)
+    from grasp_opt.candidates import ImageTerm, select_candidates
+    from grasp_opt.features import CloudIndex, HandGeometry, compute_features
+    from grasp_opt.image_features import image_feature_maps
+    from grasp_opt.sampler import sample_configurations
+    from kinematics import CollisionChecker, load_robot
+    from sim.harness import run_trial
+    from sim.scene import make_scene
+
+    if cfg.robot not in _ROBOTS:
+        _ROBOTS[cfg.robot] = load_robot(cfg.robot)
+    rng = np.random.default_rng([cfg.seed, scene_seed])
+    cls = cfg.classes[int(rng.integers(len(cfg.classes)))]
+    scene = make_scene("single", _ROBOTS[cfg.robot], seed=scene_seed, object_class=cls)
+    robot = scene.robot
+    obs, truth = scene.observe(seed=scene_seed)
+    index = CloudIndex(obs.points)
+    checker = CollisionChecker(robot, margin=0.005, include_fingers=False)
+    checker.add_point_cloud("cloud", obs.points, 0.01)
+    image = ImageTerm(obs, None)
+    cands = select_candidates(obs, index, image, 10, rng)
+    samples = sample_configurations(robot, index, checker, cands, cfg.sample_attempts, rng)
+    n = min(cfg.per_scene, len(samples))
+    pick = rng.choice(len(samples), n, replace=False) if n else np.zeros(0, int)
+    hand = HandGeometry.from_robot(robot)
+    T = samples.transform_hand_to_world[pick]
+    F = compute_features(index, T[:, :3, 3], T[:, :3, :3], samples.directions[pick], hand)
+    maps = image_feature_maps(obs.rgb)
+    term = ImageTerm.__new__(ImageTerm)
+    term.available, term.maps = True, maps
+    term.T_world_to_rgb = np.linalg.inv(obs.transform_rgb_camera_to_world)
+    term.K, term.shape = obs.rgb_K, obs.rgb.shape[:2]
+    uv, inside = term.pixels(T[:, :3, 3]) if n else (np.zeros((0, 2)), np.zeros(0, bool))
+    IF = term.features(T[:, :3, 3]) if n else np.zeros((0, 51))
+    IF[~inside] = np.nan
+    rows = {k: [] for k in ("success", "strict", "lift", "reason", "arm_success")}
+    for j, s in enumerate(pick):
+        out = run_trial(scene, samples.theta[s], mode="floating")
+        rows["success"].append(out.success)
+        rows["strict"].append(out.strict_success)
+        rows["lift"].append(out.lift_height)
+        rows["reason"].append(out.failure_reason or "")
+        arm = np.nan
+        if j == 0 and scene_seed % cfg.arm_check_every == 0:
+            arm = float(run_trial(scene, samples.theta[s], mode="arm").success)
+        rows["arm_success"].append(arm)
+    shard = {
+        "features": F,
+        "image_features": IF,
+        "theta": samples.theta[pick],
+        "transform_hand_to_world": T,
+        "success": np.array(rows["success"], bool),
+        "strict": np.array(rows["strict"], bool),
+        "lift": np.array(rows["lift"], float),
+        "reason": np.array(rows["reason"], dtype="U24"),
+        "arm_success": np.array(rows["arm_success"], float),
+        "object_class": np.array([cls] * n, dtype="U24"),
+        "size_class": np.array([scene.objects[0].spec.size_class] * n, dtype="U8"),
+        "scene_seed": np.full(n, scene_seed),
+        "feasible": np.array(len(samples)),
+    }
+    path = Path(out_dir) / f"shard_{scene_seed:06d}.npz"
+    tmp = path.with_name(path.stem + ".tmp.npz")
+    np.savez(tmp, **shard)
+    tmp.replace(path)
+    return {"seed": scene_seed, "n": n, "successes": int(shard["success"].sum())}
+
+
+def generate_dataset(cfg: DatasetConfig, out_dir, progress=sys.stderr) -> dict:
+    """Label ``cfg.scenes`` scenes into ``out_dir`` (resumable); returns a summary."""
+    cfg = cfg.validate()
+    out = Path(out_dir)
+    out.mkdir(parents=True, exist_ok=True)
+    meta_path = out / "dataset.json"
+    meta = {"config": asdict(cfg), "split": "validation" if cfg.validation else "training"}
+    if meta_path.is_file():
+        old = json.loads(meta_path.read_text())
+        if old["config"]["robot"] != cfg.robot or old["split"] != meta["split"]:
+            raise SimError(f"{out} holds a {old['split']} dataset for {old['config']['robot']}: use another folder")
+    meta_path.write_text(json.dumps(meta, indent=1))
+    base = 1_000_000 if cfg.validation else 0  # validation scenes never share seeds with training scenes
+    seeds = [base + cfg.seed * 100_000 + k for k in range(cfg.scenes)]
+    todo = [s for s in seeds if not (out / f"shard_{s:06d}.npz").is_file()]
+    done = len(seeds) - len(todo)
+    t0 = time.time()
+    trials = successes = 0
+    args = [(asdict(cfg), s, str(out)) for s in todo]
+    workers = max(1, min(cfg.workers, os.cpu_count() or 1))
+    if workers == 1:
+        results = map(_label_scene, args)
+        pool = None
+    else:
+        pool = get_context("spawn").Pool(workers)
+        results = pool.imap_unordered(_label_scene, args)
+    try:
+        for r in results:
+            done += 1
+            trials += r["n"]
+            successes += r["successes"]
+            rate = (time.time() - t0) / max(1, done - (len(seeds) - len(todo)))
+            print(
+                f"[dataset] {done}/{len(seeds)} scenes, {trials} new trials ({successes} successes), "
+                f"{rate:.1f} s/scene, eta {rate * (len(seeds) - done):.0f} s",
+                file=progress,
+                flush=True,
+            )
+    finally:
+        if pool is not None:
+            pool.close()
+            pool.join()
+    data = load_dataset(out)
+    return {"scenes": len(seeds), "trials": int(len(data["success"])), "successes": int(data["success"].sum())}
+
+
+def load_dataset(folder) -> dict:
+    """Concatenate every shard of a dataset folder into arrays (empty arrays when there is none)."""
+    folder = Path(folder)
+    shards = sorted(folder.glob("shard_*.npz"))
+    shards = [s for s in shards if ".tmp" not in s.name]
+    if not shards:
+        raise SimError(f"{folder}: no shard_*.npz files (run grasp-opt dataset first)")
+    parts = [dict(np.load(s)) for s in shards]
+    keys = [k for k in parts[0] if k != "feasible"]
+    out = {k: np.concatenate([p[k] for p in parts]) for k in keys}
+    meta = folder / "dataset.json"
+    out["split"] = json.loads(meta.read_text())["split"] if meta.is_file() else "training"
+    return out

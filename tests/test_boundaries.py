@@ -1,0 +1,40 @@
+"""Package contracts: grasp_opt never imports sim; kinematics imports nothing of ours; public APIs exist."""
+
+from __future__ import annotations
+
+import ast
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+import grasp_opt
+import kinematics
+
+FORBIDDEN = {"grasp_opt": {"sim", "benchmarks", "grasp_opt_cli"}, "kinematics": {"sim", "grasp_opt", "benchmarks"}}
+
+
+@pytest.mark.parametrize("package", sorted(FORBIDDEN))
+def test_dependency_direction(package):
+    root = Path(__import__(package).__file__).parent
+    for path in root.rglob("*.py"):
+        for node in ast.walk(ast.parse(path.read_text())):
+            names = []
+            if isinstance(node, ast.Import):
+                names = [a.name for a in node.names]
+            elif isinstance(node, ast.ImportFrom) and node.module and node.level == 0:
+                names = [node.module]
+            for n in names:
+                assert n.split(".")[0] not in FORBIDDEN[package], f"{path} imports {n}"
+
+
+def test_importing_grasp_opt_loads_no_simulator():
+    code = "import sys, grasp_opt; assert 'sim' not in sys.modules and 'mujoco' not in sys.modules, sorted(sys.modules)"
+    subprocess.run([sys.executable, "-c", code], check=True)
+
+
+@pytest.mark.parametrize("module", [grasp_opt, kinematics])
+def test_public_api_exists(module):
+    for name in module.__all__:
+        assert hasattr(module, name), name

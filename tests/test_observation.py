@@ -1,0 +1,97 @@
+"""Observation: constructors, files, and every bad input of DESIGN.md section 8."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+from PIL import Image
+
+from grasp_opt import Observation, ObservationError
+from grasp_opt.io import write_ply
+from sim.layout import look_at
+from sim.sensors import DepthCameraConfig
+
+K = DepthCameraConfig().K
+CAM = look_at([1.0, 0.0, 0.6], [0.0, 0.0, 0.0])
+
+
+def _depth(value=1.0):
+    d = np.full((144, 176), value)
+    d[0, :10] = 0.0
+    d[1, :5] = np.nan
+    return d
+
+
+def test_from_depth_points_in_world_frame_and_holes_counted():
+    obs = Observation.from_depth(_depth(), K, CAM)
+    assert obs.n_points == 144 * 176 - 15 and obs.dropped_invalid == 15
+    # the pixel at the principal point lies 1 m along the optical axis
+    centre = np.argmin(np.linalg.norm(obs.points - (CAM[:3, 3] + CAM[:3, 2]), axis=1))
+    np.testing.assert_allclose(obs.points[centre], CAM[:3, 3] + CAM[:3, 2], atol=0.01)
+    cam_frame = (obs.points - CAM[:3, 3]) @ CAM[:3, :3]
+    np.testing.assert_allclose(cam_frame[:, 2], 1.0)
+
+
+def test_bad_inputs_name_the_input_and_the_fix():
+    with pytest.raises(ObservationError, match="empty"):
+        Observation.from_points(np.zeros((0, 3)))
+    pts = np.random.default_rng(0).normal(size=(100, 3))
+    pts[5, 1] = np.nan
+    with pytest.raises(ObservationError, match=r"points has 1 row.*NaN"):
+        Observation.from_points(pts)
+    with pytest.raises(ObservationError, match="millimetres"):
+        Observation.from_points(np.random.default_rng(0).uniform(200, 900, (100, 3)))
+    with pytest.raises(ObservationError, match="millimetres"):
+        Observation.from_depth(_depth(850.0), K, CAM)
+    with pytest.raises(ObservationError, match="mask"):
+        Observation.from_depth(_depth(), K, CAM, mask=np.ones((10, 10), bool))
+    with pytest.raises(ObservationError, match="do not match"):
+        Observation.from_depth(np.ones((480, 640)), K, CAM)
+    with pytest.raises(ObservationError, match="rgb"):
+        Observation.from_depth(_depth(), K, CAM, rgb=np.zeros((10, 10), np.uint8))
+    with pytest.raises(ObservationError, match="transform_camera_to_world"):
+        Observation.from_depth(_depth(), K, np.eye(3))
+    with pytest.raises(ObservationError, match="no valid 3-D point"):
+        Observation.from_depth(np.zeros((144, 176)), K, CAM)
+    with pytest.raises(ObservationError, match="points must be"):
+        Observation.from_points(np.zeros((10, 2)))
+
+
+def test_mask_selects_target_points():
+    mask = np.zeros((144, 176), bool)
+    mask[50:60, 70:80] = True
+    obs = Observation.from_depth(_depth(), K, CAM, mask=mask)
+    assert obs.point_mask.sum() == 100 and len(obs.target_points()) == 100
+
+
+def test_files_round_trip(tmp_path):
+    rng = np.random.default_rng(1)
+    pts = rng.uniform(-0.5, 0.5, (500, 3))
+    obs = Observation.from_points(pts)
+    np.testing.assert_allclose(Observation.load(obs.save(tmp_path / "o.npz")).points, pts)
+    for binary in (True, False):
+        write_ply(pts, tmp_path / "c.ply", binary=binary)
+        np.testing.assert_allclose(Observation.load(tmp_path / "c.ply").points, pts, atol=1e-6)
+    header = "# .PCD v0.7\nVERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\n"
+    body = f"WIDTH {len(pts)}\nHEIGHT 1\nVIEWPOINT 0 0 0 1 0 0 0\nPOINTS {len(pts)}\n"
+    (tmp_path / "a.pcd").write_text(header + body + "DATA ascii\n" + "\n".join(" ".join(map(str, p)) for p in pts))
+    np.testing.assert_allclose(Observation.load(tmp_path / "a.pcd").points, pts, atol=1e-6)
+    nan_pts = np.vstack([pts, [np.nan, np.nan, np.nan]]).astype("<f4")
+    (tmp_path / "b.pcd").write_bytes(
+        (header + body.replace(str(len(pts)), str(len(nan_pts))) + "DATA binary\n").encode() + nan_pts.tobytes()
+    )
+    b = Observation.load(tmp_path / "b.pcd")
+    assert b.n_points == len(pts) and b.dropped_invalid == 1
+    depth_mm = (_depth(0.9) * 1000).astype(np.float64)
+    depth_mm[~np.isfinite(depth_mm)] = 0
+    Image.fromarray(depth_mm.astype(np.uint16)).save(tmp_path / "d.png")
+    d = Observation.load(tmp_path / "d.png", K=K, transform_camera_to_world=CAM)
+    assert d.dropped_invalid == 15
+    np.testing.assert_allclose(((d.points - CAM[:3, 3]) @ CAM[:3, :3])[:, 2], 0.9)
+    Image.fromarray(np.zeros((144, 176), np.uint8)).save(tmp_path / "e.png")
+    with pytest.raises(ObservationError, match="16-bit"):
+        Observation.load(tmp_path / "e.png", K=K, transform_camera_to_world=CAM)
+    with pytest.raises(ObservationError, match="needs K"):
+        Observation.load(tmp_path / "d.png")
+    with pytest.raises(ObservationError, match="unknown file type"):
+        Observation.load(tmp_path / "o.npz.txt") if (tmp_path / "o.npz.txt").write_text("x") else None
