@@ -10,7 +10,7 @@ candidates come from the cloud alone: ``k`` points spread over the pool by farth
 The pool leaves out the support surface: the dominant horizontal plane of the cloud (z up in the world
 frame; found from a histogram of point heights) and everything within 1 cm above it, unless that removes
 every point. Each candidate carries the local surface normal (PCA of its 3 cm neighbourhood), oriented
-towards the depth camera.
+towards the depth camera, and the covariance of the pool's points within 6 cm (the sampler uses it).
 """
 
 from __future__ import annotations
@@ -18,6 +18,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
+from scipy.spatial import cKDTree
 
 from grasp_opt.features import CloudIndex
 from grasp_opt.image_features import image_feature_maps, sample_maps
@@ -72,6 +73,7 @@ class Candidates:
     normals: np.ndarray  # (K, 3) unit, towards the camera
     log_p_image: np.ndarray  # (K,)
     source: str  # "image" or "cloud"
+    covariances: np.ndarray | None = None  # (K, 3, 3) local extent of the target around each candidate
 
 
 def support_height(points: np.ndarray, bin_m: float = 0.005, min_fraction: float = 0.15) -> float | None:
@@ -88,8 +90,13 @@ def support_height(points: np.ndarray, bin_m: float = 0.005, min_fraction: float
     return float((edges[k] + edges[k + 1]) / 2)
 
 
-def _normals(index: CloudIndex, points: np.ndarray, camera: np.ndarray, radius: float = 0.03) -> np.ndarray:
-    out = np.empty_like(points)
+def _local_shape(
+    index: CloudIndex, points: np.ndarray, camera: np.ndarray, pool: np.ndarray, radius: float = 0.03
+) -> tuple[np.ndarray, np.ndarray]:
+    """Per candidate: the surface normal (PCA of the 3 cm neighbourhood, towards the camera) and the
+    covariance ``(3, 3)`` of the pool's points within 6 cm (the local extent of the target)."""
+    normals, covs = np.empty_like(points), np.zeros((len(points), 3, 3))
+    pool_tree = cKDTree(pool)
     for i, p in enumerate(points):
         nb = index.points[index.tree.query_ball_point(p, radius)]
         if len(nb) < 3:
@@ -99,8 +106,11 @@ def _normals(index: CloudIndex, points: np.ndarray, camera: np.ndarray, radius: 
             n = v[:, 0]
         if n @ (camera - p) < 0:
             n = -n
-        out[i] = n / max(np.linalg.norm(n), 1e-12)
-    return out
+        normals[i] = n / max(np.linalg.norm(n), 1e-12)
+        wide = pool[pool_tree.query_ball_point(p, 2 * radius)]
+        if len(wide) >= 3:
+            covs[i] = np.cov((wide - wide.mean(0)).T)
+    return normals, covs
 
 
 def select_candidates(
@@ -139,7 +149,8 @@ def select_candidates(
         source = "cloud"
         log_p = np.full(len(idx), LOG_HALF)
     pts = pool[idx]
-    return Candidates(pts, _normals(index, pts, obs.camera_position), log_p, source)
+    normals, covs = _local_shape(index, pts, obs.camera_position, pool)
+    return Candidates(pts, normals, log_p, source, covs)
 
 
 def _farthest_points(points: np.ndarray, k: int, rng: np.random.Generator) -> np.ndarray:

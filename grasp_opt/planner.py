@@ -5,6 +5,9 @@ cloud), random sampling of likely configurations around them, and the argmax ove
 log P(y=1 | theta, R) + log P(y=1 | theta, I). The chosen grasp must also have a plan: a pre-grasp (the hand
 backed off by the metadata's stand-off along -approach) reachable by IK, a joint-space path from the
 robot's home to it and the straight approach, all clear of the cloud; samples are tried best first.
+Collision checks use the cloud denoised by :func:`grasp_opt.cloud.collision_cloud`, with ``collision_margin``
+for the non-finger links; the fingers are checked (with no margin) only along the path from home, since at
+the grasp they are meant to touch the object. The features use the raw cloud.
 
 ``method="image_only"`` (the paper's 2-D baseline, Saxena et al. 2006): the hand centre at the best image
 point, approaching along the camera ray through it, the rotation about the approach the first of eight
@@ -20,6 +23,7 @@ from pathlib import Path
 import numpy as np
 
 from grasp_opt.candidates import ImageTerm, select_candidates
+from grasp_opt.cloud import collision_cloud
 from grasp_opt.errors import ModelFileError, PlannerInputError
 from grasp_opt.features import CloudIndex, HandGeometry, compute_features, feature_names
 from grasp_opt.model import GraspModel, default_model_path
@@ -92,11 +96,9 @@ class GraspPlanner:
         timings: dict[str, float] = {}
         t = time.perf_counter()
         index = CloudIndex(observation.points)
-        checker = CollisionChecker(self.robot, margin=self.config.collision_margin, include_fingers=False)
-        checker.add_point_cloud("cloud", observation.points, self.config.octree_resolution)
-        # for the path from home: every link, fingers included (they are open on the way), same cloud
-        self._path_checker = CollisionChecker(self.robot, margin=self.config.collision_margin, include_fingers=True)
-        self._path_checker._obstacles = checker._obstacles
+        cloud = collision_cloud(observation)
+        checker = clearance_checker(self.robot, cloud, self.config)
+        self._path_checker = clearance_checker(self.robot, cloud, self.config, include_fingers=True)
         image = ImageTerm(observation, self.model.image_classifier)
         timings["preprocess"] = time.perf_counter() - t
         t = time.perf_counter()
@@ -163,7 +165,7 @@ class GraspPlanner:
         for s in np.linspace(0.0, 1.0, self.config.path_checks):
             if full.check(home + s * (pre - home), stop_at_first=True).in_collision:
                 return None
-        for s in np.linspace(0.0, 1.0, 5):  # the straight approach: fingers may touch the object
+        for s in np.linspace(0.0, 1.0, 5):  # the straight approach
             if checker.check(pre + s * (theta - pre), stop_at_first=True).in_collision:
                 return None
         return pre, np.stack([home[: r.n_arm], pre[: r.n_arm]])
@@ -202,6 +204,20 @@ class GraspPlanner:
         timings["planning"] = time.perf_counter() - t
         return GraspResult("no_grasp", reason="no image candidate is reachable clear of the cloud", timings=timings,
                            n_samples=tries, **base)  # fmt: skip
+
+
+def clearance_checker(
+    robot: Robot, cloud: np.ndarray, config: PlannerConfig | None = None, include_fingers: bool = False
+) -> CollisionChecker:
+    """``robot``'s non-finger links (and the fingers, with no margin, when ``include_fingers``) against a
+    denoised cloud, with the clearance margin. At the grasp the fingers are left out: they are meant to touch
+    the object (the learned score judges how)."""
+    config = config or PlannerConfig()
+    fingers = set(robot.metadata.finger_bodies)
+    margins = {b: (0.0 if b in fingers else config.collision_margin) for b in set(robot.geometry_bodies)}
+    checker = CollisionChecker(robot, link_margins=margins, include_fingers=include_fingers)
+    checker.add_point_cloud("cloud", cloud, config.octree_resolution)
+    return checker
 
 
 def _no_sample_reason(samples) -> str:

@@ -4,7 +4,10 @@ Around each candidate centre p with surface normal n (towards the camera), a sam
 
 - an approach direction a inside a cone of ``approach_cone_deg`` around -n (against the local surface),
   or, for a fraction ``top_down_fraction`` of the samples, around the world's -z (from above);
-- a rotation about a, uniform in [0, 2 pi);
+- a rotation about a: for a fraction ``aligned_fraction`` of the samples, the closing axis along the
+  direction of least extent of the target around p (the candidate's covariance projected on the plane
+  normal to a; the paper's insight that fingers should close along the small-variance direction), turned
+  by a uniform +-``aligned_jitter_deg``; otherwise uniform in [0, 2 pi);
 - a depth d along a (``depth_range``, m): the hand centre goes to p + d a;
 - a finger pre-shape, uniform in the hand metadata's ``preshape`` ranges (the ``open`` value elsewhere).
 
@@ -32,6 +35,8 @@ __all__ = ["SamplerConfig", "Samples", "sample_configurations"]
 class SamplerConfig:
     approach_cone_deg: float = 35.0
     top_down_fraction: float = 0.4
+    aligned_fraction: float = 0.6
+    aligned_jitter_deg: float = 15.0
     depth_range: tuple[float, float] = (-0.01, 0.03)  # [m] along the approach, + = deeper
     position_tolerance: float = 0.005  # [m]
     approach_tolerance_deg: float = 20.0
@@ -70,6 +75,19 @@ def _cone(axis: np.ndarray, half_angle: float, rng: np.random.Generator) -> np.n
     return R @ np.array([cos_t, s * np.cos(phi), s * np.sin(phi)])
 
 
+def _rotation_about(a: np.ndarray, candidates: Candidates, i: int, cfg: SamplerConfig, rng) -> np.ndarray:
+    """Hand rotation with approach ``a``: closing along the target's least extent, or uniform."""
+    covs = candidates.covariances
+    if covs is not None and rng.random() < cfg.aligned_fraction and np.trace(covs[i]) > 0:
+        P = np.eye(3) - np.outer(a, a)
+        w, v = np.linalg.eigh(P @ covs[i] @ P)
+        b = v[:, 1]  # v[:, 0] is ~a (zero variance after projection); v[:, 1] the least in-plane extent
+        R0 = _orthonormal(a, 0.0)
+        psi = np.arctan2(b @ R0[:, 2], b @ R0[:, 1]) + np.radians(rng.uniform(-1, 1) * cfg.aligned_jitter_deg)
+        return _orthonormal(a, psi + (np.pi if rng.random() < 0.5 else 0.0))
+    return _orthonormal(a, rng.uniform(0, 2 * np.pi))
+
+
 def sample_configurations(
     robot: Robot,
     index: CloudIndex,
@@ -97,7 +115,7 @@ def sample_configurations(
         axis = np.array([0.0, 0.0, -1.0]) if rng.random() < cfg.top_down_fraction else -n
         a = _cone(axis, cone, rng)
         T = np.eye(4)
-        T[:3, :3] = _orthonormal(a, rng.uniform(0, 2 * np.pi))
+        T[:3, :3] = _rotation_about(a, candidates, i, cfg, rng)
         T[:3, 3] = p + rng.uniform(*cfg.depth_range) * a
         hand = rng.uniform(lo, hi)
         res = solve_ik(

@@ -1,7 +1,8 @@
 """Fitting the learned models from labelled grasps (scikit-learn), and measuring them.
 
 Both parts are L2-regularised logistic regressions on standardised features, the regularisation chosen by
-5-fold cross-validation (``LogisticRegressionCV``, ROC AUC as the criterion), classes weighted to balance.
+stratified 5-fold cross-validation over C in 10^-3 .. 10^2 (ROC AUC as the criterion), classes weighted to
+balance.
 The training summary records the data size, class balance, the chosen regularisation, the cross-validated
 AUC and, when held-out validation data is given, its ROC AUC and accuracy.
 """
@@ -19,7 +20,9 @@ __all__ = ["evaluate", "fit_logistic", "fit_model"]
 
 def fit_logistic(X: np.ndarray, y: np.ndarray, names: list[str], version: str, seed: int = 0):
     """Fit one part; returns (LogisticModel, summary dict)."""
-    from sklearn.linear_model import LogisticRegressionCV
+    from sklearn.linear_model import LogisticRegression
+    from sklearn.metrics import roc_auc_score
+    from sklearn.model_selection import StratifiedKFold
 
     X, y = np.asarray(X, float), np.asarray(y).astype(int)
     if len(np.unique(y)) < 2:
@@ -28,19 +31,23 @@ def fit_logistic(X: np.ndarray, y: np.ndarray, names: list[str], version: str, s
     scale = X.std(0)
     scale[scale < 1e-9] = 1.0
     Z = (X - mean) / scale
-    clf = LogisticRegressionCV(
-        Cs=np.logspace(-3, 2, 10), cv=5, scoring="roc_auc", class_weight="balanced", max_iter=5000,
-        random_state=seed,
-    )  # fmt: skip
-    clf.fit(Z, y)
+    folds = list(StratifiedKFold(5, shuffle=True, random_state=seed).split(Z, y))
+    cv = {}
+    for C in np.logspace(-3, 2, 10):
+        aucs = []
+        for tr, te in folds:
+            m = LogisticRegression(C=C, class_weight="balanced", max_iter=5000).fit(Z[tr], y[tr])
+            aucs.append(roc_auc_score(y[te], m.decision_function(Z[te])))
+        cv[float(C)] = float(np.mean(aucs))
+    best = max(cv, key=cv.get)
+    clf = LogisticRegression(C=best, class_weight="balanced", max_iter=5000).fit(Z, y)
     model = LogisticModel(clf.coef_[0].copy(), float(clf.intercept_[0]), mean, scale, list(names), version)
-    cv_auc = float(np.max(np.mean(clf.scores_[1], axis=0)))
     summary = {
         "n": int(len(y)),
         "positives": int(y.sum()),
         "positive_fraction": float(y.mean()),
-        "C": float(clf.C_[0]),
-        "cv_roc_auc": cv_auc,
+        "C": best,
+        "cv_roc_auc": cv[best],
     }
     return model, summary
 

@@ -155,7 +155,7 @@ def build_parser() -> argparse.ArgumentParser:
     s.add_argument("--robot", required=True)
     s.add_argument("--out", required=True, help="output folder (resumable: rerun to continue)")
     s.add_argument("--trials", type=int, required=True, help="number of grasps to execute")
-    s.add_argument("--per-scene", type=int, default=8, help="grasps executed per scene")
+    s.add_argument("--per-scene", type=int, default=6, help="random grasps executed per scene")
     s.add_argument("--classes", default="", help="comma-separated object classes (default: plate,bowl,block)")
     s.add_argument("--validation", action="store_true", help="held-out novel-class data (never used to fit)")
     s.add_argument("--workers", type=int, default=2)

@@ -3,8 +3,10 @@
 Each shard is one scene: an object of a training class (plates, bowls, rectangular blocks; novel classes
 only with ``validation=True``, for held-out validation, never for fitting) on the table, observed with the
 simulated sensors. Configurations are drawn by the planner's own sampler around the target's points
-(candidates from the cloud, so that good and bad grasps alike are sampled), then ``per_scene`` of them,
-picked at random among the feasible ones, are executed in the floating-hand harness; every
+(candidates from the cloud), then ``per_scene`` of them, picked at random among the feasible ones, are
+executed in the floating-hand harness; around each of the first two successes, ``explore_per_success``
+perturbed copies (arm joints +-0.04 rad, hand dofs +-0.1) are executed too, so that the data holds good
+grasps and their near misses alike, not only the failures random sampling mostly finds. Every
 ``arm_check_every``-th scene also runs its first grasp in arm mode (``arm_success``, NaN when not run).
 Stored per grasp: the features psi, the image features at the hand centre's pixel (the image patch the
 classifier needs), theta, the hand pose, and the outcome.
@@ -35,7 +37,8 @@ __all__ = ["DatasetConfig", "generate_dataset", "load_dataset"]
 class DatasetConfig:
     robot: str
     scenes: int
-    per_scene: int = 8
+    per_scene: int = 6
+    explore_per_success: int = 3
     classes: tuple[str, ...] = TRAINING_CLASSES
     validation: bool = False
     seed: int = 0
@@ -66,10 +69,12 @@ def _label_scene(args) -> dict:
     cfg = DatasetConfig(**cfg_dict)
     import sim  # noqa: F401  (sets MUJOCO_GL in the worker)
     from grasp_opt.candidates import ImageTerm, select_candidates
+    from grasp_opt.cloud import collision_cloud
     from grasp_opt.features import CloudIndex, HandGeometry, compute_features
     from grasp_opt.image_features import image_feature_maps
+    from grasp_opt.planner import clearance_checker
     from grasp_opt.sampler import sample_configurations
-    from kinematics import CollisionChecker, load_robot
+    from kinematics import load_robot
     from sim.harness import run_trial
     from sim.scene import make_scene
 
@@ -81,45 +86,61 @@ def _label_scene(args) -> dict:
     robot = scene.robot
     obs, truth = scene.observe(seed=scene_seed)
     index = CloudIndex(obs.points)
-    checker = CollisionChecker(robot, margin=0.005, include_fingers=False)
-    checker.add_point_cloud("cloud", obs.points, 0.01)
+    checker = clearance_checker(robot, collision_cloud(obs))  # the planner's own collision rules
     image = ImageTerm(obs, None)
     cands = select_candidates(obs, index, image, 10, rng)
     samples = sample_configurations(robot, index, checker, cands, cfg.sample_attempts, rng)
     n = min(cfg.per_scene, len(samples))
     pick = rng.choice(len(samples), n, replace=False) if n else np.zeros(0, int)
+    thetas = [samples.theta[s] for s in pick]
+    outcomes = []
+    for th in thetas:
+        outcomes.append(run_trial(scene, th, mode="floating"))
+    # sample around the good grasps too: perturbed copies of each success (balance the labels)
+    for j in [j for j, o in enumerate(outcomes) if o.success][:2]:
+        for _ in range(cfg.explore_per_success):
+            th = thetas[j].copy()
+            th[: robot.n_arm] += rng.normal(scale=0.04, size=robot.n_arm)
+            th[robot.n_arm :] += rng.normal(scale=0.1, size=robot.dof - robot.n_arm)
+            th = robot.limits.clip(th)
+            thetas.append(th)
+            outcomes.append(run_trial(scene, th, mode="floating"))
+    n = len(thetas)
+    theta = np.array(thetas).reshape(n, robot.dof)
+    T = np.array([robot.hand_pose(th) for th in theta]).reshape(n, 4, 4)
+    dirs = np.array([robot.closing_directions(th) for th in theta]).reshape(n, -1, 3)
     hand = HandGeometry.from_robot(robot)
-    T = samples.transform_hand_to_world[pick]
-    F = compute_features(index, T[:, :3, 3], T[:, :3, :3], samples.directions[pick], hand)
+    F = compute_features(index, T[:, :3, 3], T[:, :3, :3], dirs, hand)
     maps = image_feature_maps(obs.rgb)
     term = ImageTerm.__new__(ImageTerm)
     term.available, term.maps = True, maps
     term.T_world_to_rgb = np.linalg.inv(obs.transform_rgb_camera_to_world)
     term.K, term.shape = obs.rgb_K, obs.rgb.shape[:2]
-    uv, inside = term.pixels(T[:, :3, 3]) if n else (np.zeros((0, 2)), np.zeros(0, bool))
-    IF = term.features(T[:, :3, 3]) if n else np.zeros((0, 51))
-    IF[~inside] = np.nan
-    rows = {k: [] for k in ("success", "strict", "lift", "reason", "arm_success")}
-    for j, s in enumerate(pick):
-        out = run_trial(scene, samples.theta[s], mode="floating")
-        rows["success"].append(out.success)
-        rows["strict"].append(out.strict_success)
-        rows["lift"].append(out.lift_height)
-        rows["reason"].append(out.failure_reason or "")
-        arm = np.nan
-        if j == 0 and scene_seed % cfg.arm_check_every == 0:
-            arm = float(run_trial(scene, samples.theta[s], mode="arm").success)
-        rows["arm_success"].append(arm)
+    if n:
+        _, inside = term.pixels(T[:, :3, 3])
+        IF = term.features(T[:, :3, 3])
+        IF[~inside] = np.nan
+    else:
+        IF = np.zeros((0, 51))
+    arm = np.full(n, np.nan)
+    if n and scene_seed % cfg.arm_check_every == 0:
+        arm[0] = float(run_trial(scene, theta[0], mode="arm").success)
+    rows = {
+        "success": [o.success for o in outcomes],
+        "strict": [o.strict_success for o in outcomes],
+        "lift": [o.lift_height for o in outcomes],
+        "reason": [o.failure_reason or "" for o in outcomes],
+    }
     shard = {
         "features": F,
         "image_features": IF,
-        "theta": samples.theta[pick],
+        "theta": theta,
         "transform_hand_to_world": T,
         "success": np.array(rows["success"], bool),
         "strict": np.array(rows["strict"], bool),
         "lift": np.array(rows["lift"], float),
         "reason": np.array(rows["reason"], dtype="U24"),
-        "arm_success": np.array(rows["arm_success"], float),
+        "arm_success": arm,
         "object_class": np.array([cls] * n, dtype="U24"),
         "size_class": np.array([scene.objects[0].spec.size_class] * n, dtype="U8"),
         "scene_seed": np.full(n, scene_seed),
@@ -132,9 +153,11 @@ def _label_scene(args) -> dict:
     return {"seed": scene_seed, "n": n, "successes": int(shard["success"].sum())}
 
 
-def generate_dataset(cfg: DatasetConfig, out_dir, progress=sys.stderr) -> dict:
-    """Label ``cfg.scenes`` scenes into ``out_dir`` (resumable); returns a summary."""
+def generate_dataset(cfg: DatasetConfig, out_dir, progress=None) -> dict:
+    """Label ``cfg.scenes`` scenes into ``out_dir`` (resumable); returns a summary. Progress goes to
+    ``progress`` (default: standard error)."""
     cfg = cfg.validate()
+    progress = progress or sys.stderr
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
     meta_path = out / "dataset.json"

@@ -2,7 +2,7 @@
 
 Sequence: reach the pre-grasp (``arm`` mode: follow the given joint path, or a joint-space interpolation
 from home; ``floating`` mode: the hand alone is placed there), approach along the hand's approach axis
-(a guarded move, as on a real arm: it stops where the robot presses on anything harder than
+(a guarded move, as on a real arm: it stops where the palm or an arm link presses on anything harder than
 ``guard_force``), close until the fingers stall (force-limited actuators), lift 10 cm in 1 s, hold 2 s.
 Nothing holds the object but friction and the fingers.
 

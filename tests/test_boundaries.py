@@ -9,9 +9,6 @@ from pathlib import Path
 
 import pytest
 
-import grasp_opt
-import kinematics
-
 FORBIDDEN = {"grasp_opt": {"sim", "benchmarks", "grasp_opt_cli"}, "kinematics": {"sim", "grasp_opt", "benchmarks"}}
 
 
@@ -34,7 +31,8 @@ def test_importing_grasp_opt_loads_no_simulator():
     subprocess.run([sys.executable, "-c", code], check=True)
 
 
-@pytest.mark.parametrize("module", [grasp_opt, kinematics])
+@pytest.mark.parametrize("module", ["grasp_opt", "kinematics", "sim"])
 def test_public_api_exists(module):
+    module = __import__(module)
     for name in module.__all__:
         assert hasattr(module, name), name

@@ -41,7 +41,7 @@
                     <body name="bh_palm" pos="0 0 0.06" gravcomp="1">
                       <inertial pos="0 0 0.045" mass="0.9" diaginertia="0.0015 0.0015 0.0009"/>
                       <geom name="bh_palm_body" type="cylinder" size="0.045 0.042" pos="0 0 0.042" rgba="0.25 0.25 0.28 1" condim="4" friction="0.6 0.02 0.0001"/>
-                      <body name="bh_hand_center" pos="0 0 0.144" quat="0.70710678118654752 0 -0.70710678118654752 0"/>
+                      <body name="bh_hand_center" pos="0 0 0.169" quat="0.70710678118654752 0 -0.70710678118654752 0"/>
             <body name="bh_f1_spread" pos="-0.025 0 0.084" gravcomp="1">
               <joint name="bh_f1_spread" type="hinge" axis="0 0 1" range="0 3.14159265358979" damping="0.05" armature="0.002"/>
               <inertial pos="0 0.025 0" mass="0.05" diaginertia="0.00002 0.00002 0.00002"/>

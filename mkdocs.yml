@@ -1,0 +1,7 @@
+site_name: grasp-opt
+nav:
+  - Observations: observations.md
+  - Robots (folder format, your own robot): robots.md
+  - The method: method.md
+  - Training the models: training.md
+  - The harness: harness.md

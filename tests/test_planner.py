@@ -1,0 +1,110 @@
+"""The planner on simulated scenes, its determinism, its errors, and the model files."""
+
+from __future__ import annotations
+
+import json
+
+import numpy as np
+import pytest
+
+from grasp_opt import GraspPlanner, GraspResult, ModelFileError, Observation, PlannerInputError
+from grasp_opt.cloud import collision_cloud
+from grasp_opt.features import FEATURE_VERSION, feature_names
+from grasp_opt.model import GraspModel, LogisticModel, default_model_path
+from grasp_opt.planner import clearance_checker
+from sim.scene import make_scene
+
+
+@pytest.fixture(scope="module", params=["wam_barrett", "katana_gripper"])
+def planned(request):
+    from kinematics import load_robot
+
+    kind = "clutter_kitchen" if request.param == "wam_barrett" else "dishwasher"
+    scene = make_scene(kind, load_robot(request.param), seed=2)
+    obs, truth = scene.observe()
+    planner = GraspPlanner(scene.robot)
+    return scene, obs, truth, planner, planner.plan(obs, seed=5)
+
+
+def test_the_plan_grasps_the_target_and_its_arm_is_clear(planned):
+    scene, obs, truth, planner, res = planned
+    assert res.ok, res.reason
+    centre = res.transform_hand_to_world[:3, 3]
+    target = obs.points[obs.point_mask]
+    assert np.min(np.linalg.norm(target - centre, axis=1)) < 0.04  # the hand centre lies on the target's points
+    assert scene.robot.limits.contains(res.theta)
+    assert not clearance_checker(scene.robot, collision_cloud(obs)).check(res.theta).in_collision
+    assert res.path.shape == (2, scene.robot.n_arm)
+    assert set(res.features) == set(feature_names(len(scene.robot.metadata.closing_directions)))
+    assert res.score == pytest.approx(res.log_p_cloud + res.log_p_image)
+    assert {"candidates", "sampling", "features", "score"} <= set(res.timings)
+
+
+def test_same_seed_same_result(planned):
+    scene, obs, truth, planner, res = planned
+    again = planner.plan(obs, seed=5)
+    np.testing.assert_array_equal(again.theta, res.theta)
+    assert again.score == res.score
+
+
+def test_image_only_baseline_runs(planned):
+    scene, obs, truth, planner, res = planned
+    base = planner.plan(obs, seed=5, method="image_only")
+    assert isinstance(base, GraspResult) and base.method == "image_only"
+    assert base.ok or base.reason
+
+
+def test_no_feasible_candidate_is_a_result_not_an_exception(planned):
+    scene, obs, truth, planner, res = planned
+    far = Observation.from_points(np.random.default_rng(0).normal([4.0, 4.0, 0.0], 0.02, (500, 3)))
+    out = planner.plan(far, seed=0, budget=30)
+    assert out.status == "no_grasp" and "unreachable" in out.reason
+
+
+def test_bad_inputs(planned):
+    scene, obs, truth, planner, res = planned
+    with pytest.raises(PlannerInputError, match="Observation"):
+        planner.plan(obs.points)
+    with pytest.raises(PlannerInputError, match="budget"):
+        planner.plan(obs, budget=0)
+    with pytest.raises(PlannerInputError, match="method"):
+        planner.plan(obs, method="magic")
+    with pytest.raises(PlannerInputError, match="seed"):
+        planner.plan(obs, seed=1.5)
+
+
+def _toy_model(n_dirs: int, version: str = FEATURE_VERSION) -> GraspModel:
+    names = feature_names(n_dirs)
+    f = len(names)
+    score = LogisticModel(np.linspace(-1, 1, f), 0.1, np.zeros(f), np.ones(f), names, version)
+    return GraspModel("toy", score, None, {"note": "made by hand for a test"})
+
+
+def test_model_json_round_trip_and_version_check(tmp_path):
+    m = _toy_model(2)
+    path = m.save(tmp_path / "m.json")
+    back = GraspModel.load(path)
+    X = np.random.default_rng(0).normal(size=(5, len(back.grasp_score.feature_names)))
+    np.testing.assert_allclose(back.grasp_score.log_prob(X), m.grasp_score.log_prob(X))
+    raw = json.loads(path.read_text())
+    raw["grasp_score"]["feature_version"] = "saxena2008-v0"
+    path.write_text(json.dumps(raw))
+    with pytest.raises(ModelFileError, match="retrain"):
+        GraspModel.load(path)
+    path.write_text("{")
+    with pytest.raises(ModelFileError, match="not valid JSON"):
+        GraspModel.load(path)
+
+
+def test_a_model_for_another_hand_is_refused(wam):
+    with pytest.raises(ModelFileError, match="another hand"):
+        GraspPlanner(wam, model=_toy_model(1))
+
+
+def test_shipped_models_exist_and_were_trained_on_training_classes_only():
+    for name in ("katana_gripper", "wam_barrett"):
+        m = GraspModel.load(default_model_path(name))
+        assert m.robot == name
+        assert set(m.training["classes"]) <= {"plate", "bowl", "block"}
+        assert not set(m.training["validation_classes"]) & {"plate", "bowl", "block"}
+        assert m.image_classifier is not None
