@@ -20,12 +20,13 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.spatial import cKDTree
 
+from grasp_opt.cloud import support_height
 from grasp_opt.features import CloudIndex
 from grasp_opt.image_features import image_feature_maps, sample_maps
 from grasp_opt.model import LogisticModel
 from grasp_opt.observation import Observation, project
 
-__all__ = ["Candidates", "ImageTerm", "select_candidates", "support_height"]
+__all__ = ["Candidates", "ImageTerm", "select_candidates"]
 
 LOG_HALF = float(np.log(0.5))
 
@@ -74,20 +75,6 @@ class Candidates:
     log_p_image: np.ndarray  # (K,)
     source: str  # "image" or "cloud"
     covariances: np.ndarray | None = None  # (K, 3, 3) local extent of the target around each candidate
-
-
-def support_height(points: np.ndarray, bin_m: float = 0.005, min_fraction: float = 0.15) -> float | None:
-    """Height (world z, m) of the dominant horizontal plane, or None when no height bin holds
-    ``min_fraction`` of the points."""
-    z = points[:, 2]
-    if len(z) < 50:
-        return None
-    edges = np.arange(z.min(), z.max() + 2 * bin_m, bin_m)
-    hist, edges = np.histogram(z, edges)
-    k = int(np.argmax(hist))
-    if hist[k] < min_fraction * len(z):
-        return None
-    return float((edges[k] + edges[k + 1]) / 2)
 
 
 def _local_shape(

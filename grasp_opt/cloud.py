@@ -6,6 +6,9 @@ it. :func:`collision_cloud` therefore filters the depth: where the observation h
 median over the valid pixels of the neighbourhood (about 5 times less noise on flat surfaces, edges kept);
 for a bare point array, the mean of each point's 16 nearest neighbours. The features use the raw cloud;
 only collision checking uses the filtered one.
+
+:func:`support_height` finds the surface the objects stand on: the dominant horizontal plane (z up in the
+world frame), from a histogram of point heights.
 """
 
 from __future__ import annotations
@@ -16,7 +19,7 @@ from scipy.spatial import cKDTree
 
 from grasp_opt.observation import Observation, backproject
 
-__all__ = ["collision_cloud", "median_depth", "smooth"]
+__all__ = ["collision_cloud", "median_depth", "smooth", "support_height"]
 
 
 def smooth(points: np.ndarray, k: int = 16) -> np.ndarray:
@@ -60,3 +63,17 @@ def _fast_median(depth: np.ndarray, size: int = 5) -> np.ndarray:
             warnings.simplefilter("ignore", RuntimeWarning)
             med = np.nanmedian(stack, axis=0)
     return np.where((depth > 0) & np.isfinite(med), med, 0.0)
+
+
+def support_height(points: np.ndarray, bin_m: float = 0.005, min_fraction: float = 0.15) -> float | None:
+    """Height (world z, m) of the dominant horizontal plane, or None when no height bin holds
+    ``min_fraction`` of the points."""
+    z = points[:, 2]
+    if len(z) < 50:
+        return None
+    edges = np.arange(z.min(), z.max() + 2 * bin_m, bin_m)
+    hist, edges = np.histogram(z, edges)
+    k = int(np.argmax(hist))
+    if hist[k] < min_fraction * len(z):
+        return None
+    return float((edges[k] + edges[k + 1]) / 2)

@@ -4,7 +4,9 @@ A configuration enters through its hand frame (centre c, rotation whose columns 
 lateral l) and its finger closing directions f_j (one for a parallel gripper, two for the three-finger
 hand), all in the world frame; :class:`HandGeometry` holds the hand's sizes from its metadata.
 
-Cloud preparation (:class:`CloudIndex`): the cloud is reduced to one point per 1 cm voxel (the fine cloud)
+Cloud preparation (:class:`CloudIndex`): the support plane (when found, see
+:func:`grasp_opt.cloud.support_height`) is removed first, so that the counts see the objects, not the
+table; then the cloud is reduced to one point per 1 cm voxel (the fine cloud)
 and to one per 2 cm voxel (the coarse cloud), so counts measure surface area rather than sensor density (a
 SwissRanger at 1 m samples every ~5 mm; any denser sensor is reduced to the same density), and the number
 of neighbour pairs stays small enough for 1,000 configurations in tens of milliseconds. Small spheres and
@@ -44,6 +46,8 @@ __all__ = ["FEATURE_VERSION", "CloudIndex", "HandGeometry", "compute_features", 
 FEATURE_VERSION = "saxena2008-v1"
 VOXEL_M = 0.01
 COARSE_VOXEL_M = 0.02
+SUPPORT_BAND_M = 0.01
+HEIGHT_CAP_M = 0.3
 SPHERE_RADII_M = (0.01, 0.02, 0.03, 0.08)
 PCA_RADII_M = (0.03, 0.06)
 
@@ -76,10 +80,27 @@ def voxel_downsample(points: np.ndarray, voxel: float = VOXEL_M) -> np.ndarray:
 
 
 class CloudIndex:
-    """A cloud prepared for feature queries: fine and coarse voxel-reduced points and their KD-trees."""
+    """A cloud prepared for feature queries: fine and coarse voxel-reduced points and their KD-trees.
 
-    def __init__(self, points: np.ndarray, voxel: float = VOXEL_M, coarse_voxel: float = COARSE_VOXEL_M):
-        self.points = voxel_downsample(np.asarray(points, dtype=np.float64), voxel)
+    ``support_z`` (world z of the support surface, m; None when there is none) removes the support plane
+    and everything within :data:`SUPPORT_BAND_M` above it from the counted points, as tabletop segmentation
+    does, and anchors the height features.
+    """
+
+    def __init__(
+        self,
+        points: np.ndarray,
+        voxel: float = VOXEL_M,
+        coarse_voxel: float = COARSE_VOXEL_M,
+        support_z: float | None = None,
+    ):
+        points = np.asarray(points, dtype=np.float64)
+        self.support_z = support_z
+        if support_z is not None:
+            above = points[:, 2] > support_z + SUPPORT_BAND_M
+            if above.sum() >= 3:
+                points = points[above]
+        self.points = voxel_downsample(points, voxel)
         self.tree = cKDTree(self.points)
         self.coarse_points = voxel_downsample(self.points, coarse_voxel)
         self.coarse_tree = cKDTree(self.coarse_points)
@@ -87,6 +108,7 @@ class CloudIndex:
 
 def feature_names(n_directions: int) -> list[str]:
     names = [f"sphere_r{int(r * 100)}cm" for r in SPHERE_RADII_M] + ["enclosed", "nearest_m"]
+    names += ["centre_height_m", "tip_clearance_m"]
     names += ["sym_near", "sym_outside", "sym_enclosed", "sym_depth", "sym_empty"]
     for r in PCA_RADII_M:
         tag = f"pca{int(r * 100)}"
@@ -108,6 +130,7 @@ def compute_features(
     rotations: np.ndarray,
     directions: np.ndarray,
     hand: HandGeometry,
+    fingertips: np.ndarray | None = None,
 ) -> np.ndarray:
     """Features ``(M, F)`` of M configurations.
 
@@ -117,6 +140,7 @@ def compute_features(
         rotations: hand rotations ``(M, 3, 3)``, columns approach, closing, lateral (world).
         directions: finger closing directions ``(M, J, 3)`` (world, unit).
         hand: the hand's sizes.
+        fingertips: fingertip positions ``(M, K, 3)`` (world, m), for ``tip_clearance_m``.
     """
     centres = np.asarray(centres, dtype=np.float64).reshape(-1, 3)
     M = len(centres)
@@ -133,12 +157,19 @@ def compute_features(
         cols.append(np.log1p(np.bincount(o, weights=dd <= r, minlength=M)))
     nearest, _ = tree.query(centres, distance_upper_bound=R)
     nearest = np.minimum(nearest, R)
+    base = cloud.support_z if cloud.support_z is not None else float(cloud.points[:, 2].min())
+    height = np.clip(centres[:, 2] - base, -HEIGHT_CAP_M, HEIGHT_CAP_M)
+    if fingertips is None:
+        clearance = height
+    else:
+        tips = np.asarray(fingertips, dtype=np.float64).reshape(M, -1, 3)
+        clearance = np.clip(tips[:, :, 2].min(axis=1) - base, -HEIGHT_CAP_M, HEIGHT_CAP_M)
 
     local = np.einsum("kij,ki->kj", rotations[owner], d)  # coordinates in the hand frame
     lo, hi = np.array(hand.enclosed_min), np.array(hand.enclosed_max)
     inside = np.all((local >= lo) & (local <= hi), axis=1)
     n_in = np.bincount(owner, weights=inside, minlength=M)
-    cols += [np.log1p(n_in), nearest]
+    cols += [np.log1p(n_in), nearest, height, clearance]
 
     pos, neg = local[:, 2] > 0, local[:, 2] < 0
 

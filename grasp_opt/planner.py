@@ -23,7 +23,7 @@ from pathlib import Path
 import numpy as np
 
 from grasp_opt.candidates import ImageTerm, select_candidates
-from grasp_opt.cloud import collision_cloud
+from grasp_opt.cloud import collision_cloud, support_height
 from grasp_opt.errors import ModelFileError, PlannerInputError
 from grasp_opt.features import CloudIndex, HandGeometry, compute_features, feature_names
 from grasp_opt.model import GraspModel, default_model_path
@@ -95,7 +95,7 @@ class GraspPlanner:
         rng = np.random.default_rng(int(seed))
         timings: dict[str, float] = {}
         t = time.perf_counter()
-        index = CloudIndex(observation.points)
+        index = CloudIndex(observation.points, support_z=support_height(observation.points))
         cloud = collision_cloud(observation)
         checker = clearance_checker(self.robot, cloud, self.config)
         self._path_checker = clearance_checker(self.robot, cloud, self.config, include_fingers=True)
@@ -117,7 +117,7 @@ class GraspPlanner:
         t = time.perf_counter()
         F = compute_features(
             index, samples.transform_hand_to_world[:, :3, 3], samples.transform_hand_to_world[:, :3, :3],
-            samples.directions, self.hand,
+            samples.directions, self.hand, samples.fingertips,
         )  # fmt: skip
         timings["features"] = time.perf_counter() - t
         t = time.perf_counter()

@@ -50,6 +50,7 @@ class Samples:
     candidate: np.ndarray  # (S,) index of the candidate each sample belongs to
     transform_hand_to_world: np.ndarray  # (S, 4, 4)
     directions: np.ndarray  # (S, J, 3)
+    fingertips: np.ndarray  # (S, K, 3)
     attempted: int = 0
     rejected: dict = field(default_factory=dict)  # reason -> count
 
@@ -106,7 +107,7 @@ def sample_configurations(
     cone = np.radians(cfg.approach_cone_deg)
     cos_tol = np.cos(np.radians(cfg.approach_tolerance_deg))
     warm: dict[int, np.ndarray] = {}
-    kept_theta, kept_cand, kept_T, kept_dirs = [], [], [], []
+    kept_theta, kept_cand, kept_T, kept_dirs, kept_tips = [], [], [], [], []
     rejected = {"ik": 0, "gap": 0, "collision": 0}
     K = len(candidates.points)
     for s in range(n_samples if K else 0):
@@ -144,12 +145,14 @@ def sample_configurations(
         kept_cand.append(i)
         kept_T.append(T_hand)
         kept_dirs.append(robot.closing_directions(res.theta))
+        kept_tips.append(tips)
     J = len(meta.closing_directions)
     return Samples(
         np.array(kept_theta).reshape(-1, robot.dof),
         np.array(kept_cand, dtype=int),
         np.array(kept_T).reshape(-1, 4, 4),
         np.array(kept_dirs).reshape(-1, J, 3),
+        np.array(kept_tips).reshape(-1, len(meta.fingertip_frames), 3),
         attempted=n_samples if K else 0,
         rejected=rejected,
     )

@@ -69,8 +69,8 @@ def _label_scene(args) -> dict:
     cfg = DatasetConfig(**cfg_dict)
     import sim  # noqa: F401  (sets MUJOCO_GL in the worker)
     from grasp_opt.candidates import ImageTerm, select_candidates
-    from grasp_opt.cloud import collision_cloud
-    from grasp_opt.features import CloudIndex, HandGeometry, compute_features
+    from grasp_opt.cloud import collision_cloud, support_height
+    from grasp_opt.features import CloudIndex
     from grasp_opt.image_features import image_feature_maps
     from grasp_opt.planner import clearance_checker
     from grasp_opt.sampler import sample_configurations
@@ -85,7 +85,8 @@ def _label_scene(args) -> dict:
     scene = make_scene("single", _ROBOTS[cfg.robot], seed=scene_seed, object_class=cls)
     robot = scene.robot
     obs, truth = scene.observe(seed=scene_seed)
-    index = CloudIndex(obs.points)
+    support_z = support_height(obs.points)
+    index = CloudIndex(obs.points, support_z=support_z)
     checker = clearance_checker(robot, collision_cloud(obs))  # the planner's own collision rules
     image = ImageTerm(obs, None)
     cands = select_candidates(obs, index, image, 10, rng)
@@ -108,9 +109,7 @@ def _label_scene(args) -> dict:
     n = len(thetas)
     theta = np.array(thetas).reshape(n, robot.dof)
     T = np.array([robot.hand_pose(th) for th in theta]).reshape(n, 4, 4)
-    dirs = np.array([robot.closing_directions(th) for th in theta]).reshape(n, -1, 3)
-    hand = HandGeometry.from_robot(robot)
-    F = compute_features(index, T[:, :3, 3], T[:, :3, :3], dirs, hand)
+    F = shard_features(robot, index, theta)
     maps = image_feature_maps(obs.rgb)
     term = ImageTerm.__new__(ImageTerm)
     term.available, term.maps = True, maps
@@ -145,12 +144,27 @@ def _label_scene(args) -> dict:
         "size_class": np.array([scene.objects[0].spec.size_class] * n, dtype="U8"),
         "scene_seed": np.full(n, scene_seed),
         "feasible": np.array(len(samples)),
+        # what train needs to recompute the features when their definition changes
+        "cloud": obs.points.astype(np.float32),
+        "support_z": np.array(np.nan if support_z is None else support_z),
+        "transform_base_to_world": robot.transform_base_to_world,
     }
     path = Path(out_dir) / f"shard_{scene_seed:06d}.npz"
     tmp = path.with_name(path.stem + ".tmp.npz")
     np.savez(tmp, **shard)
     tmp.replace(path)
     return {"seed": scene_seed, "n": n, "successes": int(shard["success"].sum())}
+
+
+def shard_features(robot, index, theta: np.ndarray) -> np.ndarray:
+    """The features psi of configurations ``theta`` ``(n, dof)`` of ``robot`` (base placed) on a cloud index."""
+    from grasp_opt.features import HandGeometry, compute_features
+
+    n = len(theta)
+    T = np.array([robot.hand_pose(th) for th in theta]).reshape(n, 4, 4)
+    dirs = np.array([robot.closing_directions(th) for th in theta]).reshape(n, -1, 3)
+    tips = np.array([robot.fingertip_positions(th) for th in theta]).reshape(n, -1, 3)
+    return compute_features(index, T[:, :3, 3], T[:, :3, :3], dirs, HandGeometry.from_robot(robot), tips)
 
 
 def generate_dataset(cfg: DatasetConfig, out_dir, progress=None) -> dict:
@@ -201,15 +215,35 @@ def generate_dataset(cfg: DatasetConfig, out_dir, progress=None) -> dict:
     return {"scenes": len(seeds), "trials": int(len(data["success"])), "successes": int(data["success"].sum())}
 
 
-def load_dataset(folder) -> dict:
-    """Concatenate every shard of a dataset folder into arrays (empty arrays when there is none)."""
+PER_SCENE_KEYS = ("feasible", "cloud", "support_z", "transform_base_to_world")
+
+
+def load_dataset(folder, recompute_features: bool = True) -> dict:
+    """Concatenate every shard of a dataset folder into arrays.
+
+    With ``recompute_features`` the features are computed anew from each shard's stored cloud and grasps,
+    with this code's feature definition (so a model never trains on features of another version).
+    """
+    from grasp_opt.features import CloudIndex
+    from kinematics import load_robot
+
     folder = Path(folder)
     shards = sorted(folder.glob("shard_*.npz"))
     shards = [s for s in shards if ".tmp" not in s.name]
     if not shards:
         raise SimError(f"{folder}: no shard_*.npz files (run grasp-opt dataset first)")
     parts = [dict(np.load(s)) for s in shards]
-    keys = [k for k in parts[0] if k != "feasible"]
+    meta_file = folder / "dataset.json"
+    if recompute_features and meta_file.is_file():
+        robot = load_robot(json.loads(meta_file.read_text())["config"]["robot"])
+        for p in parts:
+            if len(p["theta"]) == 0:
+                continue
+            robot.set_base(p["transform_base_to_world"])
+            sz = float(p["support_z"])
+            index = CloudIndex(p["cloud"].astype(np.float64), support_z=None if np.isnan(sz) else sz)
+            p["features"] = shard_features(robot, index, p["theta"])
+    keys = [k for k in parts[0] if k not in PER_SCENE_KEYS]
     out = {k: np.concatenate([p[k] for p in parts]) for k in keys}
     meta = folder / "dataset.json"
     out["split"] = json.loads(meta.read_text())["split"] if meta.is_file() else "training"

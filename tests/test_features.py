@@ -103,3 +103,16 @@ def test_vectorised_equals_one_at_a_time():
             batch[m], compute_features(cloud, c[m : m + 1], R[m : m + 1], dirs[m : m + 1], HAND)[0]
         )
     assert batch.shape == (M, len(feature_names(2)))
+
+
+def test_support_plane_is_left_out_and_heights_are_measured_from_it():
+    table = _grid((-0.2, 0.2), (-0.2, 0.2), (-0.01, 0.0))  # the support surface, z = -0.005
+    box = _grid((-0.02, 0.02), (-0.02, 0.02), (0.0, 0.05))
+    cloud = CloudIndex(np.vstack([table, box]), support_z=-0.005)
+    assert len(cloud.points) == np.sum(box[:, 2] > 0.005)  # only the object, above the 1 cm band, counts
+    c = np.array([0.1, 0.1, 0.03])  # beside the box, over the table
+    tips = np.array([[[0.1, 0.1, 0.01], [0.1, 0.12, -0.02]]])
+    F = compute_features(cloud, c[None], EYE, np.stack([np.eye(3)[1], np.eye(3)[2]])[None], HAND, tips)[0]
+    f = dict(zip(feature_names(2), F, strict=True))
+    assert f["sphere_r3cm"] == 0  # the table under the hand no longer counts as presence
+    assert f["centre_height_m"] == pytest.approx(0.035) and f["tip_clearance_m"] == pytest.approx(-0.015)
