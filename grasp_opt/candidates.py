@@ -108,13 +108,18 @@ def select_candidates(
     rng: np.random.Generator,
     nms_radius: float = 0.025,
     max_pool: int = 4000,
+    points: np.ndarray | None = None,
+    support_z: float | None = None,
 ) -> Candidates:
-    """The ``k`` candidate hand centres (see the module docstring)."""
-    pool = obs.target_points()
-    if obs.point_mask is None or not obs.point_mask.any():
-        h = support_height(obs.points)
+    """The ``k`` candidate hand centres (see the module docstring). ``points``: denoised points aligned
+    with ``obs.points`` (default: the raw ones); ``support_z``: the support height (default: found here)."""
+    points = obs.points if points is None else points
+    mask = obs.point_mask
+    pool = points if mask is None or not mask.any() else points[mask]
+    if mask is None or not mask.any():
+        h = support_height(points) if support_z is None else support_z
         if h is not None:
-            above = pool[:, 2] > h + 0.01
+            above = pool[:, 2] > h + 0.015
             if above.sum() >= k:
                 pool = pool[above]
     if len(pool) > max_pool:

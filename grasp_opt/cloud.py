@@ -2,10 +2,11 @@
 
 A time-of-flight sensor's noise (sigma 2 cm along the ray for the paper's SwissRanger) puts stray points a
 few centimetres in front of every surface; an octree of them would keep the fingers from ever coming near
-it. :func:`collision_cloud` therefore filters the depth: where the observation has its depth image, a 5x5
-median over the valid pixels of the neighbourhood (about 5 times less noise on flat surfaces, edges kept);
-for a bare point array, the mean of each point's 16 nearest neighbours. The features use the raw cloud;
-only collision checking uses the filtered one.
+it, and would blur the features. :func:`denoised_points` therefore filters the depth: where the observation
+has its depth image, a 5x5 median over the valid pixels of the neighbourhood (about 4 times less noise on
+flat surfaces, edges kept); for a bare point array, the mean of each point's 16 nearest neighbours. The
+planner uses the denoised points for everything: candidates, features and clearance
+(:func:`prepare_cloud`).
 
 :func:`support_height` finds the surface the objects stand on: the dominant horizontal plane (z up in the
 world frame), from a histogram of point heights.
@@ -13,13 +14,24 @@ world frame), from a histogram of point heights.
 
 from __future__ import annotations
 
+from dataclasses import dataclass
+
 import numpy as np
 from scipy import ndimage
 from scipy.spatial import cKDTree
 
+from grasp_opt.features import CloudIndex
 from grasp_opt.observation import Observation, backproject
 
-__all__ = ["collision_cloud", "median_depth", "smooth", "support_height"]
+__all__ = [
+    "PreparedCloud",
+    "collision_cloud",
+    "denoised_points",
+    "median_depth",
+    "prepare_cloud",
+    "smooth",
+    "support_height",
+]
 
 
 def smooth(points: np.ndarray, k: int = 16) -> np.ndarray:
@@ -39,15 +51,37 @@ def median_depth(depth: np.ndarray, size: int = 5) -> np.ndarray:
     return np.where(valid & np.isfinite(out), out, 0.0)
 
 
-def collision_cloud(obs: Observation) -> np.ndarray:
-    """The observation's points, denoised for collision checking (see the module docstring)."""
+def denoised_points(obs: Observation) -> np.ndarray:
+    """The observation's points denoised (see the module docstring), aligned with ``obs.points`` (same rows;
+    a point whose window has no valid median keeps its raw position)."""
     if obs.depth is None or obs.K is None or obs.pixel_index is None:
         return smooth(obs.points)
     d = _fast_median(obs.depth)
-    pts = backproject(d, obs.K)[obs.pixel_index]
+    cam = backproject(d, obs.K)[obs.pixel_index]
     T = obs.transform_camera_to_world
-    ok = pts[:, 2] > 0
-    return pts[ok] @ T[:3, :3].T + T[:3, 3]
+    world = cam @ T[:3, :3].T + T[:3, 3]
+    return np.where((cam[:, 2] > 0)[:, None], world, obs.points)
+
+
+collision_cloud = denoised_points  # the name the planner's clearance check reads best with
+
+
+@dataclass
+class PreparedCloud:
+    """What the planner computes from an observation once: denoised points (aligned with ``obs.points``),
+    the support height (None without a support plane) and the feature index over the objects."""
+
+    points: np.ndarray
+    support_z: float | None
+    index: CloudIndex
+
+
+def prepare_cloud(obs: Observation) -> PreparedCloud:
+    """Denoise, find the support plane, index the rest for the features (the planner's and the dataset's
+    one pipeline, so that models train on the features they are used with)."""
+    pts = denoised_points(obs)
+    support = support_height(pts)
+    return PreparedCloud(pts, support, CloudIndex(pts, support_z=support))
 
 
 def _fast_median(depth: np.ndarray, size: int = 5) -> np.ndarray:
@@ -65,9 +99,9 @@ def _fast_median(depth: np.ndarray, size: int = 5) -> np.ndarray:
     return np.where((depth > 0) & np.isfinite(med), med, 0.0)
 
 
-def support_height(points: np.ndarray, bin_m: float = 0.005, min_fraction: float = 0.15) -> float | None:
-    """Height (world z, m) of the dominant horizontal plane, or None when no height bin holds
-    ``min_fraction`` of the points."""
+def support_height(points: np.ndarray, bin_m: float = 0.02, min_fraction: float = 0.15) -> float | None:
+    """Height (world z, m) of the dominant horizontal plane, or None when no ``bin_m`` height bin holds
+    ``min_fraction`` of the points: the median height of the points within one bin of the fullest bin."""
     z = points[:, 2]
     if len(z) < 50:
         return None
@@ -76,4 +110,5 @@ def support_height(points: np.ndarray, bin_m: float = 0.005, min_fraction: float
     k = int(np.argmax(hist))
     if hist[k] < min_fraction * len(z):
         return None
-    return float((edges[k] + edges[k + 1]) / 2)
+    centre = (edges[k] + edges[k + 1]) / 2
+    return float(np.median(z[np.abs(z - centre) <= bin_m]))

@@ -46,7 +46,7 @@ __all__ = ["FEATURE_VERSION", "CloudIndex", "HandGeometry", "compute_features", 
 FEATURE_VERSION = "saxena2008-v1"
 VOXEL_M = 0.01
 COARSE_VOXEL_M = 0.02
-SUPPORT_BAND_M = 0.01
+SUPPORT_BAND_M = 0.015
 HEIGHT_CAP_M = 0.3
 SPHERE_RADII_M = (0.01, 0.02, 0.03, 0.08)
 PCA_RADII_M = (0.03, 0.06)
@@ -165,7 +165,7 @@ def compute_features(
         tips = np.asarray(fingertips, dtype=np.float64).reshape(M, -1, 3)
         clearance = np.clip(tips[:, :, 2].min(axis=1) - base, -HEIGHT_CAP_M, HEIGHT_CAP_M)
 
-    local = np.einsum("kij,ki->kj", rotations[owner], d)  # coordinates in the hand frame
+    local = np.einsum("kij,ki->kj", rotations.astype(np.float32)[owner], d)  # coordinates in the hand frame
     lo, hi = np.array(hand.enclosed_min), np.array(hand.enclosed_max)
     inside = np.all((local >= lo) & (local <= hi), axis=1)
     n_in = np.bincount(owner, weights=inside, minlength=M)
@@ -197,8 +197,9 @@ def _pairs(centre_tree: cKDTree, tree: cKDTree, points: np.ndarray, centres: np.
     """All (configuration, point) pairs within ``radius`` (one C call, no Python lists): owner index
     ``(K,)``, offsets ``(K, 3)`` from the centre, distances ``(K,)``."""
     sdm = centre_tree.sparse_distance_matrix(tree, radius, output_type="ndarray")
-    owner, idx = sdm["i"].astype(np.int64), sdm["j"].astype(np.int64)
-    return owner, points[idx] - centres[owner], sdm["v"]
+    owner, idx = sdm["i"], sdm["j"]
+    # float32 halves the memory traffic of the gathers, which dominate; offsets are centimetres
+    return owner, points.astype(np.float32)[idx] - centres.astype(np.float32)[owner], sdm["v"]
 
 
 def _planarity(o: np.ndarray, x: np.ndarray, M: int, directions: np.ndarray) -> list[np.ndarray]:

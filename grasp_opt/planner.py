@@ -5,9 +5,9 @@ cloud), random sampling of likely configurations around them, and the argmax ove
 log P(y=1 | theta, R) + log P(y=1 | theta, I). The chosen grasp must also have a plan: a pre-grasp (the hand
 backed off by the metadata's stand-off along -approach) reachable by IK, a joint-space path from the
 robot's home to it and the straight approach, all clear of the cloud; samples are tried best first.
-Collision checks use the cloud denoised by :func:`grasp_opt.cloud.collision_cloud`, with ``collision_margin``
-for the non-finger links; the fingers are checked (with no margin) only along the path from home, since at
-the grasp they are meant to touch the object. The features use the raw cloud.
+Everything uses the cloud denoised by :func:`grasp_opt.cloud.prepare_cloud`; collision checks use
+``collision_margin`` for the non-finger links, and check the fingers (with no margin) only along the path
+from home, since at the grasp they are meant to touch the object.
 
 ``method="image_only"`` (the paper's 2-D baseline, Saxena et al. 2006): the hand centre at the best image
 point, approaching along the camera ray through it, the rotation about the approach the first of eight
@@ -23,9 +23,9 @@ from pathlib import Path
 import numpy as np
 
 from grasp_opt.candidates import ImageTerm, select_candidates
-from grasp_opt.cloud import collision_cloud, support_height
+from grasp_opt.cloud import prepare_cloud
 from grasp_opt.errors import ModelFileError, PlannerInputError
-from grasp_opt.features import CloudIndex, HandGeometry, compute_features, feature_names
+from grasp_opt.features import HandGeometry, compute_features, feature_names
 from grasp_opt.model import GraspModel, default_model_path
 from grasp_opt.observation import Observation
 from grasp_opt.result import GraspResult
@@ -95,15 +95,17 @@ class GraspPlanner:
         rng = np.random.default_rng(int(seed))
         timings: dict[str, float] = {}
         t = time.perf_counter()
-        index = CloudIndex(observation.points, support_z=support_height(observation.points))
-        cloud = collision_cloud(observation)
-        checker = clearance_checker(self.robot, cloud, self.config)
-        self._path_checker = clearance_checker(self.robot, cloud, self.config, include_fingers=True)
+        prepared = prepare_cloud(observation)
+        index = prepared.index
+        checker = clearance_checker(self.robot, prepared.points, self.config)
+        self._path_checker = clearance_checker(self.robot, prepared.points, self.config, include_fingers=True)
         image = ImageTerm(observation, self.model.image_classifier)
         timings["preprocess"] = time.perf_counter() - t
         t = time.perf_counter()
         k = 3 if method == "image_only" else self.config.n_candidates
-        cands = select_candidates(observation, index, image, k, rng)
+        cands = select_candidates(
+            observation, index, image, k, rng, points=prepared.points, support_z=prepared.support_z
+        )
         timings["candidates"] = time.perf_counter() - t
         base = dict(method=method, candidates=cands.points, candidate_source=cands.source)
         if method == "image_only":

@@ -69,8 +69,7 @@ def _label_scene(args) -> dict:
     cfg = DatasetConfig(**cfg_dict)
     import sim  # noqa: F401  (sets MUJOCO_GL in the worker)
     from grasp_opt.candidates import ImageTerm, select_candidates
-    from grasp_opt.cloud import collision_cloud, support_height
-    from grasp_opt.features import CloudIndex
+    from grasp_opt.cloud import prepare_cloud
     from grasp_opt.image_features import image_feature_maps
     from grasp_opt.planner import clearance_checker
     from grasp_opt.sampler import sample_configurations
@@ -85,11 +84,11 @@ def _label_scene(args) -> dict:
     scene = make_scene("single", _ROBOTS[cfg.robot], seed=scene_seed, object_class=cls)
     robot = scene.robot
     obs, truth = scene.observe(seed=scene_seed)
-    support_z = support_height(obs.points)
-    index = CloudIndex(obs.points, support_z=support_z)
-    checker = clearance_checker(robot, collision_cloud(obs))  # the planner's own collision rules
+    prepared = prepare_cloud(obs)  # the planner's own pipeline and collision rules
+    index = prepared.index
+    checker = clearance_checker(robot, prepared.points)
     image = ImageTerm(obs, None)
-    cands = select_candidates(obs, index, image, 10, rng)
+    cands = select_candidates(obs, index, image, 10, rng, points=prepared.points, support_z=prepared.support_z)
     samples = sample_configurations(robot, index, checker, cands, cfg.sample_attempts, rng)
     n = min(cfg.per_scene, len(samples))
     pick = rng.choice(len(samples), n, replace=False) if n else np.zeros(0, int)
@@ -145,8 +144,9 @@ def _label_scene(args) -> dict:
         "scene_seed": np.full(n, scene_seed),
         "feasible": np.array(len(samples)),
         # what train needs to recompute the features when their definition changes
-        "cloud": obs.points.astype(np.float32),
-        "support_z": np.array(np.nan if support_z is None else support_z),
+        "depth": obs.depth.astype(np.float32),
+        "K": obs.K,
+        "transform_camera_to_world": obs.transform_camera_to_world,
         "transform_base_to_world": robot.transform_base_to_world,
     }
     path = Path(out_dir) / f"shard_{scene_seed:06d}.npz"
@@ -158,9 +158,11 @@ def _label_scene(args) -> dict:
 
 def shard_features(robot, index, theta: np.ndarray) -> np.ndarray:
     """The features psi of configurations ``theta`` ``(n, dof)`` of ``robot`` (base placed) on a cloud index."""
-    from grasp_opt.features import HandGeometry, compute_features
+    from grasp_opt.features import HandGeometry, compute_features, feature_names
 
     n = len(theta)
+    if n == 0:
+        return np.zeros((0, len(feature_names(len(robot.metadata.closing_directions)))))
     T = np.array([robot.hand_pose(th) for th in theta]).reshape(n, 4, 4)
     dirs = np.array([robot.closing_directions(th) for th in theta]).reshape(n, -1, 3)
     tips = np.array([robot.fingertip_positions(th) for th in theta]).reshape(n, -1, 3)
@@ -215,16 +217,18 @@ def generate_dataset(cfg: DatasetConfig, out_dir, progress=None) -> dict:
     return {"scenes": len(seeds), "trials": int(len(data["success"])), "successes": int(data["success"].sum())}
 
 
-PER_SCENE_KEYS = ("feasible", "cloud", "support_z", "transform_base_to_world")
+PER_SCENE_KEYS = ("feasible", "depth", "K", "transform_camera_to_world", "transform_base_to_world")
 
 
 def load_dataset(folder, recompute_features: bool = True) -> dict:
     """Concatenate every shard of a dataset folder into arrays.
 
-    With ``recompute_features`` the features are computed anew from each shard's stored cloud and grasps,
-    with this code's feature definition (so a model never trains on features of another version).
+    With ``recompute_features`` the features are computed anew from each shard's stored depth image and
+    grasps, through the planner's pipeline (:func:`grasp_opt.cloud.prepare_cloud`) and this code's feature
+    definition, so a model never trains on features of another version.
     """
-    from grasp_opt.features import CloudIndex
+    from grasp_opt.cloud import prepare_cloud
+    from grasp_opt.observation import Observation
     from kinematics import load_robot
 
     folder = Path(folder)
@@ -240,9 +244,8 @@ def load_dataset(folder, recompute_features: bool = True) -> dict:
             if len(p["theta"]) == 0:
                 continue
             robot.set_base(p["transform_base_to_world"])
-            sz = float(p["support_z"])
-            index = CloudIndex(p["cloud"].astype(np.float64), support_z=None if np.isnan(sz) else sz)
-            p["features"] = shard_features(robot, index, p["theta"])
+            obs = Observation.from_depth(p["depth"].astype(np.float64), p["K"], p["transform_camera_to_world"])
+            p["features"] = shard_features(robot, prepare_cloud(obs).index, p["theta"])
     keys = [k for k in parts[0] if k not in PER_SCENE_KEYS]
     out = {k: np.concatenate([p[k] for p in parts]) for k in keys}
     meta = folder / "dataset.json"

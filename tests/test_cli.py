@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import numpy as np
 import pytest
 from PIL import Image
 
@@ -19,7 +20,8 @@ def test_render_robot_and_objects_write_pngs(tmp_path):
     assert main(["render-robot", "katana_gripper", "--out", str(tmp_path / "k.png"), "--width", "160", "--height",
                  "120"]) == 0  # fmt: skip
     img = Image.open(tmp_path / "k.png")
-    assert img.size == (160, 120) and len(set(img.getdata())) > 20  # a picture, not a blank
+    colours = np.unique(np.asarray(img).reshape(-1, 3), axis=0)
+    assert img.size == (160, 120) and len(colours) > 20  # a picture, not a blank
     assert main(["objects", "--out", str(tmp_path / "o.png")]) == 0
     assert Image.open(tmp_path / "o.png").size[0] > 800
 
