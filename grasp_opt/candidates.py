@@ -8,8 +8,8 @@ Without an RGB image (or without a classifier) the image term is uniform, P = 0.
 candidates come from the cloud alone: ``k`` points spread over the pool by farthest-point sampling.
 
 The pool leaves out the support surface: the dominant horizontal plane of the cloud (z up in the world
-frame; found from a histogram of point heights) and everything within 1 cm above it, unless that removes
-every point. Each candidate carries the local surface normal (PCA of its 3 cm neighbourhood), oriented
+frame; found from a histogram of point heights) and everything within 1.5 cm above it, unless fewer than
+``k`` points would remain. Each candidate carries the local surface normal (PCA of its 3 cm neighbourhood), oriented
 towards the depth camera, and the covariance of the pool's points within 6 cm (the sampler uses it).
 """
 
@@ -116,12 +116,11 @@ def select_candidates(
     points = obs.points if points is None else points
     mask = obs.point_mask
     pool = points if mask is None or not mask.any() else points[mask]
-    if mask is None or not mask.any():
-        h = support_height(points) if support_z is None else support_z
-        if h is not None:
-            above = pool[:, 2] > h + 0.015
-            if above.sum() >= k:
-                pool = pool[above]
+    h = support_height(points) if support_z is None else support_z
+    if h is not None:  # leave out the support and the objects' bottom rim (a hand centre there hits the table)
+        above = pool[:, 2] > h + 0.015
+        if above.sum() >= k:
+            pool = pool[above]
     if len(pool) > max_pool:
         pool = pool[rng.choice(len(pool), max_pool, replace=False)]
     if image.available:

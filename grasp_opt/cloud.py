@@ -1,10 +1,11 @@
-"""Cloud clean-up for collision checks.
+"""Cloud preparation: denoising (for clearance, candidates and features) and the support plane.
 
 A time-of-flight sensor's noise (sigma 2 cm along the ray for the paper's SwissRanger) puts stray points a
 few centimetres in front of every surface; an octree of them would keep the fingers from ever coming near
 it, and would blur the features. :func:`denoised_points` therefore filters the depth: where the observation
-has its depth image, a 5x5 median over the valid pixels of the neighbourhood (about 4 times less noise on
-flat surfaces, edges kept); for a bare point array, the mean of each point's 16 nearest neighbours. The
+has its depth image, a 5x5 median over the valid pixels of the neighbourhood (2 to 4 times less noise on
+flat surfaces; a pixel the median would move by more than 5 cm, at a silhouette, keeps its raw depth);
+for a bare point array, the mean of each point's 16 nearest neighbours. The
 planner uses the denoised points for everything: candidates, features and clearance
 (:func:`prepare_cloud`).
 
@@ -22,6 +23,8 @@ from scipy.spatial import cKDTree
 
 from grasp_opt.features import CloudIndex
 from grasp_opt.observation import Observation, backproject
+
+EDGE_JUMP_M = 0.05
 
 __all__ = [
     "PreparedCloud",
@@ -57,6 +60,9 @@ def denoised_points(obs: Observation) -> np.ndarray:
     if obs.depth is None or obs.K is None or obs.pixel_index is None:
         return smooth(obs.points)
     d = _fast_median(obs.depth)
+    # at a silhouette the window's median can be the background: keep the raw depth where the median
+    # moved the pixel by more than EDGE_JUMP_M
+    d = np.where(np.abs(d - obs.depth) <= EDGE_JUMP_M, d, obs.depth)
     cam = backproject(d, obs.K)[obs.pixel_index]
     T = obs.transform_camera_to_world
     world = cam @ T[:3, :3].T + T[:3, 3]
@@ -101,7 +107,7 @@ def _fast_median(depth: np.ndarray, size: int = 5) -> np.ndarray:
 
 def support_height(points: np.ndarray, bin_m: float = 0.02, min_fraction: float = 0.15) -> float | None:
     """Height (world z, m) of the dominant horizontal plane, or None when no ``bin_m`` height bin holds
-    ``min_fraction`` of the points: the median height of the points within one bin of the fullest bin."""
+    ``min_fraction`` of the points: the median height of the points near the fullest bin, re-centred."""
     z = points[:, 2]
     if len(z) < 50:
         return None
@@ -110,5 +116,7 @@ def support_height(points: np.ndarray, bin_m: float = 0.02, min_fraction: float 
     k = int(np.argmax(hist))
     if hist[k] < min_fraction * len(z):
         return None
-    centre = (edges[k] + edges[k + 1]) / 2
-    return float(np.median(z[np.abs(z - centre) <= bin_m]))
+    est = (edges[k] + edges[k + 1]) / 2
+    for _ in range(3):  # re-centre the window on the plane's median
+        est = float(np.median(z[np.abs(z - est) <= 1.5 * bin_m]))
+    return est

@@ -1,0 +1,41 @@
+"""Cloud preparation: depth denoising (noise down, silhouettes kept) and the support plane."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from grasp_opt import Observation
+from grasp_opt.cloud import denoised_points, prepare_cloud, support_height
+from sim.layout import look_at
+from sim.sensors import DepthCameraConfig
+
+K = DepthCameraConfig().K
+DOWN = look_at([0.0, 0.0, 1.0], [0.0, 0.0, 0.0], up=(1.0, 0.0, 0.0))  # looking straight down at z = 0
+
+
+def test_median_denoising_cuts_the_noise_and_keeps_silhouettes():
+    rng = np.random.default_rng(0)
+    depth = np.full((144, 176), 1.0)
+    depth[60:80, 80:100] = 0.9  # a 10 cm high box top seen from above
+    noisy = depth + rng.normal(scale=0.02, size=depth.shape)
+    obs = Observation.from_depth(noisy, K, DOWN)
+    den = denoised_points(obs)
+    assert den.shape == obs.points.shape
+    table = (depth.reshape(-1) == 1.0)[obs.pixel_index]
+    assert np.std(obs.points[table, 2]) == pytest.approx(0.02, rel=0.1)
+    assert np.std(den[table, 2]) < 0.01
+    box = ~table
+    assert np.all(den[box, 2] > 0.02)  # no box pixel was pushed down to the table by its window
+
+
+def test_support_plane_found_despite_the_noise():
+    rng = np.random.default_rng(1)
+    table = np.c_[rng.uniform(-0.4, 0.4, (5000, 2)), rng.normal(0.02, 0.02, 5000)]
+    obj = rng.uniform([-0.05, -0.05, 0.02], [0.05, 0.05, 0.32], (800, 3))
+    assert support_height(np.vstack([table, obj])) == pytest.approx(0.02, abs=0.004)
+    assert support_height(obj) is None  # no dominant plane in a tall box's points
+    obs = Observation.from_points(np.vstack([table, obj]))
+    prep = prepare_cloud(obs)
+    assert prep.support_z == pytest.approx(0.02, abs=0.004)
+    assert prep.index.points[:, 2].min() > prep.support_z + 0.015
