@@ -228,5 +228,6 @@ def _no_sample_reason(samples) -> str:
     r = samples.rejected
     return (
         f"none of {samples.attempted} sampled configurations is feasible: {r.get('ik', 0)} unreachable (IK), "
-        f"{r.get('gap', 0)} too far from the object, {r.get('collision', 0)} in collision"
+        f"{r.get('support', 0)} into the support, {r.get('gap', 0)} too far from the object, "
+        f"{r.get('collision', 0)} in collision"
     )

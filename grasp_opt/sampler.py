@@ -13,7 +13,8 @@ Around each candidate centre p with surface normal n (towards the camera), a sam
 
 Inverse kinematics then places the hand (arm joints only). A sample is kept when IK lands within 5 mm of
 the centre and 20 degrees of the approach (the other rotation axes count too for arms of 6 or more dofs),
-the nearest cloud point to a fingertip or the hand centre lies within ``max_finger_gap`` (the finger-to-
+no fingertip lies below the support plane (nor the hand centre within ``support_tolerance`` of it), the
+nearest cloud point to a fingertip or the hand centre lies within ``max_finger_gap`` (the finger-to-
 object gap bound of the hand metadata), and the non-finger links are clear of the cloud (an octree with
 ``collision_margin``) and of each other. Every draw comes from the caller's generator.
 """
@@ -40,6 +41,7 @@ class SamplerConfig:
     depth_range: tuple[float, float] = (-0.01, 0.03)  # [m] along the approach, + = deeper
     position_tolerance: float = 0.005  # [m]
     approach_tolerance_deg: float = 20.0
+    support_tolerance: float = 0.005  # [m] fingertips may not go deeper below the support, nor the centre
     ik_restarts: int = 1
     ik_iterations: int = 40
 
@@ -108,7 +110,7 @@ def sample_configurations(
     cos_tol = np.cos(np.radians(cfg.approach_tolerance_deg))
     warm: dict[int, np.ndarray] = {}
     kept_theta, kept_cand, kept_T, kept_dirs, kept_tips = [], [], [], [], []
-    rejected = {"ik": 0, "gap": 0, "collision": 0}
+    rejected = {"ik": 0, "support": 0, "gap": 0, "collision": 0}
     K = len(candidates.points)
     for s in range(n_samples if K else 0):
         i = s % K
@@ -133,6 +135,12 @@ def sample_configurations(
             rejected["ik"] += 1
             continue
         tips = robot.fingertip_positions(res.theta)
+        if index.support_z is not None and (
+            tips[:, 2].min() < index.support_z - cfg.support_tolerance
+            or T_hand[2, 3] < index.support_z + cfg.support_tolerance
+        ):
+            rejected["support"] += 1  # the fingers would go into the table
+            continue
         gap, _ = index.tree.query(np.vstack([tips, T_hand[:3, 3]]))
         if gap.min() > meta.max_finger_gap:
             rejected["gap"] += 1

@@ -19,8 +19,10 @@ from sim.scene import make_scene
 def planned(request):
     from kinematics import load_robot
 
-    kind = "clutter_kitchen" if request.param == "wam_barrett" else "dishwasher"
-    scene = make_scene(kind, load_robot(request.param), seed=2)
+    if request.param == "wam_barrett":
+        scene = make_scene("clutter_kitchen", load_robot(request.param), seed=2)
+    else:  # the Katana's workspace is small: one object inside it
+        scene = make_scene("single", load_robot(request.param), seed=2, object_class="block")
     obs, truth = scene.observe()
     planner = GraspPlanner(scene.robot)
     return scene, obs, truth, planner, planner.plan(obs, seed=5)
