@@ -151,7 +151,8 @@ def main(argv: list[str] | None = None) -> int:
         "overall": _aggregate(rows),
         "plan_s_median": float(np.median([r["plan_s"] for r in rows])) if rows else float("nan"),
         "failure_reasons": {
-            f: sum(r["failure_reason"] == f for r in rows) for f in sorted({str(r["failure_reason"]) for r in rows})
+            f: sum(str(r["failure_reason"]) == f for r in rows)
+            for f in sorted({str(r["failure_reason"]) for r in rows})
         },  # fmt: skip
         "seeds": [r["seed"] for r in rows],
         "paper": {"prediction_rate": 0.813, "success_rate": 0.76},

@@ -31,11 +31,15 @@ def _skeleton(robot, theta) -> np.ndarray:
 def draw_cloud_and_grasp(ax, obs: Observation, result: GraspResult, robot=None, max_points: int = 6000) -> None:
     """3-D axes: the cloud (grey, the target red), candidates (blue), the hand frame and fingertips."""
     rng = np.random.default_rng(0)
-    pts = obs.points
+    focus = result.transform_hand_to_world[:3, 3] if result.ok else obs.target_points().mean(axis=0)
+    pts = obs.points[np.linalg.norm(obs.points - focus, axis=1) < 0.4]  # the workspace around the grasp
+    if len(pts) == 0:
+        pts = obs.points
     sel = rng.choice(len(pts), min(max_points, len(pts)), replace=False)
     ax.scatter(*pts[sel].T, s=0.5, c="0.6", depthshade=False)
     if obs.point_mask is not None and obs.point_mask.any():
         t = obs.points[obs.point_mask]
+        t = t[np.linalg.norm(t - focus, axis=1) < 0.4]
         ax.scatter(*t.T, s=1.5, c="tab:red", depthshade=False, label="target")
     if len(result.candidates):
         ax.scatter(*result.candidates.T, s=20, c="tab:blue", depthshade=False, label="candidates")
@@ -50,8 +54,7 @@ def draw_cloud_and_grasp(ax, obs: Observation, result: GraspResult, robot=None, 
             ax.scatter(*tips.T, s=30, c="k", marker="^", depthshade=False, label="fingertips")
             sk = _skeleton(robot, result.theta)
             ax.plot(*sk.T, c="tab:orange", lw=2, label="arm")
-    lo, hi = pts.min(0), pts.max(0)
-    mid, span = (lo + hi) / 2, (hi - lo).max() / 2
+    mid, span = focus, 0.3
     ax.set(
         xlim=(mid[0] - span, mid[0] + span), ylim=(mid[1] - span, mid[1] + span), zlim=(mid[2] - span, mid[2] + span)
     )

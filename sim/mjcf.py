@@ -118,13 +118,17 @@ class MjcfBuilder:
             f'condim="{self.physics.condim}" friction="{self.physics.friction_attr}"/>'
         )
 
-    def add_floor(self, z: float = -0.75) -> None:
-        self.add_asset(
-            '<texture name="grid" type="2d" builtin="checker" rgb1=".2 .3 .4" rgb2=".1 .2 .3" '
-            'width="256" height="256"/>'
-        )
-        self.add_asset('<material name="grid" texture="grid" texrepeat="8 8" reflectance="0"/>')
-        self.add_xml(f'<geom name="floor" type="plane" size="4 4 0.1" pos="0 0 {z:g}" material="grid"/>')
+    def add_floor(self, z: float = -0.75, textured: bool = False, group: int = 0) -> None:
+        """A floor plane; plain by default (a texture costs the offscreen renderer time). ``group`` 3 hides it
+        from the RGB renderer (which draws groups 0-2) but not from the depth camera's rays."""
+        look = 'material="grid"' if textured else 'rgba="0.25 0.3 0.35 1"'
+        if textured:
+            self.add_asset(
+                '<texture name="grid" type="2d" builtin="checker" rgb1=".2 .3 .4" rgb2=".1 .2 .3" '
+                'width="256" height="256"/>'
+            )
+            self.add_asset('<material name="grid" texture="grid" texrepeat="8 8" reflectance="0"/>')
+        self.add_xml(f'<geom name="floor" type="plane" size="4 4 0.1" pos="0 0 {z:g}" {look} group="{group}"/>')
 
     def add_camera(self, name: str, transform_camera_to_world: np.ndarray, fovy_deg: float) -> None:
         """A camera at an OpenCV-convention pose (x right, y down, z forward); MuJoCo looks along -z, y up."""

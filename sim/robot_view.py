@@ -19,7 +19,7 @@ def robot_model(robot: Robot):
 
     b = MjcfBuilder(f"{robot.name}_view")
     b.add_robot(robot, np.eye(4))
-    b.add_floor(z=0.0)
+    b.add_floor(z=0.0, textured=True)
     b.add_default_lights()
     model = mujoco.MjModel.from_xml_string(b.to_xml())
     data = mujoco.MjData(model)

@@ -87,7 +87,7 @@ class Scene:
             for g in el.iter("geom"):
                 g.set("group", str(ROBOT_GROUP))
         b.add_table(self.layout.table_half_extents, [self.layout.region_centre[0], 0.0, 0.0])
-        b.add_floor(z=-0.75)
+        b.add_floor(z=-0.75, group=3)  # catches what falls off the table; not drawn in RGB (render time)
         for s in self.static_xml:
             b.add_xml(s)
         for i, obj in enumerate(self.objects):
