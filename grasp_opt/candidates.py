@@ -115,7 +115,10 @@ def select_candidates(
     with ``obs.points`` (default: the raw ones); ``support_z``: the support height (default: found here)."""
     points = obs.points if points is None else points
     mask = obs.point_mask
-    pool = points if mask is None or not mask.any() else points[mask]
+    if mask is not None and not mask.any():  # the target was given but the sensor saw none of it
+        empty = np.zeros((0, 3))
+        return Candidates(empty, empty, np.zeros(0), "none", np.zeros((0, 3, 3)))
+    pool = points if mask is None else points[mask]
     h = support_height(points) if support_z is None else support_z
     if h is not None:  # leave out the support and the objects' bottom rim (a hand centre there hits the table)
         above = pool[:, 2] > h + 0.015

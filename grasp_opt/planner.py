@@ -45,6 +45,7 @@ class PlannerConfig:
     octree_resolution: float = 0.01  # [m]
     path_checks: int = 15  # configurations checked along the home -> pre-grasp joint path
     max_plan_attempts: int = 8  # best samples tried for a plan
+    fingers_clear_at_grasp: bool = False  # also keep the open fingers out of the (denoised) cloud at the grasp
     sampler: SamplerConfig = field(default_factory=SamplerConfig)
 
 
@@ -97,7 +98,9 @@ class GraspPlanner:
         t = time.perf_counter()
         prepared = prepare_cloud(observation)
         index = prepared.index
-        checker = clearance_checker(self.robot, prepared.points, self.config)
+        checker = clearance_checker(
+            self.robot, prepared.points, self.config, include_fingers=self.config.fingers_clear_at_grasp
+        )
         self._path_checker = clearance_checker(self.robot, prepared.points, self.config, include_fingers=True)
         image = ImageTerm(observation, self.model.image_classifier)
         timings["preprocess"] = time.perf_counter() - t
@@ -224,7 +227,7 @@ def clearance_checker(
 
 def _no_sample_reason(samples) -> str:
     if samples.attempted == 0:
-        return "no candidate hand centre (empty target)"
+        return "no candidate hand centre: the target mask selects no 3-D point (dark, occluded or out of view)"
     r = samples.rejected
     return (
         f"none of {samples.attempted} sampled configurations is feasible: {r.get('ik', 0)} unreachable (IK), "

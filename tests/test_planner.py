@@ -110,3 +110,12 @@ def test_shipped_models_exist_and_were_trained_on_training_classes_only():
         assert set(m.training["classes"]) <= {"plate", "bowl", "block"}
         assert not set(m.training["validation_classes"]) & {"plate", "bowl", "block"}
         assert m.image_classifier is not None
+
+
+def test_an_empty_target_mask_gives_no_grasp(planned):
+    scene, obs, truth, planner, res = planned
+    import dataclasses
+
+    blind = dataclasses.replace(obs, mask=np.zeros_like(obs.mask))
+    out = planner.plan(blind, seed=0, budget=20)
+    assert out.status == "no_grasp" and "mask selects no 3-D point" in out.reason
