@@ -19,21 +19,9 @@ import time
 import numpy as np
 
 from benchmarks._common import environment, write_json
-from kinematics import load_robot, solve_ik
+from kinematics import load_robot
 
 HEIGHT = {"wam_barrett": 0.05, "katana_gripper": 0.01}
-
-
-def _block_grasp(scene, above):
-    T_o = scene.objects[0].transform_object_to_world
-    a = np.array([0.0, 0.0, -1.0])
-    c = T_o[:3, 1].copy()
-    c[2] = 0.0
-    c /= np.linalg.norm(c)
-    T = np.eye(4)
-    T[:3, :3] = np.c_[a, c, np.cross(a, c)]
-    T[:3, 3] = T_o[:3, 3] + [0.0, 0.0, above]
-    return solve_ik(scene.robot, T, seed=0).theta
 
 
 def bench(name: str, repeats: int, trials: int) -> dict:
@@ -41,6 +29,7 @@ def bench(name: str, repeats: int, trials: int) -> dict:
     from sim.harness import run_trial
     from sim.render import render_rgb
     from sim.scene import make_scene
+    from sim.scripted import top_down_grasp
     from sim.sensors import capture_depth
 
     robot = load_robot(name)
@@ -62,7 +51,7 @@ def bench(name: str, repeats: int, trials: int) -> dict:
         times.append(time.perf_counter() - t0)
     out["rgb_frame_ms"] = float(np.median(times) * 1e3)
     block = make_scene("single", robot, seed=3, object_class="block")
-    theta = _block_grasp(block, HEIGHT[name])
+    theta = top_down_grasp(block, HEIGHT[name])
     for mode in ("floating", "arm"):
         first = run_trial(block, theta, mode=mode)  # includes compiling this mode's MuJoCo model
         out[f"{mode}_first_trial_s"] = first.wall_time

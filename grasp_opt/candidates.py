@@ -35,9 +35,10 @@ class ImageTerm:
     """log P(y=1 | theta, I) at 3-D hand centres: the classifier where the centre projects into the image."""
 
     def __init__(self, obs: Observation, model: LogisticModel | None):
-        self.available = obs.rgb is not None and model is not None
+        self.has_image = obs.rgb is not None
+        self.available = self.has_image and model is not None
         self.model = model
-        if self.available:
+        if self.has_image:  # the maps also serve to label data for a classifier not trained yet
             self.maps = image_feature_maps(obs.rgb)
             self.T_world_to_rgb = np.linalg.inv(obs.transform_rgb_camera_to_world)
             self.K = obs.rgb_K
@@ -53,8 +54,11 @@ class ImageTerm:
         return uv, ok
 
     def features(self, points: np.ndarray) -> np.ndarray:
-        uv, _ = self.pixels(points)
-        return sample_maps(self.maps, uv, self.shape)
+        """Image features ``(N, 51)`` at the pixels of world points; NaN rows for points outside the image."""
+        uv, ok = self.pixels(points)
+        out = sample_maps(self.maps, uv, self.shape)
+        out[~ok] = np.nan
+        return out
 
     def log_prob(self, points: np.ndarray) -> np.ndarray:
         """``(N,)``; uniform log 0.5 without image or classifier, and for points outside the image."""

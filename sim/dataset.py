@@ -70,7 +70,7 @@ def _label_scene(args) -> dict:
     import sim  # noqa: F401  (sets MUJOCO_GL in the worker)
     from grasp_opt.candidates import ImageTerm, select_candidates
     from grasp_opt.cloud import prepare_cloud
-    from grasp_opt.image_features import image_feature_maps
+    from grasp_opt.image_features import image_feature_names
     from grasp_opt.planner import clearance_checker
     from grasp_opt.sampler import sample_configurations
     from kinematics import load_robot
@@ -109,17 +109,7 @@ def _label_scene(args) -> dict:
     theta = np.array(thetas).reshape(n, robot.dof)
     T = np.array([robot.hand_pose(th) for th in theta]).reshape(n, 4, 4)
     F = shard_features(robot, index, theta)
-    maps = image_feature_maps(obs.rgb)
-    term = ImageTerm.__new__(ImageTerm)
-    term.available, term.maps = True, maps
-    term.T_world_to_rgb = np.linalg.inv(obs.transform_rgb_camera_to_world)
-    term.K, term.shape = obs.rgb_K, obs.rgb.shape[:2]
-    if n:
-        _, inside = term.pixels(T[:, :3, 3])
-        IF = term.features(T[:, :3, 3])
-        IF[~inside] = np.nan
-    else:
-        IF = np.zeros((0, 51))
+    IF = image.features(T[:, :3, 3]) if n else np.zeros((0, len(image_feature_names())))
     arm = np.full(n, np.nan)
     if n and scene_seed % cfg.arm_check_every == 0:
         arm[0] = float(run_trial(scene, theta[0], mode="arm").success)

@@ -2,30 +2,18 @@
 
 from __future__ import annotations
 
-import numpy as np
 import pytest
 
-from kinematics import solve_ik
 from sim.harness import run_disturbance_trial, run_trial
 from sim.objects import Primitive, finish_object
 from sim.scene import make_scene
+from sim.scripted import top_down_grasp
 
 HEIGHT = {"wam_barrett": 0.05, "katana_gripper": 0.01}  # hand centre above the block centre
 
 
 def _block_grasp(scene, above: float, dx: float = 0.0):
-    """Top-down grasp closing across the block's middle dimension, hand centre ``above`` its centre."""
-    T_o = scene.objects[0].transform_object_to_world
-    a = np.array([0.0, 0.0, -1.0])
-    c = T_o[:3, 1].copy()
-    c[2] = 0.0
-    c /= np.linalg.norm(c)
-    T = np.eye(4)
-    T[:3, :3] = np.c_[a, c, np.cross(a, c)]
-    T[:3, 3] = T_o[:3, 3] + [dx, 0.0, above]
-    res = solve_ik(scene.robot, T, seed=0)
-    assert res.success
-    return res.theta
+    return top_down_grasp(scene, above, dx)
 
 
 @pytest.fixture(scope="module", params=["katana_gripper", "wam_barrett"])
