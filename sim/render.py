@@ -21,22 +21,24 @@ class OrbitCamera:
     elevation: float = -25.0
 
 
-_RENDERERS: dict[tuple[int, int, int], object] = {}
+# (id(model), height, width) -> (model, renderer). The entry holds the model itself, so its id cannot be
+# reused by another model while the renderer is cached (a renderer draws only the model it was made for).
+_RENDERERS: dict[tuple[int, int, int], tuple[object, object]] = {}
 
 
 def _renderer(model, height: int, width: int):
     import mujoco
 
     key = (id(model), height, width)
-    r = _RENDERERS.get(key)
-    if r is None:
-        if len(_RENDERERS) > 8:
-            for old in _RENDERERS.values():
+    entry = _RENDERERS.get(key)
+    if entry is None or entry[0] is not model:
+        if len(_RENDERERS) >= 8:
+            for _, old in _RENDERERS.values():
                 old.close()
             _RENDERERS.clear()
-        r = mujoco.Renderer(model, height, width)
-        _RENDERERS[key] = r
-    return r
+        entry = (model, mujoco.Renderer(model, height, width))
+        _RENDERERS[key] = entry
+    return entry[1]
 
 
 def render_rgb(model, data, camera: str | OrbitCamera, width: int = 640, height: int = 480) -> np.ndarray:

@@ -55,3 +55,12 @@ def test_every_scene_kind_builds_and_observes(kind, robot):
     # the masked points are near the target object's true position
     centre = truth.transform_object_to_world[truth.target][:3, 3]
     assert np.linalg.norm(obs.target_points().mean(0) - centre) < 0.2
+
+
+def test_each_scene_renders_its_own_image(katana):
+    """Rendering caches a renderer per model; a new scene must never be drawn with another scene's."""
+    images = []
+    for seed in (0, 1, 0):
+        obs, _ = make_scene("single", katana, seed=seed, object_class="box").observe()
+        images.append(obs.rgb)
+    assert np.array_equal(images[0], images[2]) and not np.array_equal(images[0], images[1])
