@@ -101,7 +101,7 @@ class GraspPlanner:
         checker = clearance_checker(
             self.robot, prepared.points, self.config, include_fingers=self.config.fingers_clear_at_grasp
         )
-        self._path_checker = clearance_checker(self.robot, prepared.points, self.config, include_fingers=True)
+        path_checker = clearance_checker(self.robot, prepared.points, self.config, include_fingers=True)
         image = ImageTerm(observation, self.model.image_classifier)
         timings["preprocess"] = time.perf_counter() - t
         t = time.perf_counter()
@@ -112,7 +112,7 @@ class GraspPlanner:
         timings["candidates"] = time.perf_counter() - t
         base = dict(method=method, candidates=cands.points, candidate_source=cands.source)
         if method == "image_only":
-            return self._image_only(observation, checker, image, cands, timings, base)
+            return self._image_only(observation, checker, path_checker, image, cands, timings, base)
         t = time.perf_counter()
         samples = sample_configurations(self.robot, index, checker, cands, int(n), rng, self.config.sampler)
         timings["sampling"] = time.perf_counter() - t
@@ -134,7 +134,7 @@ class GraspPlanner:
         order = np.argsort(-total, kind="stable")
         names = self.model.grasp_score.feature_names
         for rank, s in enumerate(order[: self.config.max_plan_attempts]):
-            plan = self._plan_path(checker, samples.theta[s], seed + rank)
+            plan = self._plan_path(checker, path_checker, samples.theta[s], seed + rank)
             if plan is not None:
                 timings["planning"] = time.perf_counter() - t
                 return GraspResult(
@@ -153,8 +153,9 @@ class GraspPlanner:
         )
 
     # ------------------------------------------------------------------ helpers
-    def _plan_path(self, checker: CollisionChecker, theta: np.ndarray, seed: int):
-        """(theta_pregrasp, path) or None: pre-grasp IK, home -> pre-grasp and the approach clear of the cloud."""
+    def _plan_path(self, checker: CollisionChecker, path_checker: CollisionChecker, theta: np.ndarray, seed: int):
+        """(theta_pregrasp, path) or None: pre-grasp IK, home -> pre-grasp (every link, ``path_checker``) and
+        the approach (``checker``) clear of the cloud."""
         r = self.robot
         T = r.hand_pose(theta)
         T_pre = T.copy()
@@ -166,16 +167,15 @@ class GraspPlanner:
         pre = ik.theta
         home = r.theta_home.copy()
         home[r.n_arm :] = theta[r.n_arm :]
-        full = self._path_checker
         for s in np.linspace(0.0, 1.0, self.config.path_checks):
-            if full.check(home + s * (pre - home), stop_at_first=True).in_collision:
+            if path_checker.check(home + s * (pre - home), stop_at_first=True).in_collision:
                 return None
         for s in np.linspace(0.0, 1.0, 5):  # the straight approach
             if checker.check(pre + s * (theta - pre), stop_at_first=True).in_collision:
                 return None
         return pre, np.stack([home[: r.n_arm], pre[: r.n_arm]])
 
-    def _image_only(self, obs, checker, image, cands, timings, base) -> GraspResult:
+    def _image_only(self, obs, checker, path_checker, image, cands, timings, base) -> GraspResult:
         t = time.perf_counter()
         r = self.robot
         meta = r.metadata
@@ -196,7 +196,7 @@ class GraspPlanner:
                     continue
                 if checker.check(ik.theta, stop_at_first=True).in_collision:
                     continue
-                plan = self._plan_path(checker, ik.theta, tries)
+                plan = self._plan_path(checker, path_checker, ik.theta, tries)
                 if plan is None:
                     continue
                 timings["planning"] = time.perf_counter() - t

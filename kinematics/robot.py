@@ -288,13 +288,5 @@ class Robot:
         size = (self.dof,) if n is None else (n, self.dof)
         return rng.uniform(self.limits.lower, self.limits.upper, size=size)
 
-    def hand_values(self, theta) -> np.ndarray:
-        """The hand dofs of theta (the entries after the arm joints)."""
-        return np.asarray(theta)[..., self.n_arm :]
-
-    def with_hand(self, theta_arm, hand) -> np.ndarray:
-        """Concatenate arm joints and hand dof values into one theta."""
-        return np.concatenate([np.asarray(theta_arm, float), np.asarray(hand, float)])
-
     def __repr__(self) -> str:
         return f"Robot({self.name!r}, dof={self.dof}, folder={str(self.folder)!r})"
