@@ -101,7 +101,7 @@ class GraspPlanner:
         checker = clearance_checker(
             self.robot, prepared.points, self.config, include_fingers=self.config.fingers_clear_at_grasp
         )
-        path_checker = clearance_checker(self.robot, prepared.points, self.config, include_fingers=True)
+        path_checker = clearance_checker(self.robot, None, self.config, include_fingers=True, obstacles_from=checker)
         image = ImageTerm(observation, self.model.image_classifier)
         timings["preprocess"] = time.perf_counter() - t
         t = time.perf_counter()
@@ -212,16 +212,24 @@ class GraspPlanner:
 
 
 def clearance_checker(
-    robot: Robot, cloud: np.ndarray, config: PlannerConfig | None = None, include_fingers: bool = False
+    robot: Robot,
+    cloud: np.ndarray | None,
+    config: PlannerConfig | None = None,
+    include_fingers: bool = False,
+    obstacles_from: CollisionChecker | None = None,
 ) -> CollisionChecker:
     """``robot``'s non-finger links (and the fingers, with no margin, when ``include_fingers``) against a
     denoised cloud, with the clearance margin. At the grasp the fingers are left out: they are meant to touch
-    the object (the learned score judges how)."""
+    the object (the learned score judges how). ``obstacles_from`` reuses another checker's cloud octree
+    instead of building one from ``cloud``."""
     config = config or PlannerConfig()
     fingers = set(robot.metadata.finger_bodies)
     margins = {b: (0.0 if b in fingers else config.collision_margin) for b in set(robot.geometry_bodies)}
     checker = CollisionChecker(robot, link_margins=margins, include_fingers=include_fingers)
-    checker.add_point_cloud("cloud", cloud, config.octree_resolution)
+    if obstacles_from is not None:
+        checker.add_obstacles_from(obstacles_from)
+    else:
+        checker.add_point_cloud("cloud", cloud, config.octree_resolution)
     return checker
 
 

@@ -137,6 +137,11 @@ class CollisionChecker:
             raise InputError(f"resolution must be a positive voxel size in metres; got {resolution}")
         self._add(name, coal.makeOctree(pts, float(resolution)), np.eye(4))
 
+    def add_obstacles_from(self, other: CollisionChecker) -> None:
+        """Every obstacle of ``other`` (the same coal geometry, not a copy: an octree is built once)."""
+        self._obstacles.update(other._obstacles)
+        self._gm = None
+
     def remove(self, name: str) -> None:
         if name not in self._obstacles:
             raise InputError(f"no obstacle named {name!r}; obstacles: {self.obstacle_names}")
