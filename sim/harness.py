@@ -182,17 +182,18 @@ class _Run:
         self.frames.append(render_rgb(self.model, self.data, cam, 320, 240))
 
     # -------------------------------------------------------------- helpers
-    def hand_pose(self) -> np.ndarray:
+    def body_pose(self, body: int) -> np.ndarray:
+        """``transform_<body>_to_world`` (4x4) of a MuJoCo body in the current state."""
         T = np.eye(4)
-        T[:3, :3] = self.data.xmat[self.hand_frame_body].reshape(3, 3)
-        T[:3, 3] = self.data.xpos[self.hand_frame_body]
+        T[:3, :3] = self.data.xmat[body].reshape(3, 3)
+        T[:3, 3] = self.data.xpos[body]
         return T
 
+    def hand_pose(self) -> np.ndarray:
+        return self.body_pose(self.hand_frame_body)
+
     def object_pose(self) -> np.ndarray:
-        T = np.eye(4)
-        T[:3, :3] = self.data.xmat[self.target_body].reshape(3, 3)
-        T[:3, 3] = self.data.xpos[self.target_body]
-        return T
+        return self.body_pose(self.target_body)
 
     def object_in_hand(self) -> np.ndarray:
         return np.linalg.inv(self.hand_pose()) @ self.object_pose()
@@ -447,11 +448,7 @@ def _set_mocap(run: _Run, T: np.ndarray, teleport: bool = False) -> None:
 
 
 def _hand_root_pose(run: _Run) -> np.ndarray:
-    b = run.model.body(run.robot.metadata.hand_root_body).id
-    T = np.eye(4)
-    T[:3, :3] = run.data.xmat[b].reshape(3, 3)
-    T[:3, 3] = run.data.xpos[b]
-    return T
+    return run.body_pose(run.model.body(run.robot.metadata.hand_root_body).id)
 
 
 def _get_mocap(run: _Run) -> np.ndarray:
