@@ -64,3 +64,17 @@ def test_each_scene_renders_its_own_image(katana):
         obs, _ = make_scene("single", katana, seed=seed, object_class="box").observe()
         images.append(obs.rgb)
     assert np.array_equal(images[0], images[2]) and not np.array_equal(images[0], images[1])
+
+
+def test_dishwasher_plates_settle_standing(katana):
+    """The rack's tines hold its plates upright, as in a dishwasher: every plate settles within 20 degrees of
+    vertical (with 5 cm tines, dinner plates leaned over by up to 50 degrees and lay too wide for the jaws)."""
+    leans = []
+    for seed in (70000, 70002, 70004, 70008):
+        scene = make_scene("dishwasher", katana, seed=seed)
+        for obj in scene.objects:
+            if obj.spec.object_class == "plate":
+                normal = obj.transform_object_to_world[:3, 2]  # the plate's axis: horizontal when it stands
+                leans.append(np.degrees(np.arcsin(min(1.0, abs(normal[2])))))
+    assert len(leans) >= 5
+    assert max(leans) < 20.0, leans

@@ -13,6 +13,9 @@ from sim.scene_kinds.base import SceneContents, SceneKind
 
 __all__ = ["Dishwasher"]
 
+TINE_RADIUS = 0.003  # m
+TINE_HALF_LENGTH = 0.06  # m: tines 12 cm tall, as in a dishwasher's lower rack, hold a dinner plate upright
+
 
 class Dishwasher(SceneKind):
     """Options: ``n_objects`` (three or more; default 3-4). The target (a plate) stands in a middle slot,
@@ -33,7 +36,8 @@ class Dishwasher(SceneKind):
         for k, y in enumerate(slots_y):
             for j, dx in enumerate((-0.06, 0.06)):
                 static.append(
-                    f'<geom name="tine_{k}_{j}" type="capsule" size="0.003 0.025" pos="{cx + dx:g} {y:g} 0.033" '
+                    f'<geom name="tine_{k}_{j}" type="capsule" size="{TINE_RADIUS:g} {TINE_HALF_LENGTH:g}" '
+                    f'pos="{cx + dx:g} {y:g} {0.008 + TINE_HALF_LENGTH:g}" '
                     'rgba="0.8 0.8 0.85 1" condim="4"/>'
                 )
         kinds = ["plate"] + [("plate", "bowl", "mug")[int(rng.integers(3))] for _ in range(n - 1)]
