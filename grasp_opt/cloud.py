@@ -31,6 +31,7 @@ __all__ = [
     "CloudIndex",
     "PreparedCloud",
     "denoised_points",
+    "median_depth",
     "prepare_cloud",
     "smooth",
     "support_height",
@@ -52,7 +53,7 @@ def denoised_points(obs: Observation) -> np.ndarray:
     a point whose window has no valid median keeps its raw position)."""
     if obs.depth is None or obs.K is None or obs.pixel_index is None:
         return smooth(obs.points)
-    d = _fast_median(obs.depth)
+    d = median_depth(obs.depth)
     # at a silhouette the window's median can be the background: keep the raw depth where the median
     # moved the pixel by more than EDGE_JUMP_M
     d = np.where(np.abs(d - obs.depth) <= EDGE_JUMP_M, d, obs.depth)
@@ -137,7 +138,7 @@ def prepare_cloud(obs: Observation) -> PreparedCloud:
     return PreparedCloud.from_observation(obs)
 
 
-def _fast_median(depth: np.ndarray, size: int = 5) -> np.ndarray:
+def median_depth(depth: np.ndarray, size: int = 5) -> np.ndarray:
     """Median of the valid (> 0) depths in each ``size`` x ``size`` window (0 where the pixel was a hole),
     through a stack of shifted images (vectorised)."""
     h, w = depth.shape

@@ -19,6 +19,10 @@ def test_largest_cluster_leaves_stray_points_out():
     kept = largest_cluster(np.vstack([body, stray]), 0.015)
     assert len(kept) == 500
     assert np.abs(kept).max() <= 0.03
+    # a surface broken in two comparable pieces (a plate seen edge-on) stays whole with a keep fraction
+    halves = np.vstack([body[:300], body[300:] + [0.1, 0.0, 0.0], stray])
+    assert len(largest_cluster(halves, 0.015)) == 300
+    assert len(largest_cluster(halves, 0.015, keep_fraction=0.2)) == 500
 
 
 def test_completion_fills_the_column_down_to_the_support():
@@ -96,6 +100,33 @@ def test_the_mirror_about_the_top_recentres_a_half_seen_dome():
     completed = mirror_about_top(seen, camera)
     assert np.linalg.norm(completed[:, :2].mean(0) - centre[:2]) < 0.01
     assert np.ptp(completed[:, 0]) == pytest.approx(0.2, abs=0.01)  # the full 20 cm across, along the view
+
+
+def test_the_visibility_mirror_finds_the_middle_of_a_half_seen_ball():
+    """On the simulated sensor's view of a ball (raw points; the denoised ones probe the planes), the plane the
+    sensor's free space contradicts least passes within 1.5 cm of the ball's centre along the view, and the
+    completion's centroid is at least twice as close to it as the seen points' centroid."""
+    from grasp_opt.cloud import denoised_points
+    from grasp_opt.methods.geometric import visibility_mirror
+
+    ep = Episode.start("wam_barrett", "single", 10003, object_class="ball")
+    obs, truth = ep.observation, ep.truth
+    centre = truth.transform_object_to_world[truth.target][:3, 3]
+    mask = obs.point_mask
+    seen = largest_cluster(obs.points[mask][obs.points[mask][:, 2] > 0.005], 0.015)
+    probe = denoised_points(obs)[mask]
+    probe = largest_cluster(probe[probe[:, 2] > 0.005], 0.015)
+    completed, choice = visibility_mirror(seen, obs.depth, obs.K, obs.transform_camera_to_world, probe)
+    assert choice.offset is not None and choice.violation <= 0.15
+    assert abs(choice.offset - centre @ choice.view) < 0.015
+    err_seen = abs((seen.mean(0) - centre) @ choice.view)
+    err_completed = abs((completed.mean(0) - centre) @ choice.view)
+    assert err_seen > 0.01 and err_completed < err_seen / 2
+    assert len(completed) == 2 * len(seen)
+    # points hanging 15 cm above the ball, where the sensor saw through to the table: every mirror is violated
+    floating = seen + [0.0, 0.0, 0.15]
+    same, refused = visibility_mirror(floating, obs.depth, obs.K, obs.transform_camera_to_world)
+    assert refused.offset is None and refused.violation > 0.5 and np.array_equal(same, floating)
 
 
 def test_a_fallback_after_unreachable_section_grasps_checks_the_whole_cloud():

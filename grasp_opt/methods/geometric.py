@@ -2,10 +2,12 @@
 rule the harness's best-case grasps use on the true surface), ranked by the rule's own score.
 
 From the observation only: the target mask's points above the support (all points above it without a mask), as
-the sensor gave them (``raw_points``; chosen on the training classes, 6 scenes each of plates, bowls and
-blocks, arm mode: raw 13 of 18 lifts against 9 denoised for wam_barrett, 7 against 6 for katana_gripper; the
-5x5 median filter lowers the visible top, and the grasps with it), the largest connected cluster of them
-(points within ``cluster_radius`` of each other: stray and mixed pixels at silhouettes are left out),
+the sensor gave them (``raw_points``; chosen on the training classes, plates, bowls and blocks, arm mode: raw
+36 of 45 lifts against 27 denoised for wam_barrett (15 scenes each), 7 of 18 against 6 for katana_gripper (6
+each); the 5x5 median filter lowers the visible top, and the grasps with it), the largest connected cluster of them
+(points within ``cluster_radius`` of each other: stray and mixed pixels at silhouettes are left out) with every
+other cluster at least ``cluster_keep_fraction`` of its size (a plate seen edge-on in a dish rack breaks into
+two halves of 90-150 points; in 283 single-object scenes this kept a second piece once, a ski boot's),
 completed down to the support plane (each observed point extruded straight down in ``extrude_step`` steps: the
 object is taken to fill the space below what the sensor sees of it, the usual assumption for objects standing
 on a table), and sampled on a ``voxel`` grid. The centre of mass is the centroid of the completed points. The
@@ -20,11 +22,22 @@ pre-grasp is checked against the whole cloud, every link. The learned score of e
 is reported beside it (``log_p_cloud``) but does not order them: ``priority`` is the negated rule score. The
 planner then takes the first with a plan.
 
-``mirror`` would add the mirror image of the points about the vertical plane through the target's top
-(:func:`mirror_about_top`, the top from the denoised points), for the unseen back half; it is off: on
-training-class scenes (plates, bowls, blocks, arm mode) it lifted 30 of 45 against 36 without for wam_barrett
-(15 scenes per class) and 4 of 18 against 7 for katana_gripper (6 per class), though it recentres the grasps
-of a half-seen dome.
+The unseen back half is completed by symmetry (``visibility_mirror``, on by default): the seen points and their
+mirror image about the vertical plane facing the camera that the sensor's free space contradicts least
+(:func:`visibility_mirror`; planes probed with the denoised points, the raw ones mirrored). Before the completion
+to the support. A sensor sees the near side of an object, so the seen points' centroid lies 2 cm towards the
+camera on a ball or an apple and 5 cm on a helmet. On 6 scenes each of these and of plates, bowls and blocks
+(wam_barrett's view), the chosen plane lay within 1 cm of the true middle, except on helmets (up to 3.4 cm), and
+the completed centroid 0.3-1.5 cm from it. Chosen on the training classes (plates, bowls, blocks, 15 scenes each,
+arm mode): wam_barrett lifted 38 of 45 with it against 36 without, katana_gripper 16 against 15. Where no plane is
+consistent (every one has more than ``mirror_max_violation`` of its mirrored points where the sensor saw through),
+the points stay as seen. The older ``mirror`` (about the vertical plane through the target's top,
+:func:`mirror_about_top`) stays off: on the same training scenes it lifted 30 of 45 against 36 for wam_barrett and
+4 of 18 against 7 for katana_gripper; the top of a lying plate or a block is not over its middle. Also measured
+there and left out: the centre of mass under the top (22 of 45), and each height capped at the 75% (50%) quantile
+of its neighbours' within 1.5 cm, against the range noise that lifts a seen top by 2-3 cm (36 (32) of 45, against
+38 with neither), and the target contact height (just below the widest section) taken from the seen sections
+rather than the completed ones, which are widest at the bottom for a ball as for a box (36 of 45).
 
 Where the target has no 3-D points (a dark surface returns no depth), the rule runs on the prism of its
 silhouette (:func:`silhouette_prism`: the mask's rays meeting the support plane give the foot and width, the
@@ -57,6 +70,8 @@ __all__ = [
     "largest_cluster",
     "mirror_about_top",
     "silhouette_prism",
+    "visibility_mirror",
+    "MirrorChoice",
 ]
 
 
@@ -65,6 +80,7 @@ class GeometricConfig:
     raw_points: bool = True  # the sensor's points of the target, not the denoised ones (see the docstring)
     above_support: float = 0.004  # [m] target points at least this far above the support plane
     cluster_radius: float = 0.015  # [m] points this close are one cluster
+    cluster_keep_fraction: float = 0.2  # clusters at least this fraction of the largest's size are kept with it
     extrude_step: float = 0.004  # [m] steps of the completion down to the support
     voxel: float = 0.003  # [m] grid of the completed points
     max_ik: int = 12  # the rule's best grasps tried with IK
@@ -77,10 +93,15 @@ class GeometricConfig:
     top_quantile: float = 0.9  # the target's top: its points above this height quantile
     dark_targets: bool = True  # a target without depth: the prism of its silhouette (``silhouette_prism``)
     time_limit: float = 8.0  # [s] for the section search (a wide object has many rim and edge sections)
+    visibility_mirror: bool = True  # complete the unseen back by ``visibility_mirror`` (see the docstring)
+    mirror_tolerance: float = 0.02  # [m] a mirrored point this far in front of the seen depth is a violation
+    mirror_max_violation: float = 0.15  # no mirror where every plane's violated fraction exceeds this
 
 
-def largest_cluster(points: np.ndarray, radius: float) -> np.ndarray:
-    """The points ``(N, 3)`` of the largest set connected by links shorter than ``radius`` (m)."""
+def largest_cluster(points: np.ndarray, radius: float, keep_fraction: float = 0.0) -> np.ndarray:
+    """The points ``(N, 3)`` of the largest set connected by links shorter than ``radius`` (m), and of every other
+    set at least ``keep_fraction`` of its size (a surface seen at a grazing angle, a plate edge-on, breaks into
+    pieces as large as each other; stray and mixed pixels make small ones)."""
     points = np.asarray(points, dtype=np.float64)
     if len(points) < 2:
         return points
@@ -88,7 +109,12 @@ def largest_cluster(points: np.ndarray, radius: float) -> np.ndarray:
     n = len(points)
     graph = coo_matrix((np.ones(len(pairs)), (pairs[:, 0], pairs[:, 1])), shape=(n, n))
     _, labels = connected_components(graph, directed=False)
-    return points[labels == np.bincount(labels).argmax()]
+    sizes = np.bincount(labels)
+    keep = np.zeros(len(sizes), dtype=bool)
+    keep[sizes.argmax()] = True
+    if keep_fraction > 0.0:
+        keep |= sizes >= keep_fraction * sizes.max()
+    return points[keep[labels]]
 
 
 def complete_to_support(points: np.ndarray, support_z: float, step: float, voxel: float) -> np.ndarray:
@@ -122,6 +148,86 @@ def mirror_about_top(
     along = points @ view
     mirrored = points + (2.0 * (plane - along))[:, None] * view
     return np.vstack([points, mirrored])
+
+
+@dataclass(frozen=True)
+class MirrorChoice:
+    """The mirror plane :func:`visibility_mirror` chose (world, m): vertical, normal ``view`` (horizontal, from
+    the camera towards the target), at ``offset`` along it; ``violation`` is the fraction of the moved mirrored
+    points the sensor saw through (0-1). ``offset`` is None where no plane was consistent enough."""
+
+    view: np.ndarray
+    offset: float | None
+    violation: float
+    scanned: int
+
+
+def visibility_mirror(
+    points: np.ndarray,
+    depth: np.ndarray,
+    K: np.ndarray,
+    transform_camera_to_world: np.ndarray,
+    probe: np.ndarray | None = None,
+    tolerance: float = 0.02,
+    max_violation: float = 0.15,
+    step: float = 0.005,
+    reach: float = 0.15,
+) -> tuple[np.ndarray, MirrorChoice]:
+    """``points`` (world, the seen surface of the target) completed by their mirror image about the vertical plane
+    facing the camera that the sensor's view contradicts least (the symmetry prior with a visibility check, after
+    Bohg et al. 2011, "Mind the gap").
+
+    The planes are scanned along the horizontal view direction every ``step`` m, from the nearest seen point to
+    ``reach`` m beyond the farthest, and each mirrors the ``probe`` points (default ``points``; the denoised ones
+    are steadier: the raw range noise, mirrored behind a silhouette, reads as a violation). A mirrored point that
+    lands where the sensor looked through (its pixel's depth, 5x5 median, is more than ``tolerance`` m beyond it) is
+    a violation; pixels without depth and points outside the image say nothing; only the points the mirror moves by
+    more than 1 cm are counted. A plane too near the camera puts mirrored points in front of the seen surface; one
+    too far leaves them hanging over the table the sensor saw behind the target. The plane is the mean of the run of
+    planes, around the least violated one, within 2 points of its violated fraction; where that fraction exceeds
+    ``max_violation`` (no plane is consistent: not a mirror-symmetric shape from this side), the points come back
+    unchanged (``offset`` None). A fully seen object (a box or a plate from above) is its own mirror there."""
+    from grasp_opt.cloud import median_depth
+
+    points = np.asarray(points, dtype=np.float64)
+    probe = points if probe is None or len(probe) < 10 else np.asarray(probe, dtype=np.float64)
+    T = np.asarray(transform_camera_to_world, dtype=np.float64)
+    view = points[:, :2].mean(0) - T[:2, 3]
+    if len(points) < 10 or np.linalg.norm(view) < 1e-6:
+        return points, MirrorChoice(np.zeros(3), None, float("nan"), 0)
+    view = np.array([*(view / np.linalg.norm(view)), 0.0])
+    d_obs = median_depth(np.asarray(depth, dtype=np.float64))
+    h, w = d_obs.shape
+    u = probe @ view
+    offsets = np.arange(u.min(), u.max() + reach + 1e-9, step)
+    fractions = np.full(len(offsets), np.inf)
+    for k, s in enumerate(offsets):
+        moved = 2.0 * (s - u)
+        m = np.abs(moved) > 0.01
+        if m.sum() < 10:
+            continue
+        cam = (probe[m] + moved[m, None] * view - T[:3, 3]) @ T[:3, :3]
+        cam = cam[cam[:, 2] > 1e-3]
+        px = np.round(K[0, 0] * cam[:, 0] / cam[:, 2] + K[0, 2]).astype(int)
+        py = np.round(K[1, 1] * cam[:, 1] / cam[:, 2] + K[1, 2]).astype(int)
+        inside = (px >= 0) & (px < w) & (py >= 0) & (py < h)
+        d = d_obs[py[inside], px[inside]]
+        seen = d > 0
+        if seen.sum() >= 10:
+            fractions[k] = float((d[seen] > cam[inside][seen, 2] + tolerance).mean())
+    least = float(fractions.min()) if len(fractions) else float("inf")
+    if not np.isfinite(least) or least > max_violation:
+        return points, MirrorChoice(view, None, least, len(offsets))
+    near = fractions <= least + 0.02
+    k = int(np.argmin(fractions))  # the run of nearly least violated planes around the least violated one
+    lo, hi = k, k
+    while lo > 0 and near[lo - 1]:
+        lo -= 1
+    while hi < len(near) - 1 and near[hi + 1]:
+        hi += 1
+    s = float(offsets[lo : hi + 1].mean())
+    mirrored = points + (2.0 * (s - points @ view))[:, None] * view
+    return np.vstack([points, mirrored]), MirrorChoice(view, s, least, len(offsets))
 
 
 def silhouette_prism(cloud, step: float) -> tuple[np.ndarray, float] | None:
@@ -167,6 +273,7 @@ class GeometricGrasps(GraspMethod):
         grasps = []
         grasp_checker = ws.checker
         silhouette = None
+        mirror_choice = None
         if len(target) < 10 and cfg.dark_targets and support is not None:
             silhouette = silhouette_prism(ws.cloud, cfg.extrude_step)  # no depth on the target: its silhouette
             if silhouette is not None:
@@ -174,11 +281,19 @@ class GeometricGrasps(GraspMethod):
         if len(target) < 10:
             rejected["no_target"] += 1
         else:
-            obj = largest_cluster(target, cfg.cluster_radius) if silhouette is None else target
+            obj = (
+                largest_cluster(target, cfg.cluster_radius, cfg.cluster_keep_fraction) if silhouette is None else target
+            )
             if cfg.mirror and silhouette is None:
                 ref = ws.cloud.target_points
                 ref = ref[ref[:, 2] > floor] if len(ref) else ref  # the denoised points: a steadier top
                 obj = mirror_about_top(obj, ws.cloud.camera_position, cfg.top_quantile, ref)
+            if cfg.visibility_mirror and silhouette is None and obs.depth is not None and obs.K is not None:
+                probe = ws.cloud.target_points
+                probe = probe[probe[:, 2] > floor] if len(probe) else probe
+                probe = largest_cluster(probe, cfg.cluster_radius, cfg.cluster_keep_fraction) if len(probe) else probe
+                obj, mirror_choice = visibility_mirror(obj, obs.depth, obs.K, obs.transform_camera_to_world, probe,
+                                                       cfg.mirror_tolerance, cfg.mirror_max_violation)  # fmt: skip
             base = floor - cfg.above_support
             completed = complete_to_support(obj, base, cfg.extrude_step, cfg.voxel)
             grasps = section_grasps(r, PointObject.from_points(completed), cfg.friction, base, cfg.time_limit)
@@ -249,9 +364,13 @@ class GeometricGrasps(GraspMethod):
                 else f"none of the {len(seen)} best section grasps is reachable clear of the cloud "
                 f"({rejected['ik']} unreachable (IK), {rejected['collision']} in collision)"
             )
+        diagnostics = {} if silhouette is None else {"dark_target": {"assumed_depth_m": silhouette[1]}}
+        if mirror_choice is not None:
+            diagnostics["mirror"] = {"offset_m": mirror_choice.offset, "violation": mirror_choice.violation,
+                                     "planes_scanned": mirror_choice.scanned}  # fmt: skip
         return ScoredGrasps(
             self.name, theta, T, lp_cloud, lp_image, F, names, candidates, ws, len(seen), rejected,
             path_seeds=np.array(seeds, dtype=int), max_plan_attempts=None, reason=reason,
             priority=np.array(priority, dtype=float),
-            diagnostics={} if silhouette is None else {"dark_target": {"assumed_depth_m": silhouette[1]}},
+            diagnostics=diagnostics,
         )  # fmt: skip
