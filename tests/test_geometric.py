@@ -126,7 +126,19 @@ def test_the_visibility_mirror_finds_the_middle_of_a_half_seen_ball():
     # points hanging 15 cm above the ball, where the sensor saw through to the table: every mirror is violated
     floating = seen + [0.0, 0.0, 0.15]
     same, refused = visibility_mirror(floating, obs.depth, obs.K, obs.transform_camera_to_world)
-    assert refused.offset is None and refused.violation > 0.5 and np.array_equal(same, floating)
+    assert refused.offset is None and np.isfinite(refused.violation) and refused.violation > 0.5
+    assert np.array_equal(same, floating)
+
+
+def test_the_least_violated_run_is_the_one_around_the_least():
+    from grasp_opt.methods.geometric import least_violated_run
+
+    inf = np.inf
+    f = np.array([0.9, 0.30, 0.05, 0.06, 0.04, 0.2, inf, 0.05, 0.9])
+    assert least_violated_run(f, 0.02) == (2, 4)  # 0.04 and its neighbours within 0.02; not the far 0.05
+    assert least_violated_run(f, 0.0) == (4, 4)
+    assert least_violated_run(np.array([inf, 0.1, inf, 0.1]), 0.5) == (1, 1)  # inf breaks the run
+    assert least_violated_run(np.zeros(5), 0.0) == (0, 4)
 
 
 def test_a_fallback_after_unreachable_section_grasps_checks_the_whole_cloud():

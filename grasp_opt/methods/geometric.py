@@ -24,7 +24,7 @@ planner then takes the first with a plan.
 
 The unseen back half is completed by symmetry (``visibility_mirror``, on by default): the seen points and their
 mirror image about the vertical plane facing the camera that the sensor's free space contradicts least
-(:func:`visibility_mirror`; planes probed with the denoised points, the raw ones mirrored). Before the completion
+(:func:`visibility_mirror`; planes probed with the denoised points, the raw ones mirrored), before the completion
 to the support. A sensor sees the near side of an object, so the seen points' centroid lies 2 cm towards the
 camera on a ball or an apple and 5 cm on a helmet. On 6 scenes each of these and of plates, bowls and blocks
 (wam_barrett's view), the chosen plane lay within 1 cm of the true middle, except on helmets (up to 3.4 cm), and
@@ -68,6 +68,7 @@ __all__ = [
     "GeometricGrasps",
     "complete_to_support",
     "largest_cluster",
+    "least_violated_run",
     "mirror_about_top",
     "silhouette_prism",
     "visibility_mirror",
@@ -162,6 +163,20 @@ class MirrorChoice:
     scanned: int
 
 
+def least_violated_run(fractions: np.ndarray, slack: float) -> tuple[int, int]:
+    """First and last index (inclusive) of the run of consecutive entries within ``slack`` of the least of
+    ``fractions`` that holds the first least one (inf entries, planes that could not be checked, break runs)."""
+    fractions = np.asarray(fractions, dtype=np.float64)
+    k = int(np.argmin(fractions))
+    near = fractions <= fractions[k] + slack
+    lo, hi = k, k
+    while lo > 0 and near[lo - 1]:
+        lo -= 1
+    while hi < len(near) - 1 and near[hi + 1]:
+        hi += 1
+    return lo, hi
+
+
 def visibility_mirror(
     points: np.ndarray,
     depth: np.ndarray,
@@ -177,7 +192,7 @@ def visibility_mirror(
     facing the camera that the sensor's view contradicts least (the symmetry prior with a visibility check, after
     Bohg et al. 2011, "Mind the gap").
 
-    The planes are scanned along the horizontal view direction every ``step`` m, from the nearest seen point to
+    The planes are scanned along the horizontal view direction every ``step`` m, from the nearest probe point to
     ``reach`` m beyond the farthest, and each mirrors the ``probe`` points (default ``points``; the denoised ones
     are steadier: the raw range noise, mirrored behind a silhouette, reads as a violation). A mirrored point that
     lands where the sensor looked through (its pixel's depth, 5x5 median, is more than ``tolerance`` m beyond it) is
@@ -186,14 +201,21 @@ def visibility_mirror(
     too far leaves them hanging over the table the sensor saw behind the target. The plane is the mean of the run of
     planes, around the least violated one, within 2 points of its violated fraction; where that fraction exceeds
     ``max_violation`` (no plane is consistent: not a mirror-symmetric shape from this side), the points come back
-    unchanged (``offset`` None). A fully seen object (a box or a plate from above) is its own mirror there."""
+    unchanged (``offset`` None). A fully seen object (a box or a plate from above) is its own mirror there.
+    ``MirrorChoice.violation`` is the least violated fraction: NaN where nothing was scanned (fewer than 10
+    points, or a camera within about 6 degrees of straight above them), inf where no plane had 10 mirrored
+    points on pixels with depth."""
     from grasp_opt.cloud import median_depth
 
-    points = np.asarray(points, dtype=np.float64)
-    probe = points if probe is None or len(probe) < 10 else np.asarray(probe, dtype=np.float64)
+    points = np.asarray(points, dtype=np.float64).reshape(-1, 3)
+    probe = points if probe is None or len(probe) < 10 else np.asarray(probe, dtype=np.float64).reshape(-1, 3)
     T = np.asarray(transform_camera_to_world, dtype=np.float64)
+    K = np.asarray(K, dtype=np.float64)
+    if len(points) < 10:
+        return points, MirrorChoice(np.zeros(3), None, float("nan"), 0)
     view = points[:, :2].mean(0) - T[:2, 3]
-    if len(points) < 10 or np.linalg.norm(view) < 1e-6:
+    height = abs(float(T[2, 3] - points[:, 2].mean()))
+    if np.linalg.norm(view) < 0.1 * max(height, 1e-3):  # seen from (nearly) straight above: no hidden back side
         return points, MirrorChoice(np.zeros(3), None, float("nan"), 0)
     view = np.array([*(view / np.linalg.norm(view)), 0.0])
     d_obs = median_depth(np.asarray(depth, dtype=np.float64))
@@ -218,13 +240,7 @@ def visibility_mirror(
     least = float(fractions.min()) if len(fractions) else float("inf")
     if not np.isfinite(least) or least > max_violation:
         return points, MirrorChoice(view, None, least, len(offsets))
-    near = fractions <= least + 0.02
-    k = int(np.argmin(fractions))  # the run of nearly least violated planes around the least violated one
-    lo, hi = k, k
-    while lo > 0 and near[lo - 1]:
-        lo -= 1
-    while hi < len(near) - 1 and near[hi + 1]:
-        hi += 1
+    lo, hi = least_violated_run(fractions, 0.02)
     s = float(offsets[lo : hi + 1].mean())
     mirrored = points + (2.0 * (s - points @ view))[:, None] * view
     return np.vstack([points, mirrored]), MirrorChoice(view, s, least, len(offsets))
@@ -288,7 +304,13 @@ class GeometricGrasps(GraspMethod):
                 ref = ws.cloud.target_points
                 ref = ref[ref[:, 2] > floor] if len(ref) else ref  # the denoised points: a steadier top
                 obj = mirror_about_top(obj, ws.cloud.camera_position, cfg.top_quantile, ref)
-            if cfg.visibility_mirror and silhouette is None and obs.depth is not None and obs.K is not None:
+            if (
+                cfg.visibility_mirror
+                and not cfg.mirror
+                and silhouette is None
+                and obs.depth is not None
+                and (obs.K is not None)
+            ):  # one completion at a time: ``mirror`` (off by default) replaces this one when set
                 probe = ws.cloud.target_points
                 probe = probe[probe[:, 2] > floor] if len(probe) else probe
                 probe = largest_cluster(probe, cfg.cluster_radius, cfg.cluster_keep_fraction) if len(probe) else probe
@@ -366,7 +388,8 @@ class GeometricGrasps(GraspMethod):
             )
         diagnostics = {} if silhouette is None else {"dark_target": {"assumed_depth_m": silhouette[1]}}
         if mirror_choice is not None:
-            diagnostics["mirror"] = {"offset_m": mirror_choice.offset, "violation": mirror_choice.violation,
+            v = mirror_choice.violation
+            diagnostics["mirror"] = {"offset_m": mirror_choice.offset, "violation": v if np.isfinite(v) else None,
                                      "planes_scanned": mirror_choice.scanned}  # fmt: skip
         return ScoredGrasps(
             self.name, theta, T, lp_cloud, lp_image, F, names, candidates, ws, len(seen), rejected,
