@@ -36,9 +36,10 @@ the points stay as seen. The older ``mirror`` (about the vertical plane through 
 4 of 18 against 7 for katana_gripper; the top of a lying plate or a block is not over its middle. Also measured
 there and left out: the centre of mass under the top (22 of 45), and each height capped at the 75% (50%) quantile
 of its neighbours' within 1.5 cm, against the range noise that lifts a seen top by 2-3 cm (36 (32) of 45, against
-38 with neither; katana_gripper 17 of 45 at 75% against 16: 53 against 54 for both robots), and the target contact
-height (just below the widest section) taken from the seen sections rather than the completed ones, which are
-widest at the bottom for a ball as for a box (36 of 45).
+38 with neither; katana_gripper 17 of 45 at 75% against 16: 53 against 54 for both robots), raw points moved back
+along their rays to no nearer than the denoised surface less 1 cm (wam_barrett 32 of 45, bowls 3 of 15 against 9;
+katana_gripper 17; 49 against 54), and the target contact height (just below the widest section) taken from the
+seen sections rather than the completed ones, which are widest at the bottom for a ball as for a box (36 of 45).
 
 Where the target has no 3-D points (a dark surface returns no depth), the rule runs on the prism of its
 silhouette (:func:`silhouette_prism`: the mask's rays meeting the support plane give the foot and width, the
