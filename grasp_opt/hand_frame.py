@@ -15,8 +15,16 @@ def hand_rotation(approach: np.ndarray, roll: float) -> np.ndarray:
     """
     a = np.asarray(approach, dtype=np.float64)
     ref = np.array([0.0, 0.0, 1.0]) if abs(a[2]) < 0.9 else np.array([1.0, 0.0, 0.0])
-    b0 = np.cross(a, ref)
+    b0 = _cross(a, ref)
     b0 /= np.linalg.norm(b0)
-    c0 = np.cross(a, b0)
+    c0 = _cross(a, b0)
     b = np.cos(roll) * b0 + np.sin(roll) * c0
-    return np.c_[a, b, np.cross(a, b)]
+    out = np.empty((3, 3))
+    out[:, 0], out[:, 1], out[:, 2] = a, b, _cross(a, b)
+    return out
+
+
+def _cross(u: np.ndarray, v: np.ndarray) -> np.ndarray:
+    """``np.cross`` of two 3-vectors, the same arithmetic without its per-call overhead (the sampler builds
+    thousands of frames per plan)."""
+    return np.array([u[1] * v[2] - u[2] * v[1], u[2] * v[0] - u[0] * v[2], u[0] * v[1] - u[1] * v[0]])

@@ -136,15 +136,9 @@ def closing_tips_in_hand(robot: Robot, hand: np.ndarray, steps: int = 25) -> np.
     closing dofs move together from ``hand`` to their ``closed`` values (row 0: the pre-shape), from forward
     kinematics (independent of the arm joints)."""
     meta = robot.metadata
+    hand = np.asarray(hand, dtype=np.float64)
     closed = np.array([d.closed if d.closing else h for d, h in zip(meta.hand_dofs, hand, strict=True)])
-    out = np.empty((steps, len(meta.fingertip_frames), 3))
-    oMf = robot.data.oMf
-    for k, t in enumerate(np.linspace(0.0, 1.0, steps)):
-        robot.forward_kinematics(np.concatenate([np.zeros(robot.n_arm), hand + t * (closed - hand)]))
-        hand_frame = oMf[robot.hand_frame_id]  # one FK per step: tips and hand frame in the base frame
-        tips = np.array([oMf[i].translation for i in robot.fingertip_frame_ids])
-        out[k] = (tips - hand_frame.translation) @ hand_frame.rotation
-    return out
+    return robot.fingertips_in_hand(np.array([hand + t * (closed - hand) for t in np.linspace(0.0, 1.0, steps)]))
 
 
 def _target_pool(index: CloudIndex, target: np.ndarray | None, p: np.ndarray, radius: float) -> np.ndarray:

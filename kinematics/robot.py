@@ -262,6 +262,20 @@ class Robot:
         self.forward_kinematics(theta)
         return np.array([self._world(self.data.oMf[i])[:3, 3] for i in self.fingertip_frame_ids])
 
+    def fingertips_in_hand(self, hand_rows) -> np.ndarray:
+        """Fingertip positions in the hand frame (approach, closing, lateral; m), ``(S, n_fingertips, 3)``, for
+        each row of hand dof values ``(S, n_hand)`` (the arm does not move the tips in the hand frame). One
+        input check for all rows and only the frames used: the sampler calls this thousands of times a plan."""
+        rows = as_finite_array(hand_rows, "hand_rows", (None, self.dof - self.n_arm))
+        out = np.empty((len(rows), len(self.fingertip_frame_ids), 3))
+        model, data, zeros = self.model, self.data, np.zeros(self.n_arm)
+        for k, h in enumerate(rows):
+            pin.forwardKinematics(model, data, self.expansion @ np.concatenate([zeros, h]) + self.expansion_offset)
+            hand = pin.updateFramePlacement(model, data, self.hand_frame_id)
+            tips = np.array([pin.updateFramePlacement(model, data, i).translation for i in self.fingertip_frame_ids])
+            out[k] = (tips - hand.translation) @ hand.rotation
+        return out
+
     def closing_directions(self, theta) -> np.ndarray:
         """Finger closing directions f_j in the world frame, ``(n_directions, 3)``, unit vectors."""
         self.forward_kinematics(theta)

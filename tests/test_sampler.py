@@ -74,3 +74,40 @@ def test_barrett_spread_fingers_are_not_opposed(barrett):
     assert fit_grasp_to_section(pool, p, R, straight, 0.045, SamplerConfig(), rng)[1] == "ok"
     spread = closing_tips_in_hand(barrett, np.array([np.pi / 2, 0.0, 0.0, 0.0]))
     assert fit_grasp_to_section(pool, p, R, spread, 0.045, SamplerConfig(), rng)[1] in ("not_opposed", "narrow")
+
+
+@pytest.mark.parametrize("name", ["katana_gripper", "wam_barrett"])
+def test_closing_tips_equal_the_robots_own_forward_kinematics(name):
+    """The fast path (``Robot.fingertips_in_hand``: one input check, only the frames used) gives exactly what
+    ``Robot.fingertip_positions`` and ``Robot.hand_pose`` give, row by row, for random pre-shapes."""
+    robot = load_robot(name)
+    meta = robot.metadata
+    lo = np.array([d.lower for d in meta.hand_dofs])
+    hi = np.array([d.upper for d in meta.hand_dofs])
+    closed = np.array([d.closed if d.closing else 0.0 for d in meta.hand_dofs])
+    rng = np.random.default_rng(3)
+    for _ in range(5):
+        hand = rng.uniform(lo, hi)
+        tips = closing_tips_in_hand(robot, hand, steps=7)
+        target = np.where([d.closing for d in meta.hand_dofs], closed, hand)
+        for k, t in enumerate(np.linspace(0.0, 1.0, 7)):
+            theta = np.concatenate([np.zeros(robot.n_arm), hand + t * (target - hand)])
+            T = np.linalg.inv(robot.transform_base_to_world) @ robot.hand_pose(theta)
+            world = robot.fingertip_positions(theta)
+            base = (world - robot.transform_base_to_world[:3, 3]) @ robot.transform_base_to_world[:3, :3]
+            np.testing.assert_allclose(tips[k], (base - T[:3, 3]) @ T[:3, :3], atol=1e-12)
+    with pytest.raises(Exception, match="hand_rows"):
+        robot.fingertips_in_hand(np.full((2, len(meta.hand_dofs)), np.nan))
+
+
+def test_hand_rotation_is_a_right_handed_frame_on_the_approach():
+    rng = np.random.default_rng(0)
+    for _ in range(200):
+        a = rng.normal(size=3)
+        a /= np.linalg.norm(a)
+        roll = rng.uniform(0, 2 * np.pi)
+        R = hand_rotation(a, roll)
+        np.testing.assert_allclose(R.T @ R, np.eye(3), atol=1e-12)
+        assert np.linalg.det(R) == pytest.approx(1.0)
+        np.testing.assert_array_equal(R[:, 0], a)
+        np.testing.assert_allclose(R[:, 2], np.cross(a, R[:, 1]), atol=0)  # the same arithmetic as np.cross
