@@ -138,7 +138,7 @@ def closing_tips_in_hand(robot: Robot, hand: np.ndarray, steps: int = 25) -> np.
     meta = robot.metadata
     hand = np.asarray(hand, dtype=np.float64)
     closed = np.array([d.closed if d.closing else h for d, h in zip(meta.hand_dofs, hand, strict=True)])
-    return robot.fingertips_in_hand(np.array([hand + t * (closed - hand) for t in np.linspace(0.0, 1.0, steps)]))
+    return robot.fingertips_in_hand(hand + np.linspace(0.0, 1.0, steps)[:, None] * (closed - hand))
 
 
 def _target_pool(index: CloudIndex, target: np.ndarray | None, p: np.ndarray, radius: float) -> np.ndarray:

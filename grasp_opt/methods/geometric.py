@@ -208,6 +208,7 @@ def visibility_mirror(
     points, or a camera within about 6 degrees of straight above them), inf where no plane had 10 mirrored
     points on pixels with depth."""
     from grasp_opt.cloud import median_depth
+    from grasp_opt.observation import project
 
     points = np.asarray(points, dtype=np.float64).reshape(-1, 3)
     probe = points if probe is None or len(probe) < 10 else np.asarray(probe, dtype=np.float64).reshape(-1, 3)
@@ -232,8 +233,7 @@ def visibility_mirror(
             continue
         cam = (probe[m] + moved[m, None] * view - T[:3, 3]) @ T[:3, :3]
         cam = cam[cam[:, 2] > 1e-3]
-        px = np.round(K[0, 0] * cam[:, 0] / cam[:, 2] + K[0, 2]).astype(int)
-        py = np.round(K[1, 1] * cam[:, 1] / cam[:, 2] + K[1, 2]).astype(int)
+        px, py = np.round(project(cam, K)).astype(int).T
         inside = (px >= 0) & (px < w) & (py >= 0) & (py < h)
         d = d_obs[py[inside], px[inside]]
         seen = d > 0
