@@ -49,11 +49,28 @@ class HandGeometry:
 
 def _pairs(centre_tree: cKDTree, tree: cKDTree, points: np.ndarray, centres: np.ndarray, radius: float):
     """All (configuration, point) pairs within ``radius`` (one C call, no Python lists): owner index
-    ``(K,)``, offsets ``(K, 3)`` from the centre, distances ``(K,)``."""
+    ``(K,)``, offsets ``(3, K)`` from the centre (component-major), distances ``(K,)``."""
     sdm = centre_tree.sparse_distance_matrix(tree, radius, output_type="ndarray")
     owner, idx = sdm["i"], sdm["j"]
-    # float32 halves the memory traffic of the gathers, which dominate; offsets are centimetres
-    return owner, points.astype(np.float32)[idx] - centres.astype(np.float32)[owner], sdm["v"]
+    # float32 halves the memory traffic of the gathers, which dominate; offsets are centimetres. Rows of
+    # a (3, N) table gathered with np.take are ~4x faster than fancy indexing of (N, 3) rows (same values)
+    offsets = np.take(np.ascontiguousarray(points.T, dtype=np.float32), idx, axis=1)
+    offsets -= np.take(np.ascontiguousarray(centres.T, dtype=np.float32), owner, axis=1)
+    return owner, offsets, sdm["v"]
+
+
+def _to_hand_frame(rotations: np.ndarray, owner: np.ndarray, offsets: np.ndarray) -> np.ndarray:
+    """``local[:, k] = rotations[owner[k]].T @ offsets[:, k]`` (float32, component-major ``(3, K)``):
+    nine gathered rotation entries and three multiply-adds per row, the same values as
+    ``einsum("kij,ki->kj")`` in a third of the time."""
+    table = np.ascontiguousarray(rotations.reshape(-1, 9).T, dtype=np.float32)  # (9, M), entry 3 i + j
+    rg = np.take(table, owner, axis=1)
+    local = np.empty_like(offsets)
+    for j in range(3):
+        np.multiply(rg[j], offsets[0], out=local[j])
+        local[j] += rg[3 + j] * offsets[1]
+        local[j] += rg[6 + j] * offsets[2]
+    return local
 
 
 def _inward_float32(lo, hi) -> tuple[np.ndarray, np.ndarray]:
@@ -71,7 +88,8 @@ class FeatureContext:
 
     ``owner``/``offsets``/``dist``: pairs with the coarse cloud within the hand radius; ``local``: their
     offsets in the hand frame; ``inside``: whether each lies in the enclosed box. ``fine_*``: pairs with the
-    fine cloud within ``PCA_RADII_M[0]``.
+    fine cloud within ``PCA_RADII_M[0]``. Offsets and ``local`` are float32 and component-major ``(3, K)``
+    (a row per axis: contiguous for the families' per-axis passes).
     """
 
     cloud: CloudIndex
@@ -104,13 +122,12 @@ class FeatureContext:
         centre_tree = cKDTree(centres)
         owner, d, dist = _pairs(centre_tree, cloud.coarse_tree, cloud.coarse_points, centres, hand.hand_radius)
         fine = _pairs(centre_tree, cloud.tree, cloud.points, centres, PCA_RADII_M[0])
-        # coordinates in the hand frame (np.take gathers the 3x3 blocks ~3x faster than fancy indexing)
-        local = np.einsum("kij,ki->kj", np.take(rotations.astype(np.float32), owner, axis=0), d)
+        local = _to_hand_frame(rotations, owner, d)
         # the box test in float32 with thresholds rounded inwards: x >= lo (float64) <=> x >= lo32 for float32 x
         lo32, hi32 = _inward_float32(hand.enclosed_min, hand.enclosed_max)
-        inside = (local[:, 0] >= lo32[0]) & (local[:, 0] <= hi32[0])
+        inside = (local[0] >= lo32[0]) & (local[0] <= hi32[0])
         for k in (1, 2):
-            inside &= (local[:, k] >= lo32[k]) & (local[:, k] <= hi32[k])
+            inside &= (local[k] >= lo32[k]) & (local[k] <= hi32[k])
         return cls(cloud, hand, centres, rotations, directions, fingertips, owner, d, dist, local, inside, *fine)
 
     def count(self, weights: np.ndarray, fine: bool = False) -> np.ndarray:

@@ -47,7 +47,7 @@ class PlanarityFeatures(FeatureFamily):
             o, x = ctx.fine_owner, ctx.fine_offsets
         else:
             sel = ctx.dist <= self.radius_m
-            o, x = ctx.owner[sel], ctx.offsets[sel]
+            o, x = ctx.owner[sel], ctx.offsets[:, sel]
         return _planarity(o, x, ctx.M, ctx.directions)
 
     def smooth(self, sctx: SmoothContext) -> list[ca.SX]:
@@ -59,13 +59,13 @@ class PlanarityFeatures(FeatureFamily):
 
 
 def _planarity(o: np.ndarray, x: np.ndarray, M: int, directions: np.ndarray) -> list[np.ndarray]:
-    """The planarity features of one scale from the pairs (owner ``o``, offsets ``x``)."""
+    """The planarity features of one scale from the pairs (owner ``o``, offsets ``x`` ``(3, K)``)."""
     n = np.bincount(o, minlength=M).astype(float)
-    s1 = np.stack([np.bincount(o, weights=x[:, k], minlength=M) for k in range(3)], 1)
+    s1 = np.stack([np.bincount(o, weights=x[k], minlength=M) for k in range(3)], 1)
     s2 = np.empty((M, 3, 3))
     for a in range(3):
         for b in range(a, 3):
-            s2[:, a, b] = s2[:, b, a] = np.bincount(o, weights=x[:, a] * x[:, b], minlength=M)
+            s2[:, a, b] = s2[:, b, a] = np.bincount(o, weights=x[a] * x[b], minlength=M)
     nn = np.maximum(n, 1)
     mean = s1 / nn[:, None]
     cov = s2 / nn[:, None, None] - mean[:, :, None] * mean[:, None, :]
