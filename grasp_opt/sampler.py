@@ -54,7 +54,7 @@ from grasp_opt.cloud import CloudIndex
 from grasp_opt.hand_frame import hand_rotation
 from kinematics import CollisionChecker, Robot, solve_ik
 
-__all__ = ["SamplerConfig", "Samples", "sample_configurations"]
+__all__ = ["ClosingPath", "SamplerConfig", "Samples", "sample_configurations"]
 
 
 @dataclass(frozen=True)
@@ -131,14 +131,45 @@ def _rotation_about(a: np.ndarray, candidates: Candidates, i: int, cfg: SamplerC
     return hand_rotation(a, rng.uniform(0, 2 * np.pi))
 
 
+class ClosingPath:
+    """Fingertip positions in the hand frame (x approach, y closing, z lateral) while the closing dofs move
+    together from a pre-shape ``hand`` to their ``closed`` values in ``steps`` rows (row 0: the pre-shape), from
+    forward kinematics (independent of the arm joints) on demand: :attr:`ends` (rows 0 and -1, what the
+    opening and opposition tests of :func:`fit_grasp_to_section` need) first, :attr:`rows` (every row, for the
+    contact depth) only when asked. Most pre-shapes a sampler draws fail those tests (the Katana's: 7 of 8
+    draws), so most paths cost two FK calls, not ``steps``. Each row is its own FK call: the values are those
+    of :func:`closing_tips_in_hand` exactly."""
+
+    def __init__(self, robot: Robot, hand: np.ndarray, steps: int = 25):
+        meta = robot.metadata
+        hand = np.asarray(hand, dtype=np.float64)
+        closed = np.array([d.closed if d.closing else h for d, h in zip(meta.hand_dofs, hand, strict=True)])
+        self._robot = robot
+        self._hand_rows = hand + np.linspace(0.0, 1.0, steps)[:, None] * (closed - hand)
+        self._ends: np.ndarray | None = None
+        self._rows: np.ndarray | None = None
+
+    @property
+    def ends(self) -> np.ndarray:
+        """Rows 0 (the pre-shape) and -1 (closed), ``(2, K, 3)``."""
+        if self._ends is None:
+            self._ends = self._robot.fingertips_in_hand(self._hand_rows[[0, -1]])
+        return self._ends
+
+    @property
+    def rows(self) -> np.ndarray:
+        """Every row, ``(steps, K, 3)``."""
+        if self._rows is None:
+            middle = self._robot.fingertips_in_hand(self._hand_rows[1:-1])
+            self._rows = np.concatenate([self.ends[:1], middle, self.ends[1:]])
+        return self._rows
+
+
 def closing_tips_in_hand(robot: Robot, hand: np.ndarray, steps: int = 25) -> np.ndarray:
     """Fingertip positions ``(steps, K, 3)`` in the hand frame (x approach, y closing, z lateral) while the
     closing dofs move together from ``hand`` to their ``closed`` values (row 0: the pre-shape), from forward
-    kinematics (independent of the arm joints)."""
-    meta = robot.metadata
-    hand = np.asarray(hand, dtype=np.float64)
-    closed = np.array([d.closed if d.closing else h for d, h in zip(meta.hand_dofs, hand, strict=True)])
-    return robot.fingertips_in_hand(hand + np.linspace(0.0, 1.0, steps)[:, None] * (closed - hand))
+    kinematics (independent of the arm joints): :attr:`ClosingPath.rows`."""
+    return ClosingPath(robot, hand, steps).rows
 
 
 def _target_pool(index: CloudIndex, target: np.ndarray | None, p: np.ndarray, radius: float) -> np.ndarray:
@@ -152,20 +183,30 @@ def _target_pool(index: CloudIndex, target: np.ndarray | None, p: np.ndarray, ra
     return index.points[index.tree.query_ball_point(p, radius)]
 
 
+def _bin_widths(k: np.ndarray, v: np.ndarray, n_bins: int) -> np.ndarray:
+    """``np.ptp(v[k == b])`` for every bin ``b`` in [0, n_bins), 0 for an empty bin (one pass)."""
+    hi = np.full(n_bins, -np.inf)
+    lo = np.full(n_bins, np.inf)
+    np.maximum.at(hi, k, v)
+    np.minimum.at(lo, k, v)
+    return np.where(np.isfinite(hi), hi - lo, 0.0)
+
+
 def fit_grasp_to_section(
     pool: np.ndarray,
     p: np.ndarray,
     R: np.ndarray,
-    tips: np.ndarray,
+    tips: np.ndarray | ClosingPath,
     lateral_half: float,
     cfg: SamplerConfig,
     rng: np.random.Generator,
 ) -> tuple[np.ndarray | None, str]:
     """The hand centre (world) for hand rotation ``R`` (columns approach, closing, lateral) around candidate
     ``p`` from the observed section of ``pool`` (see the module docstring) and the fingertips' closing
-    paths ``tips`` (:func:`closing_tips_in_hand`), with ``"ok"``; or None with the reason: ``"no_section"``
-    (fewer than 3 points in the band), ``"narrow"`` (the open fingertips do not bracket the section with
-    ``cfg.opening_margin``), ``"no_contact"`` (a fingertip closes fully without reaching the section),
+    paths ``tips`` (:func:`closing_tips_in_hand`, or a :class:`ClosingPath`: its rows are computed only for
+    a pre-shape that passes the opening and opposition tests), with ``"ok"``; or None with the reason:
+    ``"no_section"`` (fewer than 3 points in the band), ``"narrow"`` (the open fingertips do not bracket the
+    section with ``cfg.opening_margin``), ``"no_contact"`` (a fingertip closes fully without reaching the section),
     ``"not_opposed"`` (a fingertip's closing motion across the approach leaves the closing axis by more than
     ``cfg.opposition_deg``: the fingers would not squeeze against each other)."""
     d = pool - p
@@ -177,7 +218,7 @@ def fit_grasp_to_section(
     top, far = u.min(), u.max()
     n_bins = int((far - top) / cfg.depth_bin) + 1
     k = np.clip(((u - top) / cfg.depth_bin).astype(int), 0, n_bins - 1)
-    width = np.array([np.ptp(v[k == b]) if np.any(k == b) else 0.0 for b in range(n_bins)])
+    width = _bin_widths(k, v, n_bins)
     widest = np.flatnonzero(width >= cfg.widest_fraction * width.max()).max()
     contact = min(top + (widest + 1.0) * cfg.depth_bin, top + cfg.max_contact_fraction * (far - top))
     contact = max(contact, top + 0.5 * cfg.depth_bin) + rng.uniform(-0.5, 0.5) * cfg.depth_window
@@ -186,13 +227,15 @@ def fit_grasp_to_section(
     mid = v[inside].mean() + 0.5 * (lo + hi)
     lo, hi = lo - 0.5 * (lo + hi), hi - 0.5 * (lo + hi)  # the section's edges relative to the centred hand
     m = cfg.opening_margin
-    move = tips[-1, :, 1:] - tips[0, :, 1:]  # each fingertip's closing motion across the approach (y, z)
+    ends = tips.ends if isinstance(tips, ClosingPath) else np.asarray(tips)[[0, -1]]
+    move = ends[1, :, 1:] - ends[0, :, 1:]  # each fingertip's closing motion across the approach (y, z)
     moving = np.linalg.norm(move, axis=1) > 1e-3
     if np.any(np.abs(move[moving, 0]) < np.cos(np.radians(cfg.opposition_deg)) * np.linalg.norm(move[moving], axis=1)):
         return None, "not_opposed"
-    y0 = tips[0, :, 1]
+    y0 = ends[0, :, 1]
     if y0.min() > lo - m or y0.max() < hi + m:
         return None, "narrow"
+    tips = tips.rows if isinstance(tips, ClosingPath) else tips
     depths = []
     for j in range(tips.shape[1]):
         side = 1.0 if y0[j] > 0 else -1.0
@@ -243,8 +286,8 @@ def sample_configurations(
         hand = rng.uniform(lo, hi)
         centre, why = None, "no_section"
         for _ in range(cfg.preshape_draws if cfg.fit_to_target and len(pools[i]) >= 3 else 0):
-            tips_closing = closing_tips_in_hand(robot, hand, cfg.closing_steps)
-            centre, why = fit_grasp_to_section(pools[i], p, T[:3, :3], tips_closing, lateral_half, cfg, rng)
+            path = ClosingPath(robot, hand, cfg.closing_steps)
+            centre, why = fit_grasp_to_section(pools[i], p, T[:3, :3], path, lateral_half, cfg, rng)
             if why not in ("not_opposed", "narrow"):
                 break
             hand = rng.uniform(lo, hi)  # another pre-shape (fingers that squeeze against each other, wider)

@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 
 from grasp_opt.hand_frame import hand_rotation
-from grasp_opt.sampler import SamplerConfig, closing_tips_in_hand, fit_grasp_to_section
+from grasp_opt.sampler import ClosingPath, SamplerConfig, _bin_widths, closing_tips_in_hand, fit_grasp_to_section
 from kinematics import load_robot
 
 
@@ -111,3 +111,39 @@ def test_hand_rotation_is_a_right_handed_frame_on_the_approach():
         assert np.linalg.det(R) == pytest.approx(1.0)
         np.testing.assert_array_equal(R[:, 0], a)
         np.testing.assert_allclose(R[:, 2], np.cross(a, R[:, 1]), atol=0)  # the same arithmetic as np.cross
+
+
+@pytest.mark.parametrize("name", ["wam_barrett", "katana_gripper"])
+def test_lazy_closing_path_gives_the_full_paths_values(name):
+    """``ClosingPath`` computes its two ends first and the middle rows on demand: the same values, bit for
+    bit, as the whole path in one call, and a section fit with it gives the same centre and reason."""
+    robot = load_robot(name)
+    meta = robot.metadata
+    lo = np.array([d.lower for d in meta.hand_dofs])
+    hi = np.array([d.upper for d in meta.hand_dofs])
+    rng = np.random.default_rng(5)
+    pool = box_points(0.05, 0.05, 0.08)
+    R = hand_rotation(np.array([0.0, 0.0, -1.0]), 0.3)
+    for _ in range(5):
+        hand = rng.uniform(lo, hi)
+        path = ClosingPath(robot, hand, steps=9)
+        full = closing_tips_in_hand(robot, hand, steps=9)
+        np.testing.assert_array_equal(path.ends, full[[0, -1]])
+        np.testing.assert_array_equal(path.rows, full)
+        a = fit_grasp_to_section(pool, np.array([0.0, 0.0, 0.08]), R, ClosingPath(robot, hand, 9), 0.03,
+                                 SamplerConfig(), np.random.default_rng(1))  # fmt: skip
+        b = fit_grasp_to_section(pool, np.array([0.0, 0.0, 0.08]), R, full, 0.03, SamplerConfig(),
+                                 np.random.default_rng(1))  # fmt: skip
+        assert a[1] == b[1]
+        if a[0] is not None:
+            np.testing.assert_array_equal(a[0], b[0])
+
+
+def test_bin_widths_equal_the_per_bin_extent():
+    rng = np.random.default_rng(2)
+    for n_bins in (1, 4, 9):
+        k = rng.integers(0, n_bins, size=40)
+        k[k == n_bins - 1] = 0  # an empty last bin (when n_bins > 1)
+        v = rng.normal(size=40)
+        expected = [np.ptp(v[k == b]) if np.any(k == b) else 0.0 for b in range(n_bins)]
+        np.testing.assert_array_equal(_bin_widths(k, v, n_bins), expected)
