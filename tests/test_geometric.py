@@ -6,6 +6,7 @@ import numpy as np
 import pytest
 
 from grasp_opt import PointObject, section_grasps
+from grasp_opt.errors import PlannerInputError
 from grasp_opt.methods.geometric import GeometricConfig, GeometricGrasps, complete_to_support, largest_cluster
 from kinematics import load_robot
 from kinematics.surface_samples import box_surface_points
@@ -123,6 +124,12 @@ def test_the_visibility_mirror_finds_the_middle_of_a_half_seen_ball():
     err_completed = abs((completed.mean(0) - centre) @ choice.view)
     assert err_seen > 0.01 and err_completed < err_seen / 2
     assert len(completed) == 2 * len(seen)
+    # the run's mean lies towards the camera; its far end (the default) is nearer the middle
+    _, mean = visibility_mirror(seen, obs.depth, obs.K, obs.transform_camera_to_world, probe, plane="mean")
+    assert mean.offset < choice.offset
+    assert abs(choice.offset - centre @ choice.view) < abs(mean.offset - centre @ mean.view)
+    with pytest.raises(PlannerInputError, match="plane"):
+        visibility_mirror(seen, obs.depth, obs.K, obs.transform_camera_to_world, probe, plane="middle")
     # points hanging 15 cm above the ball, where the sensor saw through to the table: every mirror is violated
     floating = seen + [0.0, 0.0, 0.15]
     same, refused = visibility_mirror(floating, obs.depth, obs.K, obs.transform_camera_to_world)

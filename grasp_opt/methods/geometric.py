@@ -29,7 +29,10 @@ to the support. A sensor sees the near side of an object, so the seen points' ce
 camera on a ball or an apple and 5 cm on a helmet. On 6 scenes each of these and of plates, bowls and blocks
 (wam_barrett's view), the chosen plane lay within 1 cm of the true middle, except on helmets (up to 3.4 cm), and
 the completed centroid 0.3-1.5 cm from it. Chosen on the training classes (plates, bowls, blocks, 15 scenes each,
-arm mode): wam_barrett lifted 38 of 45 with it against 36 without, katana_gripper 16 against 15. Where no plane is
+arm mode): wam_barrett lifted 38 of 45 with it against 36 without, katana_gripper 16 against 15. The far end of the
+least violated run of planes (``mirror_plane`` "far") rather than its mean: the mean lies towards the camera (see
+:func:`visibility_mirror`; on apples of 8 cm, 0.6-1.2 cm, which put the hand 1 cm off their middle); on the same
+training scenes wam_barrett lifted 39 of 45 with the far end against 38, katana_gripper 16 against 16. Where no plane is
 consistent (every one has more than ``mirror_max_violation`` of its mirrored points where the sensor saw through),
 the points stay as seen. The older ``mirror`` (about the vertical plane through the target's top,
 :func:`mirror_about_top`) stays off: on the same training scenes it lifted 30 of 45 against 36 for wam_barrett and
@@ -39,7 +42,9 @@ of its neighbours' within 1.5 cm, against the range noise that lifts a seen top 
 38 with neither; katana_gripper 17 of 45 at 75% against 16: 53 against 54 for both robots), raw points moved back
 along their rays to no nearer than the denoised surface less 1 cm (wam_barrett 32 of 45, bowls 3 of 15 against 9;
 katana_gripper 17; 49 against 54), and the target contact height (just below the widest section) taken from the
-seen sections rather than the completed ones, which are widest at the bottom for a ball as for a box (36 of 45).
+seen sections rather than the completed ones, which are widest at the bottom for a ball as for a box (36 of 45), or
+from the top of the completed sections' widest band rather than its middle (wam_barrett 37 of 45, with the far
+mirror plane 37; katana_gripper 17: 54 against 54).
 
 Where the target has no 3-D points (a dark surface returns no depth), the rule runs on the prism of its
 silhouette (:func:`silhouette_prism`: the mask's rays meeting the support plane give the foot and width, the
@@ -60,6 +65,7 @@ from scipy.spatial import cKDTree
 
 from grasp_opt.candidates import Candidates
 from grasp_opt.cloud import voxel_downsample
+from grasp_opt.errors import PlannerInputError
 from grasp_opt.features import compute_features
 from grasp_opt.methods.base import GraspMethod, ScoredGrasps, Workspace
 from grasp_opt.section_rule import PointObject, section_grasps
@@ -99,6 +105,7 @@ class GeometricConfig:
     visibility_mirror: bool = True  # complete the unseen back by ``visibility_mirror`` (see the docstring)
     mirror_tolerance: float = 0.02  # [m] a mirrored point this far in front of the seen depth is a violation
     mirror_max_violation: float = 0.15  # no mirror where every plane's violated fraction exceeds this
+    mirror_plane: str = "far"  # which plane of the least violated run: its "far" end or its "mean" (docstring)
 
 
 def largest_cluster(points: np.ndarray, radius: float, keep_fraction: float = 0.0) -> np.ndarray:
@@ -189,6 +196,7 @@ def visibility_mirror(
     max_violation: float = 0.15,
     step: float = 0.005,
     reach: float = 0.15,
+    plane: str = "far",
 ) -> tuple[np.ndarray, MirrorChoice]:
     """``points`` (world, the seen surface of the target) completed by their mirror image about the vertical plane
     facing the camera that the sensor's view contradicts least (the symmetry prior with a visibility check, after
@@ -200,8 +208,14 @@ def visibility_mirror(
     lands where the sensor looked through (its pixel's depth, 5x5 median, is more than ``tolerance`` m beyond it) is
     a violation; pixels without depth and points outside the image say nothing; only the points the mirror moves by
     more than 1 cm are counted. A plane too near the camera puts mirrored points in front of the seen surface; one
-    too far leaves them hanging over the table the sensor saw behind the target. The plane is the mean of the run of
-    planes, around the least violated one, within 2 points of its violated fraction; where that fraction exceeds
+    too far leaves them hanging over the table the sensor saw behind the target. The plane is the far end (``plane``
+    "far", the default) or the mean ("mean") of the run of planes, around the least violated one, within 2 points
+    of its violated fraction. The two sides of the run are not alike: a plane too near the camera is contradicted
+    only once its mirrored points come ``tolerance`` in front of the seen surface (about ``tolerance`` / 2 of
+    plane error), one too far at once where the table shows behind the top, so the run's mean lies towards the
+    camera (training-class scenes, wam_barrett's view, 18 plates, bowls and blocks: mean error -0.3 cm for the
+    mean, +0.05 cm for the far end; the far end's absolute error 0.23 cm on plates and 0.27 cm on blocks against
+    0.29 and 0.43 cm for the mean). Where that fraction exceeds
     ``max_violation`` (no plane is consistent: not a mirror-symmetric shape from this side), the points come back
     unchanged (``offset`` None). A fully seen object (a box or a plate from above) is its own mirror there.
     ``MirrorChoice.violation`` is the least violated fraction: NaN where nothing was scanned (fewer than 10
@@ -210,6 +224,8 @@ def visibility_mirror(
     from grasp_opt.cloud import median_depth
     from grasp_opt.observation import project
 
+    if plane not in ("far", "mean"):
+        raise PlannerInputError(f"visibility_mirror: plane must be 'far' or 'mean', got {plane!r}")
     points = np.asarray(points, dtype=np.float64).reshape(-1, 3)
     probe = points if probe is None or len(probe) < 10 else np.asarray(probe, dtype=np.float64).reshape(-1, 3)
     T = np.asarray(transform_camera_to_world, dtype=np.float64)
@@ -243,7 +259,7 @@ def visibility_mirror(
     if not np.isfinite(least) or least > max_violation:
         return points, MirrorChoice(view, None, least, len(offsets))
     lo, hi = least_violated_run(fractions, 0.02)
-    s = float(offsets[lo : hi + 1].mean())
+    s = float(offsets[hi] if plane == "far" else offsets[lo : hi + 1].mean())
     mirrored = points + (2.0 * (s - points @ view))[:, None] * view
     return np.vstack([points, mirrored]), MirrorChoice(view, s, least, len(offsets))
 
@@ -317,7 +333,8 @@ class GeometricGrasps(GraspMethod):
                 probe = probe[probe[:, 2] > floor] if len(probe) else probe
                 probe = largest_cluster(probe, cfg.cluster_radius, cfg.cluster_keep_fraction) if len(probe) else probe
                 obj, mirror_choice = visibility_mirror(obj, obs.depth, obs.K, obs.transform_camera_to_world, probe,
-                                                       cfg.mirror_tolerance, cfg.mirror_max_violation)  # fmt: skip
+                                                       cfg.mirror_tolerance, cfg.mirror_max_violation,
+                                                       plane=cfg.mirror_plane)  # fmt: skip
             base = floor - cfg.above_support
             completed = complete_to_support(obj, base, cfg.extrude_step, cfg.voxel)
             grasps = section_grasps(r, PointObject.from_points(completed), cfg.friction, base, cfg.time_limit)
