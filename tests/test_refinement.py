@@ -97,6 +97,22 @@ def test_time_budget_is_kept_and_pure_sampling_spends_it_sampling(refined):
     assert attempts[0.6, False] >= attempts[0.6, True]
 
 
+def test_sampling_goes_on_past_its_share_until_it_has_seeds(refined):
+    """Refinement needs a seed: where the sampling share kept fewer than ``min_seeds`` feasible samples,
+    sampling goes on (up to the whole budget); with ``min_seeds=0`` it stops at its share."""
+    from grasp_opt.methods.refinement import CHUNK
+
+    robot, planner, obs, seeds, scored = refined
+    kw = dict(n_seeds=0, time_budget_s=0.6, sampling_share=0.01)
+    short = planner.score(obs, seed=1, method=RefinedSampling(min_seeds=0, **kw))
+    wanting = planner.score(obs, seed=1, method=RefinedSampling(min_seeds=10**6, **kw))
+    assert short.n_samples == CHUNK  # one round: 6 ms of sampling is spent by the first
+    assert wanting.n_samples > short.n_samples
+    assert wanting.workspace.timings["sampling"] > 0.4  # it sampled to (about) the end of its 0.6 s budget
+    with pytest.raises(ValueError, match="min_seeds"):
+        RefinedSampling(min_seeds=-1)
+
+
 def test_five_dof_sampler_draws_approaches_the_arm_reaches(katana):
     """The Katana's approaches lie in its vertical plane through the hand centre, and far more samples pass IK
     than with unprojected approaches (the 5-dof arm cannot reach the others)."""

@@ -4,7 +4,10 @@
 1. Sample and score exactly as ``paper`` does (:class:`~grasp_opt.methods.paper_sampling.PaperSampling` is
    called): by count (the workspace's budget) or, with ``time_budget_s``, in rounds of :data:`CHUNK` attempts
    for a share ``sampling_share`` of that wall-clock budget (pure sampling, ``refine=False``, spends all of it
-   sampling).
+   sampling). Where that share has kept fewer than ``min_seeds`` feasible samples (default 1), sampling goes
+   on, up to the whole budget, until it has them: refinement needs a seed, and an arm whose feasible samples
+   are rare (the Katana's: 4-5 in 0.35 s, median, on single-object Table 1 scenes) would otherwise plan less often than
+   pure sampling at the same budget (65% of scenes against 71%, 2026-12-17, before this rule).
 2. For each of the ``n_seeds`` best samples: its neighbourhood (fixed once per seed, padded), one IPOPT solve
    of max log sigma(beta . psi~(theta) + beta_0) + log P_I - w ||theta - theta_seed||^2 under the limits,
    clearance, support, finger-gap and on-target constraints, warm-started at the seed.
@@ -58,18 +61,29 @@ def _merge(parts: list[ScoredGrasps], name: str) -> ScoredGrasps:
     )  # fmt: skip
 
 
-def sample_for(ws: Workspace, candidates: Candidates, seconds: float, name: str = "paper_timed") -> ScoredGrasps:
+def sample_for(
+    ws: Workspace,
+    candidates: Candidates,
+    seconds: float,
+    name: str = "paper_timed",
+    min_rows: int = 0,
+    max_seconds: float | None = None,
+) -> ScoredGrasps:
     """The paper's sampling and scoring (:class:`PaperSampling`) in rounds of :data:`CHUNK` attempts until
-    ``seconds`` of wall clock are spent (at least one round); stage times summed over the rounds."""
+    ``seconds`` of wall clock are spent (at least one round), and beyond them, up to ``max_seconds``, until
+    at least ``min_rows`` feasible samples were kept; stage times summed over the rounds."""
     t0 = time.perf_counter()
+    limit = seconds if max_seconds is None else max(seconds, max_seconds)
     paper = PaperSampling()
-    parts, spent = [], {}
+    parts, spent, rows = [], {}, 0
     while True:
         ws_round = dataclasses.replace(ws, budget=CHUNK, timings={})
         parts.append(paper.propose(ws_round, candidates))
+        rows += len(parts[-1])
         for k, v in ws_round.timings.items():
             spent[k] = spent.get(k, 0.0) + v
-        if parts[-1].n_samples == 0 or time.perf_counter() - t0 >= seconds:
+        elapsed = time.perf_counter() - t0
+        if parts[-1].n_samples == 0 or elapsed >= limit or (elapsed >= seconds and rows >= min_rows):
             break
     ws.timings.update(spent)
     scored = _merge(parts, name)
@@ -90,6 +104,7 @@ class RefinedSampling(GraspMethod):
         time_budget_s: float | None = None,
         refine: bool = True,
         sampling_share: float = 0.5,
+        min_seeds: int = 1,
         sizes: NeighbourhoodSizes | None = None,
         options: RefineOptions | None = None,
     ):
@@ -102,7 +117,10 @@ class RefinedSampling(GraspMethod):
         self.n_seeds = n_seeds
         self.time_budget_s = time_budget_s
         self.refine = refine
+        if min_seeds < 0:
+            raise ValueError(f"min_seeds must be >= 0; got {min_seeds}")
         self.sampling_share = sampling_share
+        self.min_seeds = min_seeds
         self.sizes = sizes or NeighbourhoodSizes()
         self.options = options or RefineOptions()
         if not refine:
@@ -115,7 +133,8 @@ class RefinedSampling(GraspMethod):
             scored.method = self.name
         else:
             share = self.sampling_share if self.refine else 1.0
-            scored = sample_for(ws, candidates, share * self.time_budget_s, self.name)
+            min_rows = self.min_seeds if self.refine else 0
+            scored = sample_for(ws, candidates, share * self.time_budget_s, self.name, min_rows, self.time_budget_s)
         if len(scored) == 0:
             return scored
         scored.theta = scored.theta.copy()
