@@ -51,7 +51,7 @@ import numpy as np
 
 from grasp_opt.candidates import Candidates
 from grasp_opt.cloud import CloudIndex
-from grasp_opt.hand_frame import hand_rotation
+from grasp_opt.hand_frame import RollsAbout, hand_rotation
 from kinematics import CollisionChecker, Robot, solve_ik
 
 __all__ = ["ClosingPath", "SamplerConfig", "Samples", "sample_configurations"]
@@ -118,17 +118,21 @@ def _cone(axis: np.ndarray, half_angle: float, rng: np.random.Generator) -> np.n
     return R @ np.array([cos_t, s * np.cos(phi), s * np.sin(phi)])
 
 
-def _rotation_about(a: np.ndarray, candidates: Candidates, i: int, cfg: SamplerConfig, rng) -> np.ndarray:
-    """Hand rotation with approach ``a``: closing along the target's least extent, or uniform."""
+def _rotation_about(rolls: RollsAbout, candidates: Candidates, i: int, cfg: SamplerConfig, rng, memo: dict):
+    """Hand rotation with approach ``rolls.approach``: closing along the target's least extent, or uniform.
+    ``memo`` (one per approach) keeps the least-extent roll, which depends on the approach alone."""
     covs = candidates.covariances
     if covs is not None and rng.random() < cfg.aligned_fraction and np.trace(covs[i]) > 0:
-        P = np.eye(3) - np.outer(a, a)
-        w, v = np.linalg.eigh(P @ covs[i] @ P)
-        b = v[:, 1]  # v[:, 0] is ~a (zero variance after projection); v[:, 1] the least in-plane extent
-        R0 = hand_rotation(a, 0.0)
-        roll = np.arctan2(b @ R0[:, 2], b @ R0[:, 1]) + np.radians(rng.uniform(-1, 1) * cfg.aligned_jitter_deg)
-        return hand_rotation(a, roll + (np.pi if rng.random() < 0.5 else 0.0))
-    return hand_rotation(a, rng.uniform(0, 2 * np.pi))
+        if "aligned" not in memo:
+            a = rolls.approach
+            P = np.eye(3) - np.outer(a, a)
+            w, v = np.linalg.eigh(P @ covs[i] @ P)
+            b = v[:, 1]  # v[:, 0] is ~a (zero variance after projection); v[:, 1] the least in-plane extent
+            R0 = rolls.at(0.0)
+            memo["aligned"] = np.arctan2(b @ R0[:, 2], b @ R0[:, 1])
+        roll = memo["aligned"] + np.radians(rng.uniform(-1, 1) * cfg.aligned_jitter_deg)
+        return rolls.at(roll + (np.pi if rng.random() < 0.5 else 0.0))
+    return rolls.at(rng.uniform(0, 2 * np.pi))
 
 
 class ClosingPath:
@@ -217,14 +221,16 @@ def fit_grasp_to_section(
     u, v = u[band], v[band]
     top, far = u.min(), u.max()
     n_bins = int((far - top) / cfg.depth_bin) + 1
-    k = np.clip(((u - top) / cfg.depth_bin).astype(int), 0, n_bins - 1)
+    k = np.minimum(((u - top) / cfg.depth_bin).astype(int), n_bins - 1)  # u >= top: never below 0
     width = _bin_widths(k, v, n_bins)
     widest = np.flatnonzero(width >= cfg.widest_fraction * width.max()).max()
     contact = min(top + (widest + 1.0) * cfg.depth_bin, top + cfg.max_contact_fraction * (far - top))
     contact = max(contact, top + 0.5 * cfg.depth_bin) + rng.uniform(-0.5, 0.5) * cfg.depth_window
     inside = u <= contact + cfg.depth_bin  # the part of the section the fingers pass around
-    lo, hi = v[inside].min() - v[inside].mean(), v[inside].max() - v[inside].mean()
-    mid = v[inside].mean() + 0.5 * (lo + hi)
+    v_in = v[inside]
+    v_mean = v_in.mean()
+    lo, hi = v_in.min() - v_mean, v_in.max() - v_mean
+    mid = v_mean + 0.5 * (lo + hi)
     lo, hi = lo - 0.5 * (lo + hi), hi - 0.5 * (lo + hi)  # the section's edges relative to the centred hand
     m = cfg.opening_margin
     ends = tips.ends if isinstance(tips, ClosingPath) else np.asarray(tips)[[0, -1]]
@@ -282,7 +288,8 @@ def sample_configurations(
         if planar:
             a = _in_arm_plane(a, p, robot.transform_base_to_world)
         T = np.eye(4)
-        T[:3, :3] = _rotation_about(a, candidates, i, cfg, rng)
+        rolls, memo = RollsAbout(a), {}
+        T[:3, :3] = _rotation_about(rolls, candidates, i, cfg, rng, memo)
         hand = rng.uniform(lo, hi)
         centre, why = None, "no_section"
         for _ in range(cfg.preshape_draws if cfg.fit_to_target and len(pools[i]) >= 3 else 0):
@@ -292,7 +299,7 @@ def sample_configurations(
                 break
             hand = rng.uniform(lo, hi)  # another pre-shape (fingers that squeeze against each other, wider)
             if why == "narrow":  # and another rotation about the approach: the section may be narrower there
-                T[:3, :3] = _rotation_about(a, candidates, i, cfg, rng)
+                T[:3, :3] = _rotation_about(rolls, candidates, i, cfg, rng, memo)
         if why in ("narrow", "no_contact", "not_opposed"):
             rejected[why] += 1  # opening narrower than the observed section, or a finger that never reaches it
             continue
