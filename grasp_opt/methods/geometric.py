@@ -44,7 +44,9 @@ along their rays to no nearer than the denoised surface less 1 cm (wam_barrett 3
 katana_gripper 17; 49 against 54), and the target contact height (just below the widest section) taken from the
 seen sections rather than the completed ones, which are widest at the bottom for a ball as for a box (36 of 45), or
 from the top of the completed sections' widest band rather than its middle (wam_barrett 37 of 45, with the far
-mirror plane 37; katana_gripper 17: 54 against 54).
+mirror plane 37; katana_gripper 17: 54 against 54), and the palm alone clearing heights capped at the 75% quantile of
+their neighbours' within 1.5 cm (the fingers still clearing every point; it lowers the Katana's hand 2 cm on boxes,
+towards the ideal grasp): on 30 scenes per class, wam_barrett 76 of 90 against 76, katana_gripper 30 against 32.
 
 Where the target has no 3-D points (a dark surface returns no depth), the rule runs on the prism of its
 silhouette (:func:`silhouette_prism`: the mask's rays meeting the support plane give the foot and width, the
