@@ -157,3 +157,16 @@ def test_a_fallback_after_unreachable_section_grasps_checks_the_whole_cloud():
     ws = scored.workspace
     full = clearance_checker(ws.robot, ws.cloud.points, ws.config)
     assert not any(full.check(th, stop_at_first=True).in_collision for th in scored.theta)
+
+
+def test_denoised_points_are_tried_where_the_raw_ones_admit_no_section_grasp():
+    """A box seen end-on by the Katana: the raw range noise spreads it wider than the jaws open, so the rule
+    finds nothing on the raw points and the paper's sampler answers; with the retry, the denoised points give
+    a top-down grasp (and the diagnostics say so)."""
+    ep = Episode.start("katana_gripper", "single", 80001, object_class="box")
+    off = ep.planner().score(ep.observation, seed=1, method=GeometricGrasps(GeometricConfig(denoised_retry=False)))
+    assert "fallback" in off.diagnostics and off.diagnostics["fallback"]["rejected"]["no_section_grasp"] == 1
+    on = ep.planner().score(ep.observation, seed=1, method=GeometricGrasps(GeometricConfig()))
+    assert on.diagnostics.get("denoised_retry") is True and "fallback" not in on.diagnostics
+    assert len(on) > 0
+    assert np.all(on.transform_hand_to_world[:, 2, 0] < -0.98)  # top-down (IK within 10 degrees of the rule)

@@ -48,6 +48,12 @@ mirror plane 37; katana_gripper 17: 54 against 54), and the palm alone clearing 
 their neighbours' within 1.5 cm (the fingers still clearing every point; it lowers the Katana's hand 2 cm on boxes,
 towards the ideal grasp): on 30 scenes per class, wam_barrett 76 of 90 against 76, katana_gripper 30 against 32.
 
+Where the raw points admit no section grasp, the denoised ones (completed the same way) are tried before the
+fallback (``denoised_retry``, ``diagnostics["denoised_retry"]``): the range noise spreads a target along the view,
+and a 5 cm box seen end-on looks wider than the Katana's 11 cm jaws open (4 of 5 Table 1 boxes fell back to the
+paper's sampler for want of a section grasp). Chosen on the training classes, 30 scenes per class: wam_barrett 76
+of 90 with it against 76, katana_gripper 33 against 32.
+
 Where the target has no 3-D points (a dark surface returns no depth), the rule runs on the prism of its
 silhouette (:func:`silhouette_prism`: the mask's rays meeting the support plane give the foot and width, the
 depth is taken equal to the width); ``diagnostics["dark_target"]`` gives the assumed depth. Where even that
@@ -108,6 +114,7 @@ class GeometricConfig:
     mirror_tolerance: float = 0.02  # [m] a mirrored point this far in front of the seen depth is a violation
     mirror_max_violation: float = 0.15  # no mirror where every plane's violated fraction exceeds this
     mirror_plane: str = "far"  # which plane of the least violated run: its "far" end or its "mean" (docstring)
+    denoised_retry: bool = True  # where the raw points admit no section grasp, the denoised ones are tried
 
 
 def largest_cluster(points: np.ndarray, radius: float, keep_fraction: float = 0.0) -> np.ndarray:
@@ -310,6 +317,7 @@ class GeometricGrasps(GraspMethod):
         grasp_checker = ws.checker
         silhouette = None
         mirror_choice = None
+        denoised_retry = False
         if len(target) < 10 and cfg.dark_targets and support is not None:
             silhouette = silhouette_prism(ws.cloud, cfg.extrude_step)  # no depth on the target: its silhouette
             if silhouette is not None:
@@ -340,6 +348,20 @@ class GeometricGrasps(GraspMethod):
             base = floor - cfg.above_support
             completed = complete_to_support(obj, base, cfg.extrude_step, cfg.voxel)
             grasps = section_grasps(r, PointObject.from_points(completed), cfg.friction, base, cfg.time_limit)
+            if not grasps and cfg.denoised_retry and cfg.raw_points and silhouette is None:
+                # the raw range noise spreads a target along the view; its denoised points are thinner
+                den = ws.cloud.target_points
+                den = den[den[:, 2] > floor] if len(den) else den
+                if len(den) >= 10:
+                    den = largest_cluster(den, cfg.cluster_radius, cfg.cluster_keep_fraction)
+                    if cfg.visibility_mirror and not cfg.mirror and obs.depth is not None and obs.K is not None:
+                        den, _ = visibility_mirror(den, obs.depth, obs.K, obs.transform_camera_to_world, den,
+                                                   cfg.mirror_tolerance, cfg.mirror_max_violation,
+                                                   plane=cfg.mirror_plane)  # fmt: skip
+                    retry = complete_to_support(den, base, cfg.extrude_step, cfg.voxel)
+                    grasps = section_grasps(r, PointObject.from_points(retry), cfg.friction, base, cfg.time_limit)
+                    if grasps:
+                        completed, denoised_retry = retry, True
             if not grasps:
                 rejected["no_section_grasp"] += 1
             else:
@@ -408,6 +430,8 @@ class GeometricGrasps(GraspMethod):
                 f"({rejected['ik']} unreachable (IK), {rejected['collision']} in collision)"
             )
         diagnostics = {} if silhouette is None else {"dark_target": {"assumed_depth_m": silhouette[1]}}
+        if denoised_retry:
+            diagnostics["denoised_retry"] = True
         if mirror_choice is not None:
             v = mirror_choice.violation
             diagnostics["mirror"] = {"offset_m": mirror_choice.offset, "violation": v if np.isfinite(v) else None,
