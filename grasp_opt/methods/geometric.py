@@ -51,7 +51,8 @@ towards the ideal grasp): on 30 scenes per class, wam_barrett 76 of 90 against 7
 Where the raw points admit no section grasp, the denoised ones (completed the same way) are tried before the
 fallback (``denoised_retry``, ``diagnostics["denoised_retry"]``): the range noise spreads a target along the view,
 and a 5 cm box seen end-on looks wider than the Katana's 11 cm jaws open (4 of 5 Table 1 boxes fell back to the
-paper's sampler for want of a section grasp). Chosen on the training classes, 30 scenes per class: wam_barrett 76
+paper's sampler for want of a section grasp). The retry is a second section search under the same ``time_limit``,
+so such a plan can take up to twice as long. Chosen on the training classes, 30 scenes per class: wam_barrett 76
 of 90 with it against 76, katana_gripper 33 against 32.
 
 Where the target has no 3-D points (a dark surface returns no depth), the rule runs on the prism of its
