@@ -268,9 +268,10 @@ class Robot:
         input check for all rows and only the frames used: the sampler calls this thousands of times a plan."""
         rows = as_finite_array(hand_rows, "hand_rows", (None, self.dof - self.n_arm))
         out = np.empty((len(rows), len(self.fingertip_frame_ids), 3))
-        model, data, zeros = self.model, self.data, np.zeros(self.n_arm)
-        for k, h in enumerate(rows):
-            pin.forwardKinematics(model, data, self.expansion @ np.concatenate([zeros, h]) + self.expansion_offset)
+        q_rows = self.expand(np.hstack([np.zeros((len(rows), self.n_arm)), rows]))
+        model, data = self.model, self.data
+        for k, q in enumerate(q_rows):
+            pin.forwardKinematics(model, data, q)
             hand = pin.updateFramePlacement(model, data, self.hand_frame_id)
             tips = np.array([pin.updateFramePlacement(model, data, i).translation for i in self.fingertip_frame_ids])
             out[k] = (tips - hand.translation) @ hand.rotation

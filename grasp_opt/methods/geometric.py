@@ -329,40 +329,34 @@ class GeometricGrasps(GraspMethod):
             obj = (
                 largest_cluster(target, cfg.cluster_radius, cfg.cluster_keep_fraction) if silhouette is None else target
             )
+            denoised = ws.cloud.target_points  # the denoised target above the support: a steadier surface
+            denoised = denoised[denoised[:, 2] > floor] if len(denoised) else denoised
+            probe = None  # its largest cluster, made once: it probes the mirror planes and is the retry's target
+            vmirror = cfg.visibility_mirror and not cfg.mirror and silhouette is None
+            vmirror = vmirror and obs.depth is not None and obs.K is not None
+
+            def mirrored(points):
+                return visibility_mirror(points, obs.depth, obs.K, obs.transform_camera_to_world, probe,
+                                         cfg.mirror_tolerance, cfg.mirror_max_violation,
+                                         plane=cfg.mirror_plane)  # fmt: skip
+
             if cfg.mirror and silhouette is None:
-                ref = ws.cloud.target_points
-                ref = ref[ref[:, 2] > floor] if len(ref) else ref  # the denoised points: a steadier top
-                obj = mirror_about_top(obj, ws.cloud.camera_position, cfg.top_quantile, ref)
-            if (
-                cfg.visibility_mirror
-                and not cfg.mirror
-                and silhouette is None
-                and obs.depth is not None
-                and (obs.K is not None)
-            ):  # one completion at a time: ``mirror`` (off by default) replaces this one when set
-                probe = ws.cloud.target_points
-                probe = probe[probe[:, 2] > floor] if len(probe) else probe
-                probe = largest_cluster(probe, cfg.cluster_radius, cfg.cluster_keep_fraction) if len(probe) else probe
-                obj, mirror_choice = visibility_mirror(obj, obs.depth, obs.K, obs.transform_camera_to_world, probe,
-                                                       cfg.mirror_tolerance, cfg.mirror_max_violation,
-                                                       plane=cfg.mirror_plane)  # fmt: skip
+                obj = mirror_about_top(obj, ws.cloud.camera_position, cfg.top_quantile, denoised)
+            if vmirror:  # one completion at a time: ``mirror`` (off by default) replaces this one when set
+                probe = largest_cluster(denoised, cfg.cluster_radius, cfg.cluster_keep_fraction)
+                obj, mirror_choice = mirrored(obj)
             base = floor - cfg.above_support
             completed = complete_to_support(obj, base, cfg.extrude_step, cfg.voxel)
             grasps = section_grasps(r, PointObject.from_points(completed), cfg.friction, base, cfg.time_limit)
-            if not grasps and cfg.denoised_retry and cfg.raw_points and silhouette is None:
+            if not grasps and cfg.denoised_retry and cfg.raw_points and silhouette is None and len(denoised) >= 10:
                 # the raw range noise spreads a target along the view; its denoised points are thinner
-                den = ws.cloud.target_points
-                den = den[den[:, 2] > floor] if len(den) else den
-                if len(den) >= 10:
-                    den = largest_cluster(den, cfg.cluster_radius, cfg.cluster_keep_fraction)
-                    if cfg.visibility_mirror and not cfg.mirror and obs.depth is not None and obs.K is not None:
-                        den, _ = visibility_mirror(den, obs.depth, obs.K, obs.transform_camera_to_world, den,
-                                                   cfg.mirror_tolerance, cfg.mirror_max_violation,
-                                                   plane=cfg.mirror_plane)  # fmt: skip
-                    retry = complete_to_support(den, base, cfg.extrude_step, cfg.voxel)
-                    grasps = section_grasps(r, PointObject.from_points(retry), cfg.friction, base, cfg.time_limit)
-                    if grasps:
-                        completed, denoised_retry = retry, True
+                if probe is None:
+                    probe = largest_cluster(denoised, cfg.cluster_radius, cfg.cluster_keep_fraction)
+                den = mirrored(probe)[0] if vmirror else probe
+                retry = complete_to_support(den, base, cfg.extrude_step, cfg.voxel)
+                grasps = section_grasps(r, PointObject.from_points(retry), cfg.friction, base, cfg.time_limit)
+                if grasps:
+                    completed, denoised_retry = retry, True
             if not grasps:
                 rejected["no_section_grasp"] += 1
             else:
