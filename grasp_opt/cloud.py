@@ -20,6 +20,7 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.spatial import cKDTree
 
+from grasp_opt.grid import Grid
 from grasp_opt.observation import Observation, backproject
 
 EDGE_JUMP_M = 0.05
@@ -97,6 +98,17 @@ class CloudIndex:
         self.tree = cKDTree(self.points)
         self.coarse_points = voxel_downsample(self.points, coarse_voxel)
         self.coarse_tree = cKDTree(self.coarse_points)
+        self._grids: dict[tuple[str, float], Grid] = {}
+
+    def grid(self, which: str, cell: float) -> Grid:
+        """The :class:`~grasp_opt.grid.Grid` of the ``"fine"`` or ``"coarse"`` points with cells of ``cell``
+        (m), made on the first call and kept: features of every batch on this cloud share it."""
+        key = (which, float(cell))
+        if key not in self._grids:
+            if which not in ("fine", "coarse"):
+                raise ValueError(f"CloudIndex.grid: which must be 'fine' or 'coarse'; got {which!r}")
+            self._grids[key] = Grid.build(self.points if which == "fine" else self.coarse_points, cell)
+        return self._grids[key]
 
 
 @dataclass

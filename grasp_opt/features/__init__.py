@@ -10,8 +10,9 @@ families, one module each, each carrying its names (:data:`FAMILIES`, in column 
 - :mod:`~grasp_opt.features.planarity` at 3 cm and 6 cm: the local principal directions against the
   finger closing directions.
 
-:func:`compute_features` evaluates every family over many configurations at once (two KD-tree pair queries
-shared by all families, then NumPy). The definition has a version, :data:`FEATURE_VERSION`; models store it.
+:func:`compute_features` evaluates every family over many configurations at once (one compiled pass per
+cloud, :mod:`~grasp_opt.features.tally`, shared by all families, then NumPy over its per-configuration
+tallies). The definition has a version, :data:`FEATURE_VERSION`; models store it.
 """
 
 from __future__ import annotations

@@ -1,10 +1,11 @@
-"""What every feature family shares: the hand's sizes, the neighbour pairs of a batch, the family base class.
+"""What every feature family shares: the hand's sizes, the cloud's tallies around a batch, the family base class.
 
 A batch of M configurations enters through hand frames (centre c, rotation whose columns are approach a,
 closing b, lateral l), finger closing directions f_j and fingertip positions, all in the world frame (m).
-:class:`FeatureContext` computes, once per batch, the (configuration, point) pairs that the families count:
-two KD-tree pair queries in C (the coarse cloud within the hand radius, the fine cloud within the smallest
-planarity radius), then each family does NumPy over those pairs.
+:class:`FeatureContext` computes, once per batch, what the families count: one compiled pass per cloud
+(:mod:`grasp_opt.features.tally`: the coarse cloud within the hand radius, the fine cloud within the
+smallest planarity radius) tallies counts, side codes and covariance moments per configuration, then each
+family does NumPy over those ``(M, ...)`` tallies.
 
 A :class:`FeatureFamily` carries its feature names and computes its columns; the smooth twin of a family
 (a differentiable surrogate for refinement) belongs in the same class, next to :meth:`FeatureFamily.compute`.
@@ -18,13 +19,22 @@ from typing import ClassVar
 
 import casadi as ca
 import numpy as np
-from scipy.spatial import cKDTree
 
 from grasp_opt.cloud import CloudIndex
+from grasp_opt.features.tally import Tallies, tally
 
-__all__ = ["PCA_RADII_M", "FeatureContext", "FeatureFamily", "HandGeometry", "SmoothContext", "soft_step"]
+__all__ = [
+    "PCA_RADII_M",
+    "SPHERE_RADII_M",
+    "FeatureContext",
+    "FeatureFamily",
+    "HandGeometry",
+    "SmoothContext",
+    "soft_step",
+]
 
-PCA_RADII_M = (0.03, 0.06)  # the planarity scales; the fine pair query reaches the smallest
+PCA_RADII_M = (0.03, 0.06)  # the planarity scales: the fine cloud's tally reaches the smallest
+SPHERE_RADII_M = (0.01, 0.02, 0.03, 0.08)  # presence: fine-cloud spheres up to PCA_RADII_M[0], coarse beyond
 
 
 @dataclass(frozen=True)
@@ -47,49 +57,15 @@ class HandGeometry:
         )
 
 
-def _pairs(centre_tree: cKDTree, tree: cKDTree, points: np.ndarray, centres: np.ndarray, radius: float):
-    """All (configuration, point) pairs within ``radius`` (one C call, no Python lists): owner index
-    ``(K,)``, offsets ``(3, K)`` from the centre (component-major), distances ``(K,)``."""
-    sdm = centre_tree.sparse_distance_matrix(tree, radius, output_type="ndarray")
-    owner, idx = sdm["i"], sdm["j"]
-    # float32 halves the memory traffic of the gathers, which dominate; offsets are centimetres. Rows of
-    # a (3, N) table gathered with np.take are ~4x faster than fancy indexing of (N, 3) rows (same values)
-    offsets = np.take(np.ascontiguousarray(points.T, dtype=np.float32), idx, axis=1)
-    offsets -= np.take(np.ascontiguousarray(centres.T, dtype=np.float32), owner, axis=1)
-    return owner, offsets, sdm["v"]
-
-
-def _to_hand_frame(rotations: np.ndarray, owner: np.ndarray, offsets: np.ndarray) -> np.ndarray:
-    """``local[:, k] = rotations[owner[k]].T @ offsets[:, k]`` (float32, component-major ``(3, K)``):
-    nine gathered rotation entries and three multiply-adds per row, the same values as
-    ``einsum("kij,ki->kj")`` in a third of the time."""
-    table = np.ascontiguousarray(rotations.reshape(-1, 9).T, dtype=np.float32)  # (9, M), entry 3 i + j
-    rg = np.take(table, owner, axis=1)
-    local = np.empty_like(offsets)
-    for j in range(3):
-        np.multiply(rg[j], offsets[0], out=local[j])
-        local[j] += rg[3 + j] * offsets[1]
-        local[j] += rg[6 + j] * offsets[2]
-    return local
-
-
-def _inward_float32(lo, hi) -> tuple[np.ndarray, np.ndarray]:
-    """The smallest float32 >= each ``lo`` and the largest float32 <= each ``hi`` (float64 bounds)."""
-    lo64, hi64 = np.asarray(lo, dtype=np.float64), np.asarray(hi, dtype=np.float64)
-    lo32, hi32 = lo64.astype(np.float32), hi64.astype(np.float32)
-    lo32 = np.where(lo32.astype(np.float64) < lo64, np.nextafter(lo32, np.float32(np.inf)), lo32)
-    hi32 = np.where(hi32.astype(np.float64) > hi64, np.nextafter(hi32, np.float32(-np.inf)), hi32)
-    return lo32.astype(np.float32), hi32.astype(np.float32)
-
-
 @dataclass
 class FeatureContext:
-    """One batch of configurations and its neighbour pairs (world frame, metres).
+    """One batch of M configurations and the cloud's tallies around them (world frame, metres).
 
-    ``owner``/``offsets``/``dist``: pairs with the coarse cloud within the hand radius; ``local``: their
-    offsets in the hand frame; ``inside``: whether each lies in the enclosed box. ``fine_*``: pairs with the
-    fine cloud within ``PCA_RADII_M[0]``. Offsets and ``local`` are float32 and component-major ``(3, K)``
-    (a row per axis: contiguous for the families' per-axis passes).
+    ``fine``: the fine cloud's points within ``PCA_RADII_M[0]`` of each centre (``within``: the fine
+    :data:`SPHERE_RADII_M`; ``moments``: the whole ball, for the 3 cm planarity). ``coarse``: the coarse
+    cloud's points within the hand radius (``within``: the coarse :data:`SPHERE_RADII_M`; ``codes``: enclosed
+    and sides, for presence and symmetry; ``moments``: within ``PCA_RADII_M[1]``). See
+    :mod:`grasp_opt.features.tally`.
     """
 
     cloud: CloudIndex
@@ -98,14 +74,8 @@ class FeatureContext:
     rotations: np.ndarray  # (M, 3, 3)
     directions: np.ndarray  # (M, J, 3)
     fingertips: np.ndarray | None  # (M, K, 3)
-    owner: np.ndarray
-    offsets: np.ndarray
-    dist: np.ndarray
-    local: np.ndarray
-    inside: np.ndarray
-    fine_owner: np.ndarray
-    fine_offsets: np.ndarray
-    fine_dist: np.ndarray
+    fine: Tallies
+    coarse: Tallies
 
     @property
     def M(self) -> int:
@@ -119,26 +89,14 @@ class FeatureContext:
         directions = np.asarray(directions, dtype=np.float64).reshape(M, -1, 3)
         if fingertips is not None:
             fingertips = np.asarray(fingertips, dtype=np.float64).reshape(M, -1, 3)
-        centre_tree = cKDTree(centres)
-        owner, d, dist = _pairs(centre_tree, cloud.coarse_tree, cloud.coarse_points, centres, hand.hand_radius)
-        fine = _pairs(centre_tree, cloud.tree, cloud.points, centres, PCA_RADII_M[0])
-        local = _to_hand_frame(rotations, owner, d)
-        # the box test in float32 with thresholds rounded inwards: x >= lo (float64) <=> x >= lo32 for float32 x
-        lo32, hi32 = _inward_float32(hand.enclosed_min, hand.enclosed_max)
-        inside = (local[0] >= lo32[0]) & (local[0] <= hi32[0])
-        for k in (1, 2):
-            inside &= (local[k] >= lo32[k]) & (local[k] <= hi32[k])
-        return cls(cloud, hand, centres, rotations, directions, fingertips, owner, d, dist, local, inside, *fine)
-
-    def count(self, weights: np.ndarray, fine: bool = False) -> np.ndarray:
-        """Per-configuration sum ``(M,)`` of per-pair ``weights`` (coarse pairs, or the fine ones)."""
-        return np.bincount(self.fine_owner if fine else self.owner, weights=weights, minlength=self.M)
-
-    def count_codes(self, codes: np.ndarray, n_codes: int, fine: bool = False) -> np.ndarray:
-        """Per-configuration counts ``(M, n_codes)`` of the pairs' integer ``codes`` in [0, n_codes): one
-        pass for what would be ``n_codes`` boolean :meth:`count` calls (the same integers)."""
-        owner = self.fine_owner if fine else self.owner
-        return np.bincount(owner * n_codes + codes, minlength=self.M * n_codes).reshape(self.M, n_codes)
+        box = (hand.enclosed_min, hand.enclosed_max)
+        r_fine = PCA_RADII_M[0]
+        fine_radii = tuple(r for r in SPHERE_RADII_M if r <= r_fine + 1e-12)
+        coarse_radii = tuple(r for r in SPHERE_RADII_M if r > r_fine + 1e-12)
+        fine = tally(cloud.grid("fine", r_fine), centres, rotations, r_fine, fine_radii, r_fine, *box)
+        R = hand.hand_radius
+        coarse = tally(cloud.grid("coarse", R), centres, rotations, R, coarse_radii, PCA_RADII_M[1], *box)
+        return cls(cloud, hand, centres, rotations, directions, fingertips, fine, coarse)
 
 
 # The smooth twins' temperature t (dimensionless) scales three widths; t -> 0 gives the exact features.

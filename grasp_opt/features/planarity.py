@@ -43,12 +43,8 @@ class PlanarityFeatures(FeatureFamily):
         return names + [f"{self.tag}_l2_l1", f"{self.tag}_l3_l1", f"{self.tag}_degenerate"]
 
     def compute(self, ctx: FeatureContext) -> list[np.ndarray]:
-        if self.radius_m == PCA_RADII_M[0]:
-            o, x = ctx.fine_owner, ctx.fine_offsets
-        else:
-            sel = ctx.dist <= self.radius_m
-            o, x = ctx.owner[sel], ctx.offsets[:, sel]
-        return _planarity(o, x, ctx.M, ctx.directions)
+        moments = ctx.fine.moments if self.radius_m == PCA_RADII_M[0] else ctx.coarse.moments
+        return _planarity(moments, ctx.directions)
 
     def smooth(self, sctx: SmoothContext) -> list[ca.SX]:
         if self.radius_m == PCA_RADII_M[0]:
@@ -58,14 +54,15 @@ class PlanarityFeatures(FeatureFamily):
         return _smooth_planarity(X, w, sctx.directions, sctx.tau_c)
 
 
-def _planarity(o: np.ndarray, x: np.ndarray, M: int, directions: np.ndarray) -> list[np.ndarray]:
-    """The planarity features of one scale from the pairs (owner ``o``, offsets ``x`` ``(3, K)``)."""
-    n = np.bincount(o, minlength=M).astype(float)
-    s1 = np.stack([np.bincount(o, weights=x[k], minlength=M) for k in range(3)], 1)
+def _planarity(moments: np.ndarray, directions: np.ndarray) -> list[np.ndarray]:
+    """The planarity features of one scale from the tallies' ``moments`` ``(M, 10)`` (count, sums of the
+    offsets, sums of their products xx, xy, xz, yy, yz, zz)."""
+    M = len(moments)
+    n = moments[:, 0]
+    s1 = moments[:, 1:4]
     s2 = np.empty((M, 3, 3))
-    for a in range(3):
-        for b in range(a, 3):
-            s2[:, a, b] = s2[:, b, a] = np.bincount(o, weights=x[a] * x[b], minlength=M)
+    for col, (a, b) in enumerate(((0, 0), (0, 1), (0, 2), (1, 1), (1, 2), (2, 2))):
+        s2[:, a, b] = s2[:, b, a] = moments[:, 4 + col]
     nn = np.maximum(n, 1)
     mean = s1 / nn[:, None]
     cov = s2 / nn[:, None, None] - mean[:, :, None] * mean[:, None, :]

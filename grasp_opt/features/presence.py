@@ -15,11 +15,17 @@ from __future__ import annotations
 import casadi as ca
 import numpy as np
 
-from grasp_opt.features.base import PCA_RADII_M, FeatureContext, FeatureFamily, SmoothContext, soft_min, soft_step
+from grasp_opt.features.base import (
+    PCA_RADII_M,
+    SPHERE_RADII_M,
+    FeatureContext,
+    FeatureFamily,
+    SmoothContext,
+    soft_min,
+    soft_step,
+)
 
 __all__ = ["SPHERE_RADII_M", "PresenceFeatures"]
-
-SPHERE_RADII_M = (0.01, 0.02, 0.03, 0.08)
 
 
 class PresenceFeatures(FeatureFamily):
@@ -29,24 +35,12 @@ class PresenceFeatures(FeatureFamily):
         return [f"sphere_r{int(r * 100)}cm" for r in SPHERE_RADII_M] + ["enclosed", "nearest_m"]
 
     def compute(self, ctx: FeatureContext) -> list[np.ndarray]:
-        # one counting pass per cloud: a fine pair's code is the number of fine radii it lies beyond, so the
-        # count within radius k is the sum of codes 0..k; a coarse pair's code is (enclosed, within each radius)
-        fine_r = [r for r in SPHERE_RADII_M if r <= PCA_RADII_M[0] + 1e-12]
-        coarse_r = [r for r in SPHERE_RADII_M if r > PCA_RADII_M[0] + 1e-12]
-        code = np.zeros(len(ctx.fine_dist), dtype=np.int64)
-        for r in fine_r:
-            code += ctx.fine_dist > r
-        within = np.cumsum(ctx.count_codes(code, len(fine_r) + 1, fine=True), axis=1)
-        cols = [np.log1p(within[:, k].astype(float)) for k in range(len(fine_r))]
-        code = ctx.inside.astype(np.int64)
-        for k, r in enumerate(coarse_r):
-            code += (ctx.dist <= r).astype(np.int64) << (k + 1)
-        n = ctx.count_codes(code, 2 ** (len(coarse_r) + 1))
-        codes = np.arange(n.shape[1])
-        cols += [np.log1p(n[:, (codes >> (k + 1)) & 1 == 1].sum(1).astype(float)) for k in range(len(coarse_r))]
+        counts = np.hstack([ctx.fine.within, ctx.coarse.within])  # SPHERE_RADII_M, fine then coarse
+        enclosed = ctx.coarse.codes[:, 9:].sum(axis=1)  # codes 9.. are the enclosed points
         R = ctx.hand.hand_radius
         nearest, _ = ctx.cloud.tree.query(ctx.centres, distance_upper_bound=R)
-        return cols + [np.log1p(n[:, codes & 1 == 1].sum(1).astype(float)), np.minimum(nearest, R)]
+        cols = [np.log1p(counts[:, k].astype(float)) for k in range(counts.shape[1])]
+        return cols + [np.log1p(enclosed.astype(float)), np.minimum(nearest, R)]
 
     def smooth(self, sctx: SmoothContext) -> list[ca.SX]:
         cols = []

@@ -34,11 +34,8 @@ class SymmetryFeatures(FeatureFamily):
         return ["sym_near", "sym_outside", "sym_enclosed", "sym_depth", "sym_empty"]
 
     def compute(self, ctx: FeatureContext) -> list[np.ndarray]:
-        local, inside = ctx.local, ctx.inside
-        # one pass: each pair's (enclosed, side along lateral, side along approach), sides -1/0/+1 -> 0/1/2
-        side_z = (local[2] > 0).astype(np.int64) - (local[2] < 0) + 1
-        side_x = (local[0] > 0).astype(np.int64) - (local[0] < 0) + 1
-        n = ctx.count_codes(inside * 9 + side_z * 3 + side_x, 18).reshape(-1, 2, 3, 3).astype(float)
+        # the coarse tally's codes: (enclosed, side along lateral, side along approach), sides <0, =0, >0
+        n = ctx.coarse.codes.reshape(-1, 2, 3, 3).astype(float)
         by_z = n.sum(axis=3)  # (M, enclosed, side_z)
         s_near, empty = _asym(by_z[:, :, 2].sum(1), by_z[:, :, 0].sum(1))
         s_out, _ = _asym(by_z[:, 0, 2], by_z[:, 0, 0])
