@@ -52,6 +52,7 @@ import numpy as np
 from grasp_opt.candidates import Candidates
 from grasp_opt.cloud import CloudIndex
 from grasp_opt.hand_frame import RollsAbout, hand_rotation
+from grasp_opt.section import OPENING_NARROW, OPENING_NOT_OPPOSED, opening_test, section_edges, section_profile
 from kinematics import CollisionChecker, Robot, solve_ik
 
 __all__ = ["ClosingPath", "SamplerConfig", "Samples", "sample_configurations"]
@@ -144,27 +145,44 @@ class ClosingPath:
     draws), so most paths cost two FK calls, not ``steps``. Each row is its own FK call: the values are those
     of :func:`closing_tips_in_hand` exactly."""
 
-    def __init__(self, robot: Robot, hand: np.ndarray, steps: int = 25):
+    def __init__(self, robot: Robot, hand: np.ndarray, steps: int = 25, memo: dict | None = None):
         meta = robot.metadata
-        hand = np.asarray(hand, dtype=np.float64)
-        closed = np.array([d.closed if d.closing else h for d, h in zip(meta.hand_dofs, hand, strict=True)])
+        self._hand = np.asarray(hand, dtype=np.float64)
+        self._closed = np.array([d.closed if d.closing else h for d, h in zip(meta.hand_dofs, self._hand, strict=True)])
         self._robot = robot
-        self._hand_rows = hand + np.linspace(0.0, 1.0, steps)[:, None] * (closed - hand)
+        self._steps = steps
+        self._memo = memo
         self._ends: np.ndarray | None = None
         self._rows: np.ndarray | None = None
 
+    def _hand_rows(self, t: np.ndarray) -> np.ndarray:
+        return self._hand + t[:, None] * (self._closed - self._hand)  # t = 0 ... 1: np.linspace(0, 1, steps)
+
     @property
     def ends(self) -> np.ndarray:
-        """Rows 0 (the pre-shape) and -1 (closed), ``(2, K, 3)``."""
+        """Rows 0 (the pre-shape) and -1 (closed), ``(2, K, 3)``. The closed row's tips are looked up in
+        ``memo`` (keyed by the row's values; a sampler passes one dict per plan): many pre-shapes close to the
+        same row (all of the Katana's)."""
         if self._ends is None:
-            self._ends = self._robot.fingertips_in_hand(self._hand_rows[[0, -1]])
+            hand = self._hand
+            closed_row = hand + 1.0 * (self._closed - hand)  # rows 0 and -1 of _hand_rows(linspace(0, 1, steps))
+            key = closed_row.tobytes()
+            closed = None if self._memo is None else self._memo.get(key)
+            if closed is None:
+                tips = self._robot.fingertips_in_hand(np.stack([hand, closed_row]))
+                if self._memo is not None:
+                    self._memo[key] = tips[1]
+            else:
+                tips = np.empty((2, *closed.shape))
+                tips[0], tips[1] = self._robot.fingertips_in_hand(hand[None])[0], closed
+            self._ends = tips
         return self._ends
 
     @property
     def rows(self) -> np.ndarray:
         """Every row, ``(steps, K, 3)``."""
         if self._rows is None:
-            middle = self._robot.fingertips_in_hand(self._hand_rows[1:-1])
+            middle = self._robot.fingertips_in_hand(self._hand_rows(np.linspace(0.0, 1.0, self._steps))[1:-1])
             self._rows = np.concatenate([self.ends[:1], middle, self.ends[1:]])
         return self._rows
 
@@ -183,17 +201,8 @@ def _target_pool(index: CloudIndex, target: np.ndarray | None, p: np.ndarray, ra
         pts = np.asarray(target, float)
         if index.support_z is not None:
             pts = pts[pts[:, 2] > index.support_z + 0.01]
-        return pts
+        return np.ascontiguousarray(pts)
     return index.points[index.tree.query_ball_point(p, radius)]
-
-
-def _bin_widths(k: np.ndarray, v: np.ndarray, n_bins: int) -> np.ndarray:
-    """``np.ptp(v[k == b])`` for every bin ``b`` in [0, n_bins), 0 for an empty bin (one pass)."""
-    hi = np.full(n_bins, -np.inf)
-    lo = np.full(n_bins, np.inf)
-    np.maximum.at(hi, k, v)
-    np.minimum.at(lo, k, v)
-    return np.where(np.isfinite(hi), hi - lo, 0.0)
 
 
 def fit_grasp_to_section(
@@ -213,34 +222,24 @@ def fit_grasp_to_section(
     section with ``cfg.opening_margin``), ``"no_contact"`` (a fingertip closes fully without reaching the section),
     ``"not_opposed"`` (a fingertip's closing motion across the approach leaves the closing axis by more than
     ``cfg.opposition_deg``: the fingers would not squeeze against each other)."""
-    d = pool - p
-    u, v, w = d @ R[:, 0], d @ R[:, 1], d @ R[:, 2]
-    band = np.abs(w) < lateral_half + cfg.band_margin
-    if band.sum() < 3:
+    u, v, top, contact = section_profile(
+        pool, p, R, lateral_half + cfg.band_margin, cfg.depth_bin, cfg.widest_fraction, cfg.max_contact_fraction
+    )
+    if len(u) < 3:
         return None, "no_section"
-    u, v = u[band], v[band]
-    top, far = u.min(), u.max()
-    n_bins = int((far - top) / cfg.depth_bin) + 1
-    k = np.minimum(((u - top) / cfg.depth_bin).astype(int), n_bins - 1)  # u >= top: never below 0
-    width = _bin_widths(k, v, n_bins)
-    widest = np.flatnonzero(width >= cfg.widest_fraction * width.max()).max()
-    contact = min(top + (widest + 1.0) * cfg.depth_bin, top + cfg.max_contact_fraction * (far - top))
-    contact = max(contact, top + 0.5 * cfg.depth_bin) + rng.uniform(-0.5, 0.5) * cfg.depth_window
-    inside = u <= contact + cfg.depth_bin  # the part of the section the fingers pass around
-    v_in = v[inside]
-    v_mean = v_in.mean()
-    lo, hi = v_in.min() - v_mean, v_in.max() - v_mean
+    contact += rng.uniform(-0.5, 0.5) * cfg.depth_window
+    v_mean, v_min, v_max = section_edges(u, v, contact + cfg.depth_bin)  # the part the fingers pass around
+    lo, hi = v_min - v_mean, v_max - v_mean
     mid = v_mean + 0.5 * (lo + hi)
     lo, hi = lo - 0.5 * (lo + hi), hi - 0.5 * (lo + hi)  # the section's edges relative to the centred hand
     m = cfg.opening_margin
-    ends = tips.ends if isinstance(tips, ClosingPath) else np.asarray(tips)[[0, -1]]
-    move = ends[1, :, 1:] - ends[0, :, 1:]  # each fingertip's closing motion across the approach (y, z)
-    moving = np.linalg.norm(move, axis=1) > 1e-3
-    if np.any(np.abs(move[moving, 0]) < np.cos(np.radians(cfg.opposition_deg)) * np.linalg.norm(move[moving], axis=1)):
+    ends = tips.ends if isinstance(tips, ClosingPath) else np.ascontiguousarray(np.asarray(tips)[[0, -1]])
+    test = opening_test(ends, lo, hi, m, np.cos(np.radians(cfg.opposition_deg)))
+    if test == OPENING_NOT_OPPOSED:
         return None, "not_opposed"
-    y0 = ends[0, :, 1]
-    if y0.min() > lo - m or y0.max() < hi + m:
+    if test == OPENING_NARROW:
         return None, "narrow"
+    y0 = ends[0, :, 1]
     tips = tips.rows if isinstance(tips, ClosingPath) else tips
     depths = []
     for j in range(tips.shape[1]):
@@ -280,6 +279,7 @@ def sample_configurations(
     K = len(candidates.points)
     lateral_half = float(np.max(np.abs(meta.enclosed_volume.lateral)))
     pools = [_target_pool(index, target, candidates.points[i], cfg.section_radius) for i in range(K)]
+    closed_tips: dict = {}  # ClosingPath's memo of the closed rows' fingertips
     for s in range(n_samples if K else 0):
         i = s % K
         p, n = candidates.points[i], candidates.normals[i]
@@ -293,7 +293,7 @@ def sample_configurations(
         hand = rng.uniform(lo, hi)
         centre, why = None, "no_section"
         for _ in range(cfg.preshape_draws if cfg.fit_to_target and len(pools[i]) >= 3 else 0):
-            path = ClosingPath(robot, hand, cfg.closing_steps)
+            path = ClosingPath(robot, hand, cfg.closing_steps, closed_tips)
             centre, why = fit_grasp_to_section(pools[i], p, T[:3, :3], path, lateral_half, cfg, rng)
             if why not in ("not_opposed", "narrow"):
                 break

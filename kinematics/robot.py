@@ -266,9 +266,13 @@ class Robot:
         """Fingertip positions in the hand frame (approach, closing, lateral; m), ``(S, n_fingertips, 3)``, for
         each row of hand dof values ``(S, n_hand)`` (the arm does not move the tips in the hand frame). One
         input check for all rows and only the frames used: the sampler calls this thousands of times a plan."""
-        rows = as_finite_array(hand_rows, "hand_rows", (None, self.dof - self.n_arm))
+        n_hand = self.dof - self.n_arm
+        rows = np.asarray(hand_rows, dtype=np.float64)
+        if rows.ndim != 2 or rows.shape[1] != n_hand or not np.isfinite(rows).all():
+            rows = as_finite_array(hand_rows, "hand_rows", (None, n_hand))  # raises, naming the input
         out = np.empty((len(rows), len(self.fingertip_frame_ids), 3))
-        q_rows = self.expand(np.hstack([np.zeros((len(rows), self.n_arm)), rows]))
+        # q = E theta + b with the arm at zero: the hand columns of E only (each hand q has one coupled dof)
+        q_rows = rows @ self.expansion[:, self.n_arm :].T + self.expansion_offset
         model, data = self.model, self.data
         for k, q in enumerate(q_rows):
             pin.forwardKinematics(model, data, q)

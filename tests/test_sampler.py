@@ -4,7 +4,15 @@ import numpy as np
 import pytest
 
 from grasp_opt.hand_frame import hand_rotation
-from grasp_opt.sampler import ClosingPath, SamplerConfig, _bin_widths, closing_tips_in_hand, fit_grasp_to_section
+from grasp_opt.sampler import ClosingPath, SamplerConfig, closing_tips_in_hand, fit_grasp_to_section
+from grasp_opt.section import (
+    OPENING_NARROW,
+    OPENING_NOT_OPPOSED,
+    OPENING_OK,
+    opening_test,
+    section_edges,
+    section_profile,
+)
 from kinematics import load_robot
 
 
@@ -139,11 +147,69 @@ def test_lazy_closing_path_gives_the_full_paths_values(name):
             np.testing.assert_array_equal(a[0], b[0])
 
 
-def test_bin_widths_equal_the_per_bin_extent():
+def _unit(x):
+    return x / np.linalg.norm(x)
+
+
+def _section_reference(pool, p, R, band_half, cfg):
+    """The section profile in plain NumPy (the sampler's code before it was compiled)."""
+    d = pool - p
+    u, v, w = d @ R[:, 0], d @ R[:, 1], d @ R[:, 2]
+    band = np.abs(w) < band_half
+    u, v = u[band], v[band]
+    if len(u) < 3:
+        return u, v, None
+    top, far = u.min(), u.max()
+    n_bins = int((far - top) / cfg.depth_bin) + 1
+    k = np.minimum(((u - top) / cfg.depth_bin).astype(int), n_bins - 1)
+    width = np.array([np.ptp(v[k == b]) if np.any(k == b) else 0.0 for b in range(n_bins)])
+    widest = np.flatnonzero(width >= cfg.widest_fraction * width.max()).max()
+    contact = min(top + (widest + 1.0) * cfg.depth_bin, top + cfg.max_contact_fraction * (far - top))
+    return u, v, max(contact, top + 0.5 * cfg.depth_bin)
+
+
+def test_compiled_section_equals_the_numpy_reference():
+    cfg = SamplerConfig()
     rng = np.random.default_rng(2)
-    for n_bins in (1, 4, 9):
-        k = rng.integers(0, n_bins, size=40)
-        k[k == n_bins - 1] = 0  # an empty last bin (when n_bins > 1)
-        v = rng.normal(size=40)
-        expected = [np.ptp(v[k == b]) if np.any(k == b) else 0.0 for b in range(n_bins)]
-        np.testing.assert_array_equal(_bin_widths(k, v, n_bins), expected)
+    pools = [box_points(0.05, 0.05, 0.08), rng.normal(0, 0.03, (400, 3)), rng.uniform(-0.1, 0.1, (3, 3))]
+    for pool in pools:
+        for _ in range(20):
+            R = hand_rotation(_unit(rng.normal(size=3)), rng.uniform(0, 2 * np.pi))
+            p = rng.normal(0, 0.02, 3)
+            u, v, top, contact = section_profile(pool, p, R, 0.03, cfg.depth_bin, cfg.widest_fraction,
+                                                 cfg.max_contact_fraction)  # fmt: skip
+            u_ref, v_ref, contact_ref = _section_reference(pool, p, R, 0.03, cfg)
+            np.testing.assert_allclose(u, u_ref, rtol=0, atol=1e-15)
+            np.testing.assert_allclose(v, v_ref, rtol=0, atol=1e-15)
+            if contact_ref is None:
+                assert np.isnan(contact) and np.isnan(top)
+                continue
+            assert contact == pytest.approx(contact_ref, abs=1e-15)
+            reach = contact + 0.004
+            mean, lo, hi = section_edges(u, v, reach)
+            inside = v_ref[u_ref <= reach]
+            assert (mean, lo, hi) == pytest.approx((inside.mean(), inside.min(), inside.max()), abs=1e-15)
+    assert np.isnan(section_edges(np.array([1.0]), np.array([0.0]), 0.5)[0])  # nothing within reach
+
+
+def test_opening_test_on_hand_made_fingertips():
+    cos_tol = np.cos(np.radians(30.0))
+    ends = np.zeros((2, 2, 3))
+    ends[0, :, 1], ends[1, :, 1] = [-0.05, 0.05], [-0.01, 0.01]  # two jaws closing along y
+    assert opening_test(ends, -0.03, 0.03, 0.01, cos_tol) == OPENING_OK
+    assert opening_test(ends, -0.045, 0.045, 0.01, cos_tol) == OPENING_NARROW  # 9 cm + 2 cm margins > 10 cm
+    sideways = ends.copy()
+    sideways[1, 1, 1:] = [0.05, -0.04]  # the second jaw closes along z: not against the first
+    assert opening_test(sideways, -0.03, 0.03, 0.01, cos_tol) == OPENING_NOT_OPPOSED
+    still = ends.copy()
+    still[1, 1] = still[0, 1] + [0, 0.0005, 0.0005]  # moves under 1 mm: does not count
+    assert opening_test(still, -0.03, 0.03, 0.01, cos_tol) == OPENING_OK
+
+
+def test_closing_path_memo_gives_the_same_ends(katana):
+    memo: dict = {}
+    for hand in np.random.default_rng(0).uniform(0.0, 0.015, 50):
+        full = closing_tips_in_hand(katana, np.array([hand]), steps=5)
+        np.testing.assert_array_equal(ClosingPath(katana, np.array([hand]), 5, memo).ends, full[[0, -1]])
+    # every Katana pre-shape closes to the same jaw value; rounding of hand + (closed - hand) makes a few rows
+    assert len(memo) <= 3
