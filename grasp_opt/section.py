@@ -12,15 +12,16 @@ them for every pre-shape it draws (thousands per plan), where NumPy's per-call o
 
 from __future__ import annotations
 
-import numba
 import numpy as np
+
+from grasp_opt.jit import compiled
 
 __all__ = ["OPENING_NARROW", "OPENING_NOT_OPPOSED", "OPENING_OK", "opening_test", "section_edges", "section_profile"]
 
 OPENING_OK, OPENING_NOT_OPPOSED, OPENING_NARROW = 0, 1, 2
 
 
-@numba.njit(cache=True, nogil=True)
+@compiled
 def section_profile(pool, p, R, band_half, depth_bin, widest_fraction, max_contact_fraction):
     """``(u, v, top, contact)`` of the section of ``pool`` ``(N, 3)``: the band's depths and cross-closing
     coordinates (in pool order), its top (least u) and the contact depth before any jitter:
@@ -62,7 +63,7 @@ def section_profile(pool, p, R, band_half, depth_bin, widest_fraction, max_conta
     return u, v, top, max(contact, top + 0.5 * depth_bin)
 
 
-@numba.njit(cache=True, nogil=True)
+@compiled
 def section_edges(u, v, reach):
     """``(mean, min, max)`` of ``v`` over the points with ``u <= reach``; NaN when there are none."""
     total, lo, hi, n = 0.0, np.inf, -np.inf, 0
@@ -77,7 +78,7 @@ def section_edges(u, v, reach):
     return total / n, lo, hi
 
 
-@numba.njit(cache=True, nogil=True)
+@compiled
 def opening_test(ends, lo, hi, margin, cos_tol):
     """The pre-shape test of the sampler on fingertip positions ``ends`` ``(2, K, 3)`` (hand frame: rows open
     and closed): :data:`OPENING_NOT_OPPOSED` when a fingertip whose closing motion across the approach (y, z)

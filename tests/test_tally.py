@@ -96,3 +96,19 @@ def test_features_share_the_index_grids(wam):
     with pytest.raises(ValueError, match="'fine' or 'coarse'"):
         index.grid("medium", 0.03)
     HandGeometry.from_robot(wam)  # the hand whose radius sizes the coarse grid
+
+
+def test_compiled_without_a_writable_cache_warns_and_still_runs(monkeypatch):
+    from numba.core import caching
+
+    from grasp_opt.jit import compiled
+
+    impl = getattr(caching, "CacheImpl", None) or caching._CacheImpl  # renamed in Numba 0.61
+    monkeypatch.setattr(impl, "_locator_classes", [])  # as on a read-only install with no writable home
+
+    def twice(x):
+        return 2.0 * x
+
+    with pytest.warns(RuntimeWarning, match="no writable Numba cache"):
+        f = compiled(twice)
+    assert f(1.5) == 3.0

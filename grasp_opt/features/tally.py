@@ -22,10 +22,10 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-import numba
 import numpy as np
 
 from grasp_opt.grid import Grid
+from grasp_opt.jit import compiled
 
 __all__ = ["Tallies", "tally"]
 
@@ -72,7 +72,7 @@ def tally(
     return Tallies(within, codes, moments)
 
 
-@numba.njit(cache=True, nogil=True)
+@compiled
 def _tally_kernel(points, keys, origin, dims, cell, centres, rotations, radius, radii, moment_radius, lo, hi,
                   within, codes, moments):  # fmt: skip
     r2 = radius * radius

@@ -1,0 +1,25 @@
+"""Numba compilation for the few inner loops the planner runs thousands of times per plan.
+
+:func:`compiled` is ``numba.njit(cache=True, nogil=True)``: the machine code is cached on disk (next to the
+module, or in the user's cache directory, or ``NUMBA_CACHE_DIR``), so only the first run on a machine
+compiles (a few seconds); later processes load it (~0.3 s on the first call). Where no cache location is
+writable (a read-only install with no writable home), it compiles in each process instead of failing.
+"""
+
+from __future__ import annotations
+
+import warnings
+
+import numba
+
+__all__ = ["compiled"]
+
+
+def compiled(fn):
+    """``fn`` compiled in nopython mode, cached on disk where a cache location is writable."""
+    try:
+        return numba.njit(cache=True, nogil=True)(fn)
+    except RuntimeError as err:  # numba: "cannot cache function ...: no locator available for file ..."
+        warnings.warn(f"grasp_opt: no writable Numba cache ({err}); {fn.__name__} compiles in each process",
+                      RuntimeWarning, stacklevel=2)  # fmt: skip
+        return numba.njit(cache=False, nogil=True)(fn)
