@@ -37,6 +37,12 @@ class Grid:
         origin = points.min(axis=0) - cell  # a margin of one cell: a centre's neighbours never index below 0
         ijk = np.floor((points - origin) / cell).astype(np.int64)
         dims = ijk.max(axis=0) + 2
+        if float(np.prod(dims.astype(float))) >= 2.0**62:
+            extent = points.max(axis=0) - points.min(axis=0)
+            raise ValueError(
+                f"Grid: the points span {extent.round(1).tolist()} m, too far for cells of {cell} m (the cell keys "
+                "would overflow); are the points in metres? Crop the cloud to the workspace"
+            )
         keys = (ijk[:, 0] * dims[1] + ijk[:, 1]) * dims[2] + ijk[:, 2]
         order = np.argsort(keys, kind="stable")
         return cls(np.ascontiguousarray(points[order]), keys[order], origin, dims, float(cell))

@@ -88,14 +88,13 @@ def test_tally_rejects_a_radius_larger_than_the_cells():
         tally(grid, np.zeros((1, 3)), np.eye(3)[None], 0.05, (0.05,), 0.05, *BOX)
 
 
-def test_features_share_the_index_grids(wam):
+def test_features_share_the_index_grids():
     """Grids are made once per cloud and reused by every batch (the spatial index made once per observation)."""
     rng = np.random.default_rng(4)
     index = CloudIndex(rng.uniform(-0.1, 0.1, (3000, 3)))
     assert index.grid("fine", 0.03) is index.grid("fine", 0.03)
     with pytest.raises(ValueError, match="'fine' or 'coarse'"):
         index.grid("medium", 0.03)
-    HandGeometry.from_robot(wam)  # the hand whose radius sizes the coarse grid
 
 
 def test_compiled_without_a_writable_cache_warns_and_still_runs(monkeypatch):
@@ -112,3 +111,18 @@ def test_compiled_without_a_writable_cache_warns_and_still_runs(monkeypatch):
     with pytest.warns(RuntimeWarning, match="no writable Numba cache"):
         f = compiled(twice)
     assert f(1.5) == 3.0
+
+
+def test_grid_refuses_an_extent_its_keys_cannot_hold():
+    points = np.array([[0.0, 0.0, 0.0], [1e7, 1e7, 1e7]])  # 10,000 km: not metres of a workspace
+    with pytest.raises(ValueError, match="are the points in metres"):
+        Grid.build(points, 0.03)
+
+
+def test_features_of_no_configurations(wam):
+    from grasp_opt.features import compute_features, feature_names
+
+    index = CloudIndex(np.random.default_rng(5).uniform(-0.1, 0.1, (500, 3)))
+    hand = HandGeometry.from_robot(wam)
+    F = compute_features(index, np.zeros((0, 3)), np.zeros((0, 3, 3)), np.zeros((0, hand.n_directions, 3)), hand)
+    assert F.shape == (0, len(feature_names(hand.n_directions)))

@@ -86,9 +86,11 @@ class FeatureContext:
         centres = np.asarray(centres, dtype=np.float64).reshape(-1, 3)
         M = len(centres)
         rotations = np.asarray(rotations, dtype=np.float64).reshape(M, 3, 3)
-        directions = np.asarray(directions, dtype=np.float64).reshape(M, -1, 3)
+        directions = np.asarray(directions, dtype=np.float64)
+        directions = directions.reshape(M, -1, 3) if M else directions.reshape(0, hand.n_directions, 3)
         if fingertips is not None:
-            fingertips = np.asarray(fingertips, dtype=np.float64).reshape(M, -1, 3)
+            fingertips = np.asarray(fingertips, dtype=np.float64)
+            fingertips = fingertips.reshape(M, -1, 3) if M else fingertips.reshape(0, 0, 3)
         box = (hand.enclosed_min, hand.enclosed_max)
         r_fine = PCA_RADII_M[0]
         fine_radii = tuple(r for r in SPHERE_RADII_M if r <= r_fine + 1e-12)
