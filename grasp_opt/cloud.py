@@ -72,7 +72,8 @@ def voxel_downsample(points: np.ndarray, voxel: float = VOXEL_M) -> np.ndarray:
 
 
 class CloudIndex:
-    """A cloud prepared for feature queries: fine and coarse voxel-reduced points and their KD-trees.
+    """A cloud prepared for feature queries: fine and coarse voxel-reduced points, their KD-trees and, made on
+    first use, their cell grids for the features' compiled tallies (:meth:`grid`).
 
     ``support_z`` (world z of the support surface, m; None when there is none) removes the support plane
     and everything within :data:`SUPPORT_BAND_M` above it from the counted points, as tabletop segmentation

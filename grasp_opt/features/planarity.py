@@ -32,7 +32,7 @@ class PlanarityFeatures(FeatureFamily):
 
     def __init__(self, radius_m: float):
         if radius_m not in PCA_RADII_M:
-            raise ValueError(f"planarity radius must be one of {PCA_RADII_M} m (the pair queries); got {radius_m}")
+            raise ValueError(f"planarity radius must be one of {PCA_RADII_M} m (the tallies' radii); got {radius_m}")
         self.radius_m = radius_m
         self.tag = f"pca{int(round(radius_m * 100))}"
 
