@@ -6,7 +6,8 @@ same samples (issue 11: "does it climb the score into grasps that fail?").
 
 Per trial: a ``single`` scene of one of the 13 novel classes (the Table 1 seeds), the simulated sensors, the
 planner with the shipped model and its default sample budget, and the arm-mode harness, twice on the same
-scene with the same planner seed, so both arms draw the same samples:
+scene with the same planner seed, so both arms draw the same samples (``--max-iter`` and ``--max-wall-s``
+change the refined arm's IPOPT bounds, to see what a longer climb of the score does):
 
 - ``sampled``: the paper's method (``paper``: the best-scored sample with a plan is executed);
 - ``refined``: the same samples, the best-scored one refined by IPOPT on the learned score
@@ -24,6 +25,7 @@ figures over the scenes where the refined grasp was the one executed. Rows go to
 from __future__ import annotations
 
 import argparse
+import dataclasses
 import sys
 import time
 from math import comb
@@ -36,17 +38,17 @@ from benchmarks._common import environment, write_json
 ARMS = ("sampled", "refined")
 
 
-def method_for(arm: str):
+def method_for(arm: str, options=None):
     from grasp_opt.methods import RefinedSampling
 
-    return RefinedSampling(n_seeds=1, refine=arm == "refined")
+    return RefinedSampling(n_seeds=1, refine=arm == "refined", options=options)
 
 
-def trial_row(robot, cls: str, seed: int, arm: str) -> dict:
+def trial_row(robot, cls: str, seed: int, arm: str, options=None) -> dict:
     from sim.episode import run_episode
 
     t0 = time.perf_counter()
-    ep = run_episode(robot, "single", seed, method=method_for(arm), mode="arm", object_class=cls)
+    ep = run_episode(robot, "single", seed, method=method_for(arm, options), mode="arm", object_class=cls)
     row = ep.record()
     row.update(arm=arm, trial_s=time.perf_counter() - t0)
     res = ep.result
@@ -121,9 +123,18 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--trials-per-class", type=int, default=4)
     p.add_argument("--classes", default=None, help="comma-separated subset of the novel classes")
     p.add_argument("--seed", type=int, default=0, help="offset of every scene seed")
+    p.add_argument("--max-iter", type=int, default=None, help="IPOPT iterations per solve (default RefineOptions')")
+    p.add_argument("--max-wall-s", type=float, default=None, help="IPOPT wall time per solve (default RefineOptions')")
     args = p.parse_args(argv)
     if args.trials_per_class < 1:
         p.error("--trials-per-class must be >= 1")
+    from grasp_opt.refine import RefineOptions
+
+    options = RefineOptions()
+    if args.max_iter is not None:
+        options = dataclasses.replace(options, max_iter=args.max_iter)
+    if args.max_wall_s is not None:
+        options = dataclasses.replace(options, max_wall_s=args.max_wall_s)
     out = Path(args.out or f"results/refinement_same_samples_{args.robot}.json")
     import sim  # noqa: F401
     from grasp_opt.refine import refinement_problem
@@ -144,7 +155,7 @@ def main(argv: list[str] | None = None) -> int:
     for k, (cls, seed, arm) in enumerate(plan):
         if log.done(seed=seed, arm=arm):
             continue
-        row = trial_row(robot, cls, seed, arm)
+        row = trial_row(robot, cls, seed, arm, options)
         log.append(row)
         print(f"[refinement_same_samples] {k + 1}/{len(plan)} {cls} seed {seed} {arm}: success {row['success']} "
               f"({row['failure_reason']}), score {row['score']}, executed refined {row['executed_refined']}; "
@@ -153,7 +164,7 @@ def main(argv: list[str] | None = None) -> int:
     rows = [r for r in log.rows if (r["seed"], r["arm"]) in keys]
     payload = {
         "benchmark": "refinement_same_samples",
-        "config": {**vars(args), "classes": classes},
+        "config": {**vars(args), "classes": classes, "refine_options": dataclasses.asdict(options)},
         "summary": summarise(rows),
         "trials": rows,
         **environment(),
