@@ -32,6 +32,7 @@ from grasp_opt.config import PlannerConfig
 from grasp_opt.errors import ModelFileError, PlannerInputError
 from grasp_opt.features import HandGeometry, feature_names
 from grasp_opt.image_term import ImageTerm
+from grasp_opt.jit import warm_up
 from grasp_opt.methods import GraspMethod, ScoredGrasps, Workspace, get_method
 from grasp_opt.model import GraspModel, default_model_path
 from grasp_opt.observation import Observation
@@ -67,6 +68,7 @@ class GraspPlanner:
             model = GraspModel.load(model)
         self.model = model
         get_approach_planner(self.config.approach_planner)  # an unknown name fails here, listing the known ones
+        warm_up()  # the compiled loops' machine code, loaded here rather than in the first plan's timings
         self.hand = HandGeometry.from_robot(robot)
         names = feature_names(self.hand.n_directions)
         if model.grasp_score.feature_names != names:

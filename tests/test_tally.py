@@ -126,3 +126,29 @@ def test_features_of_no_configurations(wam):
     hand = HandGeometry.from_robot(wam)
     F = compute_features(index, np.zeros((0, 3)), np.zeros((0, 3, 3)), np.zeros((0, hand.n_directions, 3)), hand)
     assert F.shape == (0, len(feature_names(hand.n_directions)))
+
+
+def test_warm_up_covers_the_planners_calls():
+    """After ``warm_up`` (which GraspPlanner calls), planning compiles nothing more: the warm-up used the
+    planner's argument types and layouts, so no plan's timings include loading machine code. In a fresh
+    process, where no earlier test has compiled anything."""
+    import subprocess
+    import sys
+
+    code = """
+from grasp_opt.features import tally as t
+from grasp_opt.jit import warm_up
+from grasp_opt.section import opening_test, section_edges, section_profile
+from sim.episode import Episode
+warm_up()
+kernels = (t._tally_kernel, section_profile, section_edges, opening_test)
+before = [list(k.signatures) for k in kernels]
+assert all(before), before
+ep = Episode.start("katana_gripper", "single", 80001, object_class="box")
+assert len(ep.score(method="paper")) > 0
+after = [list(k.signatures) for k in kernels]
+assert after == before, (before, after)
+print("ok")
+"""
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=300)
+    assert out.returncode == 0 and out.stdout.strip() == "ok", out.stderr[-2000:]
