@@ -9,7 +9,7 @@ import time
 from importlib import metadata
 from pathlib import Path
 
-PACKAGES = ("grasp-opt", "numpy", "scipy", "pin", "coal", "casadi", "mujoco", "scikit-learn")
+PACKAGES = ("grasp-opt", "numpy", "numba", "scipy", "pin", "coal", "casadi", "mujoco", "scikit-learn")
 
 
 def environment() -> dict:
@@ -29,6 +29,18 @@ def environment() -> dict:
         "versions": versions,
         "date": time.strftime("%Y-%m-%dT%H:%M:%S%z"),
     }
+
+
+def novel_classes(parser, arg: str | None) -> list[str]:
+    """The novel classes a ``--classes`` argument names (comma-separated; every one when None); a name that is
+    not a novel class is a ``parser`` error listing the known ones."""
+    from sim.objects import NOVEL_CLASSES
+
+    classes = list(NOVEL_CLASSES) if arg is None else arg.split(",")
+    unknown = sorted(set(classes) - set(NOVEL_CLASSES))
+    if unknown:
+        parser.error(f"--classes: not novel classes: {', '.join(unknown)}; known: {', '.join(NOVEL_CLASSES)}")
+    return classes
 
 
 def write_json(payload: dict, out: str | Path) -> Path:

@@ -30,7 +30,7 @@ from pathlib import Path
 
 import numpy as np
 
-from benchmarks._common import environment, save_figure, write_json
+from benchmarks._common import environment, novel_classes, save_figure, write_json
 
 ARMS = ("sampling", "refined")
 STAGES = ("preprocess", "candidates", "sampling", "features", "score", "refinement", "planning")
@@ -178,10 +178,7 @@ def main(argv: list[str] | None = None) -> int:
     from sim.objects import NOVEL_CLASSES
     from sim.trial_log import TrialLog
 
-    classes = list(NOVEL_CLASSES) if args.classes is None else args.classes.split(",")
-    unknown = sorted(set(classes) - set(NOVEL_CLASSES))
-    if unknown:
-        p.error(f"--classes: not novel classes: {', '.join(unknown)}; known: {', '.join(NOVEL_CLASSES)}")
+    classes = novel_classes(p, args.classes)
     robot = load_robot(args.robot)
     t = time.perf_counter()
     refinement_problem(robot)  # built once, outside the timed plans (as a long-running planner would)

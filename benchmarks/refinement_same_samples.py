@@ -33,7 +33,7 @@ from pathlib import Path
 
 import numpy as np
 
-from benchmarks._common import environment, write_json
+from benchmarks._common import environment, novel_classes, write_json
 
 ARMS = ("sampled", "refined")
 
@@ -142,12 +142,9 @@ def main(argv: list[str] | None = None) -> int:
     from sim.objects import NOVEL_CLASSES
     from sim.trial_log import TrialLog
 
-    classes = list(NOVEL_CLASSES) if args.classes is None else args.classes.split(",")
-    unknown = sorted(set(classes) - set(NOVEL_CLASSES))
-    if unknown:
-        p.error(f"--classes: not novel classes: {', '.join(unknown)}; known: {', '.join(NOVEL_CLASSES)}")
+    classes = novel_classes(p, args.classes)
     robot = load_robot(args.robot)
-    refinement_problem(robot)  # built once, as a long-running planner would
+    refinement_problem(robot, options=options)  # built once, as a long-running planner would
     plan = [(c, 10_000 * (NOVEL_CLASSES.index(c) + 1) + args.seed + k, arm)
             for k in range(args.trials_per_class) for c in classes for arm in ARMS]  # fmt: skip
     log = TrialLog(out.with_suffix(".trials.jsonl"), ("seed", "arm"))
