@@ -233,7 +233,7 @@ def fit_grasp_to_section(
     mid = v_mean + 0.5 * (lo + hi)
     lo, hi = lo - 0.5 * (lo + hi), hi - 0.5 * (lo + hi)  # the section's edges relative to the centred hand
     m = cfg.opening_margin
-    ends = tips.ends if isinstance(tips, ClosingPath) else np.ascontiguousarray(np.asarray(tips)[[0, -1]])
+    ends = tips.ends if isinstance(tips, ClosingPath) else np.asarray(tips)[[0, -1]]  # a fancy index: a copy
     test = opening_test(ends, lo, hi, m, np.cos(np.radians(cfg.opposition_deg)))
     if test == OPENING_NOT_OPPOSED:
         return None, "not_opposed"

@@ -91,10 +91,10 @@ def _tally_kernel(points, keys, origin, dims, cell, centres, rotations, radius, 
         l0, l1, l2 = rotations[m, 0, 2], rotations[m, 1, 2], rotations[m, 2, 2]  # lateral
         n = sx = sy = sz = sxx = sxy = sxz = syy = syz = szz = 0.0
         klo, khi = max(k0 - 1, 0), min(k0 + 1, dims[2] - 1)
+        if klo > khi:  # the centre's z cells lie outside the grid
+            continue
         for i in range(max(i0 - 1, 0), min(i0 + 2, dims[0])):
             for j in range(max(j0 - 1, 0), min(j0 + 2, dims[1])):
-                if klo > khi:
-                    continue
                 base = (i * dims[1] + j) * dims[2]
                 start = np.searchsorted(keys, base + klo, side="left")
                 stop = np.searchsorted(keys, base + khi, side="right")
