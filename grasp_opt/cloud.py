@@ -49,12 +49,13 @@ def smooth(points: np.ndarray, k: int = 16) -> np.ndarray:
     return points[idx].mean(axis=1)
 
 
-def denoised_points(obs: Observation) -> np.ndarray:
+def denoised_points(obs: Observation, depth_median: np.ndarray | None = None) -> np.ndarray:
     """The observation's points denoised (see the module docstring), aligned with ``obs.points`` (same rows;
-    a point whose window has no valid median keeps its raw position)."""
+    a point whose window has no valid median keeps its raw position). ``depth_median``: ``median_depth`` of
+    ``obs.depth`` where the caller has it already."""
     if obs.depth is None or obs.K is None or obs.pixel_index is None:
         return smooth(obs.points)
-    d = median_depth(obs.depth)
+    d = median_depth(obs.depth) if depth_median is None else depth_median
     # at a silhouette the window's median can be the background: keep the raw depth where the median
     # moved the pixel by more than EDGE_JUMP_M
     d = np.where(np.abs(d - obs.depth) <= EDGE_JUMP_M, d, obs.depth)
@@ -120,21 +121,25 @@ class PreparedCloud:
     - ``points``: the denoised points ``(N, 3)`` (world, m), row-aligned with ``observation.points``;
     - ``support_z``: the support surface's height (world z, m), None without a support plane;
     - ``index``: the feature index over the objects (support removed, voxel clouds, KD-trees);
-    - ``target_points``: the denoised points of the target mask (all points without a mask).
+    - ``target_points``: the denoised points of the target mask (all points without a mask);
+    - ``depth_median``: :func:`median_depth` of the depth image (m; None without one), made once for the
+      denoising and kept for the methods that read the image (``geometric``'s visibility mirror).
     """
 
     observation: Observation
     points: np.ndarray
     support_z: float | None
     index: CloudIndex
+    depth_median: np.ndarray | None = None
 
     @classmethod
     def from_observation(cls, obs: Observation) -> PreparedCloud:
         """Denoise, find the support plane, index the rest for the features (the planner's and the
         dataset's one pipeline, so that models train on the features they are used with)."""
-        pts = denoised_points(obs)
+        median = None if obs.depth is None else median_depth(obs.depth)
+        pts = denoised_points(obs, median)
         support = support_height(pts)
-        return cls(obs, pts, support, CloudIndex(pts, support_z=support))
+        return cls(obs, pts, support, CloudIndex(pts, support_z=support), median)
 
     @property
     def target_points(self) -> np.ndarray:

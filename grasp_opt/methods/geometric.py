@@ -207,6 +207,7 @@ def visibility_mirror(
     step: float = 0.005,
     reach: float = 0.15,
     plane: str = "far",
+    depth_median: np.ndarray | None = None,
 ) -> tuple[np.ndarray, MirrorChoice]:
     """``points`` (world, the seen surface of the target) completed by their mirror image about the vertical plane
     facing the camera that the sensor's view contradicts least (the symmetry prior with a visibility check, after
@@ -216,8 +217,9 @@ def visibility_mirror(
     ``reach`` m beyond the farthest, and each mirrors the ``probe`` points (default ``points``; the denoised ones
     are steadier: the raw range noise, mirrored behind a silhouette, reads as a violation). A mirrored point that
     lands where the sensor looked through (its pixel's depth, 5x5 median, is more than ``tolerance`` m beyond it) is
-    a violation; pixels without depth and points outside the image say nothing; only the points the mirror moves by
-    more than 1 cm are counted. A plane too near the camera puts mirrored points in front of the seen surface; one
+    a violation (``depth_median``: that median of ``depth``, where the caller has it already); pixels without
+    depth and points outside the image say nothing; only the points the mirror moves by more than 1 cm are
+    counted. A plane too near the camera puts mirrored points in front of the seen surface; one
     too far leaves them hanging over the table the sensor saw behind the target. The plane is the far end (``plane``
     "far", the default) or the mean ("mean") of the run of planes, around the least violated one, within 2 points
     of its violated fraction. The two sides of the run are not alike: a plane too near the camera is contradicted
@@ -247,7 +249,7 @@ def visibility_mirror(
     if np.linalg.norm(view) < 0.1 * max(height, 1e-3):  # seen from (nearly) straight above: no hidden back side
         return points, MirrorChoice(np.zeros(3), None, float("nan"), 0)
     view = np.array([*(view / np.linalg.norm(view)), 0.0])
-    d_obs = median_depth(np.asarray(depth, dtype=np.float64))
+    d_obs = median_depth(np.asarray(depth, dtype=np.float64)) if depth_median is None else depth_median
     h, w = d_obs.shape
     u = probe @ view
     offsets = np.arange(u.min(), u.max() + reach + 1e-9, step)
@@ -337,8 +339,8 @@ class GeometricGrasps(GraspMethod):
 
             def mirrored(points):
                 return visibility_mirror(points, obs.depth, obs.K, obs.transform_camera_to_world, probe,
-                                         cfg.mirror_tolerance, cfg.mirror_max_violation,
-                                         plane=cfg.mirror_plane)  # fmt: skip
+                                         cfg.mirror_tolerance, cfg.mirror_max_violation, plane=cfg.mirror_plane,
+                                         depth_median=ws.cloud.depth_median)  # fmt: skip
 
             if cfg.mirror and silhouette is None:
                 obj = mirror_about_top(obj, ws.cloud.camera_position, cfg.top_quantile, denoised)
