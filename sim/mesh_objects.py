@@ -276,7 +276,7 @@ def load_mesh_geometry(path, scale: float = 1.0) -> MeshGeometry:
     for loop in loops:
         pts = V[loop]
         if np.linalg.norm(pts.max(0) - pts.min(0)) <= MAX_HOLE_FRACTION * extent:
-            c = len(V) + filled  # a new vertex at the loop's centroid; faces run each edge backwards
+            c = len(V)  # the index of a new vertex at the loop's centroid; faces run each edge backwards
             V = np.vstack([V, pts.mean(0)])
             new_faces += [(b, a, c) for a, b in zip(loop, loop[1:] + loop[:1], strict=True)]
             filled += 1

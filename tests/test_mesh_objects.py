@@ -132,6 +132,26 @@ def test_safe_repairs(tmp_path):
     assert obj.mass == pytest.approx(sphere.volume * 500, rel=0.01)
 
 
+def _punch(F: np.ndarray, centres) -> np.ndarray:
+    """``F`` without the faces around each vertex in ``centres`` (one small hole per vertex)."""
+    return F[~np.isin(F, centres).any(axis=1)]
+
+
+def test_several_small_holes_are_closed(tmp_path):
+    # scans have several small holes; each gets its own centroid vertex
+    sphere = trimesh.creation.icosphere(subdivisions=3, radius=0.05)
+    far = int(np.argmin(sphere.vertices @ sphere.vertices[0]))  # the vertex opposite vertex 0
+    path = tmp_path / "holes.obj"
+    trimesh.Trimesh(sphere.vertices, _punch(sphere.faces, [0, 7, far]), process=False).export(path)
+    geo = load_mesh_geometry(path)
+    assert geo.closed and geo.orientable and geo.non_manifold_edges == 0 and geo.repairs["filled_holes"] == 3
+    assert len(geo.vertices) == len(sphere.vertices) and geo.faces.max() == len(geo.vertices) - 1
+    assert trimesh.Trimesh(geo.vertices, geo.faces, process=False).is_watertight
+    assert geo.volume() == pytest.approx(sphere.volume, rel=0.01)
+    obj = load_mesh_object(path, progress=None)
+    assert obj.mass == pytest.approx(sphere.volume * 500, rel=0.01)
+
+
 def test_open_meshes_are_refused_with_the_count_and_the_fix(tmp_path):
     open_box = trimesh.creation.box((0.05, 0.05, 0.05))
     open_box.faces = open_box.faces[:-2]  # one side missing: not a small hole
