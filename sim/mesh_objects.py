@@ -3,10 +3,10 @@
 Meshes are read **by position**, as they are distributed: texture coordinates and normals are ignored (a
 textured OBJ splits its vertices at the texture seams when read per corner; here the ``v``/``f`` lines are
 read directly and vertices at the same position are merged). Then what is safely repairable is repaired
-(:func:`load_mesh_geometry`): merged vertices, degenerate and duplicate faces dropped, faces re-oriented
-consistently and outward, and small holes (a boundary loop at most :data:`MAX_HOLE_FRACTION` of the mesh's
-size) closed with a fan. A mesh that is still open after that is refused with the number of boundary edges
-and holes and what to do; pass ``allow_open=True`` with ``mass`` to use it anyway.
+(:func:`load_mesh_geometry`): merged vertices, degenerate, duplicate and two-sided faces dropped, faces
+re-oriented consistently and outward, and small holes (a boundary loop at most :data:`MAX_HOLE_FRACTION` of
+the mesh's size) closed with a fan. A mesh that is still open after that is refused with the number of
+boundary edges and holes and what to do; pass ``allow_open=True`` with ``mass`` to use it anyway.
 
 The convex decomposition (CoACD) is slow for big meshes (measured up to 105 s for a 16k-face scan), so it
 reports progress (a message before with the face count and a time estimate, and the elapsed time after)
@@ -45,7 +45,7 @@ MERGE_FRACTION = 1e-7
 #: (6.4 ms per face), the worst case quoted.
 COACD_SECONDS_PER_FACE = 0.0006
 COACD_WORST_SECONDS_PER_FACE = 0.0065
-CACHE_VERSION = "v2"  # bump when the repair pipeline changes what is decomposed
+CACHE_VERSION = "v3"  # bump when the repair pipeline changes what is decomposed
 
 
 def cache_dir() -> Path:
@@ -144,6 +144,25 @@ def _edges(F: np.ndarray):
     return directed, face, inv.reshape(-1), counts
 
 
+def _drop_duplicates(F: np.ndarray) -> tuple[np.ndarray, int, int]:
+    """``F`` with each triangle (three vertices in any order) at most once; returns the faces, the number of
+    duplicate copies dropped, and the number of faces dropped as two-sided sheets.
+
+    A triangle present more than once is kept once when that leaves its edges shared by two faces each, as
+    on a surface. When it does not (a scan's pocket collapsed to one triangle wound both ways when its
+    vertices were merged: kept once it would be a flap with two boundary edges and a third edge shared by
+    three faces), it is a two-sided sheet of no volume, and every copy is dropped."""
+    _, first, copies = np.unique(np.sort(F, axis=1), axis=0, return_index=True, return_counts=True)
+    unique = F[first]
+    _, _, inv, counts = _edges(unique)
+    others = counts[inv].reshape(3, -1).T - 1  # per unique face and edge: the other faces on that edge
+    bad_if_kept = (others != 1).sum(axis=1)  # edges left on one face or on more than two
+    bad_if_dropped = ((others != 0) & (others != 2)).sum(axis=1)
+    sheet = (copies > 1) & (bad_if_dropped < bad_if_kept)
+    keep = np.sort(first[~sheet])
+    return F[keep], int((copies[~sheet] - 1).sum()), int(copies[sheet].sum())
+
+
 def _orient(F: np.ndarray) -> tuple[np.ndarray, int, bool]:
     """Faces wound consistently across every edge shared by exactly two faces (BFS over each component).
 
@@ -239,9 +258,11 @@ def load_mesh_geometry(path, scale: float = 1.0) -> MeshGeometry:
     """Read ``path`` by position (texture coordinates and normals ignored), scale it to metres, and repair it.
 
     Repairs: vertices at one position merged; degenerate faces (a repeated vertex, or zero area) and
-    duplicate faces (the same three vertices in any order) dropped; unused vertices dropped; faces wound
-    consistently and outward; holes up to :data:`MAX_HOLE_FRACTION` of the mesh's size closed. Raises
-    :class:`ObjectError` for an unreadable or empty file; an open mesh is returned with ``closed`` False.
+    duplicate faces (the same three vertices in any order) dropped, or every copy where the triangle is a
+    two-sided sheet rather than part of a surface (see :func:`_drop_duplicates`); unused vertices dropped;
+    faces wound consistently and outward; holes up to :data:`MAX_HOLE_FRACTION` of the mesh's size closed.
+    Raises :class:`ObjectError` for an unreadable or empty file; an open mesh is returned with ``closed``
+    False.
     """
     path = Path(path)
     V, F = _read_any(path)
@@ -260,9 +281,7 @@ def load_mesh_geometry(path, scale: float = 1.0) -> MeshGeometry:
     degenerate = (F[:, 0] == F[:, 1]) | (F[:, 1] == F[:, 2]) | (F[:, 0] == F[:, 2]) | (area2 <= (tol * extent))
     repairs["degenerate_faces"] = int(degenerate.sum())
     F = F[~degenerate]
-    _, keep = np.unique(np.sort(F, axis=1), axis=0, return_index=True)
-    repairs["duplicate_faces"] = len(F) - len(keep)
-    F = F[np.sort(keep)]
+    F, repairs["duplicate_faces"], repairs["two_sided_faces"] = _drop_duplicates(F)
     if len(F) == 0:
         raise ObjectError(f"{path}: the mesh has no face of non-zero area")
     used = np.unique(F)

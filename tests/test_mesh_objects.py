@@ -152,6 +152,28 @@ def test_several_small_holes_are_closed(tmp_path):
     assert obj.mass == pytest.approx(sphere.volume * 500, rel=0.01)
 
 
+def test_a_collapsed_pocket_is_dropped_not_left_as_a_sliver(tmp_path):
+    # as in a scan: a vertex written twice (a, a2) and a tiny pocket on the surface edge (a, b) whose two
+    # faces become one triangle wound both ways once a and a2 are merged; kept once, it was a flap with two
+    # boundary edges ("open: 2 boundary edges in 1 hole")
+    sphere = trimesh.creation.icosphere(subdivisions=3, radius=0.05)
+    V, F = sphere.vertices, sphere.faces
+    a, b = F[0, :2]
+    n = len(V)
+    tip = (V[a] + V[b]) / 2 * 1.002  # 0.1 mm off the surface
+    V = np.vstack([V, V[a], tip])
+    F = np.vstack([F, [(n, b, n + 1), (b, a, n + 1)]])
+    path = tmp_path / "pocket.obj"
+    trimesh.Trimesh(V, F, process=False).export(path)
+    geo = load_mesh_geometry(path)
+    assert geo.repairs["merged_vertices"] == 1 and geo.repairs["two_sided_faces"] == 2
+    assert geo.repairs["duplicate_faces"] == 0 and geo.repairs["filled_holes"] == 0
+    assert geo.closed and geo.orientable and geo.non_manifold_edges == 0
+    assert len(geo.vertices) == len(sphere.vertices) and len(geo.faces) == len(sphere.faces)
+    assert trimesh.Trimesh(geo.vertices, geo.faces, process=False).is_watertight
+    assert geo.volume() == pytest.approx(sphere.volume, rel=1e-6)  # the OBJ stores 8 digits
+
+
 def test_open_meshes_are_refused_with_the_count_and_the_fix(tmp_path):
     open_box = trimesh.creation.box((0.05, 0.05, 0.05))
     open_box.faces = open_box.faces[:-2]  # one side missing: not a small hole
