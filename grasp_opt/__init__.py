@@ -23,6 +23,7 @@ from grasp_opt.registry import Registry
 from grasp_opt.result import GraspResult
 from grasp_opt.sampler import SamplerConfig
 from grasp_opt.section_rule import PointObject, SectionGrasp, least_width, section_grasps
+from grasp_opt.segmentation import Segmentation, SegmenterConfig, segment, with_target
 
 __all__ = [
     "DatasetError",
@@ -41,6 +42,8 @@ __all__ = [
     "PlannerInputError",
     "Registry",
     "SectionGrasp",
+    "Segmentation",
+    "SegmenterConfig",
     "SamplerConfig",
     "TrainingDataError",
     "ScoredGrasps",
@@ -51,6 +54,8 @@ __all__ = [
     "method_names",
     "register_method",
     "section_grasps",
+    "segment",
     "shard_path",
+    "with_target",
     "write_shard",
 ]
