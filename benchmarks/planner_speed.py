@@ -273,7 +273,7 @@ def approach_speed(robot_name: str, scenes: int, kinds=("clutter_terrain", "clut
                 v = JointSpaceValidity(scored.workspace.path_checker, goal[n:])
                 start = next(q for q in rng.uniform(r.limits.lower[:n], r.limits.upper[:n], (1000, n)) if v(q))
                 problem = ApproachProblem(start, goal[:n], r.limits.lower[:n], r.limits.upper[:n], v,
-                                          cfg.approach_resolution, cfg.approach_time_limit, 1000 * seed + k,
+                                          cfg.approach_resolution, cfg.approach_max_checks, 1000 * seed + k,
                                           cfg.path_checks)  # fmt: skip
                 random_starts.append(impl.solve(problem).diagnostics)
             print(f"[planner_speed] approach {robot_name} {kind} seed {300 + seed}: {len(diags)} queries", flush=True)

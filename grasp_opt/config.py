@@ -19,7 +19,7 @@ class PlannerConfig:
 
     ``approach_planner``: the approach planner from the robot's start to the pre-grasp, by name
     (:func:`grasp_opt.approach.approach_planner_names`: ``straight``, ``rrt_connect``); it gets
-    ``approach_time_limit`` seconds per grasp tried and checks its joint segments every
+    a budget of ``approach_max_checks`` state checks per grasp tried and checks its joint segments every
     ``approach_resolution`` radians (L2 joint step). ``table_obstacle``: keep the arm out of a box under the
     perceived support surface on the way (:func:`grasp_opt.approach.support_obstacle`).
     """
@@ -30,7 +30,7 @@ class PlannerConfig:
     octree_resolution: float = 0.01  # [m]
     path_checks: int = 15  # at least this many configurations checked along a straight home -> pre-grasp segment
     approach_planner: str = "rrt_connect"
-    approach_time_limit: float = 0.5  # [s] per grasp tried; running out is the approach status `no_path`
+    approach_max_checks: int = 20_000  # state checks per grasp tried; spending them is the approach status `no_path`
     approach_resolution: float = 0.05  # [rad] L2 joint step between checked states on the approach path
     table_obstacle: bool = True
     max_plan_attempts: int = 8  # best samples tried for a plan

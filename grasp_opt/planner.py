@@ -138,7 +138,7 @@ class GraspPlanner:
         cfg = self.config
         problem = ApproachProblem(home[:n], pre[:n], r.limits.lower[:n], r.limits.upper[:n],
                                   JointSpaceValidity(ws.path_checker, theta[n:]), cfg.approach_resolution,
-                                  cfg.approach_time_limit, int(seed), cfg.path_checks)  # fmt: skip
+                                  cfg.approach_max_checks, int(seed), cfg.path_checks)  # fmt: skip
         approach = get_approach_planner(cfg.approach_planner).solve(problem)
         if attempts is not None:
             attempts.append(approach.diagnostics)

@@ -43,7 +43,6 @@ The arm is not checked here: inverse kinematics, the arm's collisions and the pa
 
 from __future__ import annotations
 
-import time
 from dataclasses import dataclass
 
 import numpy as np
@@ -235,7 +234,7 @@ def _spans(geo: PointObject, cap: HandTable, band: float, z_floor: float):
         lat = np.cross(a, c)
         in_band = np.abs(rel @ lat) <= band
         seen = set()
-        for zc in contact_levels:
+        for level, zc in enumerate(contact_levels):
             sel = in_band & (P[:, 2] >= zc - r_f - CLEARANCE)
             if not sel.any():
                 continue
@@ -250,11 +249,11 @@ def _spans(geo: PointObject, cap: HandTable, band: float, z_floor: float):
                     continue
                 seen.add(key)
                 m = (u_all >= lo - 1e-9) & (u_all <= hi + 1e-9)
-                yield c, float(lo), float(hi), kind, u_all[m], z_all[m]
+                yield level, c, float(lo), float(hi), kind, u_all[m], z_all[m]
 
 
 def _candidates(
-    robot: Robot, geo: PointObject, cap: HandTable, friction: float, deadline: float = float("inf")
+    robot: Robot, geo: PointObject, cap: HandTable, friction: float, max_sections: int | None, report: dict
 ) -> list[SectionGrasp]:
     cone = np.arctan(friction) + np.radians(CONE_SLACK_DEG)
     meta = robot.metadata
@@ -268,12 +267,15 @@ def _candidates(
     tripod = hand_table(robot, tripod=True)
     tables = [cap] if tripod is None else [cap, tripod]
     out = []
-    for c, lo, hi, kind, us, zs in _spans(geo, cap, band, z_floor):
-        if time.perf_counter() > deadline:
-            break  # the caller's time limit: the spans searched so far
+    spans = [s for s in _spans(geo, cap, band, z_floor) if s[3] - s[2] <= cap.max_opening]
+    # level by level over every closing axis, so that a budget cut keeps every direction's low sections
+    spans.sort(key=lambda s: s[0])
+    report["sections"] = len(spans)
+    if max_sections is not None:
+        spans = spans[:max_sections]
+    report["sections_searched"] = len(spans)
+    for _, c, lo, hi, kind, us, zs in spans:
         width = hi - lo
-        if width > cap.max_opening:
-            continue
         # width of the section per height: the widest section and the target contact height
         levels = np.arange(z_bottom, z_top + 1e-9, 0.005)
         w_lv = np.array([np.ptp(us[np.abs(zs - z) < 0.004]) if np.any(np.abs(zs - z) < 0.004) else 0.0
@@ -361,20 +363,24 @@ def section_grasps(
     obj: PointObject,
     friction: float = 0.5,
     support_z: float = 0.0,
-    time_limit: float | None = None,
+    max_sections: int | None = None,
+    report: dict | None = None,
 ) -> list[SectionGrasp]:
     """Every top-down grasp of ``obj`` that passes the hand's checks (module docstring), best first.
 
     ``support_z``: the height of the horizontal support plane (world, m) the object stands on; the hand's
-    transforms are in the world frame. ``time_limit`` (s): stop searching further sections after it (the
-    grasps of the sections searched so far; None: all, as the harness's ideal grasps do). Empty when no
-    section fits the hand or every pose fails a check."""
-    deadline = float("inf") if time_limit is None else time.perf_counter() + float(time_limit)
+    transforms are in the world frame. ``max_sections``: the search's budget, a count of sections that fit
+    the hand's opening, taken contact level by contact level over every closing axis (None: all, as the
+    harness's ideal grasps do). ``report``, when given, receives ``sections`` (how many fit) and
+    ``sections_searched``. Empty when no section fits the hand or every pose fails a check."""
+    if max_sections is not None and (isinstance(max_sections, bool) or int(max_sections) < 1):
+        raise ValueError(f"max_sections must be a positive count of sections or None; got {max_sections!r}")
+    report = {} if report is None else report
     if support_z != 0.0:  # the rule's support is z = 0: shift the object down, the grasps back up
         shift = np.array([0.0, 0.0, support_z])
         moved = PointObject.from_points(obj.points_world - shift, obj.com_world - shift)
-        out = _candidates(robot, moved, hand_table(robot), friction, deadline)
+        out = _candidates(robot, moved, hand_table(robot), friction, max_sections, report)
         for g in out:
             g.T[2, 3] += support_z
         return out
-    return _candidates(robot, obj, hand_table(robot), friction, deadline)
+    return _candidates(robot, obj, hand_table(robot), friction, max_sections, report)

@@ -3,6 +3,8 @@ status, the table box, and the planner's diagnostics on a simulated clutter scen
 
 from __future__ import annotations
 
+import dataclasses
+
 import numpy as np
 import pytest
 
@@ -34,7 +36,7 @@ def wall(wam):
     checker.add_box("wall", [0.05, 0.05, 0.05], T)
     validity = JointSpaceValidity(checker, start[n:])
     lo, hi = wam.limits.lower[:n], wam.limits.upper[:n]
-    return lambda seed=3, limit=1.0, v=validity: ApproachProblem(start[:n], goal[:n], lo, hi, v, 0.05, limit, seed)
+    return lambda seed=3, limit=20_000, v=validity: ApproachProblem(start[:n], goal[:n], lo, hi, v, 0.05, limit, seed)
 
 
 def test_registry_lists_the_planners_and_names_them_in_errors():
@@ -61,7 +63,7 @@ def test_straight_is_blocked_by_the_wall_and_rrt_connect_goes_around(wall):
     assert d.n_waypoints == len(out.path) >= 3
     assert d.path_length_rad == pytest.approx(path_length(out.path))
     assert d.path_length_rad > np.linalg.norm(problem.goal - problem.start)  # a detour
-    assert 0 < d.time_s < problem.time_limit_s
+    assert 0 < d.n_state_checks <= problem.max_checks + 50  # the budget (RRTConnect checks a motion at a time)
     # every state of the path, at a finer step than the planner's, is clear of the wall and of itself
     v = problem.validity
     for q0, q1 in zip(out.path[:-1], out.path[1:], strict=True):
@@ -86,7 +88,7 @@ def test_a_free_straight_segment_is_used_as_is(wam):
     checker.add_sphere("far", 0.05, far)
     goal = wam.theta_home[:n] + 0.3
     problem = ApproachProblem(wam.theta_home[:n], goal, wam.limits.lower[:n], wam.limits.upper[:n],
-                              JointSpaceValidity(checker, wam.theta_home[n:]), 0.05, 1.0, 0)  # fmt: skip
+                              JointSpaceValidity(checker, wam.theta_home[n:]), 0.05, 20_000, 0)  # fmt: skip
     out = get_approach_planner("rrt_connect").solve(problem)
     assert out.ok and out.diagnostics.used == "straight" and out.diagnostics.straight_blocked is False
     assert out.path.shape == (2, n)
@@ -101,19 +103,32 @@ class _JointBand(JointSpaceValidity):
         return not (0.5 < q_arm[0] < 2.0)
 
 
-def test_a_timeout_is_the_status_no_path_not_an_exception(wam, wall):
+def test_a_spent_budget_is_the_status_no_path_not_an_exception(wam, wall):
     band = _JointBand(CollisionChecker(wam), wam.theta_home[wam.n_arm :])
-    out = get_approach_planner("rrt_connect").solve(wall(limit=0.2, v=band))
+    out = get_approach_planner("rrt_connect").solve(wall(limit=3000, v=band))
     assert out.path is None and not out.ok
     assert out.diagnostics.status == "no_path" and out.diagnostics.straight_blocked is True
-    assert "RRTConnect" in out.diagnostics.detail
-    assert 0.2 <= out.diagnostics.time_s < 1.0
+    assert "RRTConnect" in out.diagnostics.detail and "budget 3000 checks" in out.diagnostics.detail
+    assert 3000 <= out.diagnostics.n_state_checks < 3000 + 500  # the budget, and at most one extension beyond
+
+
+def test_the_safety_time_limit_is_a_reported_status(wam, wall):
+    band = _JointBand(CollisionChecker(wam), wam.theta_home[wam.n_arm :])
+    problem = dataclasses.replace(wall(limit=10**9, v=band), safety_time_s=0.05)
+    out = get_approach_planner("rrt_connect").solve(problem)
+    assert out.path is None and out.diagnostics.status == "safety_time_limit"
+    assert "safety limit" in out.diagnostics.detail
+
+
+def test_the_budget_is_a_count_of_checks(wall):
+    with pytest.raises(PlannerInputError, match="max_checks"):
+        dataclasses.replace(wall(), max_checks=0.5)
 
 
 def test_a_goal_in_collision_is_reported_without_planning(wam, wall):
     problem = wall()
     v = problem.validity
-    bad = ApproachProblem(problem.start, problem.start.copy(), problem.lower, problem.upper, v, 0.05, 1.0, 0)
+    bad = ApproachProblem(problem.start, problem.start.copy(), problem.lower, problem.upper, v, 0.05, 20_000, 0)
     # the goal inside the wall: the start swung half way
     goal = problem.start.copy()
     goal[0] = 1.25
@@ -125,7 +140,7 @@ def test_a_goal_in_collision_is_reported_without_planning(wam, wall):
     T[:3, 3] = wam.geometry_poses(theta)[wam.geometry_names.index("bh_palm_body")][:3, 3]
     checker.add_sphere("in_palm", 0.03, T)
     inside = ApproachProblem(problem.start, goal, problem.lower, problem.upper,
-                             JointSpaceValidity(checker, wam.theta_home[wam.n_arm :]), 0.05, 1.0, 0)  # fmt: skip
+                             JointSpaceValidity(checker, wam.theta_home[wam.n_arm :]), 0.05, 20_000, 0)  # fmt: skip
     out = get_approach_planner("rrt_connect").solve(inside)
     assert out.diagnostics.status == "invalid_goal" and "bh_palm_body" in out.diagnostics.detail
     assert out.diagnostics.time_s < 0.05
@@ -210,7 +225,7 @@ def test_an_rrt_connect_detour_executes_in_the_harness_without_collision(wam):
     v = _ForbidMidpoint(scored.workspace.path_checker, plan.theta[n:], (start + goal) / 2,
                         0.25 * np.linalg.norm(goal - start))  # fmt: skip
     out = get_approach_planner("rrt_connect").solve(
-        ApproachProblem(start, goal, wam.limits.lower[:n], wam.limits.upper[:n], v, 0.05, 1.0, 404)
+        ApproachProblem(start, goal, wam.limits.lower[:n], wam.limits.upper[:n], v, 0.05, 20_000, 404)
     )
     assert out.ok and out.diagnostics.used == "rrt_connect" and len(out.path) >= 3
     detour = GraspPlan(plan.theta, plan.theta_pregrasp, out.path, plan.transform_hand_to_world, out.diagnostics)

@@ -81,11 +81,18 @@ def test_without_the_silhouette_a_dark_target_falls_back_to_the_sampler():
     assert len(scored) > 0
 
 
-def test_the_section_search_stops_at_its_time_limit():
-    robot = load_robot("katana_gripper")
+def test_the_section_search_budget_is_a_count_taken_level_by_level():
+    robot = load_robot("wam_barrett")
     box = PointObject.from_points(box_surface_points([0.025, 0.035, 0.04], 0.003) + [0.0, 0.0, 0.04])
-    assert section_grasps(robot, box, time_limit=0.0) == []
-    assert len(section_grasps(robot, box, time_limit=60.0)) == len(section_grasps(robot, box))
+    full, cut = {}, {}
+    every = section_grasps(robot, box, report=full)
+    assert full["sections_searched"] == full["sections"] >= 12  # one per closing axis at least
+    some = section_grasps(robot, box, max_sections=12, report=cut)
+    assert cut == {"sections": full["sections"], "sections_searched": 12}
+    assert {g.T.tobytes() for g in some} <= {g.T.tobytes() for g in every}
+    assert len(section_grasps(robot, box, max_sections=full["sections"])) == len(every)
+    with pytest.raises(ValueError, match="max_sections"):
+        section_grasps(robot, box, max_sections=0)
 
 
 def test_the_mirror_about_the_top_recentres_a_half_seen_dome():

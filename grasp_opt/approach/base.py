@@ -35,7 +35,7 @@ __all__ = [
     "segment_states",
 ]
 
-APPROACH_STATUSES = ("ok", "no_path", "invalid_start", "invalid_goal")
+APPROACH_STATUSES = ("ok", "no_path", "invalid_start", "invalid_goal", "safety_time_limit")
 
 
 def path_length(path: np.ndarray) -> float:
@@ -92,9 +92,11 @@ class JointSpaceValidity:
 @dataclass(frozen=True)
 class ApproachProblem:
     """A joint-space query: ``start`` -> ``goal`` (``(n_arm,)``, rad), within ``lower``/``upper``, every state
-    valid for ``validity``, segments checked every ``resolution_rad`` (L2, rad), at most ``time_limit_s``
-    (s) of planning; ``seed`` makes a sampling planner deterministic. ``straight_min_states``: the straight
-    segment is checked at no fewer states than this, endpoints included (``PlannerConfig.path_checks``)."""
+    valid for ``validity``, segments checked every ``resolution_rad`` (L2, rad); a sampling planner's budget is
+    ``max_checks`` state-validity checks (a count, so the same query gives the same path under any load), and
+    ``safety_time_s`` (s) only guards against a hung query (it ends with the status ``safety_time_limit``);
+    ``seed`` makes a sampling planner deterministic. ``straight_min_states``: the straight segment is checked
+    at no fewer states than this, endpoints included (``PlannerConfig.path_checks``)."""
 
     start: np.ndarray
     goal: np.ndarray
@@ -102,9 +104,10 @@ class ApproachProblem:
     upper: np.ndarray
     validity: JointSpaceValidity
     resolution_rad: float = 0.05
-    time_limit_s: float = 1.0
+    max_checks: int = 20_000
     seed: int = 0
     straight_min_states: int = 2
+    safety_time_s: float = 60.0
 
     def __post_init__(self) -> None:
         n = len(np.atleast_1d(self.start))
@@ -115,8 +118,14 @@ class ApproachProblem:
             object.__setattr__(self, name, v)
         if not (np.isfinite(self.resolution_rad) and self.resolution_rad > 0):
             raise PlannerInputError(f"resolution_rad must be a positive joint step (rad); got {self.resolution_rad}")
-        if not (np.isfinite(self.time_limit_s) and self.time_limit_s > 0):
-            raise PlannerInputError(f"time_limit_s must be a positive time (s); got {self.time_limit_s}")
+        if (
+            isinstance(self.max_checks, bool)
+            or not isinstance(self.max_checks, int | np.integer)
+            or self.max_checks < 1
+        ):
+            raise PlannerInputError(f"max_checks must be a positive count of state checks; got {self.max_checks!r}")
+        if not (np.isfinite(self.safety_time_s) and self.safety_time_s > 0):
+            raise PlannerInputError(f"safety_time_s must be a positive time (s); got {self.safety_time_s}")
 
     @property
     def n(self) -> int:
@@ -129,7 +138,8 @@ class ApproachDiagnostics:
 
     - ``planner``: the planner asked for (its registry name); ``used``: what produced the path (``straight``
       when the straight joint segment was valid, else the planner's name; ``""`` without a path);
-    - ``status``: one of :data:`APPROACH_STATUSES` (``no_path``: the planner's time ran out or it gave up);
+    - ``status``: one of :data:`APPROACH_STATUSES` (``no_path``: the planner spent its ``max_checks`` or gave up;
+      ``safety_time_limit``: the query ran past ``safety_time_s``);
     - ``time_s``: wall time of the whole query (s); ``path_length_rad``: sum of the L2 joint steps (rad,
       NaN without a path); ``straight_blocked``: whether the straight segment was in collision (None when
       it was not tested: invalid start or goal); ``n_waypoints``; ``n_state_checks``: states checked;

@@ -3,12 +3,13 @@
 
 Each state is checked by :class:`~grasp_opt.approach.base.JointSpaceValidity` (coal, through Pinocchio) and
 each motion by OMPL's discrete motion validator at the problem's ``resolution_rad`` (its L2 joint step, set as
-OMPL's state-validity-checking resolution, a fraction of the space's maximum extent). The planning time is
-bounded by ``time_limit_s`` (a timeout is the status ``no_path``). Deterministic with the problem's ``seed``:
-OMPL's seed generator is reset (``ompl.util.RNG.setSeed``) before the planner and the simplifier make their
-generators, and the simplification runs a fixed number of steps, not a time budget. (OMPL logs an error when
-the seed is reset after its first use in the process; the reseed still takes effect for the generators made
-afterwards, and the message is silenced here.)
+OMPL's state-validity-checking resolution, a fraction of the space's maximum extent). Planning stops after the
+problem's ``max_checks`` state checks (a count: the status ``no_path``), or past ``safety_time_s`` (the status
+``safety_time_limit``, a guard against a hung query, never reached by a normal one). Deterministic with the
+problem's ``seed``: OMPL's seed generator is reset (``ompl.util.RNG.setSeed``) before the planner and the
+simplifier make their generators, and the simplification runs a fixed number of steps, not a time budget.
+(OMPL logs an error when the seed is reset after its first use in the process; the reseed still takes effect
+for the generators made afterwards, and the message is silenced here.)
 """
 
 from __future__ import annotations
@@ -70,11 +71,21 @@ class RRTConnect(ApproachPlanner):
         for i in range(n):
             start[i], goal[i] = float(problem.start[i]), float(problem.goal[i])
         ss.setStartAndGoalStates(start, goal)
-        remaining = problem.time_limit_s - (time.perf_counter() - t0)
+        budget = int(problem.max_checks)
+        deadline = t0 + problem.safety_time_s
+        timed_out = [False]
+
+        def spent() -> bool:
+            if time.perf_counter() > deadline:
+                timed_out[0] = True
+                return True
+            return v.n_checks - checks0 >= budget
+
         level = ou.getLogLevel()
         ou.setLogLevel(ou.LOG_ERROR)  # OMPL's info lines ("created N states") on every query
+        condition = ob.PlannerTerminationCondition(spent)
         try:
-            status = ss.solve(max(remaining, 1e-3))
+            status = ss.solve(condition)
             exact = status.getStatus() == ob.PlannerStatus.EXACT_SOLUTION
             if exact:
                 path = ss.getSolutionPath()
@@ -84,10 +95,14 @@ class RRTConnect(ApproachPlanner):
                 simplifier.reduceVertices(path, self.simplify_steps)
         finally:
             ou.setLogLevel(level)
+            del condition
         elapsed = time.perf_counter() - t0
         if not exact:
-            detail = f"RRTConnect: {status.asString()} after {elapsed:.3f} s (limit {problem.time_limit_s:g} s)"
-            d = ApproachDiagnostics(self.name, "", "no_path", elapsed, float("nan"), blocked, 0, v.n_checks - checks0,
+            checks = v.n_checks - checks0
+            why = f"past the safety limit of {problem.safety_time_s:g} s" if timed_out[0] else f"budget {budget} checks"
+            detail = f"RRTConnect: {status.asString()} after {checks} state checks ({why})"
+            status_name = "safety_time_limit" if timed_out[0] else "no_path"
+            d = ApproachDiagnostics(self.name, "", status_name, elapsed, float("nan"), blocked, 0, checks,
                                     detail)  # fmt: skip
             return ApproachOutcome(None, d)
         Q = np.array([[path.getState(k)[i] for i in range(n)] for k in range(path.getStateCount())])

@@ -51,8 +51,10 @@ towards the ideal grasp): on 30 scenes per class, wam_barrett 76 of 90 against 7
 Where the raw points admit no section grasp, the denoised ones (completed the same way) are tried before the
 fallback (``denoised_retry``, ``diagnostics["denoised_retry"]``): the range noise spreads a target along the view,
 and a 5 cm box seen end-on looks wider than the Katana's 11 cm jaws open (4 of 5 Table 1 boxes fell back to the
-paper's sampler for want of a section grasp). The retry is a second section search under the same ``time_limit``,
-so such a plan can take up to twice as long. Chosen on the training classes, 30 scenes per class: wam_barrett 76
+paper's sampler for want of a section grasp). The retry is a second section search with the same budget
+(``max_sections``), so such a plan can take up to twice as long. The budget is a count, so the same observation
+gives the same grasp under any load; ``diagnostics["sections"]`` says how many sections fit the hand and how many
+were searched. Chosen on the training classes, 30 scenes per class: wam_barrett 76
 of 90 with it against 76, katana_gripper 33 against 32.
 
 Where the target has no 3-D points (a dark surface returns no depth), the rule runs on the prism of its
@@ -110,7 +112,7 @@ class GeometricConfig:
     mirror: bool = False  # complete the unseen back half by its mirror about the top (off: see the docstring)
     top_quantile: float = 0.9  # the target's top: its points above this height quantile
     dark_targets: bool = True  # a target without depth: the prism of its silhouette (``silhouette_prism``)
-    time_limit: float = 8.0  # [s] for the section search (a wide object has many rim and edge sections)
+    max_sections: int = 24  # sections searched per completion, level by level over the closing axes (decisions.md)
     visibility_mirror: bool = True  # complete the unseen back by ``visibility_mirror`` (see the docstring)
     mirror_tolerance: float = 0.02  # [m] a mirrored point this far in front of the seen depth is a violation
     mirror_max_violation: float = 0.15  # no mirror where every plane's violated fraction exceeds this
@@ -321,6 +323,7 @@ class GeometricGrasps(GraspMethod):
         silhouette = None
         mirror_choice = None
         denoised_retry = False
+        sections: dict = {}
         if len(target) < 10 and cfg.dark_targets and support is not None:
             silhouette = silhouette_prism(ws.cloud, cfg.extrude_step)  # no depth on the target: its silhouette
             if silhouette is not None:
@@ -349,14 +352,18 @@ class GeometricGrasps(GraspMethod):
                 obj, mirror_choice = mirrored(obj)
             base = floor - cfg.above_support
             completed = complete_to_support(obj, base, cfg.extrude_step, cfg.voxel)
-            grasps = section_grasps(r, PointObject.from_points(completed), cfg.friction, base, cfg.time_limit)
+            grasps = section_grasps(r, PointObject.from_points(completed), cfg.friction, base, cfg.max_sections,
+                                    sections)  # fmt: skip
             if not grasps and cfg.denoised_retry and cfg.raw_points and silhouette is None and len(denoised) >= 10:
                 # the raw range noise spreads a target along the view; its denoised points are thinner
                 if probe is None:
                     probe = largest_cluster(denoised, cfg.cluster_radius, cfg.cluster_keep_fraction)
                 den = mirrored(probe)[0] if vmirror else probe
                 retry = complete_to_support(den, base, cfg.extrude_step, cfg.voxel)
-                grasps = section_grasps(r, PointObject.from_points(retry), cfg.friction, base, cfg.time_limit)
+                retry_sections: dict = {}
+                grasps = section_grasps(r, PointObject.from_points(retry), cfg.friction, base, cfg.max_sections,
+                                        retry_sections)  # fmt: skip
+                sections["retry"] = retry_sections
                 if grasps:
                     completed, denoised_retry = retry, True
             if not grasps:
@@ -415,6 +422,7 @@ class GeometricGrasps(GraspMethod):
             out = PaperSampling().propose(ws, candidates)
             out.diagnostics["fallback"] = {"method": "paper", "rejected": rejected, "section_grasps": len(grasps),
                                            "silhouette": silhouette is not None}  # fmt: skip
+            out.diagnostics["sections"] = sections
             out.method = self.name  # the rows are this method's answer (the records name the method asked for)
             return out
         if not n:
@@ -427,6 +435,7 @@ class GeometricGrasps(GraspMethod):
                 f"({rejected['ik']} unreachable (IK), {rejected['collision']} in collision)"
             )
         diagnostics = {} if silhouette is None else {"dark_target": {"assumed_depth_m": silhouette[1]}}
+        diagnostics["sections"] = sections
         if denoised_retry:
             diagnostics["denoised_retry"] = True
         if mirror_choice is not None:

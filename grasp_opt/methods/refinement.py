@@ -15,10 +15,10 @@
    sampler's support and gap tests, the planner's clearance checker (coal, the non-finger links with margin)
    and self-collision; then its exact features and image term give its score. It replaces its seed only if it
    is valid and scores higher. An IPOPT failure (infeasibility, restoration failure, an invalid number, an
-   evaluation error) keeps the seed; a solve stopped by its iteration or time bound
-   (:data:`BOUNDED_STATUSES`) is an ordinary early stop, and its end point goes to the re-check; where the end
-   point fails it (a bounded solve can stop slightly infeasible), half and a quarter of its step are tried
-   (:data:`STEP_FRACTIONS`), and the first that passes and scores higher is taken.
+   evaluation error) keeps the seed, and so does a solve stopped by IPOPT's wall-time safety net; a solve
+   stopped by its iteration budget (:data:`BOUNDED_STATUSES`) is an ordinary early stop, and its end point goes
+   to the re-check; where the end point fails it (a bounded solve can stop slightly infeasible), half and a
+   quarter of its step are tried (:data:`STEP_FRACTIONS`), and the first that passes and scores higher is taken.
 
 Solver status, iterations, time and what the re-check decided are data: ``scored.diagnostics["refinement"]``
 (one entry per seed) and ``ws.timings["refinement"]``.
@@ -39,7 +39,7 @@ from grasp_opt.refine import Neighbourhood, NeighbourhoodSizes, RefineOptions, r
 
 __all__ = ["RefinedSampling", "sample_for"]
 
-BOUNDED_STATUSES = ("Maximum_Iterations_Exceeded", "Maximum_WallTime_Exceeded", "Maximum_CpuTime_Exceeded")
+BOUNDED_STATUSES = ("Maximum_Iterations_Exceeded",)  # a stop by the iteration budget; a clock's stop keeps the seed
 STEP_FRACTIONS = (1.0, 0.5, 0.25)  # the solve's step, then shorter ones, until one passes the exact re-check
 CHUNK = 12  # samples per sampling call under a time budget (one round over the default 12 candidates)
 

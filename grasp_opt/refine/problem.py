@@ -109,13 +109,15 @@ def smooth_feature_function(hand: HandGeometry, n_fine: int, n_coarse: int, n_ti
 class RefineOptions:
     """Solver settings. ``temperature``: the smooth features' t during the solve; ``w_reg``: weight of
     ||theta - theta_seed||^2 (per rad^2, per m^2 for prismatic dofs); ``step_rad``: the box around the seed;
-    ``max_iter``/``max_wall_s``: IPOPT's bounds on one solve."""
+    ``max_iter``: IPOPT's iteration budget for one solve (a count: the same seed refines the same way under any
+    load); ``max_wall_s``: a safety net against a hung solve (s), whose status ``Maximum_WallTime_Exceeded``
+    keeps the seed."""
 
     temperature: float = 1.0
     w_reg: float = 0.5
     step_rad: float = 0.35
     max_iter: int = 30
-    max_wall_s: float = 0.1
+    max_wall_s: float = 10.0
     support_tolerance_m: float = 0.005
     clearance_margin_m: float = 0.005
 
