@@ -54,12 +54,16 @@ class FingerDrive:
     ``coupled_speed``, ``coupled_stall``: after the driven joint stopped, the coupled joints (a distal link)
     keep closing at this speed until their torque exceeds ``coupled_stall``; ``None`` when the hand has no
     breakaway (the coupled joints stop with the driven one).
+    ``grip_lever``: ``primary_stall`` per newton of grip force (the force each finger presses on the object),
+    so that a grip force F stands for a stall of F x ``grip_lever`` (``sim.finger_drive.HandDrive.set_stall_force``);
+    e.g. 2 L (m) for two coupled fingers on one revolute drive pressing at a lever L; ``None`` when not stated.
     """
 
     closing_speed: float
     primary_stall: float
     coupled_speed: float | None = None
     coupled_stall: float | None = None
+    grip_lever: float | None = None
 
 
 @dataclass(frozen=True)
@@ -255,8 +259,8 @@ def _couplings(path: Path, joints: dict, where: str) -> tuple[dict[str, float], 
 def _drive(path: Path, r: _Reader) -> FingerDrive:
     d = _Reader(path, r.get("drive", dict), "drive")
     out = {}
-    for key in ("closing_speed", "primary_stall", "coupled_speed", "coupled_stall"):
-        if key in ("coupled_speed", "coupled_stall") and d.raw.get(key) is None:
+    for key in ("closing_speed", "primary_stall", "coupled_speed", "coupled_stall", "grip_lever"):
+        if key in ("coupled_speed", "coupled_stall", "grip_lever") and d.raw.get(key) is None:
             out[key] = None
             continue
         value = d.get(key, float)

@@ -7,12 +7,15 @@ The real drives this stands in for (figures and sources in each robot's README, 
   closed**, and its **TorqueSwitch**: when the proximal link meets enough resistance (its torque passes a
   breakaway threshold) it stops and holds, and the motor goes on curling the distal link alone until that
   one stalls too or reaches its limit.
-- A gripper without a breakaway (katana_gripper): the jaws close at the drive's speed and stop where the
-  grip force reaches its limit, then hold.
+- A gripper without a breakaway (katana_gripper, the Katana 6M180's angle gripper: two pivoting fingers on one
+  motor): the fingers close at the drive's speed and stop where the motor's torque reaches its limit, then
+  hold.
 
 Model (MuJoCo): every closing hand dof's first joint has a stiff position servo (the dof's ``actuator``, a
 high force limit: a stalled finger is not pushed back); this module ramps its target from where the finger
-is towards the dof's ``closed`` value at ``drive.closing_speed`` and **freezes the target** once the
+is towards the dof's ``closed`` value (or on to the actuator's ctrlrange where that reaches further, so that
+a finger blocked by a thin object just short of its limit still stretches its servo to the stall) at
+``drive.closing_speed`` and **freezes the target** once the
 servo's force passes ``drive.primary_stall``, so the active force never much exceeds the threshold and
 every finger presses with about the same torque (balanced fingers: finger 3 is not pushed back by fingers 1
 and 2). A coupled joint (the distal link) follows its joint equality while the driven joint moves; at the
@@ -20,6 +23,12 @@ breakaway this module switches that equality off and ramps the coupled joint's o
 fixed tendon whose length is the coupling residual, ``ctrl`` = the extra bend beyond the coupling) at
 ``drive.coupled_speed`` until its force passes ``drive.coupled_stall`` or the joint reaches its limit.
 After :meth:`HandDrive.close` returns, the frozen targets keep the grip (the servos hold).
+
+The stall (``primary_stall``) is the hand metadata's unless overridden: per closing by
+``DriveConfig.primary_stall`` (the driven joint's units), or for every closing of a :class:`HandDrive` by
+:meth:`HandDrive.set_stall_force` (a grip force in N, turned into a stall by the metadata's
+``drive.grip_lever``). Where no figure is published (the Katana's grip force) a judge can so run the same
+trials at several forces. An override the servo cannot reach (above its actuator's force limit) is refused.
 
 Everything changed is in ``MjData`` (``ctrl``, ``eq_active``), never in the model, so a model can be reused
 across trials. The drive's figures come from the hand metadata's ``drive`` section (``docs/robots.md``).
@@ -47,6 +56,7 @@ class DriveConfig:
     settle_s: float = 0.15  # [s]
     limit_tolerance: float = 1e-3  # [rad or m] a joint this close to its limit has reached it
     spin_up_s: float = 0.1  # [s] the commanded speed rises linearly to the drive's speed (motor spin-up)
+    primary_stall: float | None = None  # [N m or N] this closing's stall; None: the drive's (hand.json or set)
 
 
 @dataclass
@@ -107,12 +117,14 @@ class _Finger:
     dof: int
     closed: float
     coupled: list[_Coupled]
+    target_max: float  # the servo target's end: ``closed``, or the actuator's ctrlrange beyond it
 
 
 class HandDrive:
     """The closing drives of ``robot``'s hand in a compiled MuJoCo ``model`` (a robot file, a scene in arm
     or floating mode). Raises :class:`SimError` naming what is missing (the metadata's ``drive`` section, a
-    coupled joint's residual servo)."""
+    coupled joint's residual servo). :attr:`primary_stall` is the stall every closing uses (the metadata's
+    ``drive.primary_stall`` until :meth:`set_stall_force` or :meth:`set_primary_stall` changes it)."""
 
     def __init__(self, model, robot):
         import mujoco
@@ -121,6 +133,8 @@ class HandDrive:
         if meta.drive is None:
             raise SimError(f"{robot.name}: hand.json has no 'drive' section (the finger drives' speed and torques)")
         self.drive = meta.drive
+        self.primary_stall = float(meta.drive.primary_stall)
+        self._robot_name = robot.name
         self.model = model
         self._mj = mujoco
         self.fingers: list[_Finger] = []
@@ -163,8 +177,63 @@ class HandDrive:
                     int(jp.dofadr[0]),
                     float(dof.closed),
                     coupled,
+                    self._target_max(model.actuator(dof.actuator).id, float(dof.closed)),
                 )  # fmt: skip
             )
+
+    def _target_max(self, a: int, closed: float) -> float:
+        """Where the ramp of servo ``a``'s target ends: at the dof's ``closed`` value, or further where the
+        actuator's ctrlrange reaches beyond it (a finger blocked just short of its closed limit by a thin object
+        then still stretches its servo up to the stall)."""
+        m = self.model
+        return max(closed, float(m.actuator_ctrlrange[a][1])) if m.actuator_ctrllimited[a] else closed
+
+    def _stall_limit(self) -> float:
+        """The largest stall every closing dof's servo can reach: the least actuator force limit (inf when none
+        is force-limited)."""
+        m = self.model
+        limits = [
+            float(min(abs(m.actuator_forcerange[f.actuator][0]), abs(m.actuator_forcerange[f.actuator][1])))
+            for f in self.fingers
+            if m.actuator_forcelimited[f.actuator]
+        ]
+        return min(limits, default=float("inf"))
+
+    def _checked_stall(self, value, what: str) -> float:
+        try:
+            value = float(value)
+        except (TypeError, ValueError):
+            raise SimError(f"{self._robot_name}: {what} must be a positive number; got {value!r}") from None
+        if not np.isfinite(value) or value <= 0:
+            raise SimError(f"{self._robot_name}: {what} must be a positive finite number; got {value!r}")
+        limit = self._stall_limit()
+        if value >= limit:
+            raise SimError(
+                f"{self._robot_name}: {what} {value:g} is not below the finger servos' force limit {limit:g} "
+                f"(the actuators' forcerange): the drive could never stop on it"
+            )
+        return value
+
+    def set_primary_stall(self, value: float) -> None:
+        """Stall of every later closing, in the driven joint's units (N m or N), instead of the metadata's."""
+        self.primary_stall = self._checked_stall(value, "primary_stall")
+
+    def set_stall_force(self, grip_force: float) -> None:
+        """Stall of every later closing from a grip force in N (the force each finger presses on the object):
+        ``grip_force`` x the metadata's ``drive.grip_lever``. Raises :class:`SimError` for a hand whose
+        metadata states no ``grip_lever``, or a force the servos cannot reach."""
+        lever = self.drive.grip_lever
+        if lever is None:
+            raise SimError(
+                f"{self._robot_name}: hand.json's drive states no 'grip_lever' (the stall per newton of grip "
+                f"force), so a grip force of {grip_force!r} N cannot be turned into a stall; set the stall itself "
+                f"(HandDrive.set_primary_stall or DriveConfig.primary_stall)"
+            )
+        try:
+            force = float(grip_force)
+        except (TypeError, ValueError):
+            raise SimError(f"{self._robot_name}: grip force must be a positive number; got {grip_force!r}") from None
+        self.primary_stall = self._checked_stall(force * lever, f"grip force {force:g} N x grip_lever {lever:g} =")
 
     def _residual_actuator(self, joint_id: int) -> int | None:
         m, mj = self.model, self._mj
@@ -189,6 +258,11 @@ class HandDrive:
         simulation n steps (default ``mujoco.mj_step``; the harness passes its own, with its checks)."""
         cfg = config or DriveConfig()
         m, drv = self.model, self.drive
+        stall = (
+            self.primary_stall
+            if cfg.primary_stall is None
+            else self._checked_stall(cfg.primary_stall, "DriveConfig.primary_stall")
+        )
         if step is None:
 
             def step(n: int) -> None:
@@ -212,8 +286,8 @@ class HandDrive:
                 if phase[i] == "closing":
                     force = float(data.actuator_force[f.actuator])
                     reached = data.qpos[f.qpos] >= f.closed - cfg.limit_tolerance
-                    if force > drv.primary_stall or reached:
-                        r.primary_stop = "contact" if force > drv.primary_stall else "limit"
+                    if force > stall or reached:
+                        r.primary_stop = "contact" if force > stall else "limit"
                         r.stop_time = t
                         if f.coupled and r.primary_stop == "contact":
                             phase[i] = "coupled"
@@ -224,7 +298,7 @@ class HandDrive:
                         else:
                             phase[i] = "done"
                     else:
-                        target[i] = min(target[i] + speed * drv.closing_speed * dt, f.closed)
+                        target[i] = min(target[i] + speed * drv.closing_speed * dt, f.target_max)
                         data.ctrl[f.actuator] = target[i]
                 elif phase[i] == "coupled":
                     stops = []
