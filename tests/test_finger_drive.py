@@ -105,12 +105,40 @@ def test_a_stalled_finger_holds_against_the_object(wam):
     assert abs(_q(model, data, "bh_f3_dist") - d0) < 0.06
 
 
+def _finger_corners_in_hand(robot, value: float) -> np.ndarray:
+    """The corners of the finger boxes (hand frame) at gripper value ``value``."""
+    th = robot.theta_home.copy()
+    th[robot.n_arm :] = value
+    T_inv = np.linalg.inv(robot.hand_pose(th))
+    signs = np.array(np.meshgrid([-1, 1], [-1, 1], [-1, 1])).reshape(3, -1).T
+    out = []
+    for i, T in enumerate(robot.geometry_poses(th)):
+        if robot.finger_geometry[i]:
+            P = T_inv @ T
+            out.append((signs * np.asarray(robot.geom_model.geometryObjects[i].geometry.halfSide)) @ P[:3, :3].T)
+            out[-1] += P[:3, 3]
+    return np.vstack(out)
+
+
+def _first_touch(robot, half_width: float, box_top: float) -> float:
+    """The gripper value where a finger corner below ``box_top`` (hand-frame approach > -box_top) first reaches
+    the side of a box ``2 * half_width`` wide (bisection between open and closed)."""
+    d = robot.metadata.hand_dofs[0]
+    lo, hi = d.open, d.closed
+    for _ in range(40):
+        mid = 0.5 * (lo + hi)
+        c = _finger_corners_in_hand(robot, mid)
+        lo, hi = (mid, hi) if np.abs(c[c[:, 0] > -box_top, 1]).min() > half_width else (lo, mid)
+    return lo
+
+
 def test_the_gripper_uses_the_same_interface_and_stops_at_its_grip_force(katana):
     model, data = _hand_model(katana, 0.02)
     rep = HandDrive(model, katana).close(data)
     (f,) = rep.fingers
     assert f.primary_stop == "contact" and f.coupled_stop is None
-    assert f.primary_position == pytest.approx(0.055 - 0.02, abs=0.003)  # pads (inner faces 0.055 out) on the box
+    # the pads' nearest points (where a finger's pad meets its knee) on the box: 0.157 rad; 0.03 rad is 2 mm there
+    assert f.primary_position == pytest.approx(_first_touch(katana, 0.02, 0.02), abs=0.03)
     assert f.primary_force == pytest.approx(katana.metadata.drive.primary_stall, rel=0.15)
     assert rep.peak_speed < 1.05 * katana.metadata.drive.closing_speed
 

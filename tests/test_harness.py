@@ -135,9 +135,9 @@ def test_a_reach_through_the_table_is_an_approach_collision(katana_block):
 # ---------------------------------------------------------------------------- the approach
 @pytest.mark.parametrize("mode", ["floating", "arm"])
 def test_the_guard_stops_on_a_finger_contact_and_it_is_not_a_collision(katana_block, mode):
-    """The jaws reach the table 2 cm before the planned grasp: the guarded approach stops there (a finger
+    """The fingertips reach the table 2 cm before the planned grasp: the guarded approach stops there (a finger
     contact), the shortfall is the reported pose error, and nothing counts as a collision."""
-    out = run_trial(katana_block, top_down_plan(katana_block, -0.02), mode=mode)
+    out = run_trial(katana_block, top_down_plan(katana_block, -0.04), mode=mode)  # open tips 6 mm past the centre
     assert out.guard_stopped and out.approach_fraction < 1.0
     assert out.failure_reason != "approach_collision" and out.arm_contacts == []
     assert 0.012 < out.hand_position_error < 0.03, out.hand_position_error

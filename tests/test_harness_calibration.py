@@ -37,10 +37,13 @@ def test_ideal_grasps_lift_in_floating_mode(robot_name, cls, seed, request):
 
 def test_hand_capacity_is_measured_from_the_model(katana):
     cap = hand_capacity(katana)
-    # katana jaws: the clear gap between the open pads, measured on the model's own geometry (hand.json's
-    # enclosed volume states it too); the drive's stall force spread over the two coupled jaws
+    # katana fingers: the clear gap between the open pads' last 2 cm, measured on the model's own geometry
+    # (hand.json's enclosed volume states it too); the drive's stall torque spread over the two coupled fingers,
+    # at their tips (each fingertip's distance from its pivot)
     assert cap.max_opening == pytest.approx(np.ptp(katana.metadata.enclosed_volume.closing), abs=0.002)
-    assert cap.total_grip_force == pytest.approx(katana.metadata.drive.primary_stall, rel=0.01)
+    poses = katana.all_frame_poses(katana.theta_home)
+    lever = np.linalg.norm(poses["katana_fingertip_1"][:3, 3] - poses["katana_r_finger"][:3, 3])
+    assert cap.total_grip_force == pytest.approx(katana.metadata.drive.primary_stall / lever, rel=0.01)
 
 
 def test_a_too_wide_object_is_reported_with_its_width(katana):

@@ -94,8 +94,8 @@ def test_theta_expansion_respects_the_couplings(wam, katana):
     for d in wam.metadata.hand_dofs:  # the helper the simulator uses gives the same joint positions
         for j, v in d.joint_positions(theta[7 + wam.metadata.hand_dofs.index(d)]).items():
             assert q[j] == pytest.approx(v, abs=1e-12)
-    qk = dict(zip(katana.joint_names, katana.expand(np.r_[np.zeros(5), 0.02]), strict=True))
-    assert qk["katana_jaw_left"] == qk["katana_jaw_right"] == 0.02
+    qk = dict(zip(katana.joint_names, katana.expand(np.r_[np.zeros(5), 0.2]), strict=True))
+    assert qk["katana_r_finger"] == qk["katana_l_finger"] == 0.2
     batch = wam.expand(np.stack([theta, wam.theta_home]))
     np.testing.assert_allclose(batch[0], wam.expand(theta))
 
@@ -125,13 +125,13 @@ def test_a_user_folder_loads_and_a_malformed_one_names_file_and_field(tmp_path):
     with pytest.raises(RobotModelError, match=r"hand\.json.*not valid JSON"):
         load_robot(good)
     meta["arm_joints"][0] = "katana_j1"
-    meta["hand_dofs"][0]["joints"]["katana_jaw_right"] = [1.0, 0.0]  # a list is not the coupling format
+    meta["hand_dofs"][0]["joints"]["katana_l_finger"] = [1.0, 0.0]  # a list is not the coupling format
     (good / "hand.json").write_text(json.dumps(meta))
-    with pytest.raises(RobotModelError, match=r"hand\.json.*hand_dofs\[0\]\.joints\.katana_jaw_right.*scale"):
+    with pytest.raises(RobotModelError, match=r"hand\.json.*hand_dofs\[0\]\.joints\.katana_l_finger.*scale"):
         load_robot(good)
-    meta["hand_dofs"][0]["joints"]["katana_jaw_right"] = {"scale": 1.0, "offset": 0.05}  # leaves the joint range
+    meta["hand_dofs"][0]["joints"]["katana_l_finger"] = {"scale": 1.0, "offset": 0.05}  # leaves the joint range
     (good / "hand.json").write_text(json.dumps(meta))
-    with pytest.raises(RobotModelError, match=r"hand\.json.*katana_jaw_right"):
+    with pytest.raises(RobotModelError, match=r"hand\.json.*katana_l_finger"):
         load_robot(good)
 
 

@@ -37,12 +37,13 @@ def barrett():
     return load_robot("wam_barrett")
 
 
-def test_katana_jaws_close_along_the_closing_axis(katana):
-    tips = closing_tips_in_hand(katana, np.array([0.0]))
+def test_katana_fingers_close_along_the_closing_axis(katana):
+    tips = closing_tips_in_hand(katana, np.array([katana.metadata.hand_dofs[0].open]))
     move = tips[-1] - tips[0]
-    assert np.all(np.abs(move[:, 1]) > 0.03)  # each jaw travels across the closing axis
-    assert np.all(np.abs(move[:, 0]) < 0.01) and np.all(np.abs(move[:, 2]) < 0.01)
-    assert tips[0, :, 1].min() < -0.05 < 0.05 < tips[0, :, 1].max()  # open: about 11 cm between the pads
+    assert np.all(np.abs(move[:, 1]) > 0.03)  # each finger travels across the closing axis
+    # pivoting fingers: the tips swing about 25 mm forward along the approach as they close, not sideways
+    assert np.all(np.abs(move[:, 0] - 0.025) < 0.005) and np.all(np.abs(move[:, 2]) < 0.01)
+    assert tips[0, :, 1].min() < -0.06 < 0.06 < tips[0, :, 1].max()  # open: about 13 cm between the tips
 
 
 def test_fit_centres_the_hand_and_puts_the_contacts_low_on_the_section(katana):
@@ -50,7 +51,7 @@ def test_fit_centres_the_hand_and_puts_the_contacts_low_on_the_section(katana):
     p = np.array([0.0, 0.02, 0.08])  # a candidate off the middle, on the top face
     R = hand_rotation(np.array([0.0, 0.0, -1.0]), 0.0)  # top-down
     cfg = SamplerConfig(depth_window=0.0)
-    tips = closing_tips_in_hand(katana, np.array([0.0]))
+    tips = closing_tips_in_hand(katana, np.array([katana.metadata.hand_dofs[0].open]))
     centre, why = fit_grasp_to_section(pool, p, R, tips, 0.01, cfg, np.random.default_rng(0))
     assert why == "ok"
     assert abs(centre @ R[:, 1]) < 0.004  # moved along the closing axis to the section's middle
@@ -62,7 +63,7 @@ def test_fit_centres_the_hand_and_puts_the_contacts_low_on_the_section(katana):
 def test_fit_rejects_a_section_wider_than_the_opening(katana):
     pool = box_points(0.15, 0.06, 0.05)
     R = hand_rotation(np.array([0.0, 0.0, -1.0]), 0.0)
-    tips = closing_tips_in_hand(katana, np.array([0.0]))
+    tips = closing_tips_in_hand(katana, np.array([katana.metadata.hand_dofs[0].open]))
     centre, why = fit_grasp_to_section(pool, np.array([0.0, 0.0, 0.05]), R, tips, 0.01, SamplerConfig(),
                                        np.random.default_rng(0))  # fmt: skip
     assert centre is None and why == "narrow"
