@@ -49,7 +49,10 @@ def look_at(eye, target, up=(0.0, 0.0, 1.0)) -> np.ndarray:
 
 _BUILT_IN = {
     "wam_barrett": ((-0.62, 0.0, -0.2), (-0.2, 0.12), (-0.2, 0.2)),
-    "katana_gripper": ((-0.36, 0.0, 0.0), (-0.17, -0.07), (-0.08, 0.08)),
+    # the Katana's base 10 cm above the table top (on a mount): its hand pointing straight down reaches no higher
+    # than 0.105 m above its base 0.25 m out (robots/katana_gripper/README.md, "Workspace"): standing on the table
+    # top it could not lift a top-down grasp 10 cm
+    "katana_gripper": ((-0.36, 0.0, 0.10), (-0.17, -0.07), (-0.08, 0.08)),
 }
 
 
