@@ -36,6 +36,7 @@ nav:
       - The mathematics: math.md
       - The method, stage by stage: method.md
       - Architecture and contracts: architecture.md
+      - Splits and decisions: decisions.md
   - API reference:
       - grasp_opt: api/grasp_opt.md
       - kinematics: api/kinematics.md

@@ -1,10 +1,13 @@
-"""What every benchmark records beside its numbers: machine, versions, config; and the JSON writer."""
+"""What every benchmark records beside its numbers: machine, versions, config, provenance (commit, split, seeds,
+model hashes, judge version, target source); the JSON writer."""
 
 from __future__ import annotations
 
+import hashlib
 import json
 import os
 import platform
+import subprocess
 import time
 from importlib import metadata
 from pathlib import Path
@@ -28,6 +31,57 @@ def environment() -> dict:
         },
         "versions": versions,
         "date": time.strftime("%Y-%m-%dT%H:%M:%S%z"),
+    }
+
+
+def git_state(root: str | Path | None = None) -> dict:
+    """``commit`` (HEAD's hash, None outside a git checkout) and ``dirty`` (tracked files changed, or untracked files
+    outside ``results/``) of the repository at ``root`` (default: this package's)."""
+    root = Path(root) if root is not None else Path(__file__).resolve().parent.parent
+    try:
+        commit = subprocess.run(["git", "rev-parse", "HEAD"], cwd=root, capture_output=True, text=True, check=True)
+        status = subprocess.run(["git", "status", "--porcelain"], cwd=root, capture_output=True, text=True, check=True)
+    except (OSError, subprocess.CalledProcessError):
+        return {"commit": None, "dirty": None}
+    changed = [ln for ln in status.stdout.splitlines() if ln and not ln[3:].startswith("results/")]
+    return {"commit": commit.stdout.strip(), "dirty": bool(changed)}
+
+
+def file_sha256(path: str | Path) -> str:
+    return hashlib.sha256(Path(path).read_bytes()).hexdigest()
+
+
+def model_hashes(robot_name: str, model: str | Path | None) -> dict[str, str | None]:
+    """The sha256 of the model file a benchmark's planner scores with: ``model`` (a path, or ``"prior"``), or the
+    robot's shipped one (None when there is none: the planner then uses the prior)."""
+    if model == "prior":
+        return {"prior": None}
+    if model is not None:
+        return {str(model): file_sha256(model)}
+    from grasp_opt.model import default_model_path
+
+    path = default_model_path(robot_name)
+    return {path.name: file_sha256(path) if path.is_file() else None}
+
+
+def provenance(split: str, seed_offset: int, seeds, robot: str, model=None, target: str = "segmented", **extra) -> dict:
+    """What a result needs to be trusted and reproduced: the commit and whether the tree was dirty, the split
+    (:mod:`benchmarks.splits`), the seed offset and the seeds, the model files' hashes, the judge's version and
+    how the target was found (``"segmented"``: the planner's segmenter; ``"oracle"``: the ground-truth mask)."""
+    from benchmarks.splits import SPLITS
+    from sim.trial import JUDGE_VERSION
+
+    if split not in (*SPLITS, "user"):
+        raise ValueError(f"split must be one of {', '.join(SPLITS)} or 'user' (a user's mesh); got {split!r}")
+    return {
+        **git_state(),
+        "split": split,
+        "seed_offset": int(seed_offset),
+        "seeds": [int(s) for s in seeds],
+        "models": model_hashes(robot, model),
+        "judge_version": JUDGE_VERSION,
+        "target": target,
+        **extra,
     }
 
 

@@ -1,7 +1,15 @@
 """The paper's Table 1: grasping single novel objects (13 classes) with wam_barrett, random poses.
 
     python -m benchmarks.table1 --robot wam_barrett --trials-per-class 10 --method paper \\
-        --out results/table1_paper.json
+        --out results/table1_paper.json --seed 7
+    python -m benchmarks.table1 --split validation --method geometric --trials-per-class 4
+
+``--split test`` (the default) runs the 13 novel classes: a test run needs a clean commit and a seed offset
+(``--seed``) that no earlier Table 1 test result in the output folder used (:func:`benchmarks.splits.check_test_run`).
+``--split validation`` runs the validation split instead: held-out scenes of the training classes and the
+scanned meshes of ``shared/validation/ycb`` (:mod:`benchmarks.splits`), ``--trials-per-class`` poses each.
+The target is found by the planner's segmenter (``--target segmented``, the default) or given as the
+ground-truth mask (``--target oracle``); ``--grip-force`` sets the hand's stall force (N) in the judge.
 
 Per trial: a ``single`` scene of the class (seed = trial index + class offset), the simulated sensors, the
 planner (shipped model unless ``--model``), and, when it returns a grasp and a plan, the arm-mode harness
@@ -27,10 +35,21 @@ from pathlib import Path
 
 import numpy as np
 
-from benchmarks._common import environment, save_figure, write_json
+from benchmarks._common import environment, provenance, save_figure, write_json
 
 
-def trial_row(robot, cls: str | None, mesh, seed: int, method: str, model, budget, oracle: int = 0) -> dict:
+def trial_row(
+    robot,
+    cls: str | None,
+    mesh,
+    seed: int,
+    method: str,
+    model,
+    budget,
+    oracle: int = 0,
+    target: str = "segmented",
+    trial_config=None,
+) -> dict:
     """One trial: the episode on a ``single`` scene, arm mode, its record; with ``oracle`` K also the
     outcomes of the next K ranked plannable configurations (``oracle_successes``) and the score of each of the
     K + 1 (``oracle_scores``: the planner's choice first; the learned log-score for every method that has one)."""
@@ -38,7 +57,7 @@ def trial_row(robot, cls: str | None, mesh, seed: int, method: str, model, budge
 
     t0 = time.perf_counter()
     ep = run_episode(robot, "single", seed, method=method, mode="arm", model=model, budget=budget,
-                     object_class=cls, mesh_object=mesh)  # fmt: skip
+                     object_class=cls, mesh_object=mesh, target=target, trial_config=trial_config)  # fmt: skip
     row = ep.record()
     if oracle > 0:
         row["oracle_k"] = oracle
@@ -54,7 +73,7 @@ def trial_row(robot, cls: str | None, mesh, seed: int, method: str, model, budge
                 if plan is None:
                     continue
                 if planned > 0:  # the first plannable one is the planner's choice, executed above
-                    row["oracle_successes"].append(bool(ep.execute(plan, mode="arm").success))
+                    row["oracle_successes"].append(bool(ep.execute(plan, mode="arm", config=trial_config).success))
                 row["oracle_scores"].append(float(scored.score[i]))
                 planned += 1
         row["oracle_any"] = bool(row["success"] or any(row["oracle_successes"]))
@@ -121,17 +140,54 @@ def chart(payload: dict, out: Path) -> Path:
     return save_figure(fig, out)
 
 
+def trial_plan(args, parser) -> tuple[list[tuple[str | None, object, int]], list[str]]:
+    """The trials ``(class or None, mesh spec or None, scene seed)`` of the run and the object names in order."""
+    from benchmarks.splits import VALIDATION_MESHES, validation_dir, validation_scene_seeds
+    from sim.errors import ObjectError
+    from sim.mesh_objects import load_mesh_object
+    from sim.objects import NOVEL_CLASSES, TRAINING_CLASSES
+
+    n = args.trials_per_class
+    if args.mesh:
+        try:
+            mesh = load_mesh_object(args.mesh, scale=args.mesh_scale, mass=args.mass, allow_open=args.allow_open)
+        except ObjectError as e:
+            parser.error(f"--mesh {args.mesh}: {e} (flags: --mesh-scale to rescale, --allow-open with --mass for an "
+                         "open mesh)")  # fmt: skip
+        return [(None, mesh, 5000 + args.seed + t) for t in range(n)], [mesh.object_class]
+    if args.split == "test":
+        trials = [(c, None, 10_000 * (i + 1) + args.seed + t) for i, c in enumerate(NOVEL_CLASSES) for t in range(n)]
+        return trials, list(NOVEL_CLASSES)
+    trials = [(c, None, s) for c in TRAINING_CLASSES for s in validation_scene_seeds(c, n, args.seed)]
+    names = list(TRAINING_CLASSES)
+    folder = validation_dir()
+    if not folder.is_dir():
+        parser.error(f"--split validation: no validation meshes at {folder}; set GRASP_OPT_VALIDATION to their folder")
+    for i, vm in enumerate(VALIDATION_MESHES):
+        spec = load_mesh_object(folder / vm.file, mass=vm.mass_kg)
+        base = validation_scene_seeds(TRAINING_CLASSES[0], 1, 100 + 10 * i + args.seed)[0]
+        trials += [(None, spec, base + t) for t in range(n)]
+        names.append(spec.object_class)
+    return trials, names
+
+
 def main(argv: list[str] | None = None) -> int:
     p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("--robot", default="wam_barrett", help="built-in robot name or robot folder (default %(default)s)")
+    p.add_argument("--split", choices=("test", "validation"), default="test",
+                   help="the novel classes (test) or the validation split (default %(default)s)")  # fmt: skip
     p.add_argument("--trials-per-class", type=int, default=10, help="trials per class (default %(default)s)")
     p.add_argument("--method", default="paper", help="grasp method name (default %(default)s)")
     p.add_argument("--model", default=None, help="model JSON, or 'prior' for the geometric prior (default: the shipped "
                    "one; a robot without one uses the prior, with a warning)")  # fmt: skip
     p.add_argument("--budget", type=int, default=None, help="sampling attempts per plan (default: planner's)")
+    p.add_argument("--target", choices=("segmented", "oracle"), default="segmented",
+                   help="the planner's segmenter or the ground-truth mask (default %(default)s)")  # fmt: skip
+    p.add_argument("--grip-force", type=float, default=None, help="the hand's stall force in N (default: hand.json)")
     p.add_argument("--mesh", default=None, help="run on this user mesh (OBJ/STL/PLY, metres) instead of the classes")
     p.add_argument("--mesh-scale", type=float, default=1.0, help="scale applied to --mesh (default %(default)s)")
     p.add_argument("--mass", type=float, default=None, help="mass of --mesh in kg (default: from a density)")
+    p.add_argument("--allow-open", action="store_true", help="use an open --mesh as it is (needs --mass)")
     p.add_argument("--seed", type=int, default=0, help="offset of every trial's scene seed (default %(default)s)")
     p.add_argument("--out", default=None, help="output JSON (default results/table1_<method>.json)")
     p.add_argument("--oracle", type=int, default=0, help="also execute the next K ranked plannable grasps of each "
@@ -139,11 +195,15 @@ def main(argv: list[str] | None = None) -> int:
     args = p.parse_args(argv)
     if args.seed < 0 or args.trials_per_class < 1 or args.oracle < 0:
         p.error("--seed and --oracle must be >= 0 and --trials-per-class >= 1")
+    if args.grip_force is not None and not args.grip_force > 0:
+        p.error("--grip-force must be a positive force in N")
+    split = "user" if args.mesh else args.split
     out = Path(args.out or f"results/table1_{args.method}.json")
     import sim  # noqa: F401
+    from benchmarks.splits import SplitProtocolError, check_test_run
     from grasp_opt import GraspModel, get_method
     from kinematics import load_robot
-    from sim.objects import NOVEL_CLASSES
+    from sim.harness import TrialConfig
     from sim.trial_log import TrialLog, aggregate, aggregate_by
 
     get_method(args.method)  # an unknown name fails here, listing the known ones
@@ -152,34 +212,35 @@ def main(argv: list[str] | None = None) -> int:
         model = GraspModel.geometric_prior(robot)
     else:
         model = GraspModel.load(args.model) if args.model else None
-    mesh = None
-    if args.mesh:
-        from sim.mesh_objects import load_mesh_object
-
-        mesh = load_mesh_object(args.mesh, scale=args.mesh_scale, mass=args.mass)
-        plan = [(None, 5000 + args.seed + t) for t in range(args.trials_per_class)]
-    else:
-        plan = [(c, 10_000 * (i + 1) + args.seed + t) for i, c in enumerate(NOVEL_CLASSES)
-                for t in range(args.trials_per_class)]  # fmt: skip
-    log = TrialLog(out.with_suffix(".trials.jsonl"), ("seed", "method"))
+    trials, names = trial_plan(args, p)
+    prov = provenance(split, args.seed, [s for _, _, s in trials], robot.name, args.model, args.target,
+                      grip_force=args.grip_force)  # fmt: skip
+    try:
+        check_test_run(prov, out, "table1")
+    except SplitProtocolError as e:
+        p.error(str(e))
+    trial_config = TrialConfig(grip_force=args.grip_force)
+    log = TrialLog(out.with_suffix(".trials.jsonl"), ("seed", "method", "class"))
     t0 = time.time()
-    for k, (cls, seed) in enumerate(plan):
-        if log.done(seed=seed, method=args.method):
+    for k, (cls, mesh, seed) in enumerate(trials):
+        name = cls if mesh is None else mesh.object_class
+        if log.done(seed=seed, method=args.method, **{"class": name}):
             continue
-        row = trial_row(robot, cls, mesh, seed, args.method, model, args.budget, args.oracle)
+        row = trial_row(robot, cls, mesh, seed, args.method, model, args.budget, args.oracle, args.target,
+                        trial_config)  # fmt: skip
         log.append(row)
         rows = log.select(method=args.method)
         ok = sum(r["success"] for r in rows)
-        print(f"[table1] {k + 1}/{len(plan)} {row['class']}: prediction {row['prediction']}, success {row['success']}"
+        print(f"[table1] {k + 1}/{len(trials)} {row['class']}: prediction {row['prediction']}, success {row['success']}"
               f" ({row['failure_reason']}); {ok}/{len(rows)} successes, {time.time() - t0:.0f} s", file=sys.stderr,
               flush=True)  # fmt: skip
-    seeds = {s for _, s in plan}
-    rows = [r for r in log.select(method=args.method) if r["seed"] in seeds]
-    classes = list(aggregate_by(rows, "class", NOVEL_CLASSES))
+    keys = {(s, cls if mesh is None else mesh.object_class) for cls, mesh, s in trials}
+    rows = [r for r in log.select(method=args.method) if (r["seed"], r["class"]) in keys]
     payload = {
         "benchmark": "table1",
-        "config": {**vars(args), "classes": classes},
-        "per_class": aggregate_by(rows, "class", NOVEL_CLASSES),
+        "config": {**vars(args), "classes": names},
+        "provenance": prov,
+        "per_class": aggregate_by(rows, "class", names),
         "per_size": aggregate_by(rows, "size", ("small", "medium", "large")),
         "overall": aggregate(rows),
         "plan_s_median": float(np.median([r["plan_s"] for r in rows])) if rows else float("nan"),

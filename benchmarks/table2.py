@@ -2,10 +2,12 @@
 
     python -m benchmarks.table2 --trials-per-class 20 --out results/table2.json
 
-Scenes: ``clutter_terrain`` (target a cardboard tube or a rock, on uneven ground) and ``clutter_kitchen``
-(target a plate or a bowl), more than five objects each, touching allowed. The planner sees the observation
-only; its target mask comes from the ground truth (it stands in for a detector, as in the paper, which gave
-the target as an image region). The whole arm executes the planned path (arm mode) from home, the approach
+Scenes: ``clutter_terrain`` (target a cardboard tube or a rock, on uneven ground) and ``clutter_kitchen`` (target a
+plate or a bowl), more than five objects each, touching allowed. The planner sees the observation only; the target is
+found by the planner's segmenter, named by a click on it (``--target segmented``, the default: :mod:`sim.episode`), or
+given as the ground-truth mask (``--target oracle``, as the paper gave the target as an image region). ``--seed``
+offsets every scene seed; a test run needs a clean commit and a seed offset no earlier Table 2 result used
+(:func:`benchmarks.splits.check_test_run`). The whole arm executes the planned path (arm mode) from home, the approach
 planned by the configured approach planner (``rrt_connect``: the straight joint segment where valid).
 
 Each scene is planned and executed once per method (``--methods``, default the paper's and the image-only
@@ -28,7 +30,7 @@ from pathlib import Path
 
 import numpy as np
 
-from benchmarks._common import environment, save_figure, write_json
+from benchmarks._common import environment, provenance, save_figure, write_json
 
 KINDS = {"clutter_terrain": ("cardboard_tube", "rock"), "clutter_kitchen": ("plate", "bowl")}
 SEED_BASE = {"clutter_terrain": 50_000, "clutter_kitchen": 60_000}
@@ -44,7 +46,7 @@ def approach_fields(result) -> dict:
             "approach_waypoints": a.n_waypoints}  # fmt: skip
 
 
-def scene_rows(robot, kind: str, seed: int, methods, log, model=None) -> list[dict]:
+def scene_rows(robot, kind: str, seed: int, methods, log, model=None, target: str = "segmented") -> list[dict]:
     """One scene, observed once, planned and executed with each method not yet in ``log``."""
     from sim.episode import Episode
 
@@ -52,13 +54,14 @@ def scene_rows(robot, kind: str, seed: int, methods, log, model=None) -> list[di
     if not todo:
         return []
     t0 = time.perf_counter()
-    first = Episode.start(robot, kind, seed=seed)
+    first = Episode.start(robot, kind, seed=seed, target=target)
     t_scene = time.perf_counter() - t0
     rows = []
     planner = None
     for method in todo:
         t = time.perf_counter()
-        ep = Episode(first.scene, first.observation, first.truth, timings=dict(first.timings), _planner=planner)
+        ep = Episode(first.scene, first.observation, first.truth, timings=dict(first.timings), _planner=planner,
+                     target_source=first.target_source, segmentation=first.segmentation)  # fmt: skip
         ep.plan(seed=seed, method=method, model=model)
         planner = ep.planner()
         if ep.result.ok:
@@ -133,10 +136,14 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--methods", default="paper,image_only", help="comma-separated method names")
     p.add_argument("--kinds", default=",".join(KINDS), help="comma-separated scene kinds")
     p.add_argument("--model", default=None, help="model JSON (default: the shipped one)")
+    p.add_argument("--target", choices=("segmented", "oracle"), default="segmented",
+                   help="the planner's segmenter or the ground-truth mask (default %(default)s)")  # fmt: skip
+    p.add_argument("--seed", type=int, default=0, help="offset of every scene seed (default %(default)s)")
     p.add_argument("--out", default="results/table2.json")
     args = p.parse_args(argv)
-    if args.trials_per_class < 1 or args.max_scenes < 1:
-        p.error("--trials-per-class and --max-scenes must be >= 1")
+    if args.trials_per_class < 1 or args.max_scenes < 1 or args.seed < 0:
+        p.error("--trials-per-class and --max-scenes must be >= 1, --seed >= 0")
+    from benchmarks.splits import SplitProtocolError, check_test_run
     from grasp_opt import GraspModel, get_method
     from kinematics import load_robot
     from sim.trial_log import TrialLog
@@ -151,23 +158,30 @@ def main(argv: list[str] | None = None) -> int:
     robot = load_robot(args.robot)
     model = GraspModel.load(args.model) if args.model else None
     out = Path(args.out)
+    prov = provenance("test", args.seed, [], robot.name, args.model, args.target)
+    try:
+        check_test_run(prov, out, "table2")
+    except SplitProtocolError as e:
+        p.error(str(e))
     log = TrialLog(out.with_suffix(".trials.jsonl"), ("seed", "method"))
     t0 = time.time()
     used_seeds: list[int] = []
     for kind in kinds:
         for k in range(args.max_scenes):
-            seed = SEED_BASE[kind] + k
+            seed = SEED_BASE[kind] + args.seed + k
             mine = [r for r in log.rows if r["seed"] in used_seeds and r["method"] == methods[0]]
             if min(sum(r["class"] == c for r in mine) for c in KINDS[kind]) >= args.trials_per_class:
                 break
             used_seeds.append(seed)
-            for row in scene_rows(robot, kind, seed, methods, log, model):
+            for row in scene_rows(robot, kind, seed, methods, log, model, args.target):
                 print(f"[table2] {kind} seed {seed} {row['class']} {row['method']}: prediction {row['prediction']}, "
                       f"success {row['success']} ({row['failure_reason']}), approach {row.get('approach_used')}; "
                       f"{time.time() - t0:.0f} s", file=sys.stderr, flush=True)  # fmt: skip
     rows = [r for r in log.rows if r["seed"] in set(used_seeds) and r["method"] in methods]
+    prov["seeds"] = sorted(set(used_seeds))
     payload = {
         "benchmark": "table2",
+        "provenance": prov,
         "config": {**vars(args), "methods": methods, "kinds": kinds, "targets": {k: list(KINDS[k]) for k in kinds}},
         **summarise(rows, methods),
         "failure_reasons": {m: failure_counts([r for r in rows if r["method"] == m]) for m in methods},

@@ -2,12 +2,13 @@
 
     python -m benchmarks.table3 --racks 10 --out results/table3.json
 
-A rack (``dishwasher`` scene: three or more plates, bowls and mugs) is unloaded in rounds: re-observe the
-rack, take the remaining items in turn as the target (its image mask from the ground truth, standing in for
-a detector; the middle plate first, then the others in scene order, items that failed twice left out), plan,
-and execute the first item that gets a plan (arm mode, the planned path from home). A lifted item is
-removed from the rack and the next round starts; a failed one stays and counts one failure. Unloading stops
-when the rack is empty, when no remaining item gets a plan, or after ``--max-rounds`` rounds.
+A rack (``dishwasher`` scene: three or more plates, bowls and mugs) is unloaded in rounds: re-observe the rack, take
+the remaining items in turn as the target (named by a click and found by the planner's segmenter, ``--target
+segmented``, the default, or its ground-truth mask, ``--target oracle``; the middle plate first, then the others in
+scene order, items that failed twice left out), plan, and execute the first item that gets a plan (arm mode, the
+planned path from home). A lifted item is removed from the rack and the next round starts; a failed one stays and
+counts one failure. Unloading stops when the rack is empty, when no remaining item gets a plan, or after
+``--max-rounds`` rounds.
 
 Every round starts from the rack as it settled when it was made, minus the removed items: the harness does not
 hand back where a failed attempt left the other items, so a knocked item is put back (this flatters the
@@ -29,7 +30,7 @@ from pathlib import Path
 
 import numpy as np
 
-from benchmarks._common import environment, save_figure, write_json
+from benchmarks._common import environment, provenance, save_figure, write_json
 from benchmarks.table2 import approach_fields
 
 CLASSES = ("plate", "bowl", "mug")
@@ -45,9 +46,13 @@ def rack_scene(base, keep: list[int], target: int):
     return dataclasses.replace(base, objects=objects, target=keep.index(target), _models={})
 
 
-def unload_rack(robot, seed: int, method: str, log, max_rounds: int, model=None) -> dict:
-    """Unload one rack (see the module text); returns its summary. Logged rounds are replayed, not rerun."""
-    from sim.episode import Episode
+def unload_rack(
+    robot, seed: int, method: str, log, max_rounds: int, model=None, target: str = "segmented", grip_force=None
+) -> dict:
+    """Unload one rack (see the module text); returns its summary. Logged rounds are replayed, not rerun.
+    ``grip_force`` (N): the hand's stall force in the judge (None: hand.json's)."""
+    from sim.episode import Episode, target_observation
+    from sim.harness import TrialConfig
     from sim.scene import make_scene
 
     base = make_scene("dishwasher", robot, seed=seed)
@@ -72,14 +77,15 @@ def unload_rack(robot, seed: int, method: str, log, max_rounds: int, model=None)
             for item in order:
                 scene = rack_scene(base, remaining, item)
                 obs, truth = scene.observe(seed=1000 * rnd + item)
-                ep = Episode(scene, obs, truth, _planner=planner)
+                obs, seg = target_observation(obs, truth, target)
+                ep = Episode(scene, obs, truth, _planner=planner, target_source=target, segmentation=seg)
                 t = time.perf_counter()
                 ep.plan(seed=seed + rnd, method=method, model=model)
                 planner = ep.planner()
                 if not ep.result.ok:
                     unplannable_tries[item] += 1
                     continue
-                ep.execute(mode="arm")
+                ep.execute(mode="arm", config=TrialConfig(grip_force=grip_force))
                 row = ep.record()
                 row.update(**approach_fields(ep.result))
                 row.update(rack_seed=seed, round=rnd, item=item, items_in_rack=len(remaining),
@@ -156,10 +162,17 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--method", default="paper")
     p.add_argument("--model", default=None, help="model JSON (default: the shipped one)")
     p.add_argument("--max-rounds", type=int, default=8, help="rounds per rack at most (default %(default)s)")
+    p.add_argument("--target", choices=("segmented", "oracle"), default="segmented",
+                   help="the planner's segmenter or the ground-truth mask (default %(default)s)")  # fmt: skip
+    p.add_argument("--seed", type=int, default=0, help="offset of every rack seed (default %(default)s)")
+    p.add_argument("--grip-force", type=float, default=None, help="the hand's stall force in N (default: hand.json)")
     p.add_argument("--out", default="results/table3.json")
     args = p.parse_args(argv)
-    if args.racks < 1 or args.max_rounds < 1:
-        p.error("--racks and --max-rounds must be >= 1")
+    if args.racks < 1 or args.max_rounds < 1 or args.seed < 0:
+        p.error("--racks and --max-rounds must be >= 1, --seed >= 0")
+    if args.grip_force is not None and not args.grip_force > 0:
+        p.error("--grip-force must be a positive force in N")
+    from benchmarks.splits import SplitProtocolError, check_test_run
     from grasp_opt import GraspModel, get_method
     from kinematics import load_robot
     from sim.trial_log import TrialLog
@@ -168,13 +181,21 @@ def main(argv: list[str] | None = None) -> int:
     robot = load_robot(args.robot)
     model = GraspModel.load(args.model) if args.model else None
     out = Path(args.out)
+    rack_seeds = [SEED_BASE + args.seed + k for k in range(args.racks)]
+    prov = provenance("test", args.seed, rack_seeds, robot.name, args.model, args.target, grip_force=args.grip_force)
+    try:
+        check_test_run(prov, out, "table3")
+    except SplitProtocolError as e:
+        p.error(str(e))
     log = TrialLog(out.with_suffix(".trials.jsonl"), ("rack_seed", "round", "method"))
-    racks = [unload_rack(robot, SEED_BASE + k, args.method, log, args.max_rounds, model) for k in range(args.racks)]
+    racks = [unload_rack(robot, s, args.method, log, args.max_rounds, model, args.target, args.grip_force)
+             for s in rack_seeds]  # fmt: skip
     seeds = {rk["rack_seed"] for rk in racks}
     rows = [r for r in log.select(method=args.method) if r["rack_seed"] in seeds]
     payload = {
         "benchmark": "table3",
         "config": vars(args),
+        "provenance": prov,
         **summarise(rows, racks),
         "racks": racks,
         "paper": PAPER,

@@ -15,7 +15,11 @@
    linked, which separates touching objects of different colours. A component holding fewer than
    ``min_cluster_points`` points higher than ``plane_tolerance_m`` is noise;
 4. target: the cluster the caller names: a depth pixel ``(u, v)``, a world point ``(x, y, z)`` or
-   ``"center"`` (the cluster nearest the optical axis by angle);
+   ``"center"`` (the cluster nearest the optical axis by angle). A named pixel that returned no depth, with no
+   cluster pixel in its window, names the region of no-return pixels connected to it where that region is
+   closed (it does not touch the image border) and holds between ``min_cluster_points`` and
+   ``max_dark_fraction`` of the image: a dark object seen only as its silhouette (``Segmentation.dark`` is
+   True; its mask has pixels but no points);
 5. mask: the target's points on the depth grid (``obs.pixel_index``) and, with ``fill_holes``, the pixels
    its mask encloses (a bowl's floor, a patch without return), but for those of another cluster or, with
    colours, of another colour (the table seen through a ring).
@@ -72,6 +76,7 @@ class SegmenterConfig:
     median_px: int = 5  # [px] side of the depth median (odd; 1: no denoising)
     color_link: float | None = 0.08  # chromaticity distance that unlinks two points (None: geometry only)
     fill_holes: bool = True  # add the pixels the target's mask encloses
+    max_dark_fraction: float = 0.2  # a named no-return region larger than this share of the image is not a target
 
     def validate(self) -> SegmenterConfig:
         """Raise :class:`ObservationError` naming the first bad setting; return ``self``."""
@@ -90,6 +95,10 @@ class SegmenterConfig:
             )
         if not (isinstance(self.median_px, int | np.integer) and self.median_px >= 1 and self.median_px % 2 == 1):
             raise ObservationError(f"SegmenterConfig.median_px must be an odd integer >= 1; got {self.median_px!r}")
+        if not (0.0 < self.max_dark_fraction <= 1.0):
+            raise ObservationError(
+                f"SegmenterConfig.max_dark_fraction must be in (0, 1]; got {self.max_dark_fraction!r}"
+            )
         if not (0.0 < self.support_min_fraction <= 1.0):
             raise ObservationError(
                 f"SegmenterConfig.support_min_fraction must be in (0, 1]; got {self.support_min_fraction!r}"
@@ -118,6 +127,7 @@ class Segmentation:
     - ``target_label``: the target's cluster (-1 without a target); ``target_distance_m``: how far the named
       point, or the named pixel's ray or the optical axis, passes from that cluster (m; 0 where a pixel of the
       window is on it), NaN without a target;
+    - ``dark``: the target returned no depth: ``mask`` is its no-return silhouette and ``point_mask`` is empty;
     - ``timings``: seconds per step.
     """
 
@@ -133,6 +143,7 @@ class Segmentation:
     target_label: int
     target_distance_m: float
     timings: dict[str, float] = field(default_factory=dict, repr=False)
+    dark: bool = False
 
     @property
     def ok(self) -> bool:
@@ -167,7 +178,7 @@ def segment(
     labels = np.full(n, -1, dtype=np.int64)
     plane, support_z, sizes = None, None, np.zeros(0, np.int64)  # what is found, step by step
 
-    def result(status, reason, point_mask=None, grid=None, label=-1, distance=np.nan) -> Segmentation:
+    def result(status, reason, point_mask=None, grid=None, label=-1, distance=np.nan, dark=False) -> Segmentation:
         if point_mask is None:
             point_mask = np.zeros(n, dtype=bool)
             grid = np.zeros(obs.depth.shape, dtype=bool) if has_grid else None
@@ -175,7 +186,7 @@ def segment(
         return Segmentation(
             status=status, reason=reason, mask=grid, point_mask=point_mask, labels=labels, cluster_sizes=sizes,
             support_z=support_z, support_plane=plane, n_clusters=len(sizes),
-            target_label=int(label), target_distance_m=float(distance), timings=timings,
+            target_label=int(label), target_distance_m=float(distance), timings=timings, dark=dark,
         )  # fmt: skip
 
     t = _lap(timings, "denoise", t)
@@ -202,6 +213,11 @@ def segment(
     labels[above] = _clusters(points[above], height[above], cfg, None if colours is None else colours[above])
     sizes = np.bincount(labels[labels >= 0]) if np.any(labels >= 0) else sizes
     t = _lap(timings, "cluster", t)
+    if kind == "pixel":
+        dark = _dark_region(obs, labels, where, cfg)
+        if dark is not None:
+            _lap(timings, "target", t)
+            return result("ok", "", np.zeros(n, dtype=bool), dark, -1, 0.0, dark=True)
     if len(sizes) == 0:
         return result(
             "no_cluster",
@@ -441,6 +457,27 @@ def _pick(obs, points, labels, n_clusters, kind, where, cfg) -> tuple[int, float
     label = int(np.argmin(best))
     mine = labels[clustered] == label
     return label, float(perp[mine][np.argmin(score[mine])])
+
+
+def _dark_region(obs: Observation, labels: np.ndarray, where, cfg: SegmenterConfig) -> np.ndarray | None:
+    """The closed region of no-return pixels at the named pixel ``(u, v)``, ``(H, W)`` bool, or None where the pixel
+    returned depth, a cluster pixel lies in its window, or the region is open or of an implausible size."""
+    h, w = obs.depth.shape
+    u, v = (int(x) for x in where)
+    if obs.depth[v, u] > 0:
+        return None
+    image = np.full(h * w, -1, np.int64)
+    image[obs.pixel_index] = labels
+    r = cfg.pixel_window_px
+    if np.any(image.reshape(h, w)[max(v - r, 0) : v + r + 1, max(u - r, 0) : u + r + 1] >= 0):
+        return None
+    regions, _ = ndimage.label(obs.depth <= 0)
+    region = regions == regions[v, u]
+    size = int(np.count_nonzero(region))
+    border = region[0].any() or region[-1].any() or region[:, 0].any() or region[:, -1].any()
+    if border or not (cfg.min_cluster_points <= size <= cfg.max_dark_fraction * h * w):
+        return None
+    return region
 
 
 def _grid_mask(obs: Observation, point_mask: np.ndarray) -> np.ndarray:

@@ -26,7 +26,7 @@ A scripted grasp (a theta without a plan) becomes a plan with :func:`sim.scripte
 from __future__ import annotations
 
 import time
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 
@@ -45,8 +45,11 @@ from sim.trial import (
     TrialConfig,
     TrialOutcome,
     TrialRun,
+    disturb,
     judge,
     pose_error,
+    restore_state,
+    save_state,
     slip,
 )
 
@@ -161,12 +164,17 @@ def _execute(run: TrialRun, executor: Executor, plan: GraspPlan) -> TrialOutcome
             T_close = run.object_in_hand()
             max_rise = executor.lift(run)
             run.capture()
+            penetration = []
             for _ in range(int(cfg.hold_s / run.dt) // 25):
                 run.step(25)
                 max_rise = max(max_rise, float(d.xpos[run.target_body][2] - run.z0))
+                penetration.append(run.hand_object_penetration())
             run.capture()
             outcome = judge(run, T_close, max_rise, pushed)
             outcome.contacts = contacts
+            outcome.hold_penetration = float(np.median(penetration)) if penetration else float("nan")
+            if outcome.success and cfg.disturb:
+                outcome.robust_success, outcome.disturbance = disturb(run)
             if outcome.failure_reason == "pushed_away":
                 outcome.detail = (
                     f"the target moved {displacement * 100:.1f} cm before closing"
@@ -185,22 +193,23 @@ def _execute(run: TrialRun, executor: Executor, plan: GraspPlan) -> TrialOutcome
 
 
 def run_disturbance_trial(scene: Scene, plan: GraspPlan, config: TrialConfig | None = None) -> DisturbanceOutcome:
-    """Floating-hand disturbance protocol (see :class:`DisturbanceOutcome`)."""
-    cfg = (config or TrialConfig()).validate()
+    """Floating-hand disturbance protocol, gravity off (see :class:`DisturbanceOutcome`); the tables' robust
+    success is :func:`run_trial`'s (``TrialOutcome.robust_success``, in the trial's own mode)."""
+    cfg = replace(config or TrialConfig(), disturb=False).validate()
     plan = check_plan(plan, scene.robot)
     run = TrialRun(scene, "floating", cfg, None)
     base = _execute(run, FloatingExecutor(), plan)
     if not base.success:
         return DisturbanceOutcome(False, {}, base)
     m, d = run.model, run.data
-    state = _save(run)
+    state = save_state(d)
     weight = float(m.body_subtreemass[run.target_body]) * 9.81
     results = {}
     saved_gravity = m.opt.gravity.copy()
     try:
         m.opt.gravity[:] = 0.0
         for name, axis in (("+x", 0), ("-x", 0), ("+y", 1), ("-y", 1), ("+z", 2), ("-z", 2)):
-            _restore(run, state)
+            restore_state(run, state)
             T0 = run.object_in_hand()
             f = np.zeros(6)
             f[axis] = weight if name[0] == "+" else -weight
@@ -215,15 +224,3 @@ def run_disturbance_trial(scene: Scene, plan: GraspPlan, config: TrialConfig | N
         m.opt.gravity[:] = saved_gravity
     ok = all(t < cfg.strict_translation and r < cfg.strict_rotation_deg for t, r in results.values())
     return DisturbanceOutcome(ok, results, base)
-
-
-def _save(run: TrialRun):
-    d = run.data
-    return (d.qpos.copy(), d.qvel.copy(), d.act.copy(), d.ctrl.copy(), d.mocap_pos.copy(), d.mocap_quat.copy(),
-            d.eq_active.copy(), d.time)  # fmt: skip
-
-
-def _restore(run: TrialRun, state) -> None:
-    d = run.data
-    d.qpos[:], d.qvel[:], d.act[:], d.ctrl[:], d.mocap_pos[:], d.mocap_quat[:], d.eq_active[:], d.time = state
-    run.mj.mj_forward(run.model, d)

@@ -153,6 +153,7 @@ class MjcfBuilder:
         root = ET.Element("mujoco", model=self.name)
         ET.SubElement(root, "compiler", angle="radian", autolimits="true")
         root.append(ET.fromstring(self.physics.option_xml()))
+        root.append(ET.fromstring(self.physics.default_xml()))
         vis = ET.SubElement(root, "visual")
         ET.SubElement(vis, "global", offwidth="1280", offheight="960")
         ET.SubElement(vis, "quality", shadowsize="0")

@@ -24,6 +24,13 @@ Failure reasons (:data:`FAILURE_REASONS`; a :class:`TrialOutcome` with any other
 - ``slipped``: the object is still in the hand at the end but less than 5 cm above its start.
 - ``sim_unstable``: a MuJoCo warning, NaN, or a joint speed above ``TrialConfig.max_speed``.
 
+Robust success (:data:`JUDGE_VERSION` 2): a trial that lifts and holds is then disturbed in the mode it ran
+in (:func:`disturb`): from the state at the end of the hold, for each of +-x, +-y, +-z in turn, the target's
+weight is cancelled and a force of its weight (1 g) applied along that direction for ``disturbance_s``; the
+grasp holds when, in every direction, the target still touches the hand and moved less than the strict
+thresholds (5 cm, 15 degrees) relative to it. ``hold_penetration`` is the median over the hold of the deepest
+hand-object penetration (m).
+
 Divergence is never an exception; a malformed input (not a plan, wrong sizes) is a :class:`SimError`.
 """
 
@@ -38,7 +45,9 @@ from sim.mujoco_state import body_pose, set_hand_qpos
 from sim.scene import Scene
 
 __all__ = [
+    "DISTURBANCE_DIRECTIONS",
     "FAILURE_REASONS",
+    "JUDGE_VERSION",
     "TABLE_TOP_Z",
     "ApproachEnd",
     "ContactRecord",
@@ -48,8 +57,11 @@ __all__ = [
     "TrialConfig",
     "TrialOutcome",
     "TrialRun",
+    "disturb",
     "judge",
     "pose_error",
+    "restore_state",
+    "save_state",
     "slip",
     "smooth",
 ]
@@ -63,6 +75,14 @@ FAILURE_REASONS = (
     "slipped",
     "sim_unstable",
 )
+#: The judge's version, recorded in every result: 1 = lift and hold; 2 = stiff contacts
+#: (:class:`sim.physics.PhysicsConfig`), the hold's penetration and the robust (disturbed) success.
+JUDGE_VERSION = 2
+#: The disturbance directions (world frame) of :func:`disturb`, each the unit vector of a force of the target's weight.
+DISTURBANCE_DIRECTIONS = {
+    "+x": (1.0, 0.0, 0.0), "-x": (-1.0, 0.0, 0.0), "+y": (0.0, 1.0, 0.0),
+    "-y": (0.0, -1.0, 0.0), "+z": (0.0, 0.0, 1.0), "-z": (0.0, 0.0, -1.0),
+}  # fmt: skip
 TABLE_TOP_Z = 0.0  # m: the world origin is the centre of the table top (sim.layout)
 DROPPED_RISE = 0.02  # m: an object that rose this much at some moment and ended out of the hand was dropped
 
@@ -87,11 +107,19 @@ class TrialConfig:
     strict_rotation_deg: float = 15.0
     pushed_distance: float = 0.02  # m: the target moved more than this before closing -> pushed_away
     max_speed: float = 200.0  # rad/s or m/s of any joint velocity; beyond it the simulation diverged
-    disturbance_s: float = 2.0
+    disturbance_s: float = 2.0  # [s] per direction of the robust test
+    disturb: bool = True  # run the 6-direction disturbance after a successful hold (robust success)
+    grip_force: float | None = None  # [N] the finger drives' stall force; None: the hand metadata's drive
 
     def validate(self) -> TrialConfig:
         for name, value in self.__dict__.items():
-            if not np.isfinite(value) or value <= 0:
+            if name == "disturb":
+                if not isinstance(value, bool):
+                    raise SimError(f"TrialConfig.disturb must be True or False; got {value!r}")
+                continue
+            if name == "grip_force" and value is None:
+                continue
+            if isinstance(value, bool) or not np.isfinite(value) or value <= 0:
                 raise SimError(f"TrialConfig.{name} must be a positive finite number; got {value!r}")
         return self
 
@@ -137,6 +165,9 @@ class TrialOutcome:
     sim_time: float = 0.0
     wall_time: float = 0.0
     detail: str = ""
+    hold_penetration: float = float("nan")  # m: median over the hold of the deepest hand-object penetration
+    robust_success: bool = False  # lifted, held, and held through every direction of the disturbance
+    disturbance: dict[str, tuple[float, float]] = field(default_factory=dict)  # direction -> (slip m, slip deg)
 
     def __post_init__(self) -> None:
         if self.failure_reason is not None and self.failure_reason not in FAILURE_REASONS:
@@ -145,6 +176,8 @@ class TrialOutcome:
             raise SimError(f"a trial succeeds exactly when it has no failure reason; got {self.failure_reason!r}")
         if self.mode not in ("arm", "floating"):
             raise SimError(f"mode must be 'arm' or 'floating'; got {self.mode!r}")
+        if self.robust_success and not self.success:
+            raise SimError("a trial is a robust success only if it is a success")
 
     def as_dict(self) -> dict:
         d = dict(self.__dict__)
@@ -209,6 +242,8 @@ class TrialRun:
         self.robot_mask[list(robot_geoms)] = True
         self.arm_mask = self.robot_mask.copy()  # per geom: the robot's but not the hand's
         self.arm_mask[list(hand_geoms)] = False
+        self._hand_mask = np.zeros(m.ngeom, dtype=bool)  # per geom: the palm's or a finger's
+        self._hand_mask[list(hand_geoms)] = True
         self.failing_contacts: list[tuple[str, str]] = []
         self.hand_act = [m.actuator(d.actuator).id for d in meta.hand_dofs]
         self.closing_dof = [m.joint(next(iter(d.joints))).dofadr[0] for d in meta.hand_dofs]
@@ -321,6 +356,18 @@ class TrialRun:
             out.append(ContactRecord(m.geom(hg).name, m.geom(og).name, tuple(c.pos), tuple(c.frame[:3]), float(f6[0])))
         return out
 
+    def hand_object_penetration(self) -> float:
+        """m: the deepest penetration among the current hand-target contacts (0 without one)."""
+        m, d = self.model, self.data
+        n = d.ncon
+        if n == 0:
+            return 0.0
+        c = d.contact
+        g1, g2, dist = c.geom1[:n], c.geom2[:n], c.dist[:n]
+        hand = self._hand_mask[g1] & (m.geom_bodyid[g2] == self.target_body)
+        hand |= self._hand_mask[g2] & (m.geom_bodyid[g1] == self.target_body)
+        return float(max(0.0, -dist[hand].min())) if hand.any() else 0.0
+
     # -------------------------------------------------------------- the guard
     def robot_contact_force(self) -> float:
         """N: total normal force of the contacts between any robot geom (arm, palm, fingers) and anything
@@ -368,7 +415,10 @@ class TrialRun:
         and the closing time are kept in ``self.close_report`` (a :class:`sim.finger_drive.CloseReport`)."""
         from sim.finger_drive import HandDrive
 
-        self.close_report = HandDrive(self.model, self.robot).close(self.data, self.step)
+        drive = HandDrive(self.model, self.robot)
+        if self.cfg.grip_force is not None:
+            drive.set_stall_force(self.cfg.grip_force)
+        self.close_report = drive.close(self.data, self.step)
 
 
 @dataclass(frozen=True)
@@ -431,3 +481,51 @@ def judge(run: TrialRun, T_obj_in_hand_closed: np.ndarray, max_rise: float, move
     else:
         reason = "not_lifted"
     return TrialOutcome(success, strict, reason, lift, trans, rot, mode=run.mode)
+
+
+def disturb(run: TrialRun) -> tuple[bool, dict[str, tuple[float, float]]]:
+    """The 6-direction disturbance from the current state (the end of the hold; see the module docstring).
+
+    Each direction starts from that state; the state is restored afterwards. Returns (held in every
+    direction, per direction the target's motion relative to the hand: (m, degrees); inf where the
+    simulation diverged or the target left the hand)."""
+    m, d, cfg = run.model, run.data, run.cfg
+    state = save_state(d)
+    body = run.target_body
+    weight = float(m.body_subtreemass[body]) * float(np.linalg.norm(m.opt.gravity))
+    cancel = -float(m.body_subtreemass[body]) * np.asarray(m.opt.gravity, dtype=float)
+    out: dict[str, tuple[float, float]] = {}
+    held = True
+    try:
+        for name, direction in DISTURBANCE_DIRECTIONS.items():
+            restore_state(run, state)
+            T0 = run.object_in_hand()
+            d.xfrc_applied[body, :3] = cancel + weight * np.asarray(direction)
+            try:
+                run.step(int(round(cfg.disturbance_s / run.dt)))
+                trans, rot = slip(T0, run.object_in_hand())
+                if not run.hand_object_contacts():
+                    trans, rot = float("inf"), float("inf")
+            except SimUnstable:
+                trans, rot = float("inf"), float("inf")
+            out[name] = (trans, rot)
+            held &= trans < cfg.strict_translation and rot < cfg.strict_rotation_deg
+            d.xfrc_applied[body] = 0.0
+    finally:
+        d.xfrc_applied[body] = 0.0
+        restore_state(run, state)
+    return bool(held), out
+
+
+def save_state(d):
+    """Everything a restore needs of an ``MjData`` (positions, velocities, actuation, mocap, equalities, time)."""
+    return (d.qpos.copy(), d.qvel.copy(), d.act.copy(), d.ctrl.copy(), d.mocap_pos.copy(), d.mocap_quat.copy(),
+            d.eq_active.copy(), d.time)  # fmt: skip
+
+
+def restore_state(run: TrialRun, state) -> None:
+    """Put ``run.data`` back at a :func:`save_state` state (and recompute the derived quantities)."""
+    d = run.data
+    d.qpos[:], d.qvel[:], d.act[:], d.ctrl[:], d.mocap_pos[:], d.mocap_quat[:], d.eq_active[:], d.time = state
+    d.qacc_warmstart[:] = 0.0
+    run.mj.mj_forward(run.model, d)

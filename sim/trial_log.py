@@ -4,20 +4,39 @@ A row is a flat dict written as one line the moment its trial ends, so an interr
 trial in flight; a rerun reads the log and skips the keys already there (:meth:`TrialLog.done`). A last line
 cut short by a kill is ignored on reading (and overwritten by the next append). :func:`aggregate` and
 :func:`aggregate_by` give the rates that the tables report (the paper's "prediction", "grasp success" and the
-strict success) overall, by object class and by size.
+strict success; lift success and robust success with Wilson 95% intervals) overall, by object class and by size.
 """
 
 from __future__ import annotations
 
 import json
+import math
 from collections.abc import Iterable, Sequence
 from pathlib import Path
 
 import numpy as np
 
-__all__ = ["RATE_KEYS", "TrialLog", "aggregate", "aggregate_by"]
+__all__ = ["INTERVAL_KEYS", "RATE_KEYS", "TrialLog", "aggregate", "aggregate_by", "wilson"]
 
-RATE_KEYS = {"prediction": "prediction_rate", "success": "success_rate", "strict_success": "strict_success_rate"}
+RATE_KEYS = {
+    "prediction": "prediction_rate",
+    "success": "success_rate",
+    "strict_success": "strict_success_rate",
+    "robust_success": "robust_success_rate",
+}
+#: The rates reported with a Wilson 95% interval (``<rate>_ci``): lift success (the paper's) and robust success.
+INTERVAL_KEYS = ("success", "robust_success")
+
+
+def wilson(successes: int, trials: int, z: float = 1.96) -> tuple[float, float]:
+    """The Wilson score interval of a success rate (95% with the default ``z``); (nan, nan) without trials."""
+    if trials <= 0:
+        return float("nan"), float("nan")
+    p = successes / trials
+    denom = 1 + z * z / trials
+    centre = (p + z * z / (2 * trials)) / denom
+    half = z * math.sqrt(p * (1 - p) / trials + z * z / (4 * trials * trials)) / denom
+    return max(0.0, centre - half), min(1.0, centre + half)
 
 
 class TrialLog:
@@ -72,12 +91,16 @@ def _json_default(x):
 
 
 def aggregate(rows: Iterable[dict]) -> dict:
-    """``trials`` and the mean of each boolean of :data:`RATE_KEYS` present in the rows (NaN without rows)."""
+    """``trials``, the mean of each boolean of :data:`RATE_KEYS` present in the rows (NaN without rows), and for
+    :data:`INTERVAL_KEYS` the count (``<field>_count``) and the Wilson interval (``<rate>_ci``)."""
     rows = list(rows)
     out: dict = {"trials": len(rows)}
     for field, name in RATE_KEYS.items():
         vals = [bool(r[field]) for r in rows if field in r]
         out[name] = float(np.mean(vals)) if vals else float("nan")
+        if field in INTERVAL_KEYS and vals:
+            out[f"{field}_count"] = int(sum(vals))
+            out[f"{name}_ci"] = list(wilson(int(sum(vals)), len(vals)))
     return out
 
 

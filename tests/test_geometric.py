@@ -50,7 +50,7 @@ def test_section_grasps_follow_the_support_height():
 
 
 def test_the_method_ranks_by_the_rule_and_its_grasp_lifts():
-    ep = Episode.start("katana_gripper", "single", 80000, object_class="box")
+    ep = Episode.start("katana_gripper", "single", 80000, object_class="box", target="oracle")
     scored = ep.score(method="geometric")
     assert len(scored) > 0 and "fallback" not in scored.diagnostics
     assert scored.priority is not None and np.all(np.diff(scored.priority[scored.order()]) <= 0)
@@ -117,7 +117,7 @@ def test_the_visibility_mirror_finds_the_middle_of_a_half_seen_ball():
     from grasp_opt.cloud import denoised_points
     from grasp_opt.methods.geometric import visibility_mirror
 
-    ep = Episode.start("wam_barrett", "single", 10003, object_class="ball")
+    ep = Episode.start("wam_barrett", "single", 10003, object_class="ball", target="oracle")
     obs, truth = ep.observation, ep.truth
     centre = truth.transform_object_to_world[truth.target][:3, 3]
     mask = obs.point_mask
@@ -131,10 +131,11 @@ def test_the_visibility_mirror_finds_the_middle_of_a_half_seen_ball():
     err_completed = abs((completed.mean(0) - centre) @ choice.view)
     assert err_seen > 0.01 and err_completed < err_seen / 2
     assert len(completed) == 2 * len(seen)
-    # the run's mean lies towards the camera; its far end (the default) is nearer the middle
+    # the run's mean never lies beyond its far end (the default), which is at least as near the middle (on a run of
+    # one plane they coincide)
     _, mean = visibility_mirror(seen, obs.depth, obs.K, obs.transform_camera_to_world, probe, plane="mean")
-    assert mean.offset < choice.offset
-    assert abs(choice.offset - centre @ choice.view) < abs(mean.offset - centre @ mean.view)
+    assert mean.offset <= choice.offset
+    assert abs(choice.offset - centre @ choice.view) <= abs(mean.offset - centre @ mean.view)
     with pytest.raises(PlannerInputError, match="plane"):
         visibility_mirror(seen, obs.depth, obs.K, obs.transform_camera_to_world, probe, plane="middle")
     # points hanging 15 cm above the ball, where the sensor saw through to the table: every mirror is violated

@@ -112,6 +112,9 @@
     <exclude body1="bh_palm" body2="bh_f1_prox"/>
     <exclude body1="bh_palm" body2="bh_f2_prox"/>
     <exclude body1="bh_palm" body2="bh_f3_prox"/>
+    <exclude body1="bh_palm" body2="bh_f1_dist"/>
+    <exclude body1="bh_palm" body2="bh_f2_dist"/>
+    <exclude body1="bh_palm" body2="bh_f3_dist"/>
     <exclude body1="bh_f1_spread" body2="bh_f2_spread"/>
     <exclude body1="wam_link7" body2="bh_palm"/>
     <exclude body1="wam_base" body2="wam_link2"/>

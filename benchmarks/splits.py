@@ -1,0 +1,169 @@
+"""The three splits every experiment names, frozen in one place, and the guard on test runs.
+
+- ``training``: the paper's training classes (plates, bowls, rectangular blocks; :data:`sim.objects.TRAINING_CLASSES`)
+  at the dataset's training scene seeds (``sim.dataset``: ``seed * 100_000 + k``). Models learn here only.
+- ``validation``: the 16 scanned household meshes of ``shared/validation/ycb`` (:data:`VALIDATION_MESHES`, with
+  their masses) and held-out scenes of the training classes at seeds from :data:`VALIDATION_SEED_BASE`, which no
+  dataset uses. Every constant, threshold, variant, weight and default is chosen here or on training.
+- ``test``: the 13 novel classes (:data:`sim.objects.NOVEL_CLASSES`; Tables 1-3). A test run happens once per
+  change, from a clean commit, with a seed offset no earlier test result used (:func:`check_test_run`), and is
+  never used to choose anything.
+
+The decisions taken on training or validation, each with its result file, are listed in ``docs/decisions.md``.
+"""
+
+from __future__ import annotations
+
+import os
+from dataclasses import dataclass
+from pathlib import Path
+
+__all__ = [
+    "SPLITS",
+    "VALIDATION_MESHES",
+    "VALIDATION_SEED_BASE",
+    "Split",
+    "SplitProtocolError",
+    "ValidationMesh",
+    "check_test_run",
+    "split_of_classes",
+    "used_test_offsets",
+    "validation_dir",
+    "validation_scene_seeds",
+]
+
+#: Held-out training-class scenes of the validation split start here (per class ``+ 1000 * index``); the
+#: datasets use seeds below 2_000_000 (training from 0, their own validation from 1_000_000).
+VALIDATION_SEED_BASE = 2_000_000
+
+
+@dataclass(frozen=True)
+class ValidationMesh:
+    """One scanned mesh of the validation split: file name in :func:`validation_dir`, mass in kg."""
+
+    name: str
+    mass_kg: float
+
+    @property
+    def file(self) -> str:
+        return f"{self.name}.obj"
+
+
+#: The validation meshes and their masses (``shared/validation/README.md``: YCB, the URDFs' masses).
+VALIDATION_MESHES: tuple[ValidationMesh, ...] = (
+    ValidationMesh("004_sugar_box", 0.514),
+    ValidationMesh("007_tuna_fish_can", 0.171),
+    ValidationMesh("009_gelatin_box", 0.097),
+    ValidationMesh("010_potted_meat_can", 0.370),
+    ValidationMesh("014_lemon", 0.029),
+    ValidationMesh("017_orange", 0.047),
+    ValidationMesh("019_pitcher_base", 0.178),
+    ValidationMesh("021_bleach_cleanser", 1.131),
+    ValidationMesh("026_sponge", 0.0062),
+    ValidationMesh("028_skillet_lid", 0.652),
+    ValidationMesh("036_wood_block", 0.729),
+    ValidationMesh("037_scissors", 0.082),
+    ValidationMesh("048_hammer", 0.665),
+    ValidationMesh("054_softball", 0.191),
+    ValidationMesh("065-d_cups", 0.019),
+    ValidationMesh("077_rubiks_cube", 0.094),
+)
+
+
+@dataclass(frozen=True)
+class Split:
+    """A split's name, its object classes (procedural) and what it is for."""
+
+    name: str
+    classes: tuple[str, ...]
+    purpose: str
+
+
+def _splits() -> dict[str, Split]:
+    from sim.objects import NOVEL_CLASSES, TRAINING_CLASSES
+
+    return {
+        "training": Split("training", TRAINING_CLASSES, "fit the models"),
+        "validation": Split("validation", TRAINING_CLASSES, "choose (held-out training-class scenes + meshes)"),
+        "test": Split("test", NOVEL_CLASSES, "report once per change; never choose"),
+    }
+
+
+SPLITS: dict[str, Split] = _splits()
+
+
+class SplitProtocolError(RuntimeError):
+    """A test-split run that the protocol does not allow (a dirty tree, a reused seed offset)."""
+
+
+def validation_dir() -> Path:
+    """Where the validation meshes are: ``$GRASP_OPT_VALIDATION`` or ``../shared/validation/ycb`` beside the
+    repository (the layout of the project's machines and CI)."""
+    env = os.environ.get("GRASP_OPT_VALIDATION")
+    if env:
+        return Path(env)
+    return Path(__file__).resolve().parent.parent.parent / "shared" / "validation" / "ycb"
+
+
+def validation_scene_seeds(cls: str, n: int, offset: int = 0) -> list[int]:
+    """The held-out scene seeds of training class ``cls`` for the validation split."""
+    from sim.objects import TRAINING_CLASSES
+
+    if cls not in TRAINING_CLASSES:
+        raise ValueError(f"{cls!r} is not a training class; validation scenes are of {', '.join(TRAINING_CLASSES)}")
+    base = VALIDATION_SEED_BASE + 1000 * TRAINING_CLASSES.index(cls) + offset
+    return [base + t for t in range(n)]
+
+
+def split_of_classes(classes) -> str:
+    """The split a list of procedural classes belongs to; a mix of test and other classes is refused."""
+    from sim.objects import NOVEL_CLASSES
+
+    novel = [c for c in classes if c in NOVEL_CLASSES]
+    if novel and len(novel) != len(list(classes)):
+        raise ValueError(f"classes mix test classes {novel} with others: run test classes on their own")
+    return "test" if novel else "validation"
+
+
+def used_test_offsets(results_dir: str | Path = "results", benchmark: str | None = None) -> dict[int, list[str]]:
+    """Seed offsets of the test-split results already in ``results_dir`` (those that record a split), per offset
+    the files; only ``benchmark``'s when given."""
+    import json
+
+    used: dict[int, list[str]] = {}
+    for path in sorted(Path(results_dir).glob("*.json")):
+        try:
+            payload = json.loads(path.read_text())
+        except (OSError, ValueError):
+            continue
+        prov = payload.get("provenance") if isinstance(payload, dict) else None
+        if not isinstance(prov, dict) or prov.get("split") != "test":
+            continue
+        if benchmark is not None and payload.get("benchmark") != benchmark:
+            continue
+        used.setdefault(int(prov.get("seed_offset", 0)), []).append(path.name)
+    return used
+
+
+def check_test_run(provenance: dict, out: str | Path, benchmark: str) -> None:
+    """Refuse a test-split run from a dirty tree or with a seed offset an earlier ``benchmark`` test result used
+    (other than ``out`` itself, which a resumed run continues). ``GRASP_OPT_ALLOW_TEST_RERUN=1`` lifts the
+    offset check (recorded in the provenance)."""
+    if provenance.get("split") != "test":
+        return
+    if provenance.get("dirty"):
+        raise SplitProtocolError(
+            "a test-split run needs a clean commit (git status shows changes): commit first, or run the "
+            "validation split while developing"
+        )
+    if os.environ.get("GRASP_OPT_ALLOW_TEST_RERUN") == "1":
+        provenance["rerun_allowed"] = True
+        return
+    out = Path(out)
+    used = used_test_offsets(out.parent, benchmark)
+    others = [f for f in used.get(int(provenance.get("seed_offset", 0)), []) if f != out.name]
+    if others:
+        raise SplitProtocolError(
+            f"seed offset {provenance.get('seed_offset')} was already used on the test split by {', '.join(others)}: "
+            f"pass a fresh --seed (used: {sorted(used)})"
+        )

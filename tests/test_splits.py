@@ -1,0 +1,87 @@
+"""The frozen splits, the provenance every result carries, and the guard on test-split runs."""
+
+from __future__ import annotations
+
+import json
+
+import pytest
+
+from benchmarks._common import git_state, model_hashes, provenance
+from benchmarks.splits import (
+    SPLITS,
+    VALIDATION_MESHES,
+    VALIDATION_SEED_BASE,
+    SplitProtocolError,
+    check_test_run,
+    split_of_classes,
+    used_test_offsets,
+    validation_dir,
+    validation_scene_seeds,
+)
+from sim.dataset import DatasetConfig
+from sim.objects import NOVEL_CLASSES, TRAINING_CLASSES
+from sim.trial import JUDGE_VERSION
+
+
+def test_the_splits_are_disjoint_and_named():
+    assert set(SPLITS) == {"training", "validation", "test"}
+    assert SPLITS["test"].classes == NOVEL_CLASSES
+    assert not set(SPLITS["training"].classes) & set(NOVEL_CLASSES)
+    assert split_of_classes(["plate", "bowl"]) == "validation" and split_of_classes(["ball"]) == "test"
+    with pytest.raises(ValueError, match="mix"):
+        split_of_classes(["ball", "plate"])
+
+
+def test_held_out_validation_scenes_never_meet_a_dataset_seed():
+    seeds = {s for c in TRAINING_CLASSES for s in validation_scene_seeds(c, 600)}
+    for validation in (False, True):
+        data = DatasetConfig("wam_barrett", scenes=1000, seed=9, validation=validation).scene_seeds()
+        assert max(data) < VALIDATION_SEED_BASE <= min(seeds)
+    with pytest.raises(ValueError, match="training class"):
+        validation_scene_seeds("ball", 3)
+
+
+def test_the_validation_meshes_are_where_the_split_says():
+    folder = validation_dir()
+    if not folder.is_dir():
+        pytest.skip(f"no validation meshes at {folder} (set GRASP_OPT_VALIDATION)")
+    assert sorted(p.stem for p in folder.glob("*.obj")) == sorted(m.name for m in VALIDATION_MESHES)
+    assert all(0.005 < m.mass_kg < 1.2 for m in VALIDATION_MESHES)
+
+
+def test_provenance_records_commit_split_seeds_models_and_judge():
+    prov = provenance("validation", 7, [3, 1], "wam_barrett", None, "segmented", grip_force=8.0)
+    assert prov["split"] == "validation" and prov["seed_offset"] == 7 and prov["seeds"] == [3, 1]
+    assert prov["judge_version"] == JUDGE_VERSION and prov["target"] == "segmented" and prov["grip_force"] == 8.0
+    ((name, digest),) = prov["models"].items()
+    assert name == "wam_barrett.json" and len(digest) == 64
+    assert set(git_state()) == {"commit", "dirty"}
+    assert model_hashes("wam_barrett", "prior") == {"prior": None}
+    with pytest.raises(ValueError, match="split"):
+        provenance("tests", 0, [], "wam_barrett")
+
+
+def _result(folder, name, offset, split="test", benchmark="table1"):
+    payload = {"benchmark": benchmark, "provenance": {"split": split, "seed_offset": offset}}
+    (folder / name).write_text(json.dumps(payload))
+
+
+def test_a_test_run_needs_a_clean_tree_and_a_fresh_seed_offset(tmp_path, monkeypatch):
+    monkeypatch.delenv("GRASP_OPT_ALLOW_TEST_RERUN", raising=False)
+    _result(tmp_path, "table1_old.json", 3)
+    _result(tmp_path, "table1_val.json", 4, split="validation")
+    _result(tmp_path, "table2_other.json", 5, benchmark="table2")
+    assert used_test_offsets(tmp_path, "table1") == {3: ["table1_old.json"]}
+    out = tmp_path / "table1_new.json"
+    with pytest.raises(SplitProtocolError, match="clean commit"):
+        check_test_run({"split": "test", "dirty": True, "seed_offset": 9}, out, "table1")
+    with pytest.raises(SplitProtocolError, match="seed offset 3"):
+        check_test_run({"split": "test", "dirty": False, "seed_offset": 3}, out, "table1")
+    check_test_run({"split": "test", "dirty": False, "seed_offset": 4}, out, "table1")  # used on validation only
+    check_test_run({"split": "test", "dirty": False, "seed_offset": 5}, out, "table1")  # another benchmark's
+    check_test_run({"split": "test", "dirty": False, "seed_offset": 3}, tmp_path / "table1_old.json", "table1")
+    check_test_run({"split": "validation", "dirty": True, "seed_offset": 3}, out, "table1")
+    monkeypatch.setenv("GRASP_OPT_ALLOW_TEST_RERUN", "1")
+    prov = {"split": "test", "dirty": False, "seed_offset": 3}
+    check_test_run(prov, out, "table1")
+    assert prov["rerun_allowed"] is True
