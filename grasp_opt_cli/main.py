@@ -46,13 +46,11 @@ def cmd_objects(args: argparse.Namespace) -> int:
 
 
 def cmd_dataset(args: argparse.Namespace) -> int:
-    """Label grasps in the harness (training classes only, unless --validation)."""
+    """Label grasps in the harness: training-class scenes (with --validation, held-out ones)."""
     from sim.dataset import DatasetConfig, generate_dataset
-    from sim.objects import NOVEL_CLASSES, TRAINING_CLASSES
+    from sim.objects import TRAINING_CLASSES
 
-    classes = (
-        tuple(args.classes.split(",")) if args.classes else (NOVEL_CLASSES if args.validation else TRAINING_CLASSES)
-    )
+    classes = tuple(args.classes.split(",")) if args.classes else TRAINING_CLASSES
     scenes = max(1, -(-args.trials // args.per_scene))
     cfg = DatasetConfig(robot=args.robot, scenes=scenes, per_scene=args.per_scene, classes=classes,
                         validation=args.validation, seed=args.seed, workers=args.workers,
@@ -80,6 +78,15 @@ def cmd_train(args: argparse.Namespace) -> int:
     robot_name = str(train["robot"])
     robot = load_robot(robot_name)
     validation = load_dataset(args.validation) if args.validation else None
+    if validation is not None:
+        from sim.objects import NOVEL_CLASSES
+
+        test = sorted(set(validation["object_class"].tolist()) & set(NOVEL_CLASSES))
+        if test:
+            print(f"grasp-opt train: error: {args.validation} holds test classes {test}: the validation data that "
+                  "chooses the image weight must be held-out training-class scenes (grasp-opt dataset "
+                  "--validation)", file=sys.stderr)  # fmt: skip
+            return 2
     names = feature_names(len(robot.metadata.closing_directions))
     model = fit_model(robot_name, train, names, validation, seed=args.seed)
     model.training.update(
@@ -207,15 +214,15 @@ def build_parser() -> argparse.ArgumentParser:
     s = _sub(sub, "objects", "draw a gallery of every object class to a PNG", cmd_objects)
     s.add_argument("--out", default="objects.png", help="output PNG path")
     s.add_argument("--seed", type=int, default=0, help="random seed of the objects' sizes (non-negative)")
-    s = _sub(sub, "dataset", "label grasps in the simulated harness (training classes unless --validation)",
-             cmd_dataset)  # fmt: skip
+    s = _sub(sub, "dataset", "label grasps in the simulated harness (training-class scenes; held-out ones with "
+             "--validation)", cmd_dataset)  # fmt: skip
     s.add_argument("--robot", required=True, help="built-in robot name or a robot folder")
     s.add_argument("--out", required=True, help="output folder (resumable: rerun to continue)")
     s.add_argument("--trials", type=int, required=True, help="number of grasps to execute")
     s.add_argument("--per-scene", type=int, default=6, help="random grasps executed per scene")
-    s.add_argument("--classes", default="", help="comma-separated object classes (empty: plate,bowl,block; "
-                   "with --validation the novel classes)")  # fmt: skip
-    s.add_argument("--validation", action="store_true", help="held-out novel-class data (never used to fit)")
+    s.add_argument("--classes", default="", help="comma-separated training classes (empty: plate,bowl,block)")
+    s.add_argument("--validation", action="store_true", help="held-out training-class scenes (the validation split: "
+                   "they choose the image weight, never fit the score)")  # fmt: skip
     s.add_argument("--workers", type=int, default=2, help="processes (local) or CPUs of a local Ray instance")
     s.add_argument("--seed", type=int, default=0, help="random seed of the scenes and grasps (non-negative)")
     s.add_argument("--arm-check-every", type=int, default=3, help="every N-th scene also runs its first grasp in "
@@ -226,7 +233,8 @@ def build_parser() -> argparse.ArgumentParser:
                    "empty: start a local instance)")  # fmt: skip
     s = _sub(sub, "train", "fit the grasp score and the image classifier from a labelled dataset", cmd_train)
     s.add_argument("--data", required=True, help="training dataset folder (from grasp-opt dataset)")
-    s.add_argument("--validation", default="", help="held-out validation dataset folder (novel classes; empty: none)")
+    s.add_argument("--validation", default="", help="held-out validation dataset folder (grasp-opt dataset "
+                   "--validation; empty: none)")  # fmt: skip
     s.add_argument("--out", required=True, help="output model JSON")
     s.add_argument("--seed", type=int, default=0, help="seed of the cross-validation folds (non-negative)")
     s = _sub(sub, "demo", "plan and execute one grasp end to end, and write a picture of it", cmd_demo)

@@ -61,10 +61,11 @@ class DatasetConfig:
         if bad:
             raise SimError(f"unknown classes {bad}; training classes: {TRAINING_CLASSES}")
         test = [c for c in self.classes if c not in TRAINING_CLASSES]
-        if test and not self.validation:
+        if test:
             raise SimError(
-                f"refusing to label test classes {test} for training: the models learn from plates, bowls and blocks "
-                "only (the paper's protocol). Pass --validation to write held-out validation data instead"
+                f"refusing to label test classes {test}: the novel classes are the test split, never labelled to fit "
+                "or to choose (benchmarks.splits). Training and validation data are training-class scenes "
+                f"({', '.join(TRAINING_CLASSES)}); --validation labels held-out ones"
             )
         if self.scenes < 1 or self.per_scene < 1:
             raise SimError("scenes and per_scene must be positive")

@@ -15,10 +15,11 @@ from sim.dataset import DatasetConfig, generate_dataset
 from sim.errors import SimError
 
 
-def test_dataset_refuses_test_classes_for_training():
-    with pytest.raises(SimError, match="refusing"):
-        DatasetConfig(robot="katana_gripper", scenes=1, classes=("ball",)).validate()
-    DatasetConfig(robot="katana_gripper", scenes=1, classes=("ball",), validation=True).validate()
+def test_dataset_refuses_test_classes_for_training_and_for_validation():
+    for validation in (False, True):
+        with pytest.raises(SimError, match="test split"):
+            DatasetConfig(robot="katana_gripper", scenes=1, classes=("ball",), validation=validation).validate()
+    DatasetConfig(robot="katana_gripper", scenes=1, validation=True).validate()
 
 
 def test_dataset_shards_resume_and_labels(tmp_path, capsys):
