@@ -37,6 +37,7 @@ nav:
       - The method, stage by stage: method.md
       - Architecture and contracts: architecture.md
       - Splits and decisions: decisions.md
+      - Results (generated): results.md
   - API reference:
       - grasp_opt: api/grasp_opt.md
       - kinematics: api/kinematics.md
