@@ -14,7 +14,7 @@ ROOT = Path(__file__).resolve().parent
 
 #: name -> one-line description. Sorted by name.
 REGISTRY: dict[str, str] = {
-    "katana_gripper": "5-dof Katana-6M-like arm + parallel-plate gripper (theta in R^6)",
+    "katana_gripper": "5-dof Neuronics Katana 6M180 + its two-finger angle gripper (theta in R^6)",
     "wam_barrett": "7-dof Barrett WAM + BarrettHand BH8-280 (theta in R^11)",
 }
 

@@ -69,7 +69,7 @@ def test_primitive_samples_lie_on_the_surface():
 def test_the_benchmark_aggregates_and_resumes(tmp_path):
     out = tmp_path / "cal.json"
     cmd = [sys.executable, "-m", "benchmarks.harness_calibration", "--robot", "katana_gripper", "--poses", "1",
-           "--classes", "block,coil_of_wire", "--modes", "floating", "--out", str(out)]  # fmt: skip
+           "--classes", "block,coil_of_wire", "--modes", "floating", "--source", "rule", "--out", str(out)]  # fmt: skip
     root = Path(__file__).resolve().parents[1]
     subprocess.run(cmd, cwd=root, check=True, capture_output=True)
     payload = json.loads(out.read_text())

@@ -112,7 +112,7 @@ class GeometricConfig:
     mirror: bool = False  # complete the unseen back half by its mirror about the top (off: see the docstring)
     top_quantile: float = 0.9  # the target's top: its points above this height quantile
     dark_targets: bool = True  # a target without depth: the prism of its silhouette (``silhouette_prism``)
-    max_sections: int = 24  # sections searched per completion, level by level over the closing axes (decisions.md)
+    max_sections: int = 12  # sections searched per completion, level by level over the closing axes (decisions.md)
     visibility_mirror: bool = True  # complete the unseen back by ``visibility_mirror`` (see the docstring)
     mirror_tolerance: float = 0.02  # [m] a mirrored point this far in front of the seen depth is a violation
     mirror_max_violation: float = 0.15  # no mirror where every plane's violated fraction exceeds this
