@@ -125,9 +125,12 @@ def split_of_classes(classes) -> str:
     return "test" if novel else "validation"
 
 
-def used_test_offsets(results_dir: str | Path = "results", benchmark: str | None = None) -> dict[int, list[str]]:
+def used_test_offsets(
+    results_dir: str | Path = "results", benchmark: str | None = None, run: str | None = None
+) -> dict[int, list[str]]:
     """Seed offsets of the test-split results already in ``results_dir`` (those that record a split), per offset
-    the files; only ``benchmark``'s when given."""
+    the files; only ``benchmark``'s when given, and only those of the configuration ``run`` (the provenance's
+    ``run``: robot, method, target, settings) when given."""
     import json
 
     used: dict[int, list[str]] = {}
@@ -141,14 +144,17 @@ def used_test_offsets(results_dir: str | Path = "results", benchmark: str | None
             continue
         if benchmark is not None and payload.get("benchmark") != benchmark:
             continue
+        if run is not None and prov.get("run") != run:
+            continue
         used.setdefault(int(prov.get("seed_offset", 0)), []).append(path.name)
     return used
 
 
 def check_test_run(provenance: dict, out: str | Path, benchmark: str) -> None:
-    """Refuse a test-split run from a dirty tree or with a seed offset an earlier ``benchmark`` test result used
-    (other than ``out`` itself, which a resumed run continues). ``GRASP_OPT_ALLOW_TEST_RERUN=1`` lifts the
-    offset check (recorded in the provenance)."""
+    """Refuse a test-split run from a dirty tree, or one whose configuration (``provenance["run"]``) an earlier
+    ``benchmark`` test result already ran with the same seed offset (other than ``out`` itself, which a resumed
+    run continues). Other configurations share the seeds: methods are compared on the same scenes.
+    ``GRASP_OPT_ALLOW_TEST_RERUN=1`` lifts the offset check (recorded in the provenance)."""
     if provenance.get("split") != "test":
         return
     if provenance.get("dirty"):
@@ -160,10 +166,10 @@ def check_test_run(provenance: dict, out: str | Path, benchmark: str) -> None:
         provenance["rerun_allowed"] = True
         return
     out = Path(out)
-    used = used_test_offsets(out.parent, benchmark)
+    used = used_test_offsets(out.parent, benchmark, provenance.get("run"))
     others = [f for f in used.get(int(provenance.get("seed_offset", 0)), []) if f != out.name]
     if others:
         raise SplitProtocolError(
-            f"seed offset {provenance.get('seed_offset')} was already used on the test split by {', '.join(others)}: "
-            f"pass a fresh --seed (used: {sorted(used)})"
+            f"seed offset {provenance.get('seed_offset')} was already used on the test split by {', '.join(others)} "
+            f"for this configuration ({provenance.get('run')}): pass a fresh --seed (used: {sorted(used)})"
         )

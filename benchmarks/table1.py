@@ -213,8 +213,9 @@ def main(argv: list[str] | None = None) -> int:
     else:
         model = GraspModel.load(args.model) if args.model else None
     trials, names = trial_plan(args, p)
+    run = f"{robot.name}/{args.method}/{args.target}/model={args.model}/budget={args.budget}/grip={args.grip_force}"
     prov = provenance(split, args.seed, [s for _, _, s in trials], robot.name, args.model, args.target,
-                      grip_force=args.grip_force)  # fmt: skip
+                      grip_force=args.grip_force, run=run)  # fmt: skip
     try:
         check_test_run(prov, out, "table1")
     except SplitProtocolError as e:

@@ -158,7 +158,8 @@ def main(argv: list[str] | None = None) -> int:
     robot = load_robot(args.robot)
     model = GraspModel.load(args.model) if args.model else None
     out = Path(args.out)
-    prov = provenance("test", args.seed, [], robot.name, args.model, args.target)
+    run = f"{robot.name}/{','.join(methods)}/{args.target}/model={args.model}"
+    prov = provenance("test", args.seed, [], robot.name, args.model, args.target, run=run)
     try:
         check_test_run(prov, out, "table2")
     except SplitProtocolError as e:

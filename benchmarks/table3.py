@@ -182,7 +182,9 @@ def main(argv: list[str] | None = None) -> int:
     model = GraspModel.load(args.model) if args.model else None
     out = Path(args.out)
     rack_seeds = [SEED_BASE + args.seed + k for k in range(args.racks)]
-    prov = provenance("test", args.seed, rack_seeds, robot.name, args.model, args.target, grip_force=args.grip_force)
+    run = f"{robot.name}/{args.method}/{args.target}/model={args.model}/grip={args.grip_force}"
+    prov = provenance("test", args.seed, rack_seeds, robot.name, args.model, args.target, grip_force=args.grip_force,
+                      run=run)  # fmt: skip
     try:
         check_test_run(prov, out, "table3")
     except SplitProtocolError as e:

@@ -61,8 +61,8 @@ def test_provenance_records_commit_split_seeds_models_and_judge():
         provenance("tests", 0, [], "wam_barrett")
 
 
-def _result(folder, name, offset, split="test", benchmark="table1"):
-    payload = {"benchmark": benchmark, "provenance": {"split": split, "seed_offset": offset}}
+def _result(folder, name, offset, split="test", benchmark="table1", run="wam/geometric"):
+    payload = {"benchmark": benchmark, "provenance": {"split": split, "seed_offset": offset, "run": run}}
     (folder / name).write_text(json.dumps(payload))
 
 
@@ -73,15 +73,20 @@ def test_a_test_run_needs_a_clean_tree_and_a_fresh_seed_offset(tmp_path, monkeyp
     _result(tmp_path, "table2_other.json", 5, benchmark="table2")
     assert used_test_offsets(tmp_path, "table1") == {3: ["table1_old.json"]}
     out = tmp_path / "table1_new.json"
+
+    def prov(offset, dirty=False, split="test", run="wam/geometric"):
+        return {"split": split, "dirty": dirty, "seed_offset": offset, "run": run}
+
     with pytest.raises(SplitProtocolError, match="clean commit"):
-        check_test_run({"split": "test", "dirty": True, "seed_offset": 9}, out, "table1")
+        check_test_run(prov(9, dirty=True), out, "table1")
     with pytest.raises(SplitProtocolError, match="seed offset 3"):
-        check_test_run({"split": "test", "dirty": False, "seed_offset": 3}, out, "table1")
-    check_test_run({"split": "test", "dirty": False, "seed_offset": 4}, out, "table1")  # used on validation only
-    check_test_run({"split": "test", "dirty": False, "seed_offset": 5}, out, "table1")  # another benchmark's
-    check_test_run({"split": "test", "dirty": False, "seed_offset": 3}, tmp_path / "table1_old.json", "table1")
-    check_test_run({"split": "validation", "dirty": True, "seed_offset": 3}, out, "table1")
+        check_test_run(prov(3), out, "table1")
+    check_test_run(prov(3, run="wam/paper"), out, "table1")  # another method on the same scenes: paired
+    check_test_run(prov(4), out, "table1")  # used on validation only
+    check_test_run(prov(5), out, "table1")  # another benchmark's
+    check_test_run(prov(3), tmp_path / "table1_old.json", "table1")  # a resumed run
+    check_test_run(prov(3, dirty=True, split="validation"), out, "table1")
     monkeypatch.setenv("GRASP_OPT_ALLOW_TEST_RERUN", "1")
-    prov = {"split": "test", "dirty": False, "seed_offset": 3}
+    prov = prov(3)
     check_test_run(prov, out, "table1")
     assert prov["rerun_allowed"] is True
