@@ -48,6 +48,7 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.spatial import cKDTree
 
+from grasp_opt.proximity import Proximity, any_within, first_touch
 from kinematics import HandTable, Robot, hand_table
 from kinematics.closing_table import TIP_AHEAD
 
@@ -62,7 +63,6 @@ WIDTH_WEIGHT = 0.25  # score per m of gripped width: across the narrowest extent
 HEIGHTS_KEPT = 3  # valid hand heights kept per span and pre-shape (the lowest ones)
 NORMAL_RADIUS = 0.006  # m: object samples around a contact that give its surface normal
 CONE_SLACK_DEG = 5.0  # added to the friction cone's half angle atan(friction) in the antipodal test
-CLOSURE_CHUNK = 12  # closing rows tested per query in the kinematic closure
 ANTIPODAL_WEIGHT = 0.0  # score per rad of antipodal excess (measured: 0.2 did worse; see the docstring)
 PALM_WEIGHT = 0.3  # score per m between the palm face and the object's top: cage it, do not pinch from afar
 TRIPOD_WIDTH = 0.6  # enclosing sections wider than this fraction of the opening are taken by the tripod
@@ -73,18 +73,20 @@ OPEN_WEIGHT = 0.01  # score added to a fully open pre-shape where a fitted one e
 
 @dataclass(frozen=True)
 class PointObject:
-    """An object as surface points ``(N, 3)`` (world, m), their k-d tree and its centre of mass (world)."""
+    """An object as surface points ``(N, 3)`` (world, m), their k-d tree, their grid of :data:`CLEARANCE` cells
+    (the checks' proximity tests, :mod:`grasp_opt.proximity`) and its centre of mass (world)."""
 
     points_world: np.ndarray
     tree: cKDTree
     com_world: np.ndarray
+    proximity: Proximity
 
     @classmethod
     def from_points(cls, points_world: np.ndarray, com_world: np.ndarray | None = None) -> PointObject:
         """``com_world`` defaults to the points' centroid."""
         p = np.asarray(points_world, dtype=np.float64).reshape(-1, 3)
         com = p.mean(0) if com_world is None else np.asarray(com_world, dtype=np.float64)
-        return cls(p, cKDTree(p), com)
+        return cls(p, cKDTree(p), com, Proximity.build(p, max(CLEARANCE, CONTACT_TOL)))
 
 
 @dataclass(frozen=True)
@@ -145,32 +147,18 @@ def _evaluate(cap: HandTable, geo: PointObject, T: np.ndarray, j0: int, standoff
     hand0 = np.vstack([cap.static_points] + [cap.finger_points[k][j0] for k in cap.finger_points])
     a = R[:, 0]
     shifts = np.linspace(standoff, 0.0, 6)
-    W = (hand0 @ R.T + t)[None] - shifts[:, None, None] * a  # (8, M, 3): the hand along the approach
+    W = (hand0 @ R.T + t)[None] - shifts[:, None, None] * a  # (6, M, 3): the hand along the approach
     if W[..., 2].min() < CLEARANCE:
         return None
-    d, _ = geo.tree.query(W.reshape(-1, 3), distance_upper_bound=CLEARANCE)
-    if np.isfinite(d).any():
+    if any_within(geo.proximity, W.reshape(-1, 3), CLEARANCE):
         return None
     contacts, normals = [], []
     for table in cap.finger_points.values():
-        hit = None
-        for start in range(j0, len(cap.u), CLOSURE_CHUNK):  # rows in chunks: stop at the first touch
-            rows = table[start : start + CLOSURE_CHUNK]
-            W = rows @ R.T + t
-            d, nn = geo.tree.query(W.reshape(-1, 3), distance_upper_bound=CONTACT_TOL)
-            touching = np.isfinite(d).reshape(rows.shape[:2])
-            hit_rows = np.where(touching.any(1))[0]
-            first = int(hit_rows[0]) if len(hit_rows) else len(rows)
-            if first > 0 and W[:first, :, 2].min() < 0.0:
-                return None  # the finger reaches the table before the object
-            if len(hit_rows):
-                j = int(hit_rows[0])
-                sel = touching[j]
-                hit = geo.points_world[nn.reshape(rows.shape[:2])[j][sel]].mean(0)
-                finger = W[j][sel].mean(0)
-                break
-        if hit is None:
+        row, hit, finger = first_touch(geo.proximity, table, R, t, j0, CONTACT_TOL)
+        if row < 0:
             return None
+        if row > j0 and (table[j0:row] @ R[2] + t[2]).min() < 0.0:
+            return None  # the finger reaches the table before the object
         contacts.append(hit)
         normals.append(_surface_normal(geo, hit, finger))
     return np.array(contacts), np.array(normals)

@@ -1,0 +1,70 @@
+"""The compiled proximity tests of the section rule against the k-d tree they replace."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+from scipy.spatial import cKDTree
+
+from grasp_opt.proximity import MAX_DENSE_CELLS, Proximity, any_within, first_touch
+
+
+@pytest.fixture(scope="module")
+def cloud():
+    rng = np.random.default_rng(0)
+    surface = rng.normal(size=(3000, 3))
+    return 0.05 * surface / np.linalg.norm(surface, axis=1, keepdims=True)  # a 5 cm sphere's surface
+
+
+@pytest.mark.parametrize("dense", [True, False])
+def test_any_within_equals_the_kd_tree(cloud, dense, monkeypatch):
+    if not dense:
+        monkeypatch.setattr("grasp_opt.proximity.MAX_DENSE_CELLS", 0)
+    prox = Proximity.build(cloud, 0.003)
+    assert prox.dense is dense and MAX_DENSE_CELLS > 0
+    tree = cKDTree(cloud)
+    rng = np.random.default_rng(1)
+    for _ in range(200):
+        q = rng.uniform(-0.07, 0.07, size=(rng.integers(1, 40), 3))
+        expected = bool(np.isfinite(tree.query(q, distance_upper_bound=0.003)[0]).any())
+        assert any_within(prox, q, 0.003) is expected
+    assert not any_within(prox, np.array([[5.0, 5.0, 5.0], [-9.0, 0.0, 0.0]]), 0.003)  # far outside the grid
+
+
+@pytest.mark.parametrize("dense", [True, False])
+def test_first_touch_equals_the_kd_tree_row_by_row(cloud, dense, monkeypatch):
+    if not dense:
+        monkeypatch.setattr("grasp_opt.proximity.MAX_DENSE_CELLS", 0)
+    prox = Proximity.build(cloud, 0.003)
+    tree = cKDTree(cloud)
+    rng = np.random.default_rng(2)
+    for _ in range(30):
+        # a finger of 20 points closing from 9 cm to the centre along a random direction, 60 rows
+        direction = rng.normal(size=3)
+        direction /= np.linalg.norm(direction)
+        finger = rng.uniform(-0.004, 0.004, size=(20, 3))
+        table = np.stack([finger + s * direction for s in np.linspace(0.09, 0.0, 60)])
+        angle = rng.uniform(0, np.pi)
+        R = np.array([[np.cos(angle), -np.sin(angle), 0.0], [np.sin(angle), np.cos(angle), 0.0], [0.0, 0.0, 1.0]])
+        t = rng.uniform(-0.01, 0.01, 3)
+        j0 = int(rng.integers(0, 10))
+        row, hit, touching = first_touch(prox, table, R, t, j0, 0.002)
+        expected = -1
+        for j in range(j0, len(table)):
+            W = table[j] @ R.T + t
+            d, nn = tree.query(W, distance_upper_bound=0.002)
+            sel = np.isfinite(d)
+            if sel.any():
+                expected = j
+                np.testing.assert_allclose(hit, cloud[nn[sel]].mean(0), atol=1e-12)
+                np.testing.assert_allclose(touching, W[sel].mean(0), atol=1e-12)
+                break
+        assert row == expected
+
+
+def test_radii_beyond_the_cell_are_refused(cloud):
+    prox = Proximity.build(cloud, 0.003)
+    with pytest.raises(ValueError, match="cell"):
+        any_within(prox, cloud[:1], 0.004)
+    with pytest.raises(ValueError, match="cell"):
+        first_touch(prox, cloud[None, :2], np.eye(3), np.zeros(3), 0, 0.004)
