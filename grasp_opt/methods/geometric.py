@@ -50,7 +50,7 @@ towards the ideal grasp): on 30 scenes per class, wam_barrett 76 of 90 against 7
 
 Where the raw points admit no section grasp, the denoised ones (completed the same way) are tried before the
 fallback (``denoised_retry``, ``diagnostics["denoised_retry"]``): the range noise spreads a target along the view,
-and a 5 cm box seen end-on looks wider than the Katana's 11 cm jaws open (4 of 5 Table 1 boxes fell back to the
+and a 5 cm box seen end-on looks wider than the Katana's 10.5 cm fingers open (4 of 5 Table 1 boxes fell back to the
 paper's sampler for want of a section grasp). The retry is a second section search with the same budget
 (``max_sections``), so such a plan can take up to twice as long. The budget is a count, so the same observation
 gives the same grasp under any load; ``diagnostics["sections"]`` says how many sections fit the hand and how many
@@ -61,7 +61,8 @@ Where the target has no 3-D points (a dark surface returns no depth), the rule r
 silhouette (:func:`silhouette_prism`: the mask's rays meeting the support plane give the foot and width, the
 depth is taken equal to the width); ``diagnostics["dark_target"]`` gives the assumed depth. Where even that
 gives nothing or no section grasp is reachable, the method falls back to the paper's sampler (``paper``) on
-the same workspace, and says so in ``diagnostics["fallback"]``.
+the same workspace, and says so: ``fallback`` is ``"paper"`` (the result's :meth:`~grasp_opt.GraspResult.summary`
+shows ``geometric -> paper`` and why), ``diagnostics["fallback"]`` holds the rule's rejections.
 """
 
 from __future__ import annotations
@@ -416,15 +417,6 @@ class GeometricGrasps(GraspMethod):
         else:
             F, lp_cloud, lp_image = np.zeros((0, len(names))), np.zeros(0), np.zeros(0)
         reason = None
-        if not n and cfg.fallback:
-            from grasp_opt.methods.paper_sampling import PaperSampling
-
-            out = PaperSampling().propose(ws, candidates)
-            out.diagnostics["fallback"] = {"method": "paper", "rejected": rejected, "section_grasps": len(grasps),
-                                           "silhouette": silhouette is not None}  # fmt: skip
-            out.diagnostics["sections"] = sections
-            out.method = self.name  # the rows are this method's answer (the records name the method asked for)
-            return out
         if not n:
             reason = (
                 "the target mask selects fewer than 10 points above the support"
@@ -434,6 +426,19 @@ class GeometricGrasps(GraspMethod):
                 else f"none of the {len(seen)} best section grasps is reachable clear of the cloud "
                 f"({rejected['ik']} unreachable (IK), {rejected['collision']} in collision)"
             )
+        if not n and cfg.fallback:
+            from grasp_opt.methods.paper_sampling import PaperSampling
+
+            out = PaperSampling().propose(ws, candidates)
+            out.diagnostics["fallback"] = {"method": "paper", "why": reason, "rejected": rejected,
+                                           "section_grasps": len(grasps),
+                                           "silhouette": silhouette is not None}  # fmt: skip
+            out.diagnostics["sections"] = sections
+            out.method = self.name  # the method asked for (the records name it); ``fallback`` names who answered
+            out.fallback = "paper"
+            if out.reason is not None:
+                out.reason = f"{reason}; the fallback to the paper's sampler: {out.reason}"
+            return out
         diagnostics = {} if silhouette is None else {"dark_target": {"assumed_depth_m": silhouette[1]}}
         diagnostics["sections"] = sections
         if denoised_retry:
@@ -446,5 +451,5 @@ class GeometricGrasps(GraspMethod):
             self.name, theta, T, lp_cloud, lp_image, F, names, candidates, ws, len(seen), rejected,
             path_seeds=np.array(seeds, dtype=int), max_plan_attempts=None, reason=reason,
             priority=np.array(priority, dtype=float),
-            diagnostics=diagnostics,
+            diagnostics=diagnostics, cause="no_target" if rejected["no_target"] and not n else None,
         )  # fmt: skip
