@@ -7,8 +7,9 @@ Supported files (every parse error raises :class:`ObservationError` naming the f
 * ``.npz`` as written by :meth:`Observation.save` (points in the world frame, or depth + K + pose);
 * depth images: ``.npy`` (``(H, W)`` or ``(H, W, 1)``; float metres or integer millimetres) and 16-bit
   ``.png`` in millimetres;
-* calibration: intrinsics ``K`` (:func:`load_intrinsics`) and the camera pose
-  ``transform_camera_to_world`` (:func:`load_transform_camera_to_world`) from ``.npy``, ``.txt`` or ``.json``.
+* calibration, recognised by content: intrinsics ``K`` (:func:`read_intrinsics`: numbers, JSON, autolab_core
+  ``.intr``, ROS CameraInfo and camera_calibration YAML, OpenCV YAML, Open3D JSON) and the camera pose
+  ``transform_camera_to_world`` (:func:`read_camera_pose`: numbers, JSON, Open3D, autolab_core ``.tf``).
 
 **Which frame a point file is in** (PLY and PCD carry no frame of their own): a point file is in the
 **camera frame** when you pass ``transform_camera_to_world`` (the points are moved to the world frame by it;
@@ -20,7 +21,9 @@ one plans "successfully" on a scene that is not there. ``frame="camera"`` withou
 from __future__ import annotations
 
 import json
+import re
 import struct
+from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
@@ -28,12 +31,16 @@ import numpy as np
 from grasp_opt.errors import ObservationError
 
 __all__ = [
+    "CameraPoseFile",
+    "IntrinsicsFile",
     "load_depth",
     "load_intrinsics",
     "load_observation",
     "load_transform_camera_to_world",
     "lzf_compress",
     "lzf_decompress",
+    "read_camera_pose",
+    "read_intrinsics",
     "read_pcd",
     "read_ply",
     "save_observation",
@@ -438,75 +445,288 @@ _POSE_KEYS = (
 )  # fmt: skip
 _INVERSE_POSE_KEYS = ("transform_world_to_camera", "T_world_to_camera", "world_to_camera", "world2cam", "T_cam_world")
 _AMBIGUOUS_POSE_KEYS = ("extrinsic", "extrinsics", "T", "RT")
+#: Frame names that a rigid-transform file's ``from_frame`` may not hold: a transform *from* the world is the
+#: inverse of a camera pose.
+WORLD_FRAME_NAMES = ("world",)
+_UNNAMED_FRAMES = ("", "unassigned")  # autolab_core's RigidTransform default from_frame
 
 
-def _read_numbers(path: Path, what: str):
-    """The content of a .npy, .txt or .json calibration file (array or parsed JSON)."""
+@dataclass(frozen=True, eq=False)
+class IntrinsicsFile:
+    """What :func:`read_intrinsics` found in a file.
+
+    - ``K``: the 3x3 pinhole matrix (pixels), rows ``[[fx, skew, cx], [0, fy, cy], [0, 0, 1]]``;
+    - ``width_px``, ``height_px``: the image size the intrinsics were calibrated for, None where the file does
+      not say; ``size_fields``: the file's names of these two fields (for error messages);
+    - ``frame``: the camera frame's name in the file (autolab_core ``_frame``, ROS ``header.frame_id``), None
+      where the file names none;
+    - ``format``: which form was read (e.g. ``"autolab_core .intr"``); ``path``: the file.
+    """
+
+    K: np.ndarray
+    width_px: int | None
+    height_px: int | None
+    frame: str | None
+    format: str
+    path: Path
+    size_fields: tuple[str, str] | None = None
+
+
+@dataclass(frozen=True, eq=False)
+class CameraPoseFile:
+    """What :func:`read_camera_pose` found in a file.
+
+    - ``transform_camera_to_world``: the camera's pose, 4x4, metres (it maps camera-frame points to world);
+    - ``from_frame``, ``to_frame``: the camera and world frames' names where the file names them (an
+      autolab_core ``.tf``), else None;
+    - ``format``: which form was read; ``path``: the file.
+    """
+
+    transform_camera_to_world: np.ndarray
+    from_frame: str | None
+    to_frame: str | None
+    format: str
+    path: Path
+
+
+def _read_calibration(path: Path, what: str) -> tuple[str, object]:
+    """The content of a calibration file, recognised by its content: ``(kind, content)`` with kind
+    ``"array"`` (a .npy array or numbers in text), ``"json"`` or ``"yaml"`` (a parsed mapping or list) or
+    ``"autolab_tf"`` (``(from_frame, to_frame, numbers)``)."""
     if not path.is_file():
         raise ObservationError(f"{path}: no such {what} file")
-    suffix = path.suffix.lower()
     try:
-        if suffix == ".npy":
-            return np.load(path, allow_pickle=False)
-        if suffix in (".txt", ".csv", ".dat", ""):
-            text = path.read_text().replace(",", " ").replace("[", " ").replace("]", " ")
-            rows = [ln.split() for ln in text.splitlines() if ln.strip() and not ln.lstrip().startswith("#")]
-            return np.array([float(v) for row in rows for v in row], dtype=np.float64)
-        if suffix == ".json":
-            return json.loads(path.read_text())
+        raw = path.read_bytes()
+        if raw.startswith(b"\x93NUMPY"):
+            return "array", np.load(path, allow_pickle=False)
+        if path.suffix.lower() == ".npy":
+            raise ObservationError(f"{path}: not a NumPy .npy file (no \\x93NUMPY header)")
+        text = raw.decode("utf-8")
+        if text.lstrip().startswith("{"):
+            return "json", json.loads(text)
+        lines = [ln.strip() for ln in text.splitlines() if ln.strip() and not ln.lstrip().startswith("#")]
+        tf = _autolab_tf(lines)
+        if tf is not None:
+            return "autolab_tf", tf
+        if any(_YAML_KEY.match(ln) for ln in lines) or (lines and lines[0].startswith("%YAML")):
+            return "yaml", _parse_yaml(text)
+        if path.suffix.lower() == ".json":
+            return "json", json.loads(text)
+        numbers = text.replace(",", " ").replace("[", " ").replace("]", " ")
+        rows = [ln.split() for ln in numbers.splitlines() if ln.strip() and not ln.lstrip().startswith("#")]
+        return "array", np.array([float(v) for row in rows for v in row], dtype=np.float64)
+    except ObservationError:
+        raise
     except (ValueError, OSError, UnicodeDecodeError) as exc:
         raise ObservationError(f"{path}: could not parse the {what} file ({type(exc).__name__}: {exc})") from exc
-    raise ObservationError(f"{path}: {what} files must be .npy, .txt or .json; got {suffix!r}")
+
+
+def _autolab_tf(lines: list[str]) -> tuple[str, str, list[float]] | None:
+    """``(from_frame, to_frame, numbers)`` of an autolab_core ``RigidTransform.save`` file (two frame names,
+    then 12 numbers: translation, rotation rows; 13 with a SimilarityTransform's scale), or None."""
+    if len(lines) not in (6, 7) or _is_number_line(lines[0]) or _is_number_line(lines[1]):
+        return None
+    if not all(_is_number_line(ln) for ln in lines[2:]):
+        return None
+    numbers = [float(v) for ln in lines[2:] for v in ln.split()]
+    return (lines[0], lines[1], numbers) if len(numbers) in (12, 13) else None
+
+
+def _is_number_line(line: str) -> bool:
+    try:
+        [float(v) for v in line.replace(",", " ").split()]
+    except ValueError:
+        return False
+    return True
 
 
 def _find_key(d: dict, keys) -> tuple[str, object] | None:
-    lower = {k.lower(): k for k in d}
+    lower = {str(k).lower(): k for k in d}
     for k in keys:
         if k.lower() in lower:
             return lower[k.lower()], d[lower[k.lower()]]
     return None
 
 
-def load_intrinsics(path) -> np.ndarray:
-    """The 3x3 pinhole matrix ``K`` (pixels) from a calibration file.
+def read_intrinsics(path) -> IntrinsicsFile:
+    """The intrinsics of a calibration file, with the image size and camera frame where the file gives them.
 
-    Accepted forms: ``.npy`` holding a 3x3 (or 9-element) array; ``.txt`` with 9 numbers (3 rows of 3,
-    row-major); ``.json`` with ``fx``, ``fy``, ``cx``, ``cy`` keys (optional ``skew``), or a ``K`` /
-    ``intrinsics`` / ``camera_matrix`` key holding a 3x3 list, a row-major list of 9, or an object with fx, fy,
-    cx, cy. Open3D's ``intrinsic_matrix`` (a column-major list of 9) is read as Open3D writes it.
+    The form is recognised by the file's content (the extension is not needed):
+
+    * numbers: ``.npy`` holding a 3x3 (or 9-element) array; text with 9 numbers (3 rows of 3, row-major);
+    * JSON with ``fx``, ``fy``, ``cx``, ``cy`` (optional ``skew``, ``width``, ``height``), or a ``K`` /
+      ``intrinsics`` / ``camera_matrix`` key holding a 3x3 list, 9 numbers row-major, or such an object;
+    * autolab_core ``.intr`` (``CameraIntrinsics.save``, used by GQ-CNN and Dex-Net): JSON with ``_fx``,
+      ``_fy``, ``_cx``, ``_cy``, ``_skew``, ``_height``, ``_width``, ``_frame``;
+    * ROS ``sensor_msgs/CameraInfo`` as YAML or JSON: ``K`` (ROS 1) or ``k`` (ROS 2), 9 numbers row-major,
+      with ``width``, ``height`` and ``header.frame_id`` (a ``binning`` above 1 or a partial ``roi`` is
+      refused: K is the full-resolution camera's);
+    * ROS ``camera_calibration`` / ``camera_info_manager`` YAML, and OpenCV's ``FileStorage`` YAML:
+      ``camera_matrix: {rows: 3, cols: 3, data: [...]}`` with ``image_width``, ``image_height``;
+    * Open3D ``PinholeCameraIntrinsic`` JSON (``intrinsic_matrix``: 9 numbers column-major, ``width``,
+      ``height``), also nested as the ``intrinsic`` of a ``PinholeCameraParameters`` file.
+
+    YAML is read by a small parser of the subset these tools write (mappings, block and flow sequences,
+    scalars, comments, ``%YAML`` and ``---`` lines, ``!!`` tags ignored; only the first document). Distortion
+    coefficients are not applied: the planner back-projects with the pinhole model, so pass rectified images.
+    Raises :class:`ObservationError` naming the file, the field and the fix.
     """
     path = Path(path)
-    content = _read_numbers(path, "intrinsics")
-    column_major = False
+    kind, content = _read_calibration(path, "intrinsics")
+    if kind == "autolab_tf":
+        raise ObservationError(
+            f"{path}: this is an autolab_core rigid transform ({content[0]!r} -> {content[1]!r}), not intrinsics: "
+            "pass it as transform_camera_to_world"
+        )
+    if kind == "yaml":
+        if not isinstance(content, dict) or _find_key(content, ("camera_matrix", "K")) is None:
+            keys = sorted(content) if isinstance(content, dict) else type(content).__name__
+            raise ObservationError(
+                f"{path}: intrinsics files must be .npy, .txt or .json (see load_intrinsics), an autolab_core .intr, "
+                "or a ROS / OpenCV calibration YAML with a 'camera_matrix' (rows, cols, data) or 'K' / 'k' field; "
+                f"this YAML has neither (keys {keys})"
+            )
     if isinstance(content, dict):
-        if _find_key(content, ("fx",)) is None:
-            hit = _find_key(content, _K_KEYS)
-            if hit is None:
-                raise ObservationError(
-                    f"{path}: no intrinsics found: the JSON needs fx, fy, cx, cy keys or a 'K' / 'intrinsics' key "
-                    f"(has {sorted(content)})"
-                )
-            key, content = hit
-            column_major = key.lower() == "intrinsic_matrix" and isinstance(content, list) and len(content) == 9
-        if isinstance(content, dict):
-            g = {k.lower(): v for k, v in content.items()}
-            missing = [k for k in ("fx", "fy", "cx", "cy") if k not in g]
-            if missing:
-                raise ObservationError(f"{path}: intrinsics need all of fx, fy, cx, cy; missing {missing}")
-            try:
-                fx, fy, cx, cy = (float(g[k]) for k in ("fx", "fy", "cx", "cy"))
-                skew = float(g.get("skew", 0.0))
-            except (TypeError, ValueError) as exc:
-                raise ObservationError(f"{path}: fx, fy, cx, cy must be numbers ({exc})") from exc
-            return _as_K(np.array([[fx, skew, cx], [0.0, fy, cy], [0.0, 0.0, 1.0]]), path)
+        return _intrinsics_from_mapping(content, path, "YAML" if kind == "yaml" else "JSON")
+    return IntrinsicsFile(_K_from_numbers(content, path), None, None, None, "numbers", path)
+
+
+def _intrinsics_from_mapping(d: dict, path: Path, language: str) -> IntrinsicsFile:
+    if "_fx" in d or "_frame" in d:
+        return _autolab_intrinsics(d, path)
+    if str(d.get("class_name", "")) == "PinholeCameraParameters" or isinstance(d.get("intrinsic"), dict):
+        inner = d.get("intrinsic")
+        if not isinstance(inner, dict):
+            raise ObservationError(f"{path}: an Open3D PinholeCameraParameters file needs an 'intrinsic' object")
+        return _intrinsics_from_mapping(inner, path, language)
+    if _find_key(d, ("fx",)) is not None:
+        return _fx_intrinsics(d, path, "JSON (fx, fy, cx, cy)")
+    hit = _find_key(d, _K_KEYS)
+    if hit is None:
+        raise ObservationError(
+            f"{path}: no intrinsics found: the {language} needs fx, fy, cx, cy keys or a 'K' / 'intrinsics' key "
+            f"(has {sorted(map(str, d))})"
+        )
+    key, value = hit
+    low = key.lower()
+    if low == "intrinsic_matrix":  # Open3D writes Eigen's storage order: column-major
+        K = _K_from_numbers(value, path, column_major=_n_numbers(value) == 9, field="intrinsic_matrix")
+        return _sized(K, d, ("width", "height"), None, "Open3D PinholeCameraIntrinsic", path)
+    if isinstance(value, dict) and _find_key(value, ("data",)) is not None:  # camera_calibration, OpenCV
+        K = _matrix_field(value, key, path)
+        fmt = "OpenCV FileStorage YAML" if "dt" in value else f"ROS camera_calibration {language}"
+        return _sized(K, d, ("image_width", "image_height"), None, fmt, path)
+    if isinstance(value, dict):
+        return _fx_intrinsics(value, path, f"{language} ({key}: fx, fy, cx, cy)")
+    K = _K_from_numbers(value, path, field=key)
+    if low == "k" and any(k in d for k in ("height", "width", "header", "distortion_model", "D", "d")):
+        _check_camera_info_binning(d, path)
+        header = d.get("header")
+        frame = header.get("frame_id") if isinstance(header, dict) else None
+        fmt = f"ROS {'1' if key == 'K' else '2'} CameraInfo {language}"
+        return _sized(K, d, ("width", "height"), str(frame) if frame else None, fmt, path)
+    return _sized(K, d, ("width", "height"), None, language, path)
+
+
+def _autolab_intrinsics(d: dict, path: Path) -> IntrinsicsFile:
+    """autolab_core ``CameraIntrinsics`` JSON (``.intr``): ``_fx _fy _cx _cy _skew _height _width _frame``."""
+    missing = [k for k in ("_fx", "_fy", "_cx", "_cy") if k not in d]
+    if missing:
+        raise ObservationError(
+            f"{path}: an autolab_core .intr file needs _fx, _fy, _cx, _cy; missing {missing} (write it with "
+            "CameraIntrinsics.save)"
+        )
+    values = {}
+    for k in ("_fx", "_fy", "_cx", "_cy", "_skew"):
+        try:
+            values[k] = float(d.get(k) or 0.0) if k == "_skew" else float(d[k])
+        except (TypeError, ValueError) as exc:
+            raise ObservationError(f"{path}: field {k} must be a number (pixels); got {d.get(k)!r}") from exc
+    K = np.array([[values["_fx"], values["_skew"], values["_cx"]], [0.0, values["_fy"], values["_cy"]], [0, 0, 1.0]])
+    frame = d.get("_frame")
+    return _sized(_as_K(K, path), d, ("_width", "_height"), str(frame) if frame else None, "autolab_core .intr", path)
+
+
+def _fx_intrinsics(d: dict, path: Path, fmt: str) -> IntrinsicsFile:
+    g = {str(k).lower(): v for k, v in d.items()}
+    missing = [k for k in ("fx", "fy", "cx", "cy") if k not in g]
+    if missing:
+        raise ObservationError(f"{path}: intrinsics need all of fx, fy, cx, cy; missing {missing}")
+    try:
+        fx, fy, cx, cy = (float(g[k]) for k in ("fx", "fy", "cx", "cy"))
+        skew = float(g.get("skew", 0.0))
+    except (TypeError, ValueError) as exc:
+        raise ObservationError(f"{path}: fx, fy, cx, cy must be numbers ({exc})") from exc
+    K = _as_K(np.array([[fx, skew, cx], [0.0, fy, cy], [0.0, 0.0, 1.0]]), path)
+    return _sized(K, d, ("width", "height"), None, fmt, path)
+
+
+def _sized(K, d: dict, fields: tuple[str, str], frame, fmt: str, path: Path) -> IntrinsicsFile:
+    """An :class:`IntrinsicsFile` with the image size from ``d``'s ``fields`` (width, height), where given."""
+    size = []
+    for name in fields:
+        hit = _find_key(d, (name,))
+        value = None if hit is None else hit[1]
+        if value is None or value == 0:  # ROS CameraInfo leaves 0 for "unknown"; autolab_core None
+            size.append(None)
+            continue
+        if isinstance(value, bool) or not isinstance(value, int | float) or value != int(value) or value < 0:
+            raise ObservationError(f"{path}: field {name} must be the image size in whole pixels; got {value!r}")
+        size.append(int(value))
+    if (size[0] is None) != (size[1] is None):
+        size = [None, None]  # half a size checks nothing
+    return IntrinsicsFile(K, size[0], size[1], frame, fmt, path, fields if size[0] is not None else None)
+
+
+def _check_camera_info_binning(d: dict, path: Path) -> None:
+    for name in ("binning_x", "binning_y"):
+        value = d.get(name, 0)
+        if isinstance(value, int | float) and value > 1:
+            raise ObservationError(
+                f"{path}: {name} is {value:g}: the image is binned, and CameraInfo's K is the full-resolution "
+                "camera's. Divide fx, fy, cx, cy by the binning (or publish unbinned images)"
+            )
+    roi = d.get("roi")
+    if isinstance(roi, dict) and (roi.get("width") or 0) not in (0, d.get("width")):
+        raise ObservationError(
+            f"{path}: roi is a {roi.get('width')} x {roi.get('height')} crop of the image; CameraInfo's K is the "
+            "full image's: subtract roi.x_offset, roi.y_offset from cx, cy (or publish the full image)"
+        )
+
+
+def _n_numbers(value) -> int:
+    try:
+        return int(np.asarray(value, dtype=np.float64).size)
+    except (TypeError, ValueError):
+        return -1
+
+
+def _matrix_field(value: dict, key: str, path: Path) -> np.ndarray:
+    """A ``{rows, cols, data}`` matrix (camera_calibration, OpenCV FileStorage) as K."""
+    rows, cols = value.get("rows"), value.get("cols")
+    if (rows, cols) != (3, 3):
+        raise ObservationError(f"{path}: field {key} must be a 3x3 matrix (rows: 3, cols: 3); got {rows} x {cols}")
+    return _K_from_numbers(_find_key(value, ("data",))[1], path, field=f"{key}.data")
+
+
+def _K_from_numbers(content, path: Path, column_major: bool = False, field: str | None = None) -> np.ndarray:
+    where = f" (field {field})" if field else ""
     try:
         arr = np.asarray(content, dtype=np.float64)
     except (ValueError, TypeError) as exc:
-        raise ObservationError(f"{path}: the intrinsics are not numeric ({exc})") from exc
+        raise ObservationError(f"{path}: the intrinsics{where} are not numeric ({exc})") from exc
     if arr.size != 9:
-        raise ObservationError(f"{path}: intrinsics must be 9 numbers (a 3x3 matrix); got {arr.size} ({arr.shape})")
+        raise ObservationError(
+            f"{path}: intrinsics{where} must be 9 numbers (a 3x3 matrix); got {arr.size} ({arr.shape})"
+        )
     K = arr.reshape(3, 3)
     return _as_K(K.T if column_major else K, path)
+
+
+def load_intrinsics(path) -> np.ndarray:
+    """The 3x3 pinhole matrix ``K`` (pixels) of a calibration file; :func:`read_intrinsics` lists the forms
+    (numbers, JSON, autolab_core ``.intr``, ROS CameraInfo / camera_calibration YAML, OpenCV YAML, Open3D)."""
+    return read_intrinsics(path).K
 
 
 def _as_K(K: np.ndarray, path: Path) -> np.ndarray:
@@ -522,36 +742,74 @@ def _as_K(K: np.ndarray, path: Path) -> np.ndarray:
     return K
 
 
-def load_transform_camera_to_world(path) -> np.ndarray:
-    """The camera pose ``transform_camera_to_world`` (4x4, metres; OpenCV camera axes) from a file.
+def read_camera_pose(path) -> CameraPoseFile:
+    """The camera pose ``transform_camera_to_world`` of a file, with its frame names where the file has them.
 
-    Accepted forms: ``.npy`` holding a 4x4 (or 3x4) array; ``.txt`` with 16 (or 12) numbers, row-major;
-    ``.json`` with one of the keys ``transform_camera_to_world``, ``camera_to_world``, ``cam2world``,
-    ``pose``, ``camera_pose`` (a 4x4 list or 16 numbers, row-major). A ``world_to_camera`` key is inverted.
-    An ``extrinsic(s)`` or ``T`` key is refused: tools disagree on its direction (OpenCV and Open3D
-    extrinsics map world to camera), so rename it to say which it is.
+    The form is recognised by the file's content:
+
+    * numbers: ``.npy`` holding a 4x4 (or 3x4) array; text with 16 (or 12) numbers, row-major;
+    * JSON with one of the keys ``transform_camera_to_world``, ``camera_to_world``, ``cam2world``, ``pose``,
+      ``camera_pose`` (a 4x4 list or 16 numbers, row-major); a ``world_to_camera`` key is inverted. An
+      ``extrinsic(s)`` or ``T`` key is refused: tools disagree on its direction (OpenCV and Open3D extrinsics
+      map world to camera), so rename it to say which it is;
+    * Open3D ``PinholeCameraParameters`` JSON (``class_name`` says so): its ``extrinsic`` (16 numbers,
+      column-major) maps world to camera and is inverted;
+    * autolab_core ``.tf`` (``RigidTransform.save``): a line ``from_frame``, a line ``to_frame``, the
+      translation (3 numbers, m) and the rotation's 3 rows. It maps ``from_frame`` coordinates to ``to_frame``
+      (``p_to = R p_from + t``), so a camera pose is the file whose ``from_frame`` is the camera and whose
+      ``to_frame`` is the world (GQ-CNN's ``primesense_overhead`` -> ``world``). A file *from* ``world`` is
+      the inverse of a camera pose and is refused with the fix.
+
+    Raises :class:`ObservationError` naming the file, the field and the fix.
     """
     path = Path(path)
-    content = _read_numbers(path, "camera pose")
-    invert = False
+    kind, content = _read_calibration(path, "camera pose")
+    if kind == "autolab_tf":
+        return _autolab_pose(*content, path)
+    invert, from_frame, to_frame, fmt = False, None, None, "numbers"
     if isinstance(content, dict):
-        hit = _find_key(content, _POSE_KEYS)
-        if hit is None:
-            hit = _find_key(content, _INVERSE_POSE_KEYS)
-            invert = hit is not None
-        if hit is None:
-            amb = _find_key(content, _AMBIGUOUS_POSE_KEYS)
-            if amb is not None:
-                raise ObservationError(
-                    f"{path}: the key {amb[0]!r} does not say which way the transform maps (OpenCV and Open3D "
-                    "extrinsics map world to camera; many datasets store camera to world). Rename it to "
-                    "'transform_camera_to_world' or 'transform_world_to_camera'"
-                )
+        intrinsics = "_fx" in content or _find_key(content, ("camera_matrix", "intrinsic_matrix", "K"))
+        if intrinsics and _find_key(content, _POSE_KEYS + _INVERSE_POSE_KEYS) is None:
             raise ObservationError(
-                f"{path}: no camera pose found: the JSON needs a 'transform_camera_to_world' (or 'camera_to_world', "
-                f"'pose') key, or 'transform_world_to_camera' (has {sorted(content)})"
+                f"{path}: this is an intrinsics file (keys {sorted(map(str, content))[:8]}), not a camera pose: "
+                "pass it as K"
             )
-        content = hit[1]
+        if kind == "yaml":
+            raise ObservationError(
+                f"{path}: camera pose files must be numbers (.npy, .txt), JSON or an autolab_core .tf; YAML is read "
+                f"for intrinsics only (keys {sorted(map(str, content))[:8]})"
+            )
+        fmt = "JSON"
+        if str(content.get("class_name", "")) == "PinholeCameraParameters":
+            if "extrinsic" not in content:
+                raise ObservationError(f"{path}: an Open3D PinholeCameraParameters file needs an 'extrinsic' field")
+            content = np.asarray(content["extrinsic"], dtype=np.float64).reshape(-1, 4).T  # column-major
+            invert, fmt = True, "Open3D PinholeCameraParameters"
+        else:
+            hit = _find_key(content, _POSE_KEYS)
+            if hit is None:
+                hit = _find_key(content, _INVERSE_POSE_KEYS)
+                invert = hit is not None
+            if hit is None:
+                amb = _find_key(content, _AMBIGUOUS_POSE_KEYS)
+                if amb is not None:
+                    raise ObservationError(
+                        f"{path}: the key {amb[0]!r} does not say which way the transform maps (OpenCV and Open3D "
+                        "extrinsics map world to camera; many datasets store camera to world). Rename it to "
+                        "'transform_camera_to_world' or 'transform_world_to_camera'"
+                    )
+                raise ObservationError(
+                    f"{path}: no camera pose found: the JSON needs a 'transform_camera_to_world' (or "
+                    f"'camera_to_world', 'pose') key, or 'transform_world_to_camera' (has {sorted(content)})"
+                )
+            content = hit[1]
+    T = _pose_from_numbers(content, path)
+    if invert:
+        T = _inverse(T)
+    return CameraPoseFile(T, from_frame, to_frame, fmt, path)
+
+
+def _pose_from_numbers(content, path: Path) -> np.ndarray:
     try:
         arr = np.asarray(content, dtype=np.float64)
     except (ValueError, TypeError) as exc:
@@ -566,18 +824,293 @@ def load_transform_camera_to_world(path) -> np.ndarray:
     if not np.allclose(T[3], [0, 0, 0, 1]):
         hint = " It looks transposed: store it row-major." if np.allclose(T[:, 3], [0, 0, 0, 1]) else ""
         raise ObservationError(f"{path}: a 4x4 pose's last row must be [0, 0, 0, 1]; got {T[3].tolist()}.{hint}")
-    if invert:
-        R, t = T[:3, :3], T[:3, 3]
-        T = np.eye(4)
-        T[:3, :3], T[:3, 3] = R.T, -R.T @ t
     return T
 
 
-def _as_array(value, loader):
-    """``value`` as given, or loaded by ``loader`` when it is a path."""
-    if isinstance(value, str | Path):
-        return loader(value)
+def _inverse(T: np.ndarray) -> np.ndarray:
+    R, t = T[:3, :3], T[:3, 3]
+    out = np.eye(4)
+    out[:3, :3], out[:3, 3] = R.T, -R.T @ t
+    return out
+
+
+def _autolab_pose(from_frame: str, to_frame: str, numbers: list[float], path: Path) -> CameraPoseFile:
+    """An autolab_core ``.tf`` as a camera pose; see :func:`read_camera_pose` for the direction rule."""
+    if len(numbers) == 13:
+        raise ObservationError(
+            f"{path}: this is an autolab_core SimilarityTransform (a scale line after the frames), not a rigid "
+            "camera pose: save a RigidTransform"
+        )
+    if from_frame.lower() in WORLD_FRAME_NAMES and to_frame.lower() not in WORLD_FRAME_NAMES:
+        raise ObservationError(
+            f"{path}: this transform maps {from_frame!r} (from_frame, line 1) to {to_frame!r} (to_frame, line 2): "
+            "it is the world-to-camera transform, the inverse of the camera pose. Save its inverse "
+            "(autolab_core: RigidTransform.load(path).inverse().save(new_path), which swaps the frames) or pass "
+            "np.linalg.inv of the 4x4 as transform_camera_to_world"
+        )
+    T = np.eye(4)
+    T[:3, 3] = numbers[:3]
+    T[:3, :3] = np.reshape(numbers[3:], (3, 3))  # rows, as RigidTransform.save writes them
+    R = T[:3, :3]
+    if not np.all(np.isfinite(T)):
+        raise ObservationError(f"{path}: the transform holds NaN or inf")
+    if not np.allclose(R @ R.T, np.eye(3), atol=1e-4) or np.linalg.det(R) < 0:
+        raise ObservationError(
+            f"{path}: the rotation (lines 4-6) is not a rotation matrix (R R^T differs from I by "
+            f"{np.abs(R @ R.T - np.eye(3)).max():.1e}, det {np.linalg.det(R):.3f}): the rows must be orthonormal"
+        )
+    U, _, Vt = np.linalg.svd(R)  # the file's 6 decimals leave R about 1e-6 off orthonormal
+    T[:3, :3] = U @ Vt
+    named = [None if f.lower() in _UNNAMED_FRAMES else f for f in (from_frame, to_frame)]
+    return CameraPoseFile(T, named[0], named[1], "autolab_core .tf", path)
+
+
+def load_transform_camera_to_world(path) -> np.ndarray:
+    """The camera pose ``transform_camera_to_world`` (4x4, metres; OpenCV camera axes) of a file;
+    :func:`read_camera_pose` lists the forms (numbers, JSON, Open3D, autolab_core ``.tf``)."""
+    return read_camera_pose(path).transform_camera_to_world
+
+
+# ---------------------------------------------------------------------------------------------- YAML subset
+_YAML_KEY = re.compile(r"""^(?:[A-Za-z_][\w.\-/]*|"[^"]*"|'[^']*')\s*:(?:\s|$)""")
+
+
+def _parse_yaml(text: str):
+    """The first document of a YAML file in the subset calibration tools write: block mappings and
+    sequences by indentation (spaces), flow sequences and mappings (which may span lines), plain and quoted
+    scalars, comments; ``%`` directives, ``---`` / ``...`` markers and ``!!`` tags are skipped. Anchors,
+    multi-line strings and sequences of mappings are not read (``ValueError`` naming the line)."""
+    lines: list[tuple[int, int, str]] = []  # (line number, indentation, content)
+    pending: tuple[int, int, str] | None = None  # a flow collection still open
+    for no, raw in enumerate(text.splitlines(), 1):
+        line = _strip_yaml_comment(raw).rstrip()
+        content = line.strip()
+        if pending is not None:
+            if content:
+                pending = (pending[0], pending[1], f"{pending[2]} {content}")
+            if _flow_depth(pending[2]) == 0:
+                lines.append(pending)
+                pending = None
+            continue
+        if not content or content.startswith("%"):
+            continue
+        if content in ("---", "...") or content.startswith("--- "):
+            if lines:
+                break  # the first document only (`rostopic echo` separates messages with ---)
+            continue
+        indent = len(line) - len(line.lstrip(" "))
+        if line[: indent + 1].lstrip(" ").startswith("\t"):
+            raise ValueError(f"YAML line {no}: tab indentation")
+        if _flow_depth(content) > 0:
+            pending = (no, indent, content)
+        else:
+            lines.append((no, indent, content))
+    if pending is not None:
+        raise ValueError(f"YAML line {pending[0]}: a '[' or '{{' is never closed")
+    if not lines:
+        return {}
+    value, i = _yaml_block(lines, 0, lines[0][1])
+    if i < len(lines):
+        raise ValueError(f"YAML line {lines[i][0]}: unexpected indentation")
     return value
+
+
+def _strip_yaml_comment(line: str) -> str:
+    quote = None
+    for i, ch in enumerate(line):
+        if quote:
+            quote = None if ch == quote else quote
+        elif ch in "\"'" and (i == 0 or line[i - 1] in " [{,:"):
+            quote = ch
+        elif ch == "#" and (i == 0 or line[i - 1] in " \t"):
+            return line[:i]
+    return line
+
+
+def _flow_depth(text: str) -> int:
+    depth, quote = 0, None
+    for ch in text:
+        if quote:
+            quote = None if ch == quote else quote
+        elif ch in "\"'":
+            quote = ch
+        elif ch in "[{":
+            depth += 1
+        elif ch in "]}":
+            depth -= 1
+    return depth
+
+
+def _yaml_block(lines, i: int, indent: int):
+    content = lines[i][2]
+    if content == "-" or content.startswith("- "):
+        out = []
+        while i < len(lines) and lines[i][1] == indent and (lines[i][2] == "-" or lines[i][2].startswith("- ")):
+            no, _, item = lines[i]
+            item = item[1:].strip()
+            if not item or _YAML_KEY.match(item):
+                raise ValueError(f"YAML line {no}: sequences of mappings or nested blocks are not read")
+            out.append(_yaml_flow(item, no))
+            i += 1
+        return out, i
+    out = {}
+    while i < len(lines) and lines[i][1] == indent:
+        no, _, content = lines[i]
+        match = _YAML_KEY.match(content)
+        if match is None:
+            raise ValueError(f"YAML line {no}: expected 'key: value', got {content[:60]!r}")
+        key = match.group(0).rstrip().rstrip(":").rstrip().strip("\"'")
+        rest = _strip_tag(content[match.end() :].strip())
+        i += 1
+        if rest:
+            value = _yaml_flow(rest, no)
+        elif i < len(lines) and (
+            lines[i][1] > indent or (lines[i][1] == indent and (lines[i][2] == "-" or lines[i][2].startswith("- ")))
+        ):
+            value, i = _yaml_block(lines, i, lines[i][1])
+        else:
+            value = None
+        if key in out:
+            raise ValueError(f"YAML line {no}: the key {key!r} appears twice")
+        out[key] = value
+    if i < len(lines) and lines[i][1] > indent:
+        raise ValueError(f"YAML line {lines[i][0]}: unexpected indentation")
+    return out, i
+
+
+def _strip_tag(text: str) -> str:
+    """``text`` without a leading ``!!tag`` (OpenCV's ``!!opencv-matrix``)."""
+    if text.startswith("!"):
+        return text.split(None, 1)[1] if " " in text else ""
+    return text
+
+
+def _yaml_flow(text: str, no: int):
+    text = _strip_tag(text.strip())
+    if not text.startswith(("[", "{")):
+        return _yaml_scalar(text)
+    value, pos = _flow_value(text, 0, no)
+    if text[pos:].strip():
+        raise ValueError(f"YAML line {no}: text after a closed collection: {text[pos:][:40]!r}")
+    return value
+
+
+def _flow_value(text: str, pos: int, no: int):
+    """The flow value starting at ``text[pos]`` and the position after it."""
+    while pos < len(text) and text[pos] == " ":
+        pos += 1
+    if pos < len(text) and text[pos] in "[{":
+        closing = "]" if text[pos] == "[" else "}"
+        items: list = []
+        mapping: dict = {}
+        pos += 1
+        while True:
+            while pos < len(text) and text[pos] in " ,":
+                pos += 1
+            if pos >= len(text):
+                raise ValueError(f"YAML line {no}: {closing!r} missing")
+            if text[pos] == closing:
+                return (items if closing == "]" else mapping), pos + 1
+            if closing == "}":
+                colon = text.find(":", pos)
+                if colon < 0:
+                    raise ValueError(f"YAML line {no}: expected 'key: value' in a flow mapping")
+                key = text[pos:colon].strip().strip("\"'")
+                mapping[key], pos = _flow_value(text, colon + 1, no)
+            else:
+                value, pos = _flow_value(text, pos, no)
+                items.append(value)
+            while pos < len(text) and text[pos] == " ":
+                pos += 1
+            if pos < len(text) and text[pos] not in ",]}":
+                raise ValueError(f"YAML line {no}: expected ',' or {closing!r} at {text[pos:][:20]!r}")
+    end = pos
+    if end < len(text) and text[end] in "\"'":
+        end = text.find(text[pos], pos + 1)
+        if end < 0:
+            raise ValueError(f"YAML line {no}: an unclosed quote")
+        return text[pos + 1 : end], end + 1
+    while end < len(text) and text[end] not in ",]}":
+        end += 1
+    return _yaml_scalar(text[pos:end].strip()), end
+
+
+_YAML_CONSTANTS = {
+    "true": True, "false": False, "yes": True, "no": False, "null": None, "~": None, "": None,
+    ".inf": float("inf"), "+.inf": float("inf"), "-.inf": float("-inf"), ".nan": float("nan"),
+}  # fmt: skip
+
+
+def _yaml_scalar(text: str):
+    if len(text) >= 2 and text[0] == text[-1] and text[0] in "\"'":
+        return text[1:-1]
+    if text.lower() in _YAML_CONSTANTS:
+        return _YAML_CONSTANTS[text.lower()]
+    if re.fullmatch(r"[-+]?\d+", text):
+        return int(text)
+    if re.fullmatch(r"[-+]?(\d+\.?\d*|\.\d+)([eE][-+]?\d+)?", text):
+        return float(text)
+    return text
+
+
+def _calibration(K, transform_camera_to_world):
+    """``(K, IntrinsicsFile | None, T, CameraPoseFile | None)``: arrays as given, files read; a pose file whose
+    frames contradict the intrinsics file's camera frame is refused."""
+    k_file = read_intrinsics(K) if isinstance(K, str | Path) else None
+    t_file = read_camera_pose(transform_camera_to_world) if isinstance(transform_camera_to_world, str | Path) else None
+    if k_file is not None and t_file is not None and k_file.frame and t_file.from_frame:
+        if t_file.from_frame != k_file.frame:
+            turned = t_file.to_frame == k_file.frame
+            raise ObservationError(
+                f"{t_file.path}: this transform maps {t_file.from_frame!r} to {t_file.to_frame!r}, but the "
+                f"intrinsics {k_file.path.name} are of the camera frame {k_file.frame!r}: "
+                + (
+                    "it maps the world into the camera, the inverse of the camera pose. Save its inverse "
+                    "(from_frame the camera, to_frame the world)"
+                    if turned
+                    else "the pose is of another camera. Pass the pose of the camera these intrinsics describe "
+                    "(or, if it is the same camera, give both files the same frame name)"
+                )
+            )
+    K = k_file.K if k_file is not None else K
+    T = t_file.transform_camera_to_world if t_file is not None else transform_camera_to_world
+    return K, k_file, T, t_file
+
+
+def _check_calibrated_size(shape: tuple[int, int], k_file: IntrinsicsFile | None, path: Path) -> None:
+    """A depth image ``(H, W)`` must be the size its intrinsics file says it was calibrated for."""
+    if k_file is None or k_file.width_px is None:
+        return
+    h, w = shape
+    if (h, w) == (k_file.height_px, k_file.width_px):
+        return
+    fw, fh = k_file.size_fields
+    hint = (
+        "it is transposed: pass depth.T (an image is H rows by W columns)"
+        if (h, w) == (k_file.width_px, k_file.height_px)
+        else "a resized or cropped image needs intrinsics scaled or shifted with it (fx, fy, cx, cy), or pass "
+        "the image the intrinsics were calibrated for"
+    )
+    raise ObservationError(
+        f"{path}: the depth image is {w} x {h} pixels (W x H) but {k_file.path.name} was calibrated for "
+        f"{k_file.width_px} x {k_file.height_px} (fields {fw}, {fh}): {hint}"
+    )
+
+
+def _note_calibration(obs, k_file: IntrinsicsFile | None, t_file: CameraPoseFile | None) -> None:
+    """Record in ``obs.metadata`` which calibration files were read, their forms and frame names."""
+    if k_file is not None:
+        obs.metadata["intrinsics_file"] = str(k_file.path)
+        obs.metadata["intrinsics_format"] = k_file.format
+        if k_file.frame:
+            obs.metadata["camera_frame"] = k_file.frame
+    if t_file is not None:
+        obs.metadata["camera_pose_file"] = str(t_file.path)
+        obs.metadata["camera_pose_format"] = t_file.format
+        if t_file.from_frame:
+            obs.metadata["camera_frame"] = t_file.from_frame
+        if t_file.to_frame:
+            obs.metadata["world_frame"] = t_file.to_frame
 
 
 # ---------------------------------------------------------------------------------------------- observations
@@ -592,9 +1125,11 @@ def load_observation(
     """An :class:`~grasp_opt.Observation` from a file; see the module docstring for the forms and frames.
 
     ``K`` and ``transform_camera_to_world`` may be arrays or paths of calibration files
-    (:func:`load_intrinsics`, :func:`load_transform_camera_to_world`). ``frame`` (``"camera"`` or
-    ``"world"``) says which frame a point file's coordinates are in; ``depth_unit`` (``"m"``/``"mm"``) the
-    unit of a depth image's numbers.
+    (:func:`read_intrinsics`, :func:`read_camera_pose`). From files: a depth image must be the size the
+    intrinsics file says (where it says one), a pose file whose frames contradict the intrinsics' camera frame
+    is refused, and ``obs.metadata`` records the files, their forms and the frame names (``camera_frame``,
+    ``world_frame``). ``frame`` (``"camera"`` or ``"world"``) says which frame a point file's coordinates are
+    in; ``depth_unit`` (``"m"``/``"mm"``) the unit of a depth image's numbers.
     """
     from grasp_opt.observation import Observation
 
@@ -603,8 +1138,7 @@ def load_observation(
         raise ObservationError(f"{path}: no such file")
     if frame not in (None, *FRAMES):
         raise ObservationError(f"frame must be 'camera' or 'world' (the frame of the file's points); got {frame!r}")
-    K = _as_array(K, load_intrinsics)
-    transform_camera_to_world = _as_array(transform_camera_to_world, load_transform_camera_to_world)
+    K, k_file, transform_camera_to_world, t_file = _calibration(K, transform_camera_to_world)
     suffix = path.suffix.lower()
     if suffix == ".npz":
         try:
@@ -647,6 +1181,7 @@ def load_observation(
         obs.dropped_invalid = dropped
         obs.metadata["source"] = str(path)
         obs.metadata["file_frame"] = frame or "camera"
+        _note_calibration(obs, k_file, t_file)
         return obs
     if suffix in (".png", ".npy"):
         depth = load_depth(path, depth_unit)
@@ -655,11 +1190,13 @@ def load_observation(
                 f"{path}: a depth image needs K and transform_camera_to_world (arrays, or calibration files: "
                 "Observation.load(path, K='K.txt', transform_camera_to_world='pose.json'))"
             )
+        _check_calibrated_size(depth.shape, k_file, path)
         try:
             obs = Observation.from_depth(depth, K, transform_camera_to_world, **kwargs)
         except ObservationError as exc:
             raise ObservationError(f"{path}: {exc}") from exc
         obs.metadata["source"] = str(path)
+        _note_calibration(obs, k_file, t_file)
         return obs
     raise ObservationError(
         f"{path}: unknown file type {suffix!r}; use .npz, .ply, .pcd, or depth as .npy or 16-bit .png"
