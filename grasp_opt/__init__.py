@@ -3,6 +3,7 @@
 Never imports ``sim``: the planner works on a real robot, where there is no simulator.
 """
 
+from grasp_opt.camera_pose import SupportPose, pose_from_support
 from grasp_opt.config import PlannerConfig
 from grasp_opt.datasets import load_dataset, shard_path, write_shard
 from grasp_opt.errors import (
@@ -45,6 +46,7 @@ __all__ = [
     "Segmentation",
     "SegmenterConfig",
     "SamplerConfig",
+    "SupportPose",
     "TrainingDataError",
     "ScoredGrasps",
     "Workspace",
@@ -52,6 +54,7 @@ __all__ = [
     "least_width",
     "load_dataset",
     "method_names",
+    "pose_from_support",
     "register_method",
     "section_grasps",
     "segment",
