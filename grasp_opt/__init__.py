@@ -9,6 +9,7 @@ from grasp_opt.datasets import load_dataset, shard_path, write_shard
 from grasp_opt.errors import (
     DatasetError,
     GraspOptError,
+    ImplausibleInputWarning,
     ModelFileError,
     ObservationError,
     PlannerInputError,
@@ -34,6 +35,7 @@ __all__ = [
     "GraspPlan",
     "GraspPlanner",
     "GraspResult",
+    "ImplausibleInputWarning",
     "ModelFileError",
     "NoTrainedModelWarning",
     "Observation",

@@ -10,16 +10,20 @@ planner uses the denoised points for everything: candidates, features and cleara
 (:func:`prepare_cloud`).
 
 :func:`support_height` finds the surface the objects stand on: the dominant horizontal plane (z up in the
-world frame), from a histogram of point heights.
+world frame), from a histogram of point heights. :func:`check_scene` says when a prepared cloud gives the
+planner nothing to grasp: no horizontal support plane (with the frame fix where the dominant plane is tilted:
+a camera-frame cloud declared as the world's), or nothing standing on it.
 """
 
 from __future__ import annotations
 
+import warnings
 from dataclasses import dataclass
 
 import numpy as np
 from scipy.spatial import cKDTree
 
+from grasp_opt.errors import ImplausibleInputWarning
 from grasp_opt.grid import Grid
 from grasp_opt.observation import Observation, backproject
 
@@ -27,11 +31,30 @@ EDGE_JUMP_M = 0.05
 VOXEL_M = 0.01
 COARSE_VOXEL_M = 0.02
 SUPPORT_BAND_M = 0.015
+#: A support plane tilted more than this (degrees) from the world's horizontal is not one. A table seen from a
+#: camera pitched down 30 to 60 degrees is tilted as much in the camera's frame: such a cloud is in the camera
+#: frame, declared as the world's. Real tables and the simulated ones lie within 1 degree.
+MAX_SUPPORT_TILT_DEG = 20.0
+#: Something stands on the support when at least this many target points (all points without a mask) lie more
+#: than :data:`SUPPORT_BAND_M` above it (the fewest of the ``geometric`` method; a 2 cm plate seen at 1 m
+#: leaves hundreds).
+MIN_TARGET_POINTS = 10
+#: A support plane narrower than this (m, 2nd to 98th percentile, along either world axis) is an object's own flat
+#: part in a cloud cropped to the object: a sensor that sees the table sees more of it (a 45-degree field of view
+#: spans 0.33 m at 0.4 m; the simulated sensor sees 0.73 x 0.82 m of the table; the flat parts of the simulated
+#: objects alone span 0.02 to 0.33 m).
+MIN_SUPPORT_EXTENT_M = 0.2
+#: A support plane wider than this (m, 2nd to 98th percentile) is a tabletop seen through wrong intrinsics (a
+#: focal length too short spreads the points) or depth units: a warning with the numbers.
+MAX_SUPPORT_WIDTH_M = 10.0
 
 __all__ = [
     "CloudIndex",
     "PreparedCloud",
+    "SceneProblem",
+    "check_scene",
     "denoised_points",
+    "dominant_plane",
     "median_depth",
     "prepare_cloud",
     "smooth",
@@ -187,3 +210,147 @@ def support_height(points: np.ndarray, bin_m: float = 0.02, min_fraction: float 
     for _ in range(3):  # re-centre the window on the plane's median
         est = float(np.median(z[np.abs(z - est) <= 1.5 * bin_m]))
     return est
+
+
+def _tilt_deg(normal: np.ndarray) -> float:
+    return float(np.degrees(np.arccos(min(1.0, abs(float(normal[2]))))))
+
+
+def _plane_normal(points: np.ndarray) -> np.ndarray:
+    """The unit normal of the least-squares plane through ``points`` (the smallest principal axis)."""
+    centred = points - points.mean(axis=0)
+    return np.linalg.eigh(centred.T @ centred)[1][:, 0]
+
+
+def dominant_plane(
+    points: np.ndarray, threshold: float = 0.01, iterations: int = 200, seed: int = 0
+) -> tuple[np.ndarray, float] | None:
+    """The plane holding the most points (RANSAC on at most 3000 of them, ``threshold`` m from it, seeded):
+    its unit normal (least squares through its inliers) and the fraction of points it holds; None for fewer
+    than 50 points."""
+    points = np.asarray(points, dtype=np.float64)
+    if len(points) < 50:
+        return None
+    rng = np.random.default_rng(seed)
+    sample = points[rng.choice(len(points), min(3000, len(points)), replace=False)]
+    best, best_count = None, 0
+    for _ in range(iterations):
+        a, b, c = sample[rng.choice(len(sample), 3, replace=False)]
+        n = np.cross(b - a, c - a)
+        norm = np.linalg.norm(n)
+        if norm < 1e-9:
+            continue
+        inliers = np.abs((sample - a) @ (n / norm)) <= threshold
+        if inliers.sum() > best_count:
+            best, best_count = inliers, int(inliers.sum())
+    if best is None:
+        return None
+    return _plane_normal(sample[best]), best_count / len(sample)
+
+
+@dataclass(frozen=True)
+class SceneProblem:
+    """Why a cloud gives the planner nothing to grasp: ``cause`` is ``"no_support_plane"`` or ``"no_target"``
+    (:data:`grasp_opt.result.NO_GRASP_CAUSES`), ``reason`` says what was found and the fix."""
+
+    cause: str
+    reason: str
+
+
+_FRAME_FIX = (
+    "the points are probably in the camera frame (x right, y down, z along the optical axis), not the world "
+    "frame (z up). Pass the camera's pose so that they are moved to the world: "
+    "Observation.from_camera_points(points, transform_camera_to_world) or Observation.load(path, "
+    "transform_camera_to_world=T); or move them yourself (points @ R.T + t)"
+)
+
+
+def check_scene(cloud: PreparedCloud) -> SceneProblem | None:
+    """What stops any grasp method on ``cloud``, or None. The planner grasps objects standing on a horizontal
+    support (world z up):
+
+    - ``no_support_plane``: no height band holds the support (:func:`support_height`); the band found is a
+      slice of a plane tilted more than :data:`MAX_SUPPORT_TILT_DEG`; or more points lie below the band than in
+      it, or it is narrower than :data:`MIN_SUPPORT_EXTENT_M` (an object's own flat part). Where the band or the
+      cloud's dominant plane (:func:`dominant_plane`) is tilted, the reason says the cloud is probably in the
+      camera frame and how to move it, unless the whole cloud is smaller than twice
+      :data:`MIN_SUPPORT_EXTENT_M` (then: cropped to the object);
+    - ``no_target``: fewer than :data:`MIN_TARGET_POINTS` of the target's denoised points (the mask's; every
+      point without a mask) lie more than :data:`SUPPORT_BAND_M` above the support: a bare table. A mask
+      without 3-D points (a dark target, or an empty mask) is left to the methods, which know what to do.
+
+    A support plane wider than :data:`MAX_SUPPORT_WIDTH_M` warns (:class:`~grasp_opt.errors.ImplausibleInputWarning`).
+    """
+    pts = cloud.points
+    z = cloud.support_z
+    size = np.percentile(pts, 98, axis=0) - np.percentile(pts, 2, axis=0)
+    cropped = (
+        f"no support plane: the cloud spans only {size[0]:.2f} x {size[1]:.2f} x {size[2]:.2f} m (a cloud cropped "
+        "to the object?). The planner grasps objects standing on a support: pass the whole sensor frame, table "
+        "included, in the world frame (z up)"
+    )
+
+    def tilted(what: str, tilt: float) -> SceneProblem:
+        if size.max() < 2 * MIN_SUPPORT_EXTENT_M:
+            return SceneProblem("no_support_plane", cropped)
+        return SceneProblem(
+            "no_support_plane",
+            f"no support plane: {what} is tilted {tilt:.0f} deg from horizontal in the world frame: " + _FRAME_FIX,
+        )
+
+    if z is None:
+        plane = dominant_plane(pts)
+        if plane is not None and plane[1] >= 0.15 and _tilt_deg(plane[0]) > MAX_SUPPORT_TILT_DEG:
+            return tilted(f"no horizontal plane holds 15% of the points, and the dominant plane ({plane[1]:.0%} of "
+                          "the points)", _tilt_deg(plane[0]))  # fmt: skip
+        if size.max() < 2 * MIN_SUPPORT_EXTENT_M:
+            return SceneProblem("no_support_plane", cropped)
+        return SceneProblem(
+            "no_support_plane",
+            "no support plane: no horizontal plane holds 15% of the points. The planner grasps objects standing on "
+            "a support: pass the whole sensor frame, table included, in the world frame (z up)",
+        )
+    band = pts[np.abs(pts[:, 2] - z) <= 1.5 * 0.02]
+    tilt = _tilt_deg(_plane_normal(band))
+    if tilt > MAX_SUPPORT_TILT_DEG:
+        return tilted(f"the densest height band (z = {z:.3f} m, {len(band) / len(pts):.0%} of the points) is a "
+                      "slice of a plane that", tilt)  # fmt: skip
+    below = int((pts[:, 2] < z - SUPPORT_BAND_M).sum())
+    extent = np.percentile(band[:, :2], 98, axis=0) - np.percentile(band[:, :2], 2, axis=0)
+    if below > len(band) or extent.min() < MIN_SUPPORT_EXTENT_M:
+        return SceneProblem(
+            "no_support_plane",
+            f"no support plane: the densest horizontal band (z = {z:.3f} m) spans {extent[0]:.2f} x {extent[1]:.2f} m "
+            f"with {below} points below it and {len(band)} in it: it is an object's own flat part (a cloud cropped "
+            "to the object?), not the surface the objects stand on. The planner grasps objects standing on a "
+            "support: pass the whole sensor frame, table included",
+        )
+    if extent.max() > MAX_SUPPORT_WIDTH_M:
+        K = cloud.observation.K
+        focal = "" if K is None else f" (fx {K[0, 0]:.0f}, fy {K[1, 1]:.0f} px)"
+        warnings.warn(
+            ImplausibleInputWarning(
+                f"the support plane spans {extent[0]:.1f} x {extent[1]:.1f} m (2nd to 98th percentile), wider "
+                f"than {MAX_SUPPORT_WIDTH_M:.0f} m: check the intrinsics{focal} (a focal length too short spreads "
+                "the points) and the depth unit"
+            ),
+            stacklevel=3,
+        )
+    mask = cloud.observation.point_mask
+    if mask is not None and not mask.any():
+        return None
+    target = pts if mask is None else pts[mask]
+    above = int((target[:, 2] > z + SUPPORT_BAND_M).sum())
+    if above >= MIN_TARGET_POINTS:
+        return None
+    what = "the target mask's" if mask is not None else "the cloud's"
+    reason = (
+        f"no target: nothing stands on the support plane (z = {z:.3f} m): {above} of {what} {len(target)} points "
+        f"lie more than {SUPPORT_BAND_M * 100:.1f} cm above it, at least {MIN_TARGET_POINTS} are needed"
+    )
+    if below >= max(MIN_TARGET_POINTS, 0.05 * len(pts)):
+        reason += (
+            f"; {below} points lie below it: if the cloud is upside down (in the camera frame the objects lie "
+            "nearer the camera, below the table), " + _FRAME_FIX
+        )
+    return SceneProblem("no_target", reason)

@@ -25,3 +25,8 @@ class DatasetError(GraspOptError, ValueError):
 
 class TrainingDataError(GraspOptError, ValueError):
     """Labelled data too small or too unbalanced to fit a model from (the counts and the fix in the message)."""
+
+
+class ImplausibleInputWarning(UserWarning):
+    """An input that is valid but probably wrong (intrinsics whose field of view or support plane is implausibly
+    wide); the message gives the numbers and what to check."""

@@ -7,6 +7,8 @@ configurations (:meth:`GraspPlanner.score`), and try them best first for a plan
 (:meth:`GraspPlanner.plan_path`): a pre-grasp (the hand backed off by the metadata's stand-off along
 -approach) reachable by IK, a joint-space path from the robot's home to it and the straight approach, all
 clear of the cloud. The first with a plan is the grasp (the paper's argmax among the plannable samples).
+A cloud no method can grasp in (no horizontal support plane, nothing standing on it:
+:func:`grasp_opt.cloud.check_scene`) gives no row and its reason, whatever the method.
 
 Collision checks use ``collision_margin`` for the non-finger links, and check the fingers (with no margin)
 only along the path from home, since at the grasp they are meant to touch the object.
@@ -27,7 +29,7 @@ from grasp_opt.approach import (
     support_obstacle,
 )
 from grasp_opt.candidates import select_candidates
-from grasp_opt.cloud import PreparedCloud
+from grasp_opt.cloud import PreparedCloud, check_scene
 from grasp_opt.config import PlannerConfig
 from grasp_opt.errors import ModelFileError, PlannerInputError
 from grasp_opt.features import HandGeometry, feature_names
@@ -82,7 +84,9 @@ class GraspPlanner:
         self, observation: Observation, seed: int = 0, budget: int | None = None, method: str | GraspMethod = "paper"
     ) -> ScoredGrasps:
         """The method's scored, checked configurations for ``observation`` (unordered; see
-        :meth:`ScoredGrasps.order`), before any path is planned. Timings go to ``scored.workspace.timings``."""
+        :meth:`ScoredGrasps.order`), before any path is planned. Timings go to ``scored.workspace.timings``.
+        A cloud without a horizontal support plane, or with nothing on it (:func:`~grasp_opt.cloud.check_scene`),
+        gives no row, with the ``reason`` and ``cause``, before the method runs."""
         if not isinstance(observation, Observation):
             raise PlannerInputError(
                 f"observation must be a grasp_opt.Observation; got {type(observation).__name__} "
@@ -108,6 +112,9 @@ class GraspPlanner:
         timings["preprocess"] = time.perf_counter() - t
         ws = Workspace(self.robot, self.model, self.hand, self.config, cloud, image, checker, path_checker,
                        np.random.default_rng(int(seed)), int(n), int(seed), timings)  # fmt: skip
+        problem = check_scene(cloud)
+        if problem is not None:
+            return ScoredGrasps.empty(impl.name, ws, problem.reason, problem.cause)
         t = time.perf_counter()
         candidates = select_candidates(cloud, image, impl.n_candidates(self.config), ws.rng)
         timings["candidates"] = time.perf_counter() - t
@@ -152,15 +159,16 @@ class GraspPlanner:
     def plan(
         self, observation: Observation, seed: int = 0, budget: int | None = None, method: str | GraspMethod = "paper"
     ) -> GraspResult:
-        """Plan a grasp; never raises for "no grasp found" (``status == "no_grasp"`` with a reason)."""
+        """Plan a grasp; never raises for "no grasp found" (``status == "no_grasp"`` with a ``reason`` and its
+        ``cause``)."""
         scored = self.score(observation, seed, budget, method)
         timings = scored.workspace.timings
         cands = scored.candidates
         base = dict(method=scored.method, candidates=cands.points, candidate_source=cands.source,
                     n_samples=scored.n_samples, n_feasible=len(scored), rejected=dict(scored.rejected),
-                    timings=timings, diagnostics=scored.diagnostics)  # fmt: skip
+                    timings=timings, diagnostics=scored.diagnostics, fallback=scored.fallback)  # fmt: skip
         if len(scored) == 0:
-            return GraspResult("no_grasp", reason=scored.reason, **base)
+            return GraspResult("no_grasp", reason=scored.reason, cause=scored.cause or "no_feasible_grasp", **base)
         t = time.perf_counter()
         order = scored.order()
         if scored.max_plan_attempts is not None:
@@ -188,6 +196,7 @@ class GraspPlanner:
         return GraspResult(
             "no_grasp",
             reason=reason,
+            cause="no_path",
             approach_attempts=attempts,
             **base,
         )
@@ -224,6 +233,6 @@ def clearance_checker(
     checker = CollisionChecker(robot, link_margins=margins, include_fingers=include_fingers)
     if obstacles_from is not None:
         checker.add_obstacles_from(obstacles_from)
-    else:
+    elif cloud is not None and len(cloud):  # an empty cloud (every point taken out as the target's) holds nothing
         checker.add_point_cloud("cloud", cloud, config.octree_resolution)
     return checker

@@ -80,11 +80,11 @@ def show_grasp(obs: Observation, result: GraspResult, robot=None, host: str = "1
     if result.ok:
         c = result.transform_hand_to_world[:3, 3]
         lines += [
-            f"**grasp** ({result.method}) at ({c[0]:.3f}, {c[1]:.3f}, {c[2]:.3f}) m, score {result.score:.3f}",
+            f"**grasp** ({result.method_used}) at ({c[0]:.3f}, {c[1]:.3f}, {c[2]:.3f}) m, score {result.score:.3f}",
             f"{result.n_feasible} of {result.n_samples} samples feasible; {len(result.candidates)} candidates",
         ]
     else:
-        lines += [f"**no grasp** ({result.method}): {result.reason}"]
+        lines += [f"**no grasp** ({result.method_used}): {result.reason}"]
     lines += ["", "cloud: grey by height, target red; candidates blue; arm grey, hand yellow, fingers orange"]
     server.gui.add_markdown("\n".join(lines))
     cam = obs.transform_camera_to_world[:3, 3]

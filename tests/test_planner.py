@@ -59,7 +59,7 @@ def test_image_only_baseline_runs(planned):
 
 def test_no_feasible_candidate_is_a_result_not_an_exception(planned):
     scene, obs, truth, planner, res = planned
-    far = Observation.from_points(np.random.default_rng(0).normal([4.0, 4.0, 0.0], 0.02, (500, 3)))
+    far = Observation.from_points(obs.points + [4.0, 4.0, 0.0])  # the table and its objects, 5.7 m away
     out = planner.plan(far, seed=0, budget=30)
     assert out.status == "no_grasp" and "unreachable" in out.reason
 

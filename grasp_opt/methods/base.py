@@ -55,11 +55,13 @@ class Workspace:
 class ScoredGrasps:
     """Configurations a method proposes for one observation, with their scores (natural log).
 
-        Rows are aligned: ``theta`` ``(S, dof)``, ``transform_hand_to_world`` ``(S, 4, 4)``, ``log_p_cloud``,
-        ``log_p_image`` ``(S,)``, ``features`` ``(S, F)`` (None for methods without 3-D features). ``path_seeds``:
-        the seed of the pre-grasp IK when each row is planned (default ``seed + rank``). ``priority``: a method's
-    own ranking (higher first) where it does not rank by the score. ``reason``: why there is
-        no row, when there is none. ``diagnostics``: what the method reports about how it got the rows.
+    Rows are aligned: ``theta`` ``(S, dof)``, ``transform_hand_to_world`` ``(S, 4, 4)``, ``log_p_cloud``,
+    ``log_p_image`` ``(S,)``, ``features`` ``(S, F)`` (None for methods without 3-D features). ``path_seeds``:
+    the seed of the pre-grasp IK when each row is planned (default ``seed + rank``). ``priority``: a method's
+    own ranking (higher first) where it does not rank by the score. ``reason``: why there is no row, when there
+    is none, and ``cause`` its kind (:data:`grasp_opt.result.NO_GRASP_CAUSES`; None: ``"no_feasible_grasp"``).
+    ``fallback``: the method whose rows these are where the method asked for handed over (``geometric`` to
+    ``"paper"``). ``diagnostics``: what the method reports about how it got the rows.
     """
 
     method: str
@@ -78,6 +80,16 @@ class ScoredGrasps:
     reason: str | None = None
     diagnostics: dict = field(default_factory=dict)  # method-specific data (e.g. "refinement": per-seed solves)
     priority: np.ndarray | None = None  # (S,) a method's own ranking, higher first (``geometric``); else the score
+    cause: str | None = None  # the kind of ``reason`` (NO_GRASP_CAUSES), None for "no_feasible_grasp"
+    fallback: str | None = None  # the method that answered in place of ``method``
+
+    @classmethod
+    def empty(cls, method: str, ws: Workspace, reason: str, cause: str | None = None) -> ScoredGrasps:
+        """No row, and why: what the planner returns for a cloud no method can grasp in."""
+        names = ws.model.grasp_score.feature_names
+        none = Candidates(np.zeros((0, 3)), np.zeros((0, 3)), np.zeros(0), "none")
+        return cls(method, np.zeros((0, ws.robot.dof)), np.zeros((0, 4, 4)), np.zeros(0), np.zeros(0),
+                   np.zeros((0, len(names))), names, none, ws, reason=reason, cause=cause)  # fmt: skip
 
     def __len__(self) -> int:
         return len(self.theta)

@@ -65,7 +65,8 @@ class PaperSampling(GraspMethod):
             empty = np.zeros(0)
             return ScoredGrasps(self.name, samples.theta, T, empty, empty, np.zeros((0, len(names))), names,
                                 candidates, ws, samples.attempted, dict(samples.rejected),
-                                reason=_no_sample_reason(samples, ws.robot, candidates))  # fmt: skip
+                                reason=_no_sample_reason(samples, ws.robot, candidates),
+                                cause="no_target" if samples.attempted == 0 else None)  # fmt: skip
         t = time.perf_counter()
         F = compute_features(ws.cloud.index, T[:, :3, 3], T[:, :3, :3], samples.directions, ws.hand, samples.fingertips)
         ws.timings["features"] = time.perf_counter() - t

@@ -1,0 +1,136 @@
+"""Inputs a user can get wrong (docs/bad_inputs.md): each gets a result that says why, or an error or warning
+naming the cause and the fix, never a plan on nonsense. The scenes are synthetic depth frames (no simulator):
+a table and boxes ray-cast from the simulated Katana scene's camera (176 x 144 pixels, f = 200 px)."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from grasp_opt import GraspPlanner, Observation, method_names
+from grasp_opt.cloud import PreparedCloud, check_scene
+from grasp_opt.result import NO_GRASP_CAUSES
+from kinematics import load_robot
+
+#: the camera of ``make_scene("single", katana_gripper)``: 0.53 m in front of the base, 0.58 m up, pitched down
+#: 40 degrees below the horizontal, looking back at the base (OpenCV axes: x right, y down, z forward)
+_C, _S = np.cos(np.radians(49.66)), np.sin(np.radians(49.66))
+TRANSFORM_CAMERA_TO_WORLD = np.array(
+    [[0.0, _C, -_S, 0.528], [1.0, 0.0, 0.0, 0.0], [0.0, -_S, -_C, 0.58], [0.0, 0.0, 0.0, 1.0]]
+)
+K = np.array([[200.0, 0.0, 87.5], [0.0, 200.0, 71.5], [0.0, 0.0, 1.0]])
+SHAPE = (144, 176)
+#: a 6 x 10 x 8 cm box 25 cm in front of the Katana's base
+BOX = (np.array([0.22, -0.05, 0.0]), np.array([0.28, 0.05, 0.08]))
+
+
+def depth_frame(boxes=(BOX,), table: bool = True, K: np.ndarray = K, shape=SHAPE, noise: float = 0.0, seed: int = 0):
+    """Depth (m, 0 = no return) of a 1.6 x 1.6 m table top at z = 0 (when ``table``) and axis-aligned
+    ``boxes`` (each ``(lo, hi)`` corners, m) seen by the camera; with Gaussian range ``noise`` (m)."""
+    h, w = shape
+    u, v = np.meshgrid(np.arange(w, dtype=float), np.arange(h, dtype=float))
+    rays_cam = np.stack([(u - K[0, 2]) / K[0, 0], (v - K[1, 2]) / K[1, 1], np.ones_like(u)], -1).reshape(-1, 3)
+    R, o = TRANSFORM_CAMERA_TO_WORLD[:3, :3], TRANSFORM_CAMERA_TO_WORLD[:3, 3]
+    d = rays_cam @ R.T  # world direction per unit camera depth: the hit's depth is its ray parameter
+    t = np.full(len(d), np.inf)
+    if table:
+        with np.errstate(divide="ignore", invalid="ignore"):
+            tt = -o[2] / d[:, 2]
+        hit = o[:2] + tt[:, None] * d[:, :2]
+        ok = (tt > 0) & np.all(np.abs(hit - [0.4, 0.0]) <= 0.8, axis=1)
+        t = np.where(ok, tt, t)
+    for lo, hi in boxes:
+        with np.errstate(divide="ignore", invalid="ignore"):
+            t1, t2 = (lo - o) / d, (hi - o) / d
+        near = np.nanmax(np.minimum(t1, t2), axis=1)
+        far = np.nanmin(np.maximum(t1, t2), axis=1)
+        ok = (near <= far) & (near > 0)
+        t = np.where(ok & (near < t), near, t)
+    depth = np.where(np.isfinite(t), t, 0.0).reshape(h, w)
+    if noise:
+        depth = np.where(depth > 0, depth + np.random.default_rng(seed).normal(0.0, noise, depth.shape), 0.0)
+    return depth
+
+
+@pytest.fixture(scope="module")
+def planner():
+    return GraspPlanner(load_robot("katana_gripper"))
+
+
+def _plan_every_method(planner, obs):
+    return {m: planner.plan(obs, seed=0, budget=40, method=m) for m in method_names()}
+
+
+def test_a_cloud_without_a_table_is_no_support_plane_for_every_method(planner):
+    box_only = Observation.from_depth(depth_frame(table=False), K, TRANSFORM_CAMERA_TO_WORLD)
+    for method, res in _plan_every_method(planner, box_only).items():  # geometric raised coal's InputError
+        assert res.status == "no_grasp" and res.cause == "no_support_plane", (method, res.reason)
+        assert res.reason.startswith("no support plane") and "table included" in res.reason
+        assert res.summary().startswith(f"no grasp ({method}): no support plane")
+    cropped = Observation.from_points(Observation.from_depth(depth_frame(), K, TRANSFORM_CAMERA_TO_WORLD).points)
+    cropped = Observation.from_points(
+        cropped.points[np.linalg.norm(cropped.points[:, :2] - [0.25, 0.0], axis=1) < 0.09]
+    )
+    assert planner.plan(cropped, method="geometric").cause == "no_support_plane"  # the box's own top is no table
+
+
+def test_a_bare_table_is_no_target(planner):
+    bare = Observation.from_depth(depth_frame(boxes=()), K, TRANSFORM_CAMERA_TO_WORLD)  # was "ok" at z = 6 mm
+    for method, res in _plan_every_method(planner, bare).items():
+        assert res.status == "no_grasp" and res.cause == "no_target", (method, res.reason)
+        assert "nothing stands on the support plane" in res.reason and "camera frame" not in res.reason
+    with_box = Observation.from_depth(depth_frame(), K, TRANSFORM_CAMERA_TO_WORLD)
+    assert check_scene(PreparedCloud.from_observation(with_box)) is None
+    # a target mask on the table only: no target either
+    mask = np.zeros(SHAPE, bool)
+    mask[60:80, :20] = True  # the left edge of the image: table, 0.4 m beside the box
+    masked = Observation.from_depth(depth_frame(), K, TRANSFORM_CAMERA_TO_WORLD, mask=mask)
+    assert planner.plan(masked, method="paper").cause == "no_target"
+
+
+def test_a_camera_frame_cloud_declared_world_is_refused_with_the_frame_fix(planner):
+    world = Observation.from_depth(depth_frame(), K, TRANSFORM_CAMERA_TO_WORLD)
+    T = TRANSFORM_CAMERA_TO_WORLD
+    in_camera = (world.points - T[:3, 3]) @ T[:3, :3]  # what the sensor's driver writes
+    wrong = Observation.from_points(in_camera)  # as Observation.load(path, frame="world") reads it
+    for method, res in _plan_every_method(planner, wrong).items():
+        assert res.cause == "no_support_plane", (method, res.reason)
+        assert "tilted" in res.reason and "camera frame" in res.reason and "transform_camera_to_world" in res.reason
+    right = Observation.from_camera_points(in_camera, T)
+    assert check_scene(PreparedCloud.from_observation(right)) is None
+
+
+def test_a_tilted_band_taken_for_the_support_is_no_support_plane():
+    # a plane tilted 45 degrees over 6 cm of height: the height histogram finds a band in it
+    rng = np.random.default_rng(0)
+    uv = rng.uniform(-0.5, 0.5, (4000, 2))
+    plane = np.column_stack([uv[:, 0], uv[:, 1], 0.5 + 0.06 * uv[:, 0]])
+    tilt = np.radians(45.0)
+    R = np.array([[np.cos(tilt), 0, -np.sin(tilt)], [0, 1, 0], [np.sin(tilt), 0, np.cos(tilt)]])
+    cloud = PreparedCloud.from_observation(Observation.from_points(plane @ R.T))
+    problem = check_scene(cloud)
+    assert problem is not None and problem.cause == "no_support_plane" and "camera frame" in problem.reason
+
+
+def test_the_causes_are_the_documented_ones(planner):
+    assert set(NO_GRASP_CAUSES) == {"no_support_plane", "no_target", "no_feasible_grasp", "no_path"}
+    far = Observation.from_points(
+        Observation.from_depth(depth_frame(), K, TRANSFORM_CAMERA_TO_WORLD).points + [4, 4, 0]
+    )
+    res = planner.plan(far, seed=0, budget=20)
+    assert res.cause == "no_feasible_grasp" and "unreachable" in res.reason
+    ok = planner.plan(Observation.from_depth(depth_frame(), K, TRANSFORM_CAMERA_TO_WORLD), seed=0, budget=40)
+    assert ok.ok and ok.cause is None and ok.fallback is None
+    assert BOX[0][0] - 0.02 < ok.transform_hand_to_world[0, 3] < BOX[1][0] + 0.02
+
+
+def test_a_fallback_is_named_by_the_result_and_its_summary(planner):
+    from grasp_opt.methods.geometric import GeometricConfig, GeometricGrasps
+
+    obs = Observation.from_depth(depth_frame(), K, TRANSFORM_CAMERA_TO_WORLD)
+    res = planner.plan(obs, seed=0, budget=40, method=GeometricGrasps(GeometricConfig(max_ik=0)))  # no rule grasp
+    assert res.ok and res.method == "geometric" and res.fallback == "paper" and res.method_used == "geometric -> paper"
+    assert res.summary().startswith("grasp (geometric -> paper: none of the 0 best section grasps is reachable")
+    assert res.diagnostics["fallback"]["method"] == "paper"
+    own = planner.plan(obs, seed=0, method="geometric")
+    assert own.ok and own.fallback is None and own.summary().startswith("grasp (geometric) at")
