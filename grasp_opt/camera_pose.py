@@ -14,7 +14,9 @@ at the origin) and returns a world frame fixed to the table under them:
 
 The plane is the one holding the most points within ``distance_threshold_m`` over ``iterations`` planes
 through 3 random points (a seeded generator, a fixed count: no wall clock), refit by least squares to its
-inliers.
+inliers. It is refused where it holds too few points, or where too many lie behind it: a camera sees a
+support with the scene on its own side, while a plane through an object's side (a cloud cropped to the
+object alone) has the rest of the object behind it.
 """
 
 from __future__ import annotations
@@ -31,6 +33,8 @@ __all__ = ["SupportPose", "pose_from_support"]
 #: The RANSAC hypotheses are scored on at most this many points (a seeded sample); the final plane's inliers
 #: are counted over all of them.
 SCORING_POINTS = 4000
+#: A point farther than this many ``distance_threshold_m`` on the far side of a plane is behind it.
+BEHIND_FACTOR = 2.0
 #: A camera whose optical axis is within this angle of the plane's normal looks straight down: world x then
 #: follows the image's down direction instead of the optical axis.
 STRAIGHT_DOWN_DEG = 1.0
@@ -47,6 +51,7 @@ class SupportPose:
       from the plane, m);
     - ``inlier_mask`` ``(N,)``: the points within ``distance_threshold_m`` of the plane (rows of the input;
       False for non-finite rows); ``n_inliers``, ``n_points`` (finite input points);
+    - ``n_behind``: the points more than ``BEHIND_FACTOR * distance_threshold_m`` behind the plane;
     - ``residual_m``: the RMS distance of the inliers from the plane (m).
     """
 
@@ -56,6 +61,7 @@ class SupportPose:
     inlier_mask: np.ndarray
     n_inliers: int
     n_points: int
+    n_behind: int
     residual_m: float
 
     @property
@@ -74,6 +80,7 @@ def pose_from_support(
     distance_threshold_m: float = 0.01,
     iterations: int = 200,
     min_inlier_fraction: float = 0.2,
+    max_behind_fraction: float = 0.25,
     seed: int = 0,
 ) -> SupportPose:
     """The camera pose in a world frame fixed to the cloud's support plane (see the module docstring).
@@ -81,12 +88,16 @@ def pose_from_support(
     ``points_camera``: ``(N, 3)`` metres in the camera frame; non-finite rows (sensor holes) are skipped.
     ``distance_threshold_m``: a point this close to a plane is its inlier (about 2 to 3 times the sensor's depth
     noise at the table). ``iterations``: RANSAC hypotheses (a fixed count). ``min_inlier_fraction``: the
-    plane must hold at least this share of the finite points. ``seed``: the generator's seed; the same seed
-    gives the same pose.
+    plane must hold at least this share of the finite points. ``max_behind_fraction``: at most this share
+    may lie more than ``BEHIND_FACTOR * distance_threshold_m`` behind the plane (on the far side from the
+    camera; the floor seen beyond a table's edge counts). ``seed``: the generator's seed; the same seed gives
+    the same pose.
 
     Raises :class:`ObservationError` for a malformed cloud (shape, fewer than ``MIN_CLOUD_POINTS`` finite
     points, coordinates that look like millimetres), bad settings, or where no plane holds
-    ``min_inlier_fraction`` of the points (the best one's share in the message).
+    ``min_inlier_fraction`` of the points, or where the best has more than ``max_behind_fraction`` behind
+    it (its numbers in the message). A flat face of a box is a plane like a table: a cloud without its
+    support may still give an object's face; keep the table in the cloud.
     """
     pts = np.asarray(points_camera, dtype=np.float64)
     if pts.ndim != 2 or pts.shape[1] != 3:
@@ -99,6 +110,8 @@ def pose_from_support(
         raise ObservationError(f"iterations must be an integer >= 1; got {iterations!r}")
     if not (0.0 < min_inlier_fraction <= 1.0):
         raise ObservationError(f"min_inlier_fraction must be in (0, 1]; got {min_inlier_fraction!r}")
+    if not (0.0 <= max_behind_fraction <= 1.0):
+        raise ObservationError(f"max_behind_fraction must be in [0, 1]; got {max_behind_fraction!r}")
     finite = np.all(np.isfinite(pts), axis=1)
     rows = np.flatnonzero(finite)
     p = pts[rows]
@@ -142,6 +155,16 @@ def pose_from_support(
         )
     if offset < 0:  # the normal points towards the camera (the origin): the camera is on its + side
         normal, offset, distance = -normal, -offset, -distance
+    n_behind = int(np.count_nonzero(distance < -BEHIND_FACTOR * distance_threshold_m))
+    if n_behind > max_behind_fraction * len(p):
+        raise ObservationError(
+            f"no support plane: the best plane holds {n_in} of {len(p)} points but has {n_behind} "
+            f"({n_behind / len(p):.0%}) more than {BEHIND_FACTOR * distance_threshold_m * 1000:.0f} mm behind it, "
+            f"more than max_behind_fraction = {max_behind_fraction:.0%}: a support has the scene on the camera's side, "
+            "this plane cuts through it (an object's side, in a cloud without its table?). Keep some of the table "
+            "around the object in the cloud; where the floor shows beyond the table, crop it or raise "
+            "max_behind_fraction"
+        )
     residual = float(np.sqrt(np.mean(distance[inliers] ** 2)))
 
     centre = np.median(p, axis=0)
@@ -158,7 +181,7 @@ def pose_from_support(
     mask[rows[inliers]] = True
     return SupportPose(
         transform_camera_to_world=T, normal_camera=normal, offset_m=float(offset), inlier_mask=mask,
-        n_inliers=n_in, n_points=len(p), residual_m=residual,
+        n_inliers=n_in, n_points=len(p), n_behind=n_behind, residual_m=residual,
     )  # fmt: skip
 
 

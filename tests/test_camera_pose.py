@@ -105,11 +105,30 @@ def test_no_plane_and_bad_input_are_refused():
         (plane, {"distance_threshold_m": 0.0}, "distance_threshold_m must be a positive distance"),
         (plane, {"iterations": 0}, "iterations must be an integer >= 1"),
         (plane, {"min_inlier_fraction": 1.5}, r"min_inlier_fraction must be in \(0, 1\]"),
+        (plane, {"max_behind_fraction": -0.1}, r"max_behind_fraction must be in \[0, 1\]"),
         (np.c_[np.linspace(0, 1, 200), np.zeros(200), np.ones(200)], {}, "collinear"),
     ]
     for points, kwargs, pattern in cases:
         with pytest.raises(ObservationError, match=pattern):
             pose_from_support(points, **kwargs)
+
+
+def test_a_face_with_the_object_behind_it_is_no_support():
+    """A 10 cm cube seen from a corner, without a table: each face holds a third of the points, but the other
+    two faces lie behind it."""
+    rng = np.random.default_rng(0)
+    faces = []
+    for axis in range(3):
+        face = rng.uniform(-0.05, 0.05, (1500, 3))
+        face[:, axis] = 0.05
+        faces.append(face)
+    T = _look_at(np.array([0.6, 0.6, 0.6]), [0.0, 0.0, 0.0])
+    cloud = (np.vstack(faces) - T[:3, 3]) @ T[:3, :3]
+    with pytest.raises(ObservationError, match=r"no support plane: the best plane holds \d+ of 4500 points but has "
+                       r"\d+ \(5\d%\) more than 20 mm behind it, more than max_behind_fraction = 25%"):  # fmt: skip
+        pose_from_support(cloud)
+    face = pose_from_support(cloud, max_behind_fraction=1.0)  # without the test, a face is taken for the table
+    assert 0.33 <= face.inlier_fraction < 0.45 and face.n_behind > 0.5 * face.n_points  # a face and its rims
 
 
 def test_gpd_table_mug():
@@ -123,3 +142,22 @@ def test_gpd_table_mug():
     heights = obs.points[~pose.inlier_mask, 2]
     assert 0.09 < float(np.max(heights)) < 0.12  # the mug's rim, about 10 cm above the table
     assert obs.camera_position[0] > 0.4  # the camera looks towards -x
+    assert pose.n_behind == 0
+    # the cloud cropped to the mug alone: its side is the largest plane, with the rest of the mug behind it
+    with pytest.raises(ObservationError, match=r"no support plane: .* \(4\d%\) more than 20 mm behind it"):
+        pose_from_support(points_camera[~pose.inlier_mask])
+
+
+def test_gqcnn_frame_agrees_with_its_calibration():
+    """GQ-CNN's PrimeSense frame has a calibrated pose (primesense.tf): the plane found agrees with its table."""
+    from grasp_opt.io import load_depth, read_camera_pose, read_intrinsics
+    from grasp_opt.observation import backproject
+
+    gqcnn = TABLE_MUG.parent.parent / "gqcnn"
+    points_camera = backproject(load_depth(gqcnn / "depth_0.png"), read_intrinsics(gqcnn / "primesense.intr").K)
+    pose = pose_from_support(points_camera)
+    T_file = read_camera_pose(gqcnn / "primesense.tf").transform_camera_to_world
+    up_camera = T_file[:3, :3].T @ [0.0, 0.0, 1.0]  # the calibrated world's z in the camera frame
+    assert np.degrees(np.arccos(pose.normal_camera @ up_camera)) < 1.0
+    table_z_file = float(np.median((points_camera[pose.inlier_mask] @ T_file[:3, :3].T + T_file[:3, 3])[:, 2]))
+    assert abs((T_file[2, 3] - table_z_file) - pose.camera_height_m) < 0.005  # the camera's height above the table
