@@ -22,6 +22,7 @@ nav:
   - Home: index.md
   - Tutorials:
       - Plan on your own depth frame: tutorials/own_depth_frame.md
+      - Plan on real sensor files: tutorials/real_sensor_files.md
       - Bring your own robot and hand: tutorials/own_robot.md
       - Sampling against refinement: tutorials/sampling_vs_refinement.md
       - Make a dataset, train, evaluate: tutorials/dataset_and_training.md
