@@ -89,9 +89,17 @@ def denoised_points(obs: Observation, depth_median: np.ndarray | None = None) ->
 
 
 def voxel_downsample(points: np.ndarray, voxel: float = VOXEL_M) -> np.ndarray:
-    """One point (the first) per occupied voxel of side ``voxel`` metres."""
+    """One point (the first) per occupied voxel of side ``voxel`` metres, in the points' order."""
+    if len(points) == 0:
+        return points
     keys = np.floor(points / voxel).astype(np.int64)
-    _, first = np.unique(keys, axis=0, return_index=True)
+    keys -= keys.min(axis=0)
+    span = keys.max(axis=0) + 1
+    if float(np.prod(span.astype(float))) < 2.0**62:  # one integer per voxel: a 1-D unique, far faster than rows
+        packed = (keys[:, 0] * span[1] + keys[:, 1]) * span[2] + keys[:, 2]
+        _, first = np.unique(packed, return_index=True)
+    else:
+        _, first = np.unique(keys, axis=0, return_index=True)
     return points[np.sort(first)]
 
 
@@ -261,7 +269,8 @@ _FRAME_FIX = (
     "the points are probably in the camera frame (x right, y down, z along the optical axis), not the world "
     "frame (z up). Pass the camera's pose so that they are moved to the world: "
     "Observation.from_camera_points(points, transform_camera_to_world) or Observation.load(path, "
-    "transform_camera_to_world=T); or move them yourself (points @ R.T + t)"
+    "transform_camera_to_world=T); without a calibrated pose, grasp_opt.camera_pose.pose_from_support(points) "
+    "finds one from the table"
 )
 
 

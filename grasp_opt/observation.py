@@ -9,20 +9,34 @@ Validation on construction: an empty cloud or one of fewer than :data:`MIN_CLOUD
 a point array, coordinates that look like centimetres or millimetres (with the factor to divide by), an
 image/mask whose size does not match the intrinsics, or an image that is transposed against ``K``'s
 principal point raise :class:`ObservationError`.
-Sensor holes in a depth image (0, NaN, inf) are not errors: they are dropped and counted in
-``dropped_invalid``.
+Sensor holes in a depth image (0, NaN, inf, and :data:`NO_RETURN_M`, the 65535 "no return" code of 16-bit
+millimetre files) are not errors: they are dropped and counted in ``dropped_invalid``. Points farther than
+``max_range`` from the camera (:data:`DEFAULT_MAX_RANGE_M` unless the caller says otherwise; None keeps every
+point) are dropped and counted in ``dropped_far`` (more than :data:`FAR_WARNING_FRACTION` of them warns).
+Intrinsics whose field of view is implausibly wide
+(:data:`MAX_FIELD_OF_VIEW_DEG`) warn with :class:`~grasp_opt.errors.ImplausibleInputWarning`.
 """
 
 from __future__ import annotations
 
+import warnings
 from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
 
-from grasp_opt.errors import ObservationError
+from grasp_opt.errors import ImplausibleInputWarning, ObservationError
 
-__all__ = ["MIN_CLOUD_POINTS", "Observation", "backproject", "project", "unit_advice"]
+__all__ = [
+    "DEFAULT_MAX_RANGE_M",
+    "MAX_FIELD_OF_VIEW_DEG",
+    "MIN_CLOUD_POINTS",
+    "NO_RETURN_M",
+    "Observation",
+    "backproject",
+    "project",
+    "unit_advice",
+]
 
 #: A cloud (or depth image, or camera translation) whose median distance exceeds this many "metres" is taken
 #: for another unit: centimetres up to :data:`CENTIMETRE_LIMIT`, millimetres beyond (see :func:`unit_advice`).
@@ -34,13 +48,85 @@ CENTIMETRE_LIMIT = 250.0
 #: neighbourhoods of tens of points, and a sensor frame holds thousands (176 x 144 = 25344 pixels on the
 #: SwissRanger-like sensor); a cloud of fewer points is a cropping or loading mistake, not a scene.
 MIN_CLOUD_POINTS = 100
+#: Points farther than this from the camera (m) are dropped by default (``max_range``). Tabletop depth sensors
+#: measure up to 4 to 10 m (Kinect v1 4.5 m, SwissRanger SR4000 5 or 10 m, RealSense D435 about 10 m), the
+#: scene lies within 2.5 m and the arm reaches about 1 m: a point beyond is a multipath or no-return artefact
+#: (65.535 m is a 16-bit file's 65535 mm code), and a single one, kilometres out, stretches the voxel grids
+#: and the octree over the whole distance (one pixel at 1e6 m made plans 8-10 times slower).
+DEFAULT_MAX_RANGE_M = 10.0
+#: The depth (m) of a 16-bit millimetre file's "no return" code, 65535: a hole, whatever ``max_range`` is.
+NO_RETURN_M = 65.535
+#: Intrinsics giving a wider field of view than this (degrees, along either image axis) warn: tabletop depth
+#: sensors see 45 to 90 degrees (the widest, the Azure Kinect's wide mode, 120); a focal length entered for
+#: another image size or unit (150 px for 525 on a 640 x 480 Kinect frame: 130 degrees) spreads the points,
+#: and a 6 x 10 cm box comes out 21 x 34 cm.
+MAX_FIELD_OF_VIEW_DEG = 120.0
 
 
-def unit_advice(value: float) -> str:
-    """What a distance ``value`` (in the file's numbers, taken as metres) probably is, and the fix."""
-    if value > CENTIMETRE_LIMIT:
-        return f"it looks like millimetres ({value / 1000:.2f} m as mm). Pass metres (divide by 1000)"
-    return f"it looks like centimetres ({value / 100:.2f} m as cm). Pass metres (divide by 100)"
+#: A cloud spanning more than this (m) read as centimetres is not a tabletop scene: its numbers are millimetres.
+CENTIMETRE_MAX_EXTENT_M = 5.0
+
+
+def unit_advice(value: float, extent: float | None = None) -> str:
+    """What a distance ``value`` (in the file's numbers, taken as metres) probably is, and the fix.
+
+    ``extent``: the cloud's size in the same numbers (the larger side of its bounding box), where known. A
+    distance up to :data:`CENTIMETRE_LIMIT` reads as centimetres unless the extent, read so, would be wider than
+    :data:`CENTIMETRE_MAX_EXTENT_M` (a millimetre cloud near the origin: 120 from it but 1000 across)."""
+    as_cm = value <= CENTIMETRE_LIMIT and (extent is None or extent / 100 <= CENTIMETRE_MAX_EXTENT_M)
+    if not as_cm:
+        size = "" if extent is None else f", {extent / 1000:.2f} m across"
+        return f"it looks like millimetres ({value / 1000:.2f} m as mm{size}). Pass metres (divide by 1000)"
+    size = "" if extent is None else f", {extent / 100:.2f} m across"
+    return f"it looks like centimetres ({value / 100:.2f} m as cm{size}). Pass metres (divide by 100)"
+
+
+def _check_units(points: np.ndarray) -> None:
+    """Refuse points whose median distance from the origin exceeds :data:`MILLIMETRE_SUSPICION_M`, with
+    :func:`unit_advice` of that distance and the cloud's extent (the larger side of its 2nd to 98th percentile
+    box)."""
+    if len(points) == 0:
+        return
+    med = float(np.median(np.linalg.norm(points, axis=1)))
+    if med > MILLIMETRE_SUSPICION_M:
+        extent = float(np.max(np.percentile(points, 98, axis=0) - np.percentile(points, 2, axis=0)))
+        raise ObservationError(
+            f"points lie a median {med:.0f} m from the world origin and span {extent:.0f} m: {unit_advice(med, extent)}"
+        )
+
+
+#: More than this share of the points beyond ``max_range`` warns: a scene in another unit, or a wrong range.
+FAR_WARNING_FRACTION = 0.1
+
+
+def _warn_far(far: int, total: int, max_range: float | None) -> None:
+    if total and far > FAR_WARNING_FRACTION * total:
+        warnings.warn(
+            ImplausibleInputWarning(
+                f"{far} of {total} points ({far / total:.0%}) lie beyond max_range = {max_range:g} m from the camera "
+                "and were dropped: check the unit of the numbers (centimetres?), or pass a larger max_range (None: "
+                "no limit)"
+            ),
+            stacklevel=4,
+        )
+
+
+def _check_field_of_view(shape: tuple[int, int], K: np.ndarray, K_name: str) -> None:
+    """Warn where ``K`` gives an image of ``shape`` (H, W) a field of view wider than
+    :data:`MAX_FIELD_OF_VIEW_DEG`."""
+    h, w = shape
+    fov = np.degrees(2 * np.arctan2([w / 2, h / 2], [K[0, 0], K[1, 1]]))
+    if fov.max() > MAX_FIELD_OF_VIEW_DEG:
+        warnings.warn(
+            ImplausibleInputWarning(
+                f"{K_name} (fx {K[0, 0]:.0f}, fy {K[1, 1]:.0f} px) gives the {w} x {h} image a {fov[0]:.0f} x "
+                f"{fov[1]:.0f} degree field of view, wider than {MAX_FIELD_OF_VIEW_DEG:.0f}: tabletop depth sensors "
+                "see 45 to 90 degrees (a Kinect's fx is 525 px at 640 x 480), and a focal length too short makes "
+                f"objects too large by the ratio of the true one to it. Check that {K_name} is in pixels and for "
+                "this image size (scale fx, fy, cx, cy with the image)"
+            ),
+            stacklevel=3,
+        )
 
 
 def _check_K(K, name: str = "K") -> np.ndarray:
@@ -65,6 +151,14 @@ def _check_transform(T, name: str) -> np.ndarray:
             f"{name} places the camera {dist:.0f} m from the origin: {unit_advice(dist)} in its translation"
         )
     return T
+
+
+def _check_max_range(max_range) -> float | None:
+    if max_range is None:
+        return None
+    if isinstance(max_range, bool) or not isinstance(max_range, int | float | np.number) or not max_range > 0:
+        raise ObservationError(f"max_range must be a positive distance in metres or None (no limit); got {max_range!r}")
+    return float(max_range)
 
 
 def _check_image_size(shape: tuple[int, int], K: np.ndarray, what: str, K_name: str) -> None:
@@ -119,7 +213,8 @@ class Observation:
     rgb_K: np.ndarray | None = None
     transform_rgb_camera_to_world: np.ndarray | None = None
     mask: np.ndarray | None = None  # (H, W) bool on the depth image: the target object's pixels
-    dropped_invalid: int = 0
+    dropped_invalid: int = 0  # sensor holes: NaN/inf rows, 0 or no-return depth pixels
+    dropped_far: int = 0  # points beyond ``max_range`` from the camera
     metadata: dict = field(default_factory=dict)
 
     # ------------------------------------------------------------------ constructors
@@ -133,12 +228,14 @@ class Observation:
         mask=None,
         rgb_K=None,
         transform_rgb_camera_to_world=None,
-        max_range: float | None = None,
+        max_range: float | None = DEFAULT_MAX_RANGE_M,
     ) -> Observation:
         """From a depth image (metres, z along the optical axis) + intrinsics + camera pose.
 
         ``rgb`` is registered by ``rgb_K`` and ``transform_rgb_camera_to_world`` (default: the depth camera's).
-        Pixels with 0, NaN, inf (or beyond ``max_range`` m) are sensor holes: dropped and counted.
+        Pixels with 0, NaN, inf or :data:`NO_RETURN_M` are sensor holes: dropped and counted in
+        ``dropped_invalid``; pixels deeper than ``max_range`` (m, along the optical axis; None: no limit) are
+        dropped and counted in ``dropped_far``.
         """
         depth = np.asarray(depth, dtype=np.float64)
         if depth.ndim != 2 or depth.size == 0:
@@ -146,15 +243,19 @@ class Observation:
         K = _check_K(K)
         _check_image_size(depth.shape, K, "depth", "K")
         T = _check_transform(transform_camera_to_world, "transform_camera_to_world")
-        finite = np.isfinite(depth) & (depth > 0)
-        if max_range is not None:
-            finite &= depth <= max_range
+        max_range = _check_max_range(max_range)
+        _check_field_of_view(depth.shape, K, "K")
+        finite = np.isfinite(depth) & (depth > 0) & (np.abs(depth - NO_RETURN_M) > 5e-7)
+        invalid = int(depth.size - finite.sum())
         if finite.any() and np.median(depth[finite]) > MILLIMETRE_SUSPICION_M:
             med = float(np.median(depth[finite]))
             raise ObservationError(
                 f"depth has median {med:.0f}: {unit_advice(med)}; files load with Observation.load(path, "
                 "depth_unit='mm'), which converts"
             )
+        if max_range is not None:
+            _warn_far(int((finite & (depth > max_range)).sum()), int(finite.sum()), max_range)
+            finite &= depth <= max_range
         idx = np.flatnonzero(finite.reshape(-1))
         pts_cam = backproject(np.where(finite, depth, 0.0), K)[idx]
         pts = pts_cam @ T[:3, :3].T + T[:3, 3]
@@ -172,7 +273,8 @@ class Observation:
             K=K,
             pixel_index=idx,
             mask=mask,
-            dropped_invalid=int(depth.size - len(idx)),
+            dropped_invalid=invalid,
+            dropped_far=int(depth.size - invalid - len(idx)),
         )
         obs._attach_rgb(rgb, rgb_K, transform_rgb_camera_to_world)
         obs._validate_points()
@@ -180,11 +282,19 @@ class Observation:
 
     @classmethod
     def from_points(
-        cls, points, transform_camera_to_world=None, rgb=None, rgb_K=None, transform_rgb_camera_to_world=None
+        cls,
+        points,
+        transform_camera_to_world=None,
+        rgb=None,
+        rgb_K=None,
+        transform_rgb_camera_to_world=None,
+        max_range: float | None = DEFAULT_MAX_RANGE_M,
     ) -> Observation:
         """From an ``(N, 3)`` array in the world frame (m). NaN/inf are an error here (not sensor holes).
 
-        ``transform_camera_to_world`` defaults to a camera at 1 m above the cloud's centre looking down.
+        ``transform_camera_to_world`` defaults to a camera at 1 m above the cloud's centre (its per-axis median)
+        looking down. Points farther than ``max_range`` (m; None: no limit) from the camera are dropped and
+        counted in ``dropped_far``.
         """
         pts = np.asarray(points, dtype=np.float64)
         if pts.ndim != 2 or pts.shape[1] != 3:
@@ -206,7 +316,13 @@ class Observation:
                 T[:3, 3] = 0.0  # the millimetre check below names the real problem
         else:
             T = _check_transform(transform_camera_to_world, "transform_camera_to_world")
-        obs = cls(points=pts, transform_camera_to_world=T)
+        max_range = _check_max_range(max_range)
+        _check_units(pts)  # before the range: a cloud in other units lies beyond it
+        near = np.ones(len(pts), bool) if max_range is None else np.linalg.norm(pts - T[:3, 3], axis=1) <= max_range
+        far = int((~near).sum())
+        _warn_far(far, len(pts), max_range)
+        pts = pts[near]
+        obs = cls(points=pts, transform_camera_to_world=T, dropped_far=far)
         obs._attach_rgb(rgb, rgb_K, transform_rgb_camera_to_world)
         obs._validate_points()
         return obs
@@ -214,7 +330,8 @@ class Observation:
     @classmethod
     def from_camera_points(cls, points_camera, transform_camera_to_world, **kwargs) -> Observation:
         """From an ``(N, 3)`` array in the **camera** frame (m; OpenCV axes), moved to the world frame by
-        ``transform_camera_to_world`` (required). Other arguments as :meth:`from_points`."""
+        ``transform_camera_to_world`` (required). Other arguments as :meth:`from_points` (``max_range`` from
+        the camera)."""
         if transform_camera_to_world is None:
             raise ObservationError(
                 "points in the camera frame need transform_camera_to_world (the camera's pose in the world)"
@@ -278,9 +395,7 @@ class Observation:
                 "the observation has no valid 3-D point (every depth pixel is a hole): check the depth units "
                 "and max_range"
             )
-        med = float(np.median(np.linalg.norm(self.points, axis=1)))
-        if med > MILLIMETRE_SUSPICION_M:
-            raise ObservationError(f"points lie a median {med:.0f} m from the world origin: {unit_advice(med)}")
+        _check_units(self.points)
         if len(self.points) < MIN_CLOUD_POINTS:
             raise ObservationError(
                 f"the observation holds {len(self.points)} valid point(s); at least {MIN_CLOUD_POINTS} are needed "

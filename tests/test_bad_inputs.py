@@ -7,7 +7,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from grasp_opt import GraspPlanner, Observation, method_names
+from grasp_opt import GraspPlanner, Observation, ObservationError, method_names
 from grasp_opt.cloud import PreparedCloud, check_scene
 from grasp_opt.result import NO_GRASP_CAUSES
 from kinematics import load_robot
@@ -96,8 +96,13 @@ def test_a_camera_frame_cloud_declared_world_is_refused_with_the_frame_fix(plann
     for method, res in _plan_every_method(planner, wrong).items():
         assert res.cause == "no_support_plane", (method, res.reason)
         assert "tilted" in res.reason and "camera frame" in res.reason and "transform_camera_to_world" in res.reason
+    assert "pose_from_support" in res.reason
     right = Observation.from_camera_points(in_camera, T)
     assert check_scene(PreparedCloud.from_observation(right)) is None
+    from grasp_opt.camera_pose import pose_from_support  # the fix the message names, without a calibrated pose
+
+    found = Observation.from_camera_points(in_camera, pose_from_support(in_camera).transform_camera_to_world)
+    assert check_scene(PreparedCloud.from_observation(found)) is None
 
 
 def test_a_tilted_band_taken_for_the_support_is_no_support_plane():
@@ -134,3 +139,69 @@ def test_a_fallback_is_named_by_the_result_and_its_summary(planner):
     assert res.diagnostics["fallback"]["method"] == "paper"
     own = planner.plan(obs, seed=0, method="geometric")
     assert own.ok and own.fallback is None and own.summary().startswith("grasp (geometric) at")
+
+
+def test_no_return_codes_and_far_points_are_dropped_and_counted(tmp_path):
+    from PIL import Image
+
+    from grasp_opt.io import write_ply
+    from grasp_opt.observation import DEFAULT_MAX_RANGE_M
+
+    depth_mm = np.round(depth_frame() * 1000).astype(np.uint16)
+    holes = int((depth_mm == 0).sum())
+    depth_mm[depth_mm == 0] = 65535  # the sensor's "no return" code: was kept as points 65 m away
+    Image.fromarray(depth_mm).save(tmp_path / "d.png")
+    obs = Observation.load(tmp_path / "d.png", K=K, transform_camera_to_world=TRANSFORM_CAMERA_TO_WORLD)
+    assert obs.dropped_invalid == holes and obs.dropped_far == 0
+    assert np.linalg.norm(obs.points - obs.camera_position, axis=1).max() < 2.0
+    far = depth_frame()
+    far[70, 80] = 1e6  # one pixel a thousand kilometres out (made plans 8-10x slower)
+    np.save(tmp_path / "far.npy", far)
+    obs = Observation.load(tmp_path / "far.npy", K=K, transform_camera_to_world=TRANSFORM_CAMERA_TO_WORLD)
+    assert obs.dropped_far == 1 and DEFAULT_MAX_RANGE_M == 10.0
+    kept = Observation.from_depth(far, K, TRANSFORM_CAMERA_TO_WORLD, max_range=None)  # no limit, as asked
+    assert kept.dropped_far == 0 and kept.n_points == obs.n_points + 1
+    pts = np.vstack([obs.points, [[1e6, 0.0, 0.0]]])
+    write_ply(pts, tmp_path / "c.ply")
+    cloud = Observation.load(tmp_path / "c.ply", frame="world", transform_camera_to_world=TRANSFORM_CAMERA_TO_WORLD)
+    assert cloud.dropped_far == 1 and cloud.n_points == len(pts) - 1
+    with pytest.raises(ObservationError, match="max_range must be a positive distance"):
+        Observation.from_depth(far, K, TRANSFORM_CAMERA_TO_WORLD, max_range=-1.0)
+
+
+def test_implausible_intrinsics_warn_with_the_numbers():
+    import warnings
+
+    from grasp_opt import ImplausibleInputWarning
+
+    depth = np.full((480, 640), 1.0)
+    kinect = np.array([[525.0, 0, 319.5], [0, 525.0, 239.5], [0, 0, 1]])
+    with warnings.catch_warnings():
+        warnings.simplefilter("error", ImplausibleInputWarning)
+        Observation.from_depth(depth, kinect, TRANSFORM_CAMERA_TO_WORLD)
+    short = kinect.copy()
+    short[0, 0] = short[1, 1] = 150.0  # the reviewer's: a 6 x 10 cm box came out 21 x 34 cm
+    with pytest.warns(ImplausibleInputWarning, match=r"fx 150, fy 150 px\) gives the 640 x 480 image a 130 x 116 deg"):
+        Observation.from_depth(depth, short, TRANSFORM_CAMERA_TO_WORLD)
+    # the support plane's size contradicts the intrinsics: tens of metres of table
+    rng = np.random.default_rng(0)
+    table = np.column_stack([rng.uniform(-15, 15, (3000, 2)), rng.normal(0, 0.002, 3000)])
+    box = np.column_stack([rng.uniform(-0.5, 0.5, (300, 2)), rng.uniform(0.05, 0.3, 300)])
+    wide = Observation.from_points(np.vstack([table, box]), max_range=None)
+    with pytest.warns(ImplausibleInputWarning, match=r"support plane spans 2\d\.\d x 2\d\.\d m"):
+        assert check_scene(PreparedCloud.from_observation(wide)) is None
+
+
+def test_unit_advice_reads_the_extent_too():
+    rng = np.random.default_rng(0)
+    scene_mm = np.column_stack([rng.uniform(-280, 280, (2000, 2)), rng.uniform(0, 80, 2000)])  # near the origin
+    assert np.median(np.linalg.norm(scene_mm, axis=1)) < 250  # the distance alone said centimetres
+    with pytest.raises(ObservationError, match=r"millimetres .*0\.5\d m across\). Pass metres \(divide by 1000\)"):
+        Observation.from_points(scene_mm)
+    with pytest.raises(ObservationError, match=r"centimetres .*divide by 100\)"):
+        Observation.from_points(scene_mm / 10 + [80.0, 0.0, 0.0])  # the same scene in centimetres, 0.8 m out
+    from grasp_opt import ImplausibleInputWarning
+
+    with pytest.warns(ImplausibleInputWarning, match=r"beyond max_range = 10 m .*centimetres\?"):
+        near = Observation.from_points(scene_mm / 10)  # centimetres 22 "m" from the origin: cut by the range
+    assert near.dropped_far > 0.1 * len(scene_mm)
