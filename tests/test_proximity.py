@@ -68,3 +68,15 @@ def test_radii_beyond_the_cell_are_refused(cloud):
         any_within(prox, cloud[:1], 0.004)
     with pytest.raises(ValueError, match="cell"):
         first_touch(prox, cloud[None, :2], np.eye(3), np.zeros(3), 0, 0.004)
+
+
+def test_voxel_downsample_keeps_the_first_point_of_each_voxel_in_order():
+    from grasp_opt.cloud import voxel_downsample
+
+    rng = np.random.default_rng(3)
+    p = rng.uniform(-0.3, 0.3, (5000, 3))
+    p = np.vstack([p, p[:2500] + 1e-5, rng.uniform(-0.3, 0.3, (10, 3)) * 1e6])  # duplicates and far outliers
+    keys = np.floor(p / 0.003).astype(np.int64)
+    _, first = np.unique(keys, axis=0, return_index=True)  # the row-wise reference
+    np.testing.assert_array_equal(voxel_downsample(p, 0.003), p[np.sort(first)])
+    assert voxel_downsample(p[:0], 0.003).shape == (0, 3)
