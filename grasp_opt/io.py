@@ -440,11 +440,14 @@ def load_depth(path, depth_unit: str | None = None) -> np.ndarray:
 # ---------------------------------------------------------------------------------------------- calibration
 _K_KEYS = ("K", "intrinsics", "intrinsic", "camera_matrix", "cameraMatrix", "intrinsic_matrix", "k")
 _POSE_KEYS = (
-    "transform_camera_to_world", "T_camera_to_world", "camera_to_world", "cam2world", "T_cam2world",
-    "T_world_camera", "pose", "camera_pose",
+    "transform_camera_to_world", "T_camera_to_world", "camera_to_world", "cam2world", "T_cam2world", "pose",
+    "camera_pose",
 )  # fmt: skip
-_INVERSE_POSE_KEYS = ("transform_world_to_camera", "T_world_to_camera", "world_to_camera", "world2cam", "T_cam_world")
+_INVERSE_POSE_KEYS = ("transform_world_to_camera", "T_world_to_camera", "world_to_camera", "world2cam")
 _AMBIGUOUS_POSE_KEYS = ("extrinsic", "extrinsics", "T", "RT")
+# two frames without a direction: autolab_core's T_camera_world maps camera to world, Drake's X_WC (T_world_camera)
+# does too, and other code reads T_a_b as b to a
+_SUBSCRIPT_POSE_KEYS = ("T_camera_world", "T_world_camera", "T_cam_world", "T_world_cam")
 #: Frame names that a rigid-transform file's ``from_frame`` may not hold: a transform *from* the world is the
 #: inverse of a camera pose.
 WORLD_FRAME_NAMES = ("world",)
@@ -751,7 +754,8 @@ def read_camera_pose(path) -> CameraPoseFile:
     * JSON with one of the keys ``transform_camera_to_world``, ``camera_to_world``, ``cam2world``, ``pose``,
       ``camera_pose`` (a 4x4 list or 16 numbers, row-major); a ``world_to_camera`` key is inverted. An
       ``extrinsic(s)`` or ``T`` key is refused: tools disagree on its direction (OpenCV and Open3D extrinsics
-      map world to camera), so rename it to say which it is;
+      map world to camera), so rename it to say which it is; so is ``T_camera_world`` / ``T_world_camera``
+      (autolab_core's ``T_camera_world`` maps camera to world, other code reads ``T_a_b`` as b to a);
     * Open3D ``PinholeCameraParameters`` JSON (``class_name`` says so): its ``extrinsic`` (16 numbers,
       column-major) maps world to camera and is inverted;
     * autolab_core ``.tf`` (``RigidTransform.save``): a line ``from_frame``, a line ``to_frame``, the
@@ -791,6 +795,14 @@ def read_camera_pose(path) -> CameraPoseFile:
                 hit = _find_key(content, _INVERSE_POSE_KEYS)
                 invert = hit is not None
             if hit is None:
+                sub = _find_key(content, _SUBSCRIPT_POSE_KEYS)
+                if sub is not None:
+                    raise ObservationError(
+                        f"{path}: the key {sub[0]!r} names two frames but not which way it maps (autolab_core's "
+                        "T_camera_world maps camera to world, and so does Drake's X_WC, T_world_camera; other code "
+                        "reads T_a_b as from b to a). Rename it to 'transform_camera_to_world' or "
+                        "'transform_world_to_camera'"
+                    )
                 amb = _find_key(content, _AMBIGUOUS_POSE_KEYS)
                 if amb is not None:
                     raise ObservationError(

@@ -336,6 +336,14 @@ def test_bad_ros_files_name_the_field_and_the_fix(tmp_path):
         read_camera_pose(_write(tmp_path, "pose.yaml", "pose: [1, 0, 0, 0]\n"))
 
 
+def test_pose_keys_with_two_frames_and_no_direction_are_refused(tmp_path):
+    T = _looking_down()
+    for key in ("T_camera_world", "T_world_camera", "T_cam_world"):
+        path = _write(tmp_path, f"{key}.json", {key: T.tolist()})
+        with pytest.raises(ObservationError, match=rf"the key '{key}' names two frames but not which way it maps"):
+            read_camera_pose(path)
+
+
 def test_a_combined_camera_json_gives_both(tmp_path):
     """A file holding both K and the pose (as many datasets write) serves as either."""
     T = _looking_down()
