@@ -16,8 +16,11 @@ at the hand centre's pixel, theta, the hand pose, and the outcome.
 
 Shards are written atomically; each finished scene is appended to ``trials.jsonl`` in the folder (the one
 trial-log mechanism, :class:`sim.trial_log.TrialLog`), and a rerun skips the scenes that are in the log and
-have their shard, so an interrupted run loses only the scenes in flight. Scenes run in parallel over local
-processes (the default) or on Ray (:mod:`sim.dataset_engines`).
+have their shard, so an interrupted run loses only the scenes in flight. A Ctrl-C stops the workers at once
+(:meth:`sim.dataset_engines.DatasetEngine.abort`), removes any shard left half-written (``shard_*.tmp.npz``, also
+at the start of a run), prints one line saying how many scenes are labelled and how to resume, and raises
+the KeyboardInterrupt on (``grasp-opt dataset`` exits with 130). Scenes run in parallel over local processes
+(the default) or on Ray (:mod:`sim.dataset_engines`).
 """
 
 from __future__ import annotations
@@ -73,6 +76,8 @@ class DatasetConfig:
             raise SimError(f"arm_check_every must be >= 1 (1: every scene); got {self.arm_check_every}")
         if self.mode not in ("floating", "arm"):
             raise SimError(f"mode must be 'floating' or 'arm'; got {self.mode!r}")
+        if isinstance(self.workers, bool) or not isinstance(self.workers, int) or self.workers < 1:
+            raise SimError(f"workers must be a positive number of processes (1: in this process); got {self.workers!r}")
         return self
 
     def scene_seeds(self) -> list[int]:
@@ -178,6 +183,7 @@ def generate_dataset(
         if old["config"]["robot"] != cfg.robot or old["split"] != meta["split"]:
             raise SimError(f"{out} holds a {old['split']} dataset for {old['config']['robot']}: use another folder")
     meta_path.write_text(json.dumps(meta, indent=1))
+    _remove_partial_shards(out)  # a run killed while writing one (a shard is renamed into place whole)
     log = TrialLog(out / "trials.jsonl", ("seed",))
     seeds = cfg.scene_seeds()
     todo = [s for s in seeds if not (log.done(seed=s) and shard_path(out, s).is_file())]
@@ -185,29 +191,40 @@ def generate_dataset(
     t0 = time.time()
     args = [(asdict(cfg), s, str(out)) for s in todo]
     workers = max(1, min(cfg.workers, os.cpu_count() or 1, len(todo) or 1)) if engine == "local" else cfg.workers
-    with make_engine(engine, workers, address) as runner:
-        print(f"[dataset] {len(todo)} of {len(seeds)} scenes to label on the {runner.describe()}", file=progress,
-              flush=True)  # fmt: skip
-        for k, r in enumerate(runner.map_unordered(_label_scene_job, args), start=1):
-            if not shard_path(out, r["seed"]).is_file():
-                raise SimError(
-                    f"scene {r['seed']} finished but its shard is not in {out}: the workers wrote it elsewhere. "
-                    "On a cluster the output folder must be shared (the same path on every node)"
+    try:
+        with make_engine(engine, workers, address) as runner:
+            print(f"[dataset] {len(todo)} of {len(seeds)} scenes to label on the {runner.describe()}",
+                  file=progress, flush=True)  # fmt: skip
+            for k, r in enumerate(runner.map_unordered(_label_scene_job, args), start=1):
+                if not shard_path(out, r["seed"]).is_file():
+                    raise SimError(
+                        f"scene {r['seed']} finished but its shard is not in {out}: the workers wrote it elsewhere. "
+                        "On a cluster the output folder must be shared (the same path on every node)"
+                    )
+                log.append(r)
+                done += 1
+                rows = [row for row in log.rows if row["seed"] in set(seeds)]
+                rate = (time.time() - t0) / k
+                eta = rate * (len(seeds) - done)
+                print(
+                    f"[dataset] {done}/{len(seeds)} scenes, {sum(x['n'] for x in rows)} trials "
+                    f"({sum(x['successes'] for x in rows)} successes), {rate:.1f} s/scene, eta {eta:.0f} s",
+                    file=progress,
+                    flush=True,
                 )
-            log.append(r)
-            done += 1
-            rows = [row for row in log.rows if row["seed"] in set(seeds)]
-            rate = (time.time() - t0) / k
-            eta = rate * (len(seeds) - done)
-            print(
-                f"[dataset] {done}/{len(seeds)} scenes, {sum(x['n'] for x in rows)} trials "
-                f"({sum(x['successes'] for x in rows)} successes), {rate:.1f} s/scene, eta {eta:.0f} s",
-                file=progress,
-                flush=True,
-            )
+    except KeyboardInterrupt:  # the engine has stopped its workers (abort) on the way out of the with block
+        _remove_partial_shards(out)
+        print(f"[dataset] interrupted: {done} of {len(seeds)} scenes are labelled in {out} (the scenes in flight "
+              "were discarded); run the same command again to resume", file=progress, flush=True)  # fmt: skip
+        raise
     rows = {r["seed"]: r for r in log.rows}
     return {
         "scenes": len(seeds),
         "trials": int(sum(rows[s]["n"] for s in seeds)),
         "successes": int(sum(rows[s]["successes"] for s in seeds)),
     }
+
+
+def _remove_partial_shards(out: Path) -> None:
+    for tmp in out.glob("shard_*.tmp.npz"):
+        tmp.unlink(missing_ok=True)

@@ -7,6 +7,9 @@ the same way and show the same progress. Each scene's labels depend only on its 
 own generators), never on which worker runs it or in which order, so the engines give the same labels.
 
 - ``local`` (default): a ``spawn`` process pool on this machine (``workers`` processes; 1 runs in-process).
+  The pool starts on entering the ``with`` block, and its workers ignore SIGINT: a Ctrl-C in the terminal
+  (sent to the whole process group) interrupts the parent alone, which leaves the ``with`` block with the
+  KeyboardInterrupt and stops the workers (:meth:`DatasetEngine.abort`) instead of waiting for their scenes.
 - ``ray``: Ray tasks, one CPU each. Without an ``address`` a local Ray instance is started with ``workers``
   CPUs (and shut down at the end); with an ``address`` (``auto`` or ``HOST:PORT`` of a running head node,
   ``ray start --head``) the tasks are spread over the cluster. If Ray is already initialised in this process
@@ -16,6 +19,8 @@ own generators), never on which worker runs it or in which order, so the engines
 
 from __future__ import annotations
 
+import signal
+import threading
 from abc import ABC, abstractmethod
 from collections.abc import Callable, Iterator, Sequence
 from multiprocessing import get_context
@@ -43,11 +48,23 @@ class DatasetEngine(ABC):
     def close(self) -> None:  # noqa: B027  (engines without workers to release need not override it)
         """Release the workers (idempotent)."""
 
+    def abort(self) -> None:
+        """Stop the workers now, dropping the jobs in flight (an error or an interrupt); idempotent."""
+        self.close()
+
     def __enter__(self) -> DatasetEngine:
         return self
 
-    def __exit__(self, *exc) -> None:
-        self.close()
+    def __exit__(self, exc_type, *exc) -> None:
+        if exc_type is None:
+            self.close()
+        else:
+            self.abort()
+
+
+def _ignore_sigint() -> None:
+    """A worker's initializer: Ctrl-C is the parent's to handle (it stops the workers)."""
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
 
 
 class LocalEngine(DatasetEngine):
@@ -64,18 +81,41 @@ class LocalEngine(DatasetEngine):
     def describe(self) -> str:
         return f"local engine, {self.workers} process{'es' if self.workers > 1 else ''}"
 
+    def __enter__(self) -> LocalEngine:
+        if self.workers > 1:  # the pool starts here, before the caller says it runs: a Ctrl-C from then on stops it
+            self._start(self.workers)
+        return self
+
+    def _start(self, n: int) -> None:
+        # the workers start with SIGINT ignored (an ignored signal stays ignored across exec, so a Ctrl-C
+        # while they import finds them deaf too); the initializer keeps it so in a respawned one
+        main = threading.current_thread() is threading.main_thread()  # only the main thread sets handlers
+        previous = signal.signal(signal.SIGINT, signal.SIG_IGN) if main else None
+        try:
+            self._pool = get_context("spawn").Pool(n, initializer=_ignore_sigint)
+        finally:
+            if main:
+                signal.signal(signal.SIGINT, previous)
+
     def map_unordered(self, fn: Callable, jobs: Sequence) -> Iterator:
         jobs = list(jobs)
         n = min(self.workers, len(jobs) or 1)
-        if n == 1:
+        if self._pool is None and n == 1:
             yield from map(fn, jobs)
             return
-        self._pool = get_context("spawn").Pool(n)
+        if self._pool is None:
+            self._start(n)
         yield from self._pool.imap_unordered(fn, jobs)
 
     def close(self) -> None:
         if self._pool is not None:
             self._pool.close()
+            self._pool.join()
+            self._pool = None
+
+    def abort(self) -> None:
+        if self._pool is not None:
+            self._pool.terminate()
             self._pool.join()
             self._pool = None
 

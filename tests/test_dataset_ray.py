@@ -63,3 +63,37 @@ def test_ray_engine_gives_the_local_labels_and_resumes(tmp_path, capsys):
     finally:
         ray.shutdown()
     assert not ray.is_initialized()
+
+
+def test_ctrl_c_ends_a_ray_run_cleanly(tmp_path):
+    """As on the local engine (tests/test_dataset_interrupt.py): SIGINT to the command's process group once a
+    scene is done stops the tasks and the Ray instance, exit 130, one line, no traceback."""
+    import os
+    import signal
+    import subprocess
+    import sys
+    import threading
+    from pathlib import Path
+
+    pytest.importorskip("ray", reason='Ray is not installed (pip install "grasp-opt[ray]")')
+    out = tmp_path / "data"
+    env = dict(os.environ, PYTHONPATH=str(Path(__file__).resolve().parents[1]))
+    cmd = [sys.executable, "-m", "grasp_opt_cli.main", "dataset", "--robot", "katana_gripper", "--out", str(out),
+           "--trials", "3", "--per-scene", "1", "--workers", "2", "--engine", "ray"]  # fmt: skip
+    proc = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True, env=env,
+                            start_new_session=True)  # fmt: skip
+    timer = threading.Timer(240, lambda: os.killpg(proc.pid, signal.SIGKILL))
+    timer.start()
+    err = ""
+    try:
+        for line in proc.stderr:
+            err += line
+            if "[dataset] 1/3 scenes" in line:
+                os.killpg(proc.pid, signal.SIGINT)
+        assert proc.wait() == 130, err
+    finally:
+        timer.cancel()
+        proc.stderr.close()
+    assert "Traceback" not in err and "[dataset] 2/3" not in err
+    assert err.strip().splitlines()[-1].startswith("[dataset] interrupted: 1 of 3 scenes are labelled in")
+    assert not list(out.glob("*.tmp.npz")) and len(list(out.glob("shard_*.npz"))) == 1
