@@ -111,9 +111,16 @@ class GraspModel:
         if not path.is_file():
             raise ModelFileError(f"{path}: no such model file")
         try:
-            raw = json.loads(path.read_text())
+            raw = json.loads(path.read_text(encoding="utf-8"))
+        except UnicodeDecodeError as exc:
+            raise ModelFileError(
+                f"{path}: not a model file (binary data, not JSON text, at byte {exc.start}); pass a model JSON "
+                "written by grasp-opt train, or 'prior'"
+            ) from exc
         except json.JSONDecodeError as exc:
             raise ModelFileError(f"{path}: not valid JSON ({exc})") from exc
+        if not isinstance(raw, dict):
+            raise ModelFileError(f"{path}: a model file holds a JSON object; got a {type(raw).__name__}")
         if raw.get("format_version") != FORMAT_VERSION:
             raise ModelFileError(
                 f"{path}: format_version {raw.get('format_version')!r}; this code reads {FORMAT_VERSION}"

@@ -104,11 +104,20 @@ def cmd_train(args: argparse.Namespace) -> int:
     return 0
 
 
+def _check_model(model: str | None) -> None:
+    """Read a ``--model`` file before the scene is built: a malformed one fails first (ModelFileError)."""
+    if model not in (None, "prior"):
+        from grasp_opt.model import GraspModel
+
+        GraspModel.load(model)
+
+
 def cmd_demo(args: argparse.Namespace) -> int:
     """The main job: scene -> sensors -> planner (shipped model) -> harness -> outcome, timings and a PNG."""
     from grasp_opt.visualize import save_grasp_figure
     from sim.episode import Episode
 
+    _check_model(args.model)
     ep = Episode.start(args.robot, args.scene, seed=args.seed)
     obs, target = ep.observation, ep.target
     print(f"scene {args.scene} (seed {args.seed}): {len(ep.scene.objects)} objects; target {target.object_class} "
@@ -147,6 +156,7 @@ def cmd_view(args: argparse.Namespace) -> int:
     from grasp_opt.viewer import show_grasp
     from sim.episode import Episode
 
+    _check_model(args.model)
     ep = Episode.start(args.robot, args.scene, seed=args.seed)
     result = ep.plan(method=args.method, model=args.model)
     print(result.summary())
@@ -261,8 +271,10 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 #: options that must be non-negative (an argparse type would print the usage too; one line is clearer)
-_NON_NEGATIVE = ("seed", "port", "seconds", "workers")
-_POSITIVE = ("trials", "per_scene", "width", "height")
+_NON_NEGATIVE = ("seed", "port", "seconds")
+_POSITIVE = ("trials", "per_scene", "width", "height", "workers")
+#: what each command's --out names: a file with this suffix, or a folder
+_OUT_KIND = {"render-robot": ".png", "objects": ".png", "demo": ".png", "train": ".json", "dataset": "folder"}
 
 
 def _check_numbers(args: argparse.Namespace) -> str | None:
@@ -276,9 +288,41 @@ def _check_numbers(args: argparse.Namespace) -> str | None:
     return None
 
 
+def _check_out(command: str, out: str | None) -> str | None:
+    """Whether ``--out`` can be written, checked before any work: a file of the command's suffix (not a
+    folder) in a folder that exists or can be made and takes a file, or (``dataset``) a folder."""
+    import tempfile
+
+    kind = _OUT_KIND.get(command)
+    if kind is None or out is None:
+        return None
+    path = Path(out)
+    if kind == "folder":
+        if path.exists() and not path.is_dir():
+            return f"--out {out} is a file; the dataset is a folder: name a new or existing folder"
+        folder = path
+    else:
+        if path.is_dir():
+            return f"--out {out} is a folder; name the {kind} file to write, e.g. {path / ('out' + kind)}"
+        if path.suffix.lower() != kind:
+            return f"--out {out} must name a {kind} file (e.g. {path.with_suffix(kind)})"
+        folder = path.parent
+    blocker = next((p for p in [folder, *folder.parents] if p.exists() and not p.is_dir()), None)
+    if blocker is not None:
+        return f"cannot write --out {out}: {blocker} is a file, not a folder"
+    try:
+        folder.mkdir(parents=True, exist_ok=True)
+        with tempfile.NamedTemporaryFile(dir=folder, prefix=".grasp-opt-write-test"):
+            pass
+    except OSError as exc:
+        return (f"cannot write --out {out}: no file can be made in {folder} ({exc.strerror or exc}); choose a "
+                "folder you can write to")  # fmt: skip
+    return None
+
+
 def main(argv: list[str] | None = None) -> int:
     args = build_parser().parse_args(argv)
-    bad = _check_numbers(args)
+    bad = _check_numbers(args) or _check_out(args.command, getattr(args, "out", None))
     if bad:
         print(f"grasp-opt {args.command}: error: {bad}", file=sys.stderr)
         return 2
@@ -297,7 +341,9 @@ def main(argv: list[str] | None = None) -> int:
     except errors as exc:
         print(f"grasp-opt {args.command}: error: {exc}", file=sys.stderr)
         return 2
-    except KeyboardInterrupt:
+    except KeyboardInterrupt:  # Ctrl-C: one line, no traceback, the shell's code for SIGINT
+        if args.command != "dataset":  # generate_dataset has said what is labelled and how to resume
+            print(f"grasp-opt {args.command}: interrupted", file=sys.stderr)
         return 130
 
 

@@ -19,12 +19,21 @@ class GLBackendError(SimError, RuntimeError):
     """MuJoCo could not render (or be imported) with the OpenGL backend that ``MUJOCO_GL`` selects."""
 
 
+#: What each backend needs, for the first sentence of the fix.
+_BACKEND_NEEDS = {
+    "osmesa": "MUJOCO_GL=osmesa needs the OSMesa library: apt-get install libosmesa6, or use MUJOCO_GL=egl",
+    "egl": "MUJOCO_GL=egl needs libEGL (a GPU driver's or Mesa's): apt-get install libegl1, or use MUJOCO_GL=osmesa",
+}
+
+
 def _gl_error(exc: BaseException, warned: list[str] | None = None) -> GLBackendError:
     first = (str(exc).strip().splitlines() or [type(exc).__name__])[0]
     said = "".join(f"; {w.strip().splitlines()[0]}" for w in (warned or [])[:1] if w.strip())
+    backend = os.environ.get("MUJOCO_GL", "(unset)")
+    needs = f" {_BACKEND_NEEDS[backend]}." if backend in _BACKEND_NEEDS else ""
     return GLBackendError(
-        f"MuJoCo cannot render with MUJOCO_GL={os.environ.get('MUJOCO_GL', '(unset)')} "
-        f"({type(exc).__name__}: {first}{said}). Try another backend: MUJOCO_GL=egl (GPU or Mesa EGL: "
+        f"MuJoCo cannot render with MUJOCO_GL={backend} ({type(exc).__name__}: {first}{said}).{needs} "
+        "Try another backend: MUJOCO_GL=egl (GPU or Mesa EGL: "
         "apt-get install libegl1), MUJOCO_GL=osmesa (software, no display: apt-get install libosmesa6), or "
         "MUJOCO_GL=glfw with a display (DISPLAY set)"
     )
@@ -55,6 +64,18 @@ class OrbitCamera:
 _RENDERERS: dict[tuple[int, int, int], tuple[object, object]] = {}
 
 
+def _context_errors(mujoco) -> tuple[type[BaseException], ...]:
+    """What creating a renderer raises without a usable GL context (an ImportError where PyOpenGL's platform
+    contradicts ``MUJOCO_GL``; PyOpenGL's own errors for osmesa and egl: a missing library is a
+    ``NullFunctionError``)."""
+    errors: tuple[type[BaseException], ...] = (mujoco.FatalError, RuntimeError, AttributeError, OSError, ImportError)
+    try:
+        from OpenGL.error import Error as PyOpenGLError
+    except ImportError:  # glfw alone needs no PyOpenGL
+        return errors
+    return (*errors, PyOpenGLError)
+
+
 def _renderer(model, height: int, width: int):
     mujoco = import_mujoco()
 
@@ -69,7 +90,7 @@ def _renderer(model, height: int, width: int):
             warnings.simplefilter("always")
             try:
                 entry = (model, mujoco.Renderer(model, height, width))
-            except (mujoco.FatalError, RuntimeError, AttributeError, OSError) as exc:  # no usable GL context
+            except _context_errors(mujoco) as exc:  # no usable GL context
                 raise _gl_error(exc, [str(w.message) for w in caught]) from exc
         for w in caught:
             warnings.warn_explicit(w.message, w.category, w.filename, w.lineno)

@@ -6,6 +6,7 @@ import argparse
 import os
 import subprocess
 import sys
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -97,9 +98,19 @@ def test_zero_trials_is_refused(capsys):
     assert "--trials must be a positive number" in capsys.readouterr().err
 
 
+def _osmesa_missing() -> bool:
+    import ctypes.util
+
+    return ctypes.util.find_library("OSMesa") is None
+
+
 @pytest.mark.parametrize(
     ("backend", "when"),
-    [("no_such_backend", "import"), ("glfw", "renderer")],  # import fails / context fails without a display
+    [
+        ("no_such_backend", "import"),  # import fails
+        ("glfw", "renderer"),  # the context fails without a display
+        pytest.param("osmesa", "renderer", marks=pytest.mark.skipif(not _osmesa_missing(), reason="OSMesa installed")),
+    ],
 )
 def test_a_missing_gl_backend_is_a_readable_message(backend, when, tmp_path):
     env = {k: v for k, v in os.environ.items() if k not in ("DISPLAY", "WAYLAND_DISPLAY")}
@@ -111,6 +122,10 @@ def test_a_missing_gl_backend_is_a_readable_message(backend, when, tmp_path):
     assert "Traceback" not in proc.stderr and proc.stderr.count("\n") == 1
     assert f"MuJoCo cannot render with MUJOCO_GL={backend}" in proc.stderr
     assert "MUJOCO_GL=egl" in proc.stderr and "libosmesa6" in proc.stderr and "glfw with a display" in proc.stderr
+    if backend == "osmesa":  # was PyOpenGL's NullFunctionError traceback
+        assert (
+            "MUJOCO_GL=osmesa needs the OSMesa library: apt-get install libosmesa6, or use MUJOCO_GL=egl" in proc.stderr
+        )
 
 
 def test_demo_takes_the_prior_by_name(tmp_path, capsys):
@@ -118,3 +133,55 @@ def test_demo_takes_the_prior_by_name(tmp_path, capsys):
     argv = ["demo", "--robot", "katana_gripper", "--scene", "single", "--seed", "2", "--model", "prior", "--out"]
     assert main([*argv, str(out)]) == 0
     assert out.is_file()
+
+
+def _one_line_error(capsys, argv, *expected):
+    assert main(argv) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and "Traceback" not in err, err
+    for text in expected:
+        assert text in err, err
+
+
+def test_out_is_checked_before_any_work(tmp_path, capsys):
+    (tmp_path / "adir").mkdir()
+    (tmp_path / "afile").write_text("")
+    # a folder: was "wrote adir" with adir.png written beside it (demo) or a PIL traceback (render-robot)
+    _one_line_error(capsys, ["render-robot", "katana_gripper", "--out", str(tmp_path / "adir")],
+                    f"--out {tmp_path / 'adir'} is a folder; name the .png file to write")  # fmt: skip
+    _one_line_error(capsys, ["demo", "--out", str(tmp_path / "adir")], "is a folder")
+    _one_line_error(capsys, ["objects", "--out", str(tmp_path / "gallery")], "must name a .png file")
+    _one_line_error(capsys, ["train", "--data", "d", "--out", str(tmp_path / "adir")], "name the .json file")
+    # under a file, or where no file can be made: refused before the episode runs (no scene is built)
+    _one_line_error(capsys, ["demo", "--out", str(tmp_path / "afile" / "d.png")],
+                    f"cannot write --out {tmp_path / 'afile' / 'd.png'}: {tmp_path / 'afile'} is a file")  # fmt: skip
+    if Path("/proc/self").is_dir():  # not writable, even for root
+        _one_line_error(capsys, ["demo", "--out", "/proc/grasp-opt/d.png"], "cannot write --out /proc/grasp-opt/d.png")
+    _one_line_error(capsys, ["dataset", "--robot", "katana_gripper", "--out", str(tmp_path / "afile"), "--trials", "2"],
+                    "is a file; the dataset is a folder")  # fmt: skip
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["adir", "afile"]  # nothing written
+
+
+def test_zero_workers_is_refused(capsys):
+    _one_line_error(capsys, ["dataset", "--robot", "katana_gripper", "--out", "x", "--trials", "2", "--workers", "0"],
+                    "--workers must be a positive number; got 0")  # fmt: skip
+
+
+def test_a_binary_model_file_is_a_clear_error(tmp_path, capsys):
+    (tmp_path / "model.json").write_bytes(bytes(range(256)) * 4)  # was UnicodeDecodeError's traceback
+    _one_line_error(capsys, ["demo", "--model", str(tmp_path / "model.json"), "--out", str(tmp_path / "d.png")],
+                    "model.json: not a model file (binary data, not JSON text, at byte 128)")  # fmt: skip
+
+
+def test_render_robot_on_a_folder_with_a_missing_mesh_is_the_robot_folder_error(tmp_path, capsys):
+    import shutil
+
+    import robots
+
+    folder = tmp_path / "katana"
+    shutil.copytree(robots.robot_folder("katana_gripper"), folder)
+    model = folder / "katana_gripper.xml"
+    model.write_text(model.read_text().replace("<worldbody>", '<asset><mesh name="m" file="palm.stl"/></asset>'
+                                               "<worldbody>", 1))  # fmt: skip
+    _one_line_error(capsys, ["render-robot", str(folder), "--out", str(tmp_path / "k.png")],
+                    "1 asset file(s) missing: palm.stl (<mesh name='m'>, looked for at")  # fmt: skip
