@@ -17,7 +17,7 @@ from pathlib import Path
 import numpy as np
 import pinocchio as pin
 
-from kinematics._checks import as_finite_array, as_transform
+from kinematics._checks import as_finite_array, as_transform, check_mjcf, mujoco_complaint
 from kinematics.errors import InputError, RobotModelError, RobotNotFoundError
 from kinematics.metadata import METADATA_FILE, HandMetadata, load_metadata
 
@@ -73,11 +73,16 @@ class Robot:
             raise RobotModelError(
                 f"{folder / METADATA_FILE}: field 'model_file' names {meta.model_file}, which does not exist"
             )
+        check_mjcf(self.model_path)  # what Pinocchio passes over: missing files, inverted ranges, misspellings
         try:
             self.model = pin.buildModelFromMJCF(str(self.model_path))
             self.geom_model = pin.buildGeomFromMJCF(self.model, str(self.model_path), pin.COLLISION)
         except Exception as exc:  # Pinocchio raises plain RuntimeError/ValueError
-            raise RobotModelError(f"{self.model_path}: Pinocchio could not parse the model: {exc}") from exc
+            said = mujoco_complaint(self.model_path)  # MuJoCo's parser names the element and line where it can
+            raise RobotModelError(
+                f"{self.model_path}: Pinocchio could not parse the model: {exc}"
+                + (f"; MuJoCo's parser says: {said}" if said else "")
+            ) from exc
         self.data = self.model.createData()
         self.geom_data = pin.GeometryData(self.geom_model)
         self.transform_base_to_world = np.eye(4)
