@@ -282,8 +282,9 @@ def check_scene(cloud: PreparedCloud) -> SceneProblem | None:
       slice of a plane tilted more than :data:`MAX_SUPPORT_TILT_DEG`; or more points lie below the band than in
       it, or it is narrower than :data:`MIN_SUPPORT_EXTENT_M` (an object's own flat part). Where the band or the
       cloud's dominant plane (:func:`dominant_plane`) is tilted, the reason says the cloud is probably in the
-      camera frame and how to move it, unless the whole cloud is smaller than twice
-      :data:`MIN_SUPPORT_EXTENT_M` (then: cropped to the object);
+      camera frame and how to move it (for a depth image with a camera pose: that the camera looks elsewhere
+      or the pose is wrong), unless the whole cloud is smaller than twice :data:`MIN_SUPPORT_EXTENT_M` (then:
+      cropped to the object);
     - ``no_target``: fewer than :data:`MIN_TARGET_POINTS` of the target's denoised points (the mask's; every
       point without a mask) lie more than :data:`SUPPORT_BAND_M` above the support: a bare table. A mask
       without 3-D points (a dark target, or an empty mask) is left to the methods, which know what to do.
@@ -299,12 +300,23 @@ def check_scene(cloud: PreparedCloud) -> SceneProblem | None:
         "included, in the world frame (z up)"
     )
 
+    obs = cloud.observation
+    posed = obs.depth is not None and not np.allclose(obs.transform_camera_to_world, np.eye(4))
+
     def tilted(what: str, tilt: float) -> SceneProblem:
         if size.max() < 2 * MIN_SUPPORT_EXTENT_M:
             return SceneProblem("no_support_plane", cropped)
+        if posed:  # a depth image moved by a camera pose: the camera looks elsewhere, or the pose is wrong
+            return SceneProblem(
+                "no_support_plane",
+                f"no support plane: the camera does not see one: {what} is tilted {tilt:.0f} deg from horizontal "
+                "in the world frame (a wall?). Point the camera at the table, or check the rotation of "
+                "transform_camera_to_world (the camera's pose in the world, z up)",
+            )
         return SceneProblem(
             "no_support_plane",
-            f"no support plane: {what} is tilted {tilt:.0f} deg from horizontal in the world frame: " + _FRAME_FIX,
+            f"no support plane: {what} is tilted {tilt:.0f} deg from horizontal in the world frame. Either the "
+            "camera does not see the table, or " + _FRAME_FIX,
         )
 
     if z is None:
@@ -316,8 +328,9 @@ def check_scene(cloud: PreparedCloud) -> SceneProblem | None:
             return SceneProblem("no_support_plane", cropped)
         return SceneProblem(
             "no_support_plane",
-            "no support plane: no horizontal plane holds 15% of the points. The planner grasps objects standing on "
-            "a support: pass the whole sensor frame, table included, in the world frame (z up)",
+            "no support plane: the camera does not see one (no horizontal plane holds 15% of the points). The "
+            "planner grasps objects standing on a support: point the camera at the table and pass the whole "
+            "sensor frame, table included, in the world frame (z up)",
         )
     band = pts[np.abs(pts[:, 2] - z) <= 1.5 * 0.02]
     tilt = _tilt_deg(_plane_normal(band))

@@ -29,7 +29,7 @@ from grasp_opt.approach import (
     support_obstacle,
 )
 from grasp_opt.candidates import select_candidates
-from grasp_opt.cloud import PreparedCloud, check_scene
+from grasp_opt.cloud import SUPPORT_BAND_M, PreparedCloud, check_scene
 from grasp_opt.config import PlannerConfig
 from grasp_opt.errors import ModelFileError, PlannerInputError
 from grasp_opt.features import HandGeometry, feature_names
@@ -41,7 +41,7 @@ from grasp_opt.observation import Observation
 from grasp_opt.plan import GraspPlan
 from grasp_opt.prior import warn_no_model
 from grasp_opt.result import GraspResult
-from kinematics import CollisionChecker, Robot, reach_check, solve_ik
+from kinematics import CollisionChecker, Robot, placement_problem, reach_check, solve_ik
 
 __all__ = ["GraspPlanner", "PlannerConfig"]
 
@@ -168,7 +168,9 @@ class GraspPlanner:
                     n_samples=scored.n_samples, n_feasible=len(scored), rejected=dict(scored.rejected),
                     timings=timings, diagnostics=scored.diagnostics, fallback=scored.fallback)  # fmt: skip
         if len(scored) == 0:
-            return GraspResult("no_grasp", reason=scored.reason, cause=scored.cause or "no_feasible_grasp", **base)
+            cause = scored.cause or "no_feasible_grasp"
+            reason = scored.reason if cause != "no_feasible_grasp" else _with_placement(scored.reason, scored.workspace)
+            return GraspResult("no_grasp", reason=reason, cause=cause, **base)
         t = time.perf_counter()
         order = scored.order()
         if scored.max_plan_attempts is not None:
@@ -195,11 +197,54 @@ class GraspPlanner:
                        f"one: {reach_check(self.robot, pre, T_best[:3, 0]).message}")  # fmt: skip
         return GraspResult(
             "no_grasp",
-            reason=reason,
+            reason=_with_placement(reason, scored.workspace),
             cause="no_path",
             approach_attempts=attempts,
             **base,
         )
+
+
+#: A base this close to the support plane's height (m) and this close horizontally to a point standing on it
+#: stands among the objects (a robot's own body would be where the objects are): see :func:`placement_hint`.
+AMONG_OBJECTS_HEIGHT_M = 0.05
+AMONG_OBJECTS_DISTANCE_M = 0.15
+
+
+def placement_hint(robot: Robot, cloud: PreparedCloud) -> str | None:
+    """Where the robot's placement, not the scene, is the likely reason no grasp is found: the base upside
+    down or far below the target (:func:`kinematics.placement_problem` at the target's median point), or
+    standing on the support among the objects (within :data:`AMONG_OBJECTS_HEIGHT_M` of its height and
+    :data:`AMONG_OBJECTS_DISTANCE_M` of a point above it, as an identity ``transform_base_to_world`` in a
+    frame whose origin is on the table puts it); None otherwise."""
+    target = cloud.target_points
+    if cloud.support_z is not None and len(target):
+        target = target[target[:, 2] > cloud.support_z + SUPPORT_BAND_M]
+    if len(target) == 0:
+        return None
+    problem = placement_problem(robot, np.median(target, axis=0))
+    if problem is not None or cloud.support_z is None:
+        return problem
+    base = robot.transform_base_to_world[:3, 3]
+    above = cloud.points[cloud.points[:, 2] > cloud.support_z + SUPPORT_BAND_M]
+    near = float(np.min(np.linalg.norm(above[:, :2] - base[:2], axis=1))) if len(above) else np.inf
+    if abs(base[2] - cloud.support_z) <= AMONG_OBJECTS_HEIGHT_M and near <= AMONG_OBJECTS_DISTANCE_M:
+        identity = (
+            " (transform_base_to_world is the identity)"
+            if np.allclose(robot.transform_base_to_world, np.eye(4))
+            else ""
+        )
+        return (
+            f"the base at ({base[0]:.3f}, {base[1]:.3f}, {base[2]:.3f}) stands on the support plane among the "
+            f"objects, {near:.2f} m from the nearest{identity}: place the robot beside the table, its base at the "
+            "table's edge (docs/placement.md)"
+        )
+    return None
+
+
+def _with_placement(reason: str | None, ws) -> str | None:
+    """``reason`` led by the :func:`placement_hint` of the workspace's robot and cloud, where there is one."""
+    hint = placement_hint(ws.robot, ws.cloud)
+    return reason if hint is None else f"{hint}. {reason}"
 
 
 def add_table_obstacle(checker: CollisionChecker, cloud: PreparedCloud) -> bool:

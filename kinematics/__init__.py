@@ -9,7 +9,7 @@ from kinematics.collision import CollisionChecker, CollisionReport
 from kinematics.errors import InputError, KinematicsError, RobotModelError, RobotNotFoundError
 from kinematics.ik import IKResult, solve_ik
 from kinematics.metadata import HandMetadata
-from kinematics.reach import ReachMap, ReachResult, reach_check, reach_map
+from kinematics.reach import ReachMap, ReachResult, placement_problem, reach_check, reach_map
 from kinematics.robot import JointLimits, Robot, load_robot
 
 __all__ = [
@@ -28,6 +28,7 @@ __all__ = [
     "RobotNotFoundError",
     "hand_table",
     "load_robot",
+    "placement_problem",
     "reach_check",
     "reach_map",
     "solve_ik",

@@ -12,7 +12,9 @@ Two parts (docs/placement.md):
   the hand's approach axis (its x axis, world frame) along ``approach`` at 8 rolls about it.
 
 The verdict is the IK's (``reachable``); the distances say how far to move the robot or the object when it
-fails. Distances are in metres, points in the world frame (``robot.transform_base_to_world`` honoured).
+fails. :func:`placement_problem` says when the base's placement itself is the likely fault (upside down, or far
+below the target), whatever the IK found: its sentence leads the message. Distances are in metres, points in
+the world frame (``robot.transform_base_to_world`` honoured).
 """
 
 from __future__ import annotations
@@ -28,10 +30,14 @@ from kinematics.errors import InputError
 from kinematics.ik import IKResult, solve_ik
 from kinematics.robot import Robot
 
-__all__ = ["ReachMap", "ReachResult", "reach_check", "reach_map"]
+__all__ = ["ReachMap", "ReachResult", "placement_problem", "reach_check", "reach_map"]
 
 N_SAMPLES = 4000  # hand-centre samples of a reach map: ~0.3 s of forward kinematics
 N_ROLLS = 8  # rolls about the approach direction tried by the IK
+#: A target higher above the base origin than this share of the arm's reach (the reach map's radius) is "far
+#: above the base": the arm gets there only stretched up, where hardly an approach is left (the built-in robots
+#: stand 0.1 to 0.3 m below or beside their targets: 3 to 20 % of their reach).
+FAR_BELOW_FRACTION = 0.5
 
 
 @dataclass(frozen=True)
@@ -76,10 +82,17 @@ class ReachResult:
     beyond_reach_m: float  # distance beyond that reach (0 inside it)
     distance_to_workspace_m: float  # distance to the sampled hand positions (0 inside)
     ik: IKResult | None  # the best IK attempt
+    placement: str | None = None  # :func:`placement_problem`: the base's placement is the likely fault
 
     @property
     def message(self) -> str:
-        """One sentence: reachable or not, and by how much the robot or object must move."""
+        """One sentence: reachable or not, and by how much the robot or object must move; led by the
+        placement problem where there is one."""
+        return self.verdict if self.placement is None else f"{self.placement}; {self.verdict}"
+
+    @property
+    def verdict(self) -> str:
+        """The message without the placement problem: reachable or not, and by how much to move."""
         p = _fmt(self.point_world)
         base = _fmt(self.base_world)
         if self.reachable:
@@ -196,4 +209,29 @@ def reach_check(robot: Robot, point_world, approach=None, seed: int = 0) -> Reac
                     break
     if pos_ok:  # the IK's verdict overrides the sampled estimate
         beyond, to_ws = 0.0, 0.0
-    return ReachResult(ok, pos_ok, p, a, T[:3, 3].copy(), dist, radius, beyond, to_ws, best)
+    return ReachResult(ok, pos_ok, p, a, T[:3, 3].copy(), dist, radius, beyond, to_ws, best,
+                       placement_problem(robot, p))  # fmt: skip
+
+
+def placement_problem(robot: Robot, point_world) -> str | None:
+    """A sentence where the robot's placement (``robot.transform_base_to_world``) is the likely reason it
+    cannot grasp at ``point_world`` (3,) whatever the IK says: the base upside down (its z axis more than 120
+    degrees from the world's), or the point higher above the base origin than :data:`FAR_BELOW_FRACTION` of the
+    arm's reach; None otherwise."""
+    p = as_finite_array(point_world, "point_world", (3,))
+    T = robot.transform_base_to_world
+    z_axis = T[:3, 2]
+    if z_axis[2] < -0.5:
+        return (
+            f"the base is upside down (its z axis points along {_fmt(z_axis, 2)} in the world, z up): check the "
+            "rotation of transform_base_to_world (docs/placement.md)"
+        )
+    height = float(p[2] - T[2, 3])
+    radius = reach_map(robot).radius_m
+    if height > FAR_BELOW_FRACTION * radius:
+        return (
+            f"the base is far below the target: {height:.2f} m, {height / radius:.0%} of the arm's {radius:.2f} m "
+            "reach, so the arm gets there only stretched up; raise the base to about the table's height "
+            "(transform_base_to_world's z, docs/placement.md)"
+        )
+    return None

@@ -205,3 +205,46 @@ def test_unit_advice_reads_the_extent_too():
     with pytest.warns(ImplausibleInputWarning, match=r"beyond max_range = 10 m .*centimetres\?"):
         near = Observation.from_points(scene_mm / 10)  # centimetres 22 "m" from the origin: cut by the range
     assert near.dropped_far > 0.1 * len(scene_mm)
+
+
+def test_a_camera_looking_away_from_the_table_says_so(planner):
+    wall = (np.array([-0.6, -1.0, -0.5]), np.array([-0.5, 1.0, 1.5]))  # a wall behind the table, no table seen
+    res = planner.plan(
+        Observation.from_depth(depth_frame(boxes=(wall, BOX), table=False), K, TRANSFORM_CAMERA_TO_WORLD)
+    )
+    assert res.cause == "no_support_plane" and "the camera does not see one" in res.reason, res.reason
+    assert "reach" not in res.reason
+
+
+@pytest.mark.parametrize(
+    ("where", "expected"),
+    [
+        ("upside_down", "the base is upside down (its z axis points along (0.00, 0.00, -1.00)"),
+        ("far_below", "the base is far below the target: 0.7"),
+    ],
+)
+def test_a_misplaced_base_is_named_not_called_reachable(where, expected):
+    robot = load_robot("katana_gripper")
+    T = np.eye(4)
+    if where == "upside_down":
+        T[:3, :3] = np.diag([1.0, -1.0, -1.0])  # was "the target ... is reachable" with 96 of 120 IK failures
+    else:
+        T[2, 3] = -0.7
+    obs = Observation.from_depth(depth_frame(), K, TRANSFORM_CAMERA_TO_WORLD)
+    res = GraspPlanner(robot.placed(T)).plan(obs, seed=0, budget=60)
+    assert res.status == "no_grasp" and res.reason.startswith(expected), res.reason
+    assert "is reachable" not in res.reason
+
+
+def test_a_base_among_the_objects_is_named(planner):
+    from grasp_opt.planner import placement_hint
+
+    under = (np.array([-0.05, -0.05, 0.0]), np.array([0.05, 0.05, 0.06]))  # a box on the base's spot
+    cloud = PreparedCloud.from_observation(
+        Observation.from_depth(depth_frame(boxes=(BOX, under)), K, TRANSFORM_CAMERA_TO_WORLD)
+    )
+    hint = placement_hint(planner.robot, cloud)  # the identity base, in a frame whose origin is on the table
+    assert hint.startswith("the base at (0.000, 0.000, 0.000) stands on the support plane among the objects")
+    assert "transform_base_to_world is the identity" in hint
+    assert placement_hint(planner.robot, PreparedCloud.from_observation(
+        Observation.from_depth(depth_frame(), K, TRANSFORM_CAMERA_TO_WORLD))) is None  # fmt: skip

@@ -38,8 +38,18 @@ def _no_sample_reason(samples, robot=None, candidates: Candidates | None = None)
 
         base = robot.transform_base_to_world[:3, 3]
         nearest = candidates.points[np.argmin(np.linalg.norm(candidates.points - base, axis=1))]
-        text += f"; {reach_check(robot, nearest).message}"
+        reach = reach_check(robot, nearest)
+        if reach.reachable:  # the hand centre gets there in some orientation, the sampled ones did not
+            text += (f"; the hand centre reaches the candidate nearest the base (at {_fmt(nearest)}, "
+                     f"{reach.distance_from_base_m:.2f} m from it), but in none of the sampled "
+                     "orientations")  # fmt: skip
+        else:  # the planner leads the reason with the placement problem (planner.placement_hint)
+            text += f"; {reach.verdict}"
     return text
+
+
+def _fmt(v) -> str:
+    return "(" + ", ".join(f"{x:.3f}" for x in v) + ")"
 
 
 class PaperSampling(GraspMethod):
