@@ -33,6 +33,7 @@ nav:
       - Placing a robot (frames, reach): placement.md
       - Training the models: training.md
       - The harness: harness.md
+      - "Bad inputs: what happens": bad_inputs.md
   - The method:
       - The mathematics: math.md
       - The method, stage by stage: method.md

@@ -248,3 +248,20 @@ def test_a_base_among_the_objects_is_named(planner):
     assert "transform_base_to_world is the identity" in hint
     assert placement_hint(planner.robot, PreparedCloud.from_observation(
         Observation.from_depth(depth_frame(), K, TRANSFORM_CAMERA_TO_WORLD))) is None  # fmt: skip
+
+
+def test_the_docs_table_names_tests_that_exist():
+    import re
+    from pathlib import Path
+
+    root = Path(__file__).resolve().parents[1]
+    table = (root / "docs" / "bad_inputs.md").read_text()
+    named = re.findall(r"`(test_\w+\.py)(?:::(test_\w+))?`", table)
+    last_file = None
+    for file, test in named:
+        last_file = file
+        source = (root / "tests" / file).read_text()
+        assert not test or f"def {test}(" in source, f"docs/bad_inputs.md names {file}::{test}, not there"
+    for test in re.findall(r"`::(test_\w+)`", table):  # "same file" references
+        assert f"def {test}(" in (root / "tests" / "test_bad_inputs.py").read_text(), test
+    assert last_file is not None and len(named) >= 15
