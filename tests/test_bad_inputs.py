@@ -67,6 +67,9 @@ def test_a_cloud_without_a_table_is_no_support_plane_for_every_method(planner):
         assert res.status == "no_grasp" and res.cause == "no_support_plane", (method, res.reason)
         assert res.reason.startswith("no support plane") and "table included" in res.reason
         assert res.summary().startswith(f"no grasp ({method}): no support plane")
+    from grasp_opt.planner import clearance_checker  # geometric's checker without the target's column: empty
+
+    assert not clearance_checker(planner.robot, np.zeros((0, 3))).check(planner.robot.theta_home).in_collision
     cropped = Observation.from_points(Observation.from_depth(depth_frame(), K, TRANSFORM_CAMERA_TO_WORLD).points)
     cropped = Observation.from_points(
         cropped.points[np.linalg.norm(cropped.points[:, :2] - [0.25, 0.0], axis=1) < 0.09]
