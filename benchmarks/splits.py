@@ -19,6 +19,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 __all__ = [
+    "RESULTS_DIR",
     "SPLITS",
     "VALIDATION_MESHES",
     "VALIDATION_SEED_BASE",
@@ -32,6 +33,8 @@ __all__ = [
     "validation_scene_seeds",
 ]
 
+#: The repository's result files: what the reports read, and where a test run is checked.
+RESULTS_DIR = Path(__file__).resolve().parent.parent / "results"
 #: Held-out training-class scenes of the validation split start here (per class ``+ 1000 * index``); the
 #: datasets use seeds below 2_000_000 (training from 0, their own validation from 1_000_000).
 VALIDATION_SEED_BASE = 2_000_000
@@ -154,8 +157,14 @@ def check_test_run(provenance: dict, out: str | Path, benchmark: str) -> None:
     """Refuse a test-split run from a dirty tree, or one whose configuration (``provenance["run"]``) an earlier
     ``benchmark`` test result already ran with the same seed offset (other than ``out`` itself, which a resumed
     run continues). Other configurations share the seeds: methods are compared on the same scenes.
-    ``GRASP_OPT_ALLOW_TEST_RERUN=1`` lifts the offset check (recorded in the provenance)."""
+    ``GRASP_OPT_ALLOW_TEST_RERUN=1`` lifts the offset check (recorded in the provenance). Only results written
+    into the repository's ``results/`` (those the reports read) are test runs; any other output (a smoke run, a
+    tutorial's) is recorded with ``reported`` False and not checked."""
     if provenance.get("split") != "test":
+        return
+    reported = Path(out).resolve().parent == RESULTS_DIR
+    provenance["reported"] = reported
+    if not reported:
         return
     if provenance.get("dirty"):
         raise SplitProtocolError(

@@ -68,6 +68,7 @@ def _result(folder, name, offset, split="test", benchmark="table1", run="wam/geo
 
 def test_a_test_run_needs_a_clean_tree_and_a_fresh_seed_offset(tmp_path, monkeypatch):
     monkeypatch.delenv("GRASP_OPT_ALLOW_TEST_RERUN", raising=False)
+    monkeypatch.setattr("benchmarks.splits.RESULTS_DIR", tmp_path.resolve())
     _result(tmp_path, "table1_old.json", 3)
     _result(tmp_path, "table1_val.json", 4, split="validation")
     _result(tmp_path, "table2_other.json", 5, benchmark="table2")
@@ -86,6 +87,9 @@ def test_a_test_run_needs_a_clean_tree_and_a_fresh_seed_offset(tmp_path, monkeyp
     check_test_run(prov(5), out, "table1")  # another benchmark's
     check_test_run(prov(3), tmp_path / "table1_old.json", "table1")  # a resumed run
     check_test_run(prov(3, dirty=True, split="validation"), out, "table1")
+    elsewhere = prov(3, dirty=True)  # a smoke run written outside the results folder is no test run
+    check_test_run(elsewhere, tmp_path / "smoke" / "table1_new.json", "table1")
+    assert elsewhere["reported"] is False
     monkeypatch.setenv("GRASP_OPT_ALLOW_TEST_RERUN", "1")
     prov = prov(3)
     check_test_run(prov, out, "table1")
