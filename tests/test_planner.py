@@ -105,12 +105,16 @@ def test_a_model_for_another_hand_is_refused(wam):
 
 
 def test_shipped_models_exist_and_were_trained_on_training_classes_only():
+    training = {"plate", "bowl", "block"}
     for name in ("katana_gripper", "wam_barrett"):
         m = GraspModel.load(default_model_path(name))
         assert m.robot == name
-        assert set(m.training["classes"]) <= {"plate", "bowl", "block"}
-        assert not set(m.training["validation_classes"]) & {"plate", "bowl", "block"}
+        assert set(m.training["classes"]) <= training
+        # validation data choose the image weight: held-out training-class scenes; a model from before the splits
+        # validated on novel classes is shipped only where the weight it chose there is 0 (it moves no score)
+        assert set(m.training["validation_classes"]) <= training or m.image_weight == 0.0
         assert m.image_classifier is not None
+    assert set(GraspModel.load(default_model_path("katana_gripper")).training["validation_classes"]) <= training
 
 
 def test_an_empty_target_mask_gives_no_grasp(planned):
