@@ -3,10 +3,15 @@
 from __future__ import annotations
 
 import os
+import sys
+from pathlib import Path
 
 import pytest
 
 os.environ.setdefault("MUJOCO_GL", "egl")
+# benchmarks/ is a folder of the clone, not installed: importable, after the installed packages (which the tests
+# exercise), for the tests and the docs' code that use it
+sys.path.append(str(Path(__file__).resolve().parents[1]))
 
 ROBOT_NAMES = ["katana_gripper", "wam_barrett"]
 

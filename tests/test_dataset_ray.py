@@ -96,4 +96,6 @@ def test_ctrl_c_ends_a_ray_run_cleanly(tmp_path):
         proc.stderr.close()
     assert "Traceback" not in err and "[dataset] 2/3" not in err
     assert err.strip().splitlines()[-1].startswith("[dataset] interrupted: 1 of 3 scenes are labelled in")
-    assert not list(out.glob("*.tmp.npz")) and len(list(out.glob("shard_*.npz"))) == 1
+    # no half-written shard; the logged scene's shard is there, and a second worker may have written its own just
+    # before the interrupt (not logged: a rerun labels that scene again and replaces the shard atomically)
+    assert not list(out.glob("*.tmp.npz")) and 1 <= len(list(out.glob("shard_*.npz"))) <= 2
