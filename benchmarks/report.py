@@ -167,6 +167,13 @@ def code(name: str) -> str:
     return f"`{name}`"
 
 
+def method_label(r) -> str:
+    """The method of a Table 1 or 3 result, with the judge's grip force where the run set one."""
+    label = code(str(r.get("config", "method", default="-")))
+    grip = r.get("provenance", "grip_force", default=None)
+    return f"{label} at {grip:g} N" if isinstance(grip, int | float) else label
+
+
 def _sorted_items(d) -> list:
     return sorted(d.items(), key=lambda kv: str(kv[0])) if isinstance(d, dict) else []
 
@@ -180,7 +187,7 @@ def table1(results: list[Result]) -> list[str]:
     rows = [
         [
             r.robot,
-            code(str(r.get("config", "method", default="-"))),
+            method_label(r),
             *_split_target(r),
             pct(r.get("overall", "prediction_rate")),
             agg_ci(r.get("overall"), "success"),
@@ -772,7 +779,7 @@ def render_readme(results: list[Result]) -> str:
             [
                 "Table 1",
                 r.robot,
-                code(str(r.get("config", "method", default="-"))),
+                method_label(r),
                 *_split_target(r),
                 pct(o.get("prediction_rate")),
                 agg_ci(o, "success"),
@@ -801,7 +808,7 @@ def render_readme(results: list[Result]) -> str:
             [
                 "Table 3 (dishwasher)",
                 r.robot,
-                code(str(r.get("config", "method", default="-"))),
+                method_label(r),
                 *_split_target(r),
                 "-",
                 rate_ci(r.get("success_rate"), None, r.get("attempts")),
