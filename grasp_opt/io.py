@@ -20,6 +20,7 @@ one plans "successfully" on a scene that is not there. ``frame="camera"`` withou
 
 from __future__ import annotations
 
+import itertools
 import json
 import re
 import struct
@@ -161,7 +162,7 @@ def read_ply(path) -> np.ndarray:
         return _read_ply(path)
     except ObservationError:
         raise
-    except (ValueError, KeyError, IndexError, UnicodeDecodeError, struct.error) as exc:
+    except (ValueError, KeyError, IndexError, UnicodeDecodeError, struct.error, OverflowError, MemoryError) as exc:
         raise ObservationError(f"{path}: could not parse the PLY file ({type(exc).__name__}: {exc})") from exc
 
 
@@ -194,10 +195,10 @@ def _read_ply(path: Path) -> np.ndarray:
         names = [p[0] for p in props]
         if not {"x", "y", "z"} <= set(names):
             raise ObservationError(f"{path}: PLY vertices lack x, y, z properties (have {names})")
-        if n == 0:
-            raise ObservationError(f"{path}: the PLY file has no vertices (element vertex 0)")
+        if n <= 0:
+            raise ObservationError(f"{path}: the PLY file has no vertices (element vertex {n})")
         if fmt == "ascii":
-            head = [fh.readline() for _ in range(n)]
+            head = list(itertools.islice(iter(fh.readline, b""), n))  # stops at the end of the file, whatever n says
             try:  # the fast path; the loop below names the bad vertex when it fails
                 data = np.array(b" ".join(head).split(), dtype=np.float64)
                 if data.size == n * len(names) and all(head):
@@ -206,7 +207,7 @@ def _read_ply(path: Path) -> np.ndarray:
                 pass
             rows = []
             for k in range(n):
-                line = head[k]
+                line = head[k] if k < len(head) else b""
                 if not line:
                     raise ObservationError(f"{path}: truncated: the header says {n} vertices, the file has {k}")
                 tok = line.split()
@@ -258,7 +259,7 @@ def read_pcd(path) -> np.ndarray:
         return _read_pcd(path)
     except ObservationError:
         raise
-    except (ValueError, KeyError, IndexError, UnicodeDecodeError, struct.error) as exc:
+    except (ValueError, KeyError, IndexError, UnicodeDecodeError, struct.error, OverflowError, MemoryError) as exc:
         raise ObservationError(f"{path}: could not parse the PCD file ({type(exc).__name__}: {exc})") from exc
 
 

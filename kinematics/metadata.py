@@ -118,9 +118,13 @@ def load_metadata(path: Path) -> HandMetadata:
     if not path.is_file():
         raise RobotModelError(f"{path}: missing hand metadata file (every robot folder needs {METADATA_FILE})")
     try:
-        raw = json.loads(path.read_text())
+        raw = json.loads(path.read_text(encoding="utf-8"))
     except json.JSONDecodeError as exc:
         raise RobotModelError(f"{path}: not valid JSON ({exc})") from exc
+    except UnicodeDecodeError as exc:  # binary data: not a text file
+        raise RobotModelError(
+            f"{path}: not a JSON text file (not UTF-8 at byte {exc.start}); write it as UTF-8 JSON"
+        ) from exc
     if not isinstance(raw, dict):
         raise RobotModelError(f"{path}: top level must be a JSON object")
     r = _Reader(path, raw)
@@ -161,6 +165,8 @@ def load_metadata(path: Path) -> HandMetadata:
     for i, d in enumerate(r.get("closing_directions", list)):
         sub = _Reader(path, d, f"closing_directions[{i}]")
         axis = sub.get("axis", list)
+        if not all(isinstance(a, int | float) and not isinstance(a, bool) for a in axis):
+            raise RobotModelError(f"{path}: field 'closing_directions[{i}].axis' must be 3 numbers; got {axis!r}")
         if len(axis) != 3 or abs(sum(a * a for a in axis) - 1.0) > 1e-9:
             raise RobotModelError(f"{path}: field 'closing_directions[{i}].axis' must be a unit 3-vector")
         dirs.append(ClosingDirection(frame=sub.get("frame", str), axis=tuple(float(a) for a in axis)))
@@ -185,13 +191,13 @@ def load_metadata(path: Path) -> HandMetadata:
         description=r.get("description", str),
         model_file=r.get("model_file", str),
         home_keyframe=r.get("home_keyframe", str),
-        arm_joints=tuple(r.get("arm_joints", list)),
-        arm_actuators=tuple(r.get("arm_actuators", list)),
+        arm_joints=_names(path, r, "arm_joints"),
+        arm_actuators=_names(path, r, "arm_actuators"),
         hand_dofs=tuple(dofs),
         hand_root_body=r.get("hand_root_body", str),
         hand_frame=r.get("hand_frame", str),
-        fingertip_frames=tuple(r.get("fingertip_frames", list)),
-        finger_bodies=tuple(r.get("finger_bodies", list)),
+        fingertip_frames=_names(path, r, "fingertip_frames"),
+        finger_bodies=_names(path, r, "finger_bodies"),
         closing_directions=tuple(dirs),
         enclosed_volume=enclosed,
         hand_radius=_positive(path, r, "hand_radius"),
@@ -270,6 +276,13 @@ def _drive(path: Path, r: _Reader) -> FingerDrive:
     if (out["coupled_speed"] is None) != (out["coupled_stall"] is None):
         raise RobotModelError(f"{path}: fields 'drive.coupled_speed' and 'drive.coupled_stall' go together")
     return FingerDrive(**out)
+
+
+def _names(path: Path, r: _Reader, key: str) -> tuple[str, ...]:
+    value = r.get(key, list)
+    if not all(isinstance(v, str) for v in value):
+        raise RobotModelError(f"{path}: field '{key}' must be a list of names (strings); got {value!r}")
+    return tuple(value)
 
 
 def _interval(path: Path, r: _Reader, key: str) -> tuple[float, float]:

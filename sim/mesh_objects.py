@@ -131,7 +131,14 @@ def _read_any(path: Path) -> tuple[np.ndarray, np.ndarray]:
     faces = getattr(mesh, "faces", None)
     if faces is None or len(faces) == 0:
         return np.zeros((0, 3)), np.zeros((0, 3), np.int64)
-    return np.asarray(mesh.vertices, dtype=np.float64), np.asarray(faces, dtype=np.int64)
+    V, F = np.asarray(mesh.vertices, dtype=np.float64), np.asarray(faces, dtype=np.int64)
+    if F.min() < 0 or F.max() >= len(V):  # trimesh keeps the file's indices with process=False
+        bad = int(F.min()) if F.min() < 0 else int(F.max())
+        raise ObjectError(
+            f"{path}: a face refers to vertex index {bad}, but the file has {len(V)} vertices (0 to {len(V) - 1}): "
+            "the file is corrupt; re-export it from the mesh editor"
+        )
+    return V, F
 
 
 # ---------------------------------------------------------------------------------------------- repair
