@@ -85,6 +85,33 @@ def provenance(split: str, seed_offset: int, seeds, robot: str, model=None, targ
     }
 
 
+def add_judge_arguments(parser, grip_force: bool = True) -> None:
+    """``--target`` (the planner's segmenter or the ground-truth mask) and, with ``grip_force``, ``--grip-force``
+    (the hand's stall force in the judge), as every table takes them."""
+    parser.add_argument("--target", choices=("segmented", "oracle"), default="segmented",
+                        help="the planner's segmenter or the ground-truth mask (default %(default)s)")  # fmt: skip
+    if grip_force:
+        parser.add_argument("--grip-force", type=float, default=None,
+                            help="the hand's stall force in N (default: hand.json)")  # fmt: skip
+
+
+def check_judge_arguments(parser, args) -> None:
+    """A ``--grip-force`` that is not a positive force is a ``parser`` error."""
+    grip = getattr(args, "grip_force", None)
+    if grip is not None and not grip > 0:
+        parser.error("--grip-force must be a positive force in N")
+
+
+def guard_test_run(parser, prov: dict, out, benchmark: str) -> None:
+    """:func:`benchmarks.splits.check_test_run`, its refusal a ``parser`` error (one line, exit 2)."""
+    from benchmarks.splits import SplitProtocolError, check_test_run
+
+    try:
+        check_test_run(prov, out, benchmark)
+    except SplitProtocolError as e:
+        parser.error(str(e))
+
+
 def novel_classes(parser, arg: str | None) -> list[str]:
     """The novel classes a ``--classes`` argument names (comma-separated; every one when None); a name that is
     not a novel class is a ``parser`` error listing the known ones."""

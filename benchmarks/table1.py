@@ -35,7 +35,15 @@ from pathlib import Path
 
 import numpy as np
 
-from benchmarks._common import environment, provenance, save_figure, write_json
+from benchmarks._common import (
+    add_judge_arguments,
+    check_judge_arguments,
+    environment,
+    guard_test_run,
+    provenance,
+    save_figure,
+    write_json,
+)
 
 
 def trial_row(
@@ -181,9 +189,7 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--model", default=None, help="model JSON, or 'prior' for the geometric prior (default: the shipped "
                    "one; a robot without one uses the prior, with a warning)")  # fmt: skip
     p.add_argument("--budget", type=int, default=None, help="sampling attempts per plan (default: planner's)")
-    p.add_argument("--target", choices=("segmented", "oracle"), default="segmented",
-                   help="the planner's segmenter or the ground-truth mask (default %(default)s)")  # fmt: skip
-    p.add_argument("--grip-force", type=float, default=None, help="the hand's stall force in N (default: hand.json)")
+    add_judge_arguments(p, grip_force=True)
     p.add_argument("--mesh", default=None, help="run on this user mesh (OBJ/STL/PLY, metres) instead of the classes")
     p.add_argument("--mesh-scale", type=float, default=1.0, help="scale applied to --mesh (default %(default)s)")
     p.add_argument("--mass", type=float, default=None, help="mass of --mesh in kg (default: from a density)")
@@ -195,12 +201,10 @@ def main(argv: list[str] | None = None) -> int:
     args = p.parse_args(argv)
     if args.seed < 0 or args.trials_per_class < 1 or args.oracle < 0:
         p.error("--seed and --oracle must be >= 0 and --trials-per-class >= 1")
-    if args.grip_force is not None and not args.grip_force > 0:
-        p.error("--grip-force must be a positive force in N")
+    check_judge_arguments(p, args)
     split = "user" if args.mesh else args.split
     out = Path(args.out or f"results/table1_{args.method}.json")
     import sim  # noqa: F401
-    from benchmarks.splits import SplitProtocolError, check_test_run
     from grasp_opt import GraspModel, get_method
     from kinematics import load_robot
     from sim.harness import TrialConfig
@@ -216,10 +220,7 @@ def main(argv: list[str] | None = None) -> int:
     run = f"{robot.name}/{args.method}/{args.target}/model={args.model}/budget={args.budget}/grip={args.grip_force}"
     prov = provenance(split, args.seed, [s for _, _, s in trials], robot.name, args.model, args.target,
                       grip_force=args.grip_force, run=run)  # fmt: skip
-    try:
-        check_test_run(prov, out, "table1")
-    except SplitProtocolError as e:
-        p.error(str(e))
+    guard_test_run(p, prov, out, "table1")
     trial_config = TrialConfig(grip_force=args.grip_force)
     log = TrialLog(out.with_suffix(".trials.jsonl"), ("seed", "method", "class"))
     t0 = time.time()

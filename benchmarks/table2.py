@@ -30,7 +30,14 @@ from pathlib import Path
 
 import numpy as np
 
-from benchmarks._common import environment, provenance, save_figure, write_json
+from benchmarks._common import (
+    add_judge_arguments,
+    environment,
+    guard_test_run,
+    provenance,
+    save_figure,
+    write_json,
+)
 
 KINDS = {"clutter_terrain": ("cardboard_tube", "rock"), "clutter_kitchen": ("plate", "bowl")}
 SEED_BASE = {"clutter_terrain": 50_000, "clutter_kitchen": 60_000}
@@ -136,14 +143,12 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--methods", default="paper,image_only", help="comma-separated method names")
     p.add_argument("--kinds", default=",".join(KINDS), help="comma-separated scene kinds")
     p.add_argument("--model", default=None, help="model JSON (default: the shipped one)")
-    p.add_argument("--target", choices=("segmented", "oracle"), default="segmented",
-                   help="the planner's segmenter or the ground-truth mask (default %(default)s)")  # fmt: skip
+    add_judge_arguments(p, grip_force=False)
     p.add_argument("--seed", type=int, default=0, help="offset of every scene seed (default %(default)s)")
     p.add_argument("--out", default="results/table2.json")
     args = p.parse_args(argv)
     if args.trials_per_class < 1 or args.max_scenes < 1 or args.seed < 0:
         p.error("--trials-per-class and --max-scenes must be >= 1, --seed >= 0")
-    from benchmarks.splits import SplitProtocolError, check_test_run
     from grasp_opt import GraspModel, get_method
     from kinematics import load_robot
     from sim.trial_log import TrialLog
@@ -160,10 +165,7 @@ def main(argv: list[str] | None = None) -> int:
     out = Path(args.out)
     run = f"{robot.name}/{','.join(methods)}/{args.target}/model={args.model}"
     prov = provenance("test", args.seed, [], robot.name, args.model, args.target, run=run)
-    try:
-        check_test_run(prov, out, "table2")
-    except SplitProtocolError as e:
-        p.error(str(e))
+    guard_test_run(p, prov, out, "table2")
     log = TrialLog(out.with_suffix(".trials.jsonl"), ("seed", "method"))
     t0 = time.time()
     used_seeds: list[int] = []

@@ -30,7 +30,15 @@ from pathlib import Path
 
 import numpy as np
 
-from benchmarks._common import environment, provenance, save_figure, write_json
+from benchmarks._common import (
+    add_judge_arguments,
+    check_judge_arguments,
+    environment,
+    guard_test_run,
+    provenance,
+    save_figure,
+    write_json,
+)
 from benchmarks.table2 import approach_fields
 
 CLASSES = ("plate", "bowl", "mug")
@@ -162,17 +170,13 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--method", default="paper")
     p.add_argument("--model", default=None, help="model JSON (default: the shipped one)")
     p.add_argument("--max-rounds", type=int, default=8, help="rounds per rack at most (default %(default)s)")
-    p.add_argument("--target", choices=("segmented", "oracle"), default="segmented",
-                   help="the planner's segmenter or the ground-truth mask (default %(default)s)")  # fmt: skip
+    add_judge_arguments(p, grip_force=True)
     p.add_argument("--seed", type=int, default=0, help="offset of every rack seed (default %(default)s)")
-    p.add_argument("--grip-force", type=float, default=None, help="the hand's stall force in N (default: hand.json)")
     p.add_argument("--out", default="results/table3.json")
     args = p.parse_args(argv)
     if args.racks < 1 or args.max_rounds < 1 or args.seed < 0:
         p.error("--racks and --max-rounds must be >= 1, --seed >= 0")
-    if args.grip_force is not None and not args.grip_force > 0:
-        p.error("--grip-force must be a positive force in N")
-    from benchmarks.splits import SplitProtocolError, check_test_run
+    check_judge_arguments(p, args)
     from grasp_opt import GraspModel, get_method
     from kinematics import load_robot
     from sim.trial_log import TrialLog
@@ -185,10 +189,7 @@ def main(argv: list[str] | None = None) -> int:
     run = f"{robot.name}/{args.method}/{args.target}/model={args.model}/grip={args.grip_force}"
     prov = provenance("test", args.seed, rack_seeds, robot.name, args.model, args.target, grip_force=args.grip_force,
                       run=run)  # fmt: skip
-    try:
-        check_test_run(prov, out, "table3")
-    except SplitProtocolError as e:
-        p.error(str(e))
+    guard_test_run(p, prov, out, "table3")
     log = TrialLog(out.with_suffix(".trials.jsonl"), ("rack_seed", "round", "method"))
     racks = [unload_rack(robot, s, args.method, log, args.max_rounds, model, args.target, args.grip_force)
              for s in rack_seeds]  # fmt: skip
