@@ -52,13 +52,13 @@ def file_sha256(path: str | Path) -> str:
 
 
 def model_hashes(robot_name: str, model: str | Path | None) -> dict[str, str | None]:
-    """The sha256 of the model file a benchmark's planner scores with: ``model`` (a path, or ``"prior"``), or the
-    robot's shipped one (None when there is none: the planner then uses the prior)."""
-    if model == "prior":
-        return {"prior": None}
+    """The sha256 of the model file a benchmark's planner scores with: ``model`` (a path, or ``"heuristic"``), or the
+    robot's shipped one (None when there is none: the planner then uses the heuristic score)."""
+    if model == "heuristic":
+        return {"heuristic": None}
     if model is not None:
         return {str(model): file_sha256(model)}
-    from grasp_opt.model import default_model_path
+    from grasp_opt.score.model import default_model_path
 
     path = default_model_path(robot_name)
     return {path.name: file_sha256(path) if path.is_file() else None}

@@ -1,4 +1,4 @@
-"""Calibrate the judge: best-case grasps from ground truth must lift (DESIGN.md section 6).
+"""Calibrate the judge: best-case grasps from ground truth must lift (docs/harness.md).
 
     python -m benchmarks.harness_calibration --robot wam_barrett --candidates 32
     python -m benchmarks.harness_calibration --robot wam_barrett --source rule

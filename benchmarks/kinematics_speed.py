@@ -19,6 +19,7 @@ import numpy as np
 from benchmarks._common import environment, median_us, write_json
 from kinematics import CollisionChecker, load_robot, solve_ik
 from kinematics.casadi_fk import casadi_kinematics
+from robots import robot_names
 
 BASES = {"wam_barrett": [-0.65, 0.0, -0.2], "katana_gripper": [-0.35, 0.0, 0.0]}
 
@@ -114,7 +115,7 @@ def main(argv: list[str] | None = None) -> int:
     args = p.parse_args(argv)
     targets = {"collision_cloud_us": 200.0, "ik_ms": 3.0, "ik_success_rate": 0.95, "casadi_fk_batch_us": 5.0}
     robots_out = {}
-    for name in ("katana_gripper", "wam_barrett"):
+    for name in robot_names():
         print(f"[kinematics_speed] {name} ...", flush=True)
         robots_out[name] = bench_robot(name, args.cloud_points, args.repeats, args.seed)
     payload = {

@@ -4,9 +4,9 @@
         --out results/learning_curve_wam_barrett.json
 
 The training scenes are subsampled (whole scenes, ``--repeats`` random subsets per size, seeded); each
-subset is fitted as ``grasp-opt train`` fits (:func:`grasp_opt.training.fit_model`: the regularisation by
+subset is fitted as ``grasp-opt train`` fits (:func:`grasp_opt.score.training.fit_model`: the regularisation by
 cross-validation, the image weight on validation) and scored on the whole held-out validation set (novel
-classes): the pooled ROC AUC and the within-scene ROC AUC (:mod:`grasp_opt.evaluation`, the mean over
+classes): the pooled ROC AUC and the within-scene ROC AUC (:mod:`grasp_opt.score.evaluation`, the mean over
 validation scenes holding both labels) of the grasp score and of the product with the image term. A curve
 that still rises at the full size says more data would help. Writes the JSON and a chart ``<out>.png``.
 """
@@ -68,10 +68,10 @@ def main(argv: list[str] | None = None) -> int:
     fractions = [float(f) for f in args.fractions.split(",")]
     if any(not 0 < f <= 1 for f in fractions) or args.repeats < 1:
         p.error("--fractions must lie in (0, 1] and --repeats be >= 1")
-    from grasp_opt.datasets import load_dataset
     from grasp_opt.errors import TrainingDataError
-    from grasp_opt.features import feature_names
-    from grasp_opt.training import fit_model
+    from grasp_opt.score.datasets import load_dataset
+    from grasp_opt.score.features import feature_names
+    from grasp_opt.score.training import fit_model
     from kinematics import load_robot
 
     train, val = load_dataset(args.data), load_dataset(args.validation)

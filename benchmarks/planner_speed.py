@@ -27,13 +27,14 @@ import numpy as np
 
 from benchmarks._common import environment, write_json
 from benchmarks.kinematics_speed import synthetic_cloud
+from robots import robot_names
 
 
 def features_speed(repeats: int) -> dict:
     from scipy.spatial.transform import Rotation
 
-    from grasp_opt.cloud import CloudIndex
-    from grasp_opt.features import HandGeometry, compute_features
+    from grasp_opt.perception.cloud import CloudIndex
+    from grasp_opt.score.features import HandGeometry, compute_features
     from kinematics import load_robot
 
     robot = load_robot("wam_barrett")
@@ -74,8 +75,8 @@ def scaling_speed(repeats: int, sizes=(5000, 10000, 25000, 50000), counts=(100, 
     """Cloud index and features time against the cloud size N and the number of configurations M."""
     from scipy.spatial.transform import Rotation
 
-    from grasp_opt.cloud import CloudIndex
-    from grasp_opt.features import HandGeometry, compute_features
+    from grasp_opt.perception.cloud import CloudIndex
+    from grasp_opt.score.features import HandGeometry, compute_features
     from kinematics import load_robot
 
     hand = HandGeometry.from_robot(load_robot("wam_barrett"))
@@ -126,7 +127,7 @@ def candidates_speed(scenes: int, counts=(3, 6, 12, 24), robot_name: str = "wam_
     return rows
 
 
-def refinement_speed(scenes: int, robot_names=("wam_barrett", "katana_gripper")) -> dict:
+def refinement_speed(scenes: int, names: list[str] | None = None) -> dict:
     """One refinement solve and one IPOPT iteration (medians over the seeds of ``paper_refined`` plans)."""
     from grasp_opt import GraspPlanner
     from grasp_opt.methods import RefinedSampling
@@ -135,7 +136,7 @@ def refinement_speed(scenes: int, robot_names=("wam_barrett", "katana_gripper"))
     from sim.scene import make_scene
 
     out = {}
-    for name in robot_names:
+    for name in names or robot_names():
         robot = load_robot(name)
         t0 = time.perf_counter()
         problem = refinement_problem(robot)
@@ -270,7 +271,7 @@ def approach_speed(robot_name: str, scenes: int, kinds=("clutter_terrain", "clut
             rng = np.random.default_rng(seed)
             for k in range(pairs if pres else 0):  # a random collision-free start to one of the pre-grasps
                 goal = pres[k % len(pres)]
-                v = JointSpaceValidity(scored.workspace.path_checker, goal[n:])
+                v = JointSpaceValidity(scored.context.path_checker, goal[n:])
                 start = next(q for q in rng.uniform(r.limits.lower[:n], r.limits.upper[:n], (1000, n)) if v(q))
                 problem = ApproachProblem(start, goal[:n], r.limits.lower[:n], r.limits.upper[:n], v,
                                           cfg.approach_resolution, cfg.approach_max_checks, 1000 * seed + k,
@@ -292,16 +293,16 @@ def _approach_report(diags) -> dict:
 
 
 def _models(specs: list[str], parser: argparse.ArgumentParser) -> dict:
-    """``--model`` values -> robot name (``*`` for every robot) -> model ('prior' or a path)."""
+    """``--model`` values -> robot name (``*`` for every robot) -> model ('heuristic' or a path)."""
     out = {}
     for spec in specs:
-        if spec == "prior":
-            out["*"] = "prior"
+        if spec == "heuristic":
+            out["*"] = "heuristic"
         elif "=" in spec:
             name, path = spec.split("=", 1)
             out[name] = path
         else:
-            parser.error(f"--model takes 'prior' or ROBOT=PATH (a model is for one robot); got {spec!r}")
+            parser.error(f"--model takes 'heuristic' or ROBOT=PATH (a model is for one robot); got {spec!r}")
     return out
 
 
@@ -310,7 +311,7 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--out", default="results/planner_speed.json")
     p.add_argument("--scenes", type=int, default=8)
     p.add_argument("--repeats", type=int, default=10)
-    p.add_argument("--model", default=None, help="'prior' (the geometric prior for both robots) or ROBOT=PATH to a "
+    p.add_argument("--model", default=None, help="'heuristic' (the heuristic score for both robots) or ROBOT=PATH to a "
                    "model JSON, repeatable (default: the shipped models)", action="append")  # fmt: skip
     p.add_argument("--approach", action="store_true", help="approach planning in clutter only (approach_speed)")
     p.add_argument("--scaling", action="store_true", help="stage growth with N, M, candidates; refinement solves")
@@ -327,7 +328,7 @@ def main(argv: list[str] | None = None) -> int:
         print(json.dumps(res["refinement"], indent=2))
         return 0
     if args.approach:
-        res = {name: approach_speed(name, args.scenes) for name in ("wam_barrett", "katana_gripper")}
+        res = {name: approach_speed(name, args.scenes) for name in robot_names()}
         targets = {"wam_barrett.from_home.where_blocked.time_s_median": 0.1}
         write_json({"benchmark": "planner_speed.approach", "config": vars(args), "targets": targets, "results": res,
                     **environment()}, args.out)  # fmt: skip
@@ -336,7 +337,7 @@ def main(argv: list[str] | None = None) -> int:
     print("[planner_speed] features ...", flush=True)
     res = {"features": features_speed(args.repeats)}
     models = _models(args.model or [], p)
-    for name in ("wam_barrett", "katana_gripper"):
+    for name in robot_names():
         print(f"[planner_speed] plans with {name} ...", flush=True)
         res[name] = plan_speed(name, args.scenes, models.get(name, models.get("*")))
     targets = {"features_1000_ms": 20.0, "wam_barrett.plan_s_median": 1.0, "katana_gripper.plan_s_median": 0.5}

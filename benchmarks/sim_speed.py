@@ -20,6 +20,7 @@ import numpy as np
 
 from benchmarks._common import environment, write_json
 from kinematics import load_robot
+from robots import robot_names
 
 HEIGHT = {"wam_barrett": 0.0, "katana_gripper": 0.01}  # hand centre above the block centre (tests/test_harness.py)
 
@@ -76,7 +77,7 @@ def main(argv: list[str] | None = None) -> int:
         os.sched_setaffinity(0, {sorted(os.sched_getaffinity(0))[0]})
     targets = {"depth_frame_ms": 10.0, "rgb_frame_ms": 30.0, "floating_trial_s": 0.3, "arm_trial_s": 1.0}
     res = {}
-    for name in ("katana_gripper", "wam_barrett"):
+    for name in robot_names():
         print(f"[sim_speed] {name} ...", flush=True)
         res[name] = bench(name, args.repeats, args.trials)
     write_json({"benchmark": "sim_speed", "config": vars(args), "targets": targets, "robots": res, **environment()},

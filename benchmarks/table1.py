@@ -14,7 +14,7 @@ ground-truth mask (``--target oracle``); ``--grip-force`` sets the hand's stall 
 Per trial: a ``single`` scene of the class (seed = trial index + class offset), the simulated sensors, the
 planner (shipped model unless ``--model``), and, when it returns a grasp and a plan, the arm-mode harness
 following the planned path. "Prediction" = the planner returned a grasp and a plan; "success" = the object
-was lifted and held (DESIGN.md section 6); "strict" adds the slip thresholds. Aggregated per class, per size
+was lifted and held (docs/harness.md); "strict" adds the slip thresholds. Aggregated per class, per size
 (small / medium / large) and overall; ``--mesh PATH`` runs the trials on a user mesh instead of the classes.
 Each trial is one :class:`sim.episode.Episode`; rows are appended to ``<out>.trials.jsonl`` as they finish
 (:class:`sim.trial_log.TrialLog`): a rerun continues where it stopped. Writes the JSON and a bar chart
@@ -186,8 +186,8 @@ def main(argv: list[str] | None = None) -> int:
                    help="the novel classes (test) or the validation split (default %(default)s)")  # fmt: skip
     p.add_argument("--trials-per-class", type=int, default=10, help="trials per class (default %(default)s)")
     p.add_argument("--method", default="paper", help="grasp method name (default %(default)s)")
-    p.add_argument("--model", default=None, help="model JSON, or 'prior' for the geometric prior (default: the shipped "
-                   "one; a robot without one uses the prior, with a warning)")  # fmt: skip
+    p.add_argument("--model", default=None, help="model JSON, or 'heuristic' for the heuristic score (default: "
+                   "the shipped one; a robot without one uses the heuristic score, with a warning)")  # fmt: skip
     p.add_argument("--budget", type=int, default=None, help="sampling attempts per plan (default: planner's)")
     add_judge_arguments(p, grip_force=True)
     p.add_argument("--mesh", default=None, help="run on this user mesh (OBJ/STL/PLY, metres) instead of the classes")
@@ -205,15 +205,15 @@ def main(argv: list[str] | None = None) -> int:
     split = "user" if args.mesh else args.split
     out = Path(args.out or f"results/table1_{args.method}.json")
     import sim  # noqa: F401
-    from grasp_opt import GraspModel, get_method
+    from grasp_opt import GraspModel, get_method, heuristic_model
     from kinematics import load_robot
     from sim.harness import TrialConfig
     from sim.trial_log import TrialLog, aggregate, aggregate_by
 
     get_method(args.method)  # an unknown name fails here, listing the known ones
     robot = load_robot(args.robot)
-    if args.model == "prior":
-        model = GraspModel.geometric_prior(robot)
+    if args.model == "heuristic":
+        model = heuristic_model(robot)
     else:
         model = GraspModel.load(args.model) if args.model else None
     trials, names = trial_plan(args, p)

@@ -16,7 +16,7 @@ has ``--trials-per-class`` trials of the first method (at most ``--max-scenes`` 
 class is drawn with the scene, so one class may get more). Rows (one per scene and method:
 :meth:`sim.episode.Episode.record` plus the approach diagnostics) are appended to ``<out>.trials.jsonl``
 (:class:`sim.trial_log.TrialLog`): a rerun continues where it stopped. Per kind, per class and per method:
-prediction (a grasp and a plan were returned), grasp success and strict success (DESIGN.md section 6). The
+prediction (a grasp and a plan were returned), grasp success and strict success (docs/harness.md). The
 paper: 75% for its method in these scenes, under 5% for image-only. Writes the JSON and ``<out>.png``.
 """
 

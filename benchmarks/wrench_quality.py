@@ -6,7 +6,7 @@ end of closing predict a lift better than the learned score?
 Per scene (a ``single`` scene of one of Table 1's classes, the shipped model, arm mode, through
 :class:`sim.episode.Episode`): the planner's scored grasps best first, each planned as the planner plans it,
 and the first ``--grasps-per-scene`` with a plan executed (the first is the planner's own choice; more give
-the ranking more trials to judge). Per executed grasp, :func:`grasp_opt.quality.grasp_wrench_quality` on the
+the ranking more trials to judge). Per executed grasp, :func:`grasp_opt.score.quality.grasp_wrench_quality` on the
 harness's hand-object contacts at the end of closing (``TrialOutcome.contacts``), with the object's friction
 (its geoms have priority, so their friction is the contacts'), the torque about the object's centre of mass
 at its settled pose and the characteristic length of half the object's bounding-box diagonal. MuJoCo's
@@ -58,7 +58,7 @@ def target_com(scene) -> np.ndarray:
 
 def quality_fields(scene, outcome) -> dict:
     """The wrench-space quality of ``outcome``'s end-of-closing contacts, as ``wq_*`` row fields."""
-    from grasp_opt.quality import grasp_wrench_quality
+    from grasp_opt.score.quality import grasp_wrench_quality
 
     spec = scene.objects[scene.target].spec
     com = target_com(scene)

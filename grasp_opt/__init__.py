@@ -3,9 +3,7 @@
 Never imports ``sim``: the planner works on a real robot, where there is no simulator.
 """
 
-from grasp_opt.camera_pose import SupportPose, pose_from_support
 from grasp_opt.config import PlannerConfig
-from grasp_opt.datasets import load_dataset, shard_path, write_shard
 from grasp_opt.errors import (
     DatasetError,
     GraspOptError,
@@ -15,17 +13,19 @@ from grasp_opt.errors import (
     PlannerInputError,
     TrainingDataError,
 )
-from grasp_opt.methods import GraspMethod, ScoredGrasps, Workspace, get_method, method_names, register_method
-from grasp_opt.model import GraspModel
-from grasp_opt.observation import Observation
+from grasp_opt.methods import GraspMethod, PlanContext, ScoredGrasps, get_method, method_names, register_method
+from grasp_opt.methods.sampler import SamplerConfig
+from grasp_opt.methods.section_grasps import PointObject, SectionGrasp, least_width, section_grasps
+from grasp_opt.perception.camera_pose import SupportPose, pose_from_support
+from grasp_opt.perception.observation import Observation
+from grasp_opt.perception.segmentation import Segmentation, SegmenterConfig, segment, with_target
 from grasp_opt.plan import GraspPlan
 from grasp_opt.planner import GraspPlanner
-from grasp_opt.prior import NoTrainedModelWarning
 from grasp_opt.registry import Registry
 from grasp_opt.result import GraspResult
-from grasp_opt.sampler import SamplerConfig
-from grasp_opt.section_rule import PointObject, SectionGrasp, least_width, section_grasps
-from grasp_opt.segmentation import Segmentation, SegmenterConfig, segment, with_target
+from grasp_opt.score.datasets import load_dataset, shard_path, write_shard
+from grasp_opt.score.heuristic import NoTrainedModelWarning, heuristic_model
+from grasp_opt.score.model import GraspModel
 
 __all__ = [
     "DatasetError",
@@ -51,8 +51,9 @@ __all__ = [
     "SupportPose",
     "TrainingDataError",
     "ScoredGrasps",
-    "Workspace",
+    "PlanContext",
     "get_method",
+    "heuristic_model",
     "least_width",
     "load_dataset",
     "method_names",

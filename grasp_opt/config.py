@@ -4,7 +4,8 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 
-from grasp_opt.sampler import SamplerConfig
+from grasp_opt.methods.clearance import COLLISION_MARGIN_M, OCTREE_RESOLUTION_M
+from grasp_opt.methods.sampler import SamplerConfig
 
 __all__ = ["PlannerConfig"]
 
@@ -26,8 +27,8 @@ class PlannerConfig:
 
     n_candidates: int = 12
     n_samples: int = 240  # the default budget: sampling attempts
-    collision_margin: float = 0.005  # [m] non-finger links vs the cloud
-    octree_resolution: float = 0.01  # [m]
+    collision_margin: float = COLLISION_MARGIN_M  # [m] non-finger links vs the cloud
+    octree_resolution: float = OCTREE_RESOLUTION_M  # [m]
     path_checks: int = 15  # at least this many configurations checked along a straight home -> pre-grasp segment
     approach_planner: str = "rrt_connect"
     approach_max_checks: int = 20_000  # state checks per grasp tried; spending them is the approach status `no_path`

@@ -4,7 +4,7 @@
 module, or in the user's cache directory, or ``NUMBA_CACHE_DIR``), so only the first run on a machine
 compiles (a few seconds); later processes load it (~0.3 s on the first call). Where no cache location is
 writable (a read-only install with no writable home), it compiles in each process instead of failing.
-:func:`warm_up` makes those first calls on tiny inputs of the planner's own argument types;
+:func:`grasp_opt.warm_up.warm_up` makes the first calls of every compiled loop on tiny inputs;
 :class:`grasp_opt.GraspPlanner` calls it when it is made, so that no plan's timings include the loading.
 """
 
@@ -13,11 +13,8 @@ from __future__ import annotations
 import warnings
 
 import numba
-import numpy as np
 
-__all__ = ["compiled", "warm_up"]
-
-_WARM = False
+__all__ = ["compiled"]
 
 
 def compiled(fn):
@@ -28,28 +25,3 @@ def compiled(fn):
         warnings.warn(f"grasp_opt: no writable Numba cache ({err}); {fn.__name__} compiles in each process",
                       RuntimeWarning, stacklevel=2)  # fmt: skip
         return numba.njit(cache=False, nogil=True)(fn)
-
-
-def warm_up() -> None:
-    """Load (or compile) every compiled loop of the planner now, once per process: one call each on tiny
-    inputs whose types and memory layouts are those the planner passes (a hand rotation is a view into a
-    4x4 transform, for instance), so that later calls find their machine code ready."""
-    global _WARM
-    if _WARM:
-        return
-    from grasp_opt.features.tally import tally
-    from grasp_opt.grid import Grid
-    from grasp_opt.proximity import Proximity, any_within, first_touch
-    from grasp_opt.section import opening_test, section_edges, section_profile
-
-    pts = np.array([[0.0, 0.0, 0.0], [0.01, 0.0, 0.0], [0.0, 0.01, 0.0], [0.0, 0.0, 0.01]])
-    box = ((-0.01, -0.01, -0.01), (0.01, 0.01, 0.01))
-    tally(Grid.build(pts, 0.03), pts[:1], np.eye(3)[None], 0.03, (0.01, 0.02), 0.03, *box)
-    T = np.eye(4)
-    u, v, _, contact = section_profile(pts, pts[0], T[:3, :3], 0.02, 0.01, 0.95, 0.75)
-    section_edges(u, v, float(contact) + 0.01)
-    opening_test(np.zeros((2, 2, 3)), -0.01, 0.01, 0.01, np.cos(np.radians(30.0)))
-    for prox in (Proximity.build(pts, 0.003), Proximity.build(pts * 1e3, 0.003)):  # dense and sparse maps
-        any_within(prox, pts, 0.003)
-        first_touch(prox, pts[None], T[:3, :3], T[:3, 3], 0, 0.002)
-    _WARM = True

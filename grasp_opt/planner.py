@@ -1,14 +1,14 @@
 """The planner facade: :class:`GraspPlanner` turns an :class:`Observation` into a :class:`GraspResult`.
 
-One sequence for every method (DESIGN.md section 2): prepare the observation once (denoised cloud, support
-plane, spatial index, image term, collision checkers: a :class:`~grasp_opt.methods.Workspace`), select the
+One sequence for every method (docs/architecture.md, "Data flow"): prepare the observation once (denoised cloud, support
+plane, spatial index, image term, collision checkers: a :class:`~grasp_opt.methods.PlanContext`), select the
 candidate hand centres, let the method (chosen by name from :mod:`grasp_opt.methods`) propose scored, checked
 configurations (:meth:`GraspPlanner.score`), and try them best first for a plan
 (:meth:`GraspPlanner.plan_path`): a pre-grasp (the hand backed off by the metadata's stand-off along
 -approach) reachable by IK, a joint-space path from the robot's home to it and the straight approach, all
 clear of the cloud. The first with a plan is the grasp (the paper's argmax among the plannable samples).
 A cloud no method can grasp in (no horizontal support plane, nothing standing on it:
-:func:`grasp_opt.cloud.check_scene`) gives no row and its reason, whatever the method.
+:func:`grasp_opt.perception.cloud.check_scene`) gives no row and its reason, whatever the method.
 
 Collision checks use ``collision_margin`` for the non-finger links, and check the fingers (with no margin)
 only along the path from home, since at the grasp they are meant to touch the object.
@@ -28,20 +28,21 @@ from grasp_opt.approach import (
     get_approach_planner,
     support_obstacle,
 )
-from grasp_opt.candidates import select_candidates
-from grasp_opt.cloud import SUPPORT_BAND_M, PreparedCloud, check_scene
 from grasp_opt.config import PlannerConfig
 from grasp_opt.errors import ModelFileError, PlannerInputError
-from grasp_opt.features import HandGeometry, feature_names
-from grasp_opt.image_term import ImageTerm
-from grasp_opt.jit import warm_up
-from grasp_opt.methods import GraspMethod, ScoredGrasps, Workspace, get_method
-from grasp_opt.model import GraspModel, default_model_path
-from grasp_opt.observation import Observation
+from grasp_opt.methods import GraspMethod, PlanContext, ScoredGrasps, get_method
+from grasp_opt.methods.candidates import select_candidates
+from grasp_opt.methods.clearance import clearance_checker
+from grasp_opt.perception.cloud import SUPPORT_BAND_M, PreparedCloud, check_scene
+from grasp_opt.perception.observation import Observation
 from grasp_opt.plan import GraspPlan
-from grasp_opt.prior import warn_no_model
 from grasp_opt.result import GraspResult
-from kinematics import CollisionChecker, Robot, placement_problem, reach_check, solve_ik
+from grasp_opt.score.features import HandGeometry, feature_names
+from grasp_opt.score.heuristic import heuristic_model, warn_no_model
+from grasp_opt.score.image_term import ImageTerm
+from grasp_opt.score.model import GraspModel, default_model_path
+from grasp_opt.warm_up import warm_up
+from kinematics import PREGRASP_TOLERANCE, CollisionChecker, Robot, placement_problem, reach_check, solve_ik
 
 __all__ = ["GraspPlanner", "PlannerConfig"]
 
@@ -49,9 +50,9 @@ __all__ = ["GraspPlanner", "PlannerConfig"]
 class GraspPlanner:
     """Plans grasps for ``robot`` (its ``transform_base_to_world`` must be where the robot stands).
 
-    ``model``: a :class:`GraspModel`, a path to a model JSON, ``"prior"`` (the geometric prior,
-    :meth:`GraspModel.geometric_prior`), or None for the shipped default of a built-in robot; a robot without
-    one plans with the prior and a :class:`~grasp_opt.prior.NoTrainedModelWarning`.
+    ``model``: a :class:`GraspModel`, a path to a model JSON, ``"heuristic"`` (the heuristic score,
+    :func:`~grasp_opt.score.heuristic.heuristic_model`), or None for the shipped default of a built-in robot;
+    a robot without one plans with the heuristic score and a :class:`~grasp_opt.score.heuristic.NoTrainedModelWarning`.
     """
 
     def __init__(self, robot: Robot, model: GraspModel | str | Path | None = None, config: PlannerConfig | None = None):
@@ -61,11 +62,11 @@ class GraspPlanner:
             path = default_model_path(robot.name)
             if path.is_file():
                 model = GraspModel.load(path)
-            else:  # a robot of the user's own: the stated geometric prior, with a warning (grasp_opt.prior)
+            else:  # a robot of the user's own: the stated heuristic score, with a warning (grasp_opt.score.heuristic)
                 warn_no_model(robot.name, f"none shipped at {path} and no model= given")
-                model = GraspModel.geometric_prior(robot)
-        elif isinstance(model, str) and model == "prior":  # asked for by name: no warning
-            model = GraspModel.geometric_prior(robot)
+                model = heuristic_model(robot)
+        elif isinstance(model, str) and model == "heuristic":  # asked for by name: no warning
+            model = heuristic_model(robot)
         elif not isinstance(model, GraspModel):
             model = GraspModel.load(model)
         self.model = model
@@ -84,9 +85,10 @@ class GraspPlanner:
         self, observation: Observation, seed: int = 0, budget: int | None = None, method: str | GraspMethod = "paper"
     ) -> ScoredGrasps:
         """The method's scored, checked configurations for ``observation`` (unordered; see
-        :meth:`ScoredGrasps.order`), before any path is planned. Timings go to ``scored.workspace.timings``.
-        A cloud without a horizontal support plane, or with nothing on it (:func:`~grasp_opt.cloud.check_scene`),
-        gives no row, with the ``reason`` and ``cause``, before the method runs."""
+        :meth:`ScoredGrasps.order`), before any path is planned. Timings go to ``scored.context.timings``.
+        A cloud without a horizontal support plane, or with nothing on it
+        (:func:`~grasp_opt.perception.cloud.check_scene`), gives no row, with the ``reason`` and ``cause``,
+        before the method runs."""
         if not isinstance(observation, Observation):
             raise PlannerInputError(
                 f"observation must be a grasp_opt.Observation; got {type(observation).__name__} "
@@ -110,32 +112,31 @@ class GraspPlanner:
         classifier = self.model.image_classifier if self.config.image_candidates else None
         image = ImageTerm(observation, classifier)
         timings["preprocess"] = time.perf_counter() - t
-        ws = Workspace(self.robot, self.model, self.hand, self.config, cloud, image, checker, path_checker,
+        ctx = PlanContext(self.robot, self.model, self.hand, self.config, cloud, image, checker, path_checker,
                        np.random.default_rng(int(seed)), int(n), int(seed), timings)  # fmt: skip
         problem = check_scene(cloud)
         if problem is not None:
-            return ScoredGrasps.empty(impl.name, ws, problem.reason, problem.cause)
+            return ScoredGrasps.empty(impl.name, ctx, problem.reason, problem.cause)
         t = time.perf_counter()
-        candidates = select_candidates(cloud, image, impl.n_candidates(self.config), ws.rng)
+        candidates = select_candidates(cloud, image, impl.n_candidates(self.config), ctx.rng)
         timings["candidates"] = time.perf_counter() - t
-        return impl.propose(ws, candidates)
+        return impl.propose(ctx, candidates)
 
     def plan_path(
         self, scored: ScoredGrasps, theta: np.ndarray, seed: int, attempts: list[ApproachDiagnostics] | None = None
     ) -> GraspPlan | None:
-        """A :class:`GraspPlan` for ``theta`` in the workspace of ``scored``, or None: the pre-grasp by IK
+        """A :class:`GraspPlan` for ``theta`` in the plan context of ``scored``, or None: the pre-grasp by IK
         (``seed`` seeds its restarts and the approach planner), a path home -> pre-grasp clear for every link
         (the config's ``approach_planner``: the straight joint segment where it is valid), the straight
         approach clear for the grasp checker. ``attempts``, when given, gets the approach planner's
         diagnostics (also when it finds no path)."""
-        ws = scored.workspace
+        ctx = scored.context
         r = self.robot
         theta = r.check_theta(theta, "theta")
         T = r.hand_pose(theta)
-        T_pre = T.copy()
-        T_pre[:3, 3] -= r.metadata.pregrasp_standoff * T[:3, 0]
+        T_pre = r.metadata.transform_pregrasp_to_world(T)
         ik = solve_ik(r, T_pre, hand=theta[r.n_arm :], theta_init=theta, seed=int(seed), max_restarts=2,
-                      position_tolerance=1e-3, rotation_tolerance=1e-2)  # fmt: skip
+                      **PREGRASP_TOLERANCE.kwargs())  # fmt: skip
         if not ik.success:
             return None
         pre = ik.theta
@@ -144,7 +145,7 @@ class GraspPlanner:
         n = r.n_arm
         cfg = self.config
         problem = ApproachProblem(home[:n], pre[:n], r.limits.lower[:n], r.limits.upper[:n],
-                                  JointSpaceValidity(ws.path_checker, theta[n:]), cfg.approach_resolution,
+                                  JointSpaceValidity(ctx.path_checker, theta[n:]), cfg.approach_resolution,
                                   cfg.approach_max_checks, int(seed), cfg.path_checks)  # fmt: skip
         approach = get_approach_planner(cfg.approach_planner).solve(problem)
         if attempts is not None:
@@ -152,7 +153,7 @@ class GraspPlanner:
         if not approach.ok:
             return None
         for s in np.linspace(0.0, 1.0, 5):  # the straight approach
-            if ws.checker.check(pre + s * (theta - pre), stop_at_first=True).in_collision:
+            if ctx.checker.check(pre + s * (theta - pre), stop_at_first=True).in_collision:
                 return None
         return GraspPlan(theta, pre, approach.path, T, approach.diagnostics)
 
@@ -162,14 +163,14 @@ class GraspPlanner:
         """Plan a grasp; never raises for "no grasp found" (``status == "no_grasp"`` with a ``reason`` and its
         ``cause``)."""
         scored = self.score(observation, seed, budget, method)
-        timings = scored.workspace.timings
+        timings = scored.context.timings
         cands = scored.candidates
         base = dict(method=scored.method, candidates=cands.points, candidate_source=cands.source,
                     n_samples=scored.n_samples, n_feasible=len(scored), rejected=dict(scored.rejected),
                     timings=timings, diagnostics=scored.diagnostics, fallback=scored.fallback)  # fmt: skip
         if len(scored) == 0:
             cause = scored.cause or "no_feasible_grasp"
-            reason = scored.reason if cause != "no_feasible_grasp" else _with_placement(scored.reason, scored.workspace)
+            reason = scored.reason if cause != "no_feasible_grasp" else _with_placement(scored.reason, scored.context)
             return GraspResult("no_grasp", reason=reason, cause=cause, **base)
         t = time.perf_counter()
         order = scored.order()
@@ -192,12 +193,12 @@ class GraspPlanner:
         if not attempts:  # the pre-grasp IK failed for every one: say where the best one's pre-grasp lies
             T_best = scored.transform_hand_to_world[order[0]]
             standoff = self.robot.metadata.pregrasp_standoff
-            pre = T_best[:3, 3] - standoff * T_best[:3, 0]
+            pre = self.robot.metadata.transform_pregrasp_to_world(T_best)[:3, 3]
             reason += (f": no pre-grasp ({standoff:.2f} m back along the approach) is reachable by IK; the best "
                        f"one: {reach_check(self.robot, pre, T_best[:3, 0]).message}")  # fmt: skip
         return GraspResult(
             "no_grasp",
-            reason=_with_placement(reason, scored.workspace),
+            reason=_with_placement(reason, scored.context),
             cause="no_path",
             approach_attempts=attempts,
             **base,
@@ -241,9 +242,9 @@ def placement_hint(robot: Robot, cloud: PreparedCloud) -> str | None:
     return None
 
 
-def _with_placement(reason: str | None, ws) -> str | None:
-    """``reason`` led by the :func:`placement_hint` of the workspace's robot and cloud, where there is one."""
-    hint = placement_hint(ws.robot, ws.cloud)
+def _with_placement(reason: str | None, ctx) -> str | None:
+    """``reason`` led by the :func:`placement_hint` of the plan context's robot and cloud, where there is one."""
+    hint = placement_hint(ctx.robot, ctx.cloud)
     return reason if hint is None else f"{hint}. {reason}"
 
 
@@ -259,25 +260,3 @@ def add_table_obstacle(checker: CollisionChecker, cloud: PreparedCloud) -> bool:
         checker.remove("table_below")
         return False
     return True
-
-
-def clearance_checker(
-    robot: Robot,
-    cloud: np.ndarray | None,
-    config: PlannerConfig | None = None,
-    include_fingers: bool = False,
-    obstacles_from: CollisionChecker | None = None,
-) -> CollisionChecker:
-    """``robot``'s non-finger links (and the fingers, with no margin, when ``include_fingers``) against a
-    denoised cloud, with the clearance margin. At the grasp the fingers are left out: they are meant to touch
-    the object (the learned score judges how). ``obstacles_from`` reuses another checker's cloud octree
-    instead of building one from ``cloud``."""
-    config = config or PlannerConfig()
-    fingers = set(robot.metadata.finger_bodies)
-    margins = {b: (0.0 if b in fingers else config.collision_margin) for b in set(robot.geometry_bodies)}
-    checker = CollisionChecker(robot, link_margins=margins, include_fingers=include_fingers)
-    if obstacles_from is not None:
-        checker.add_obstacles_from(obstacles_from)
-    elif cloud is not None and len(cloud):  # an empty cloud (every point taken out as the target's) holds nothing
-        checker.add_point_cloud("cloud", cloud, config.octree_resolution)
-    return checker

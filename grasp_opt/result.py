@@ -7,6 +7,8 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
+from grasp_opt.plan import GraspPlan
+
 if TYPE_CHECKING:  # pragma: no cover
     from grasp_opt.approach import ApproachDiagnostics
 
@@ -66,8 +68,6 @@ class GraspResult:
         """The :class:`~grasp_opt.plan.GraspPlan` to execute, or None when there is no grasp."""
         if not self.ok or self.theta_pregrasp is None or self.path is None:
             return None
-        from grasp_opt.plan import GraspPlan
-
         return GraspPlan(self.theta, self.theta_pregrasp, self.path, self.transform_hand_to_world, self.approach)
 
     @property

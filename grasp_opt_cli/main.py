@@ -66,9 +66,9 @@ def cmd_train(args: argparse.Namespace) -> int:
     Reads the dataset with grasp_opt alone (no simulator needed)."""
     import json
 
-    from grasp_opt.datasets import load_dataset
-    from grasp_opt.features import feature_names
-    from grasp_opt.training import fit_model
+    from grasp_opt.score.datasets import load_dataset
+    from grasp_opt.score.features import feature_names
+    from grasp_opt.score.training import fit_model
     from kinematics import load_robot
 
     train = load_dataset(args.data)
@@ -97,7 +97,7 @@ def cmd_train(args: argparse.Namespace) -> int:
     model.save(args.out)
     print(json.dumps(model.training, indent=1))
     if "ranking" in model.training.get("validation", {}):  # the within-scene AUC, the image weight chosen
-        from grasp_opt.evaluation import format_ranking
+        from grasp_opt.score.evaluation import format_ranking
 
         print(format_ranking(model.training["validation"]["ranking"]))
     print(f"wrote {args.out}")
@@ -106,15 +106,15 @@ def cmd_train(args: argparse.Namespace) -> int:
 
 def _check_model(model: str | None) -> None:
     """Read a ``--model`` file before the scene is built: a malformed one fails first (ModelFileError)."""
-    if model not in (None, "prior"):
-        from grasp_opt.model import GraspModel
+    if model not in (None, "heuristic"):
+        from grasp_opt.score.model import GraspModel
 
         GraspModel.load(model)
 
 
 def cmd_demo(args: argparse.Namespace) -> int:
     """The main job: scene -> sensors -> planner (shipped model) -> harness -> outcome, timings and a PNG."""
-    from grasp_opt.visualize import save_grasp_figure
+    from grasp_opt.pictures.visualize import save_grasp_figure
     from sim.episode import Episode
 
     _check_model(args.model)
@@ -153,7 +153,7 @@ def cmd_view(args: argparse.Namespace) -> int:
     import socket
     import time
 
-    from grasp_opt.viewer import show_grasp
+    from grasp_opt.pictures.viewer import show_grasp
     from sim.episode import Episode
 
     _check_model(args.model)
@@ -188,8 +188,9 @@ Start with:
 """
 
 SCENES_HELP = "scene kind: single, clutter_terrain, clutter_kitchen, dishwasher"
-MODEL_HELP = ("grasp model JSON from `grasp-opt train`, or 'prior' for the geometric prior "
-              "(default: the robot's shipped model; a robot without one uses the prior, with a warning)")  # fmt: skip
+MODEL_HELP = ("grasp model JSON from `grasp-opt train`, or 'heuristic' for the heuristic score "
+              "(default: the robot's shipped model; a robot without one uses the heuristic score, "
+              "with a warning)")  # fmt: skip
 
 
 class _HelpFormatter(argparse.RawDescriptionHelpFormatter):

@@ -7,17 +7,19 @@ metres and radians.
 from kinematics.closing_table import HandTable, hand_table, tripod_spread
 from kinematics.collision import CollisionChecker, CollisionReport
 from kinematics.errors import InputError, KinematicsError, RobotModelError, RobotNotFoundError
-from kinematics.ik import IKResult, solve_ik
+from kinematics.ik import PREGRASP_TOLERANCE, IKResult, IKTolerance, solve_ik
 from kinematics.metadata import HandMetadata
 from kinematics.reach import ReachMap, ReachResult, placement_problem, reach_check, reach_map
 from kinematics.robot import JointLimits, Robot, load_robot
 
 __all__ = [
+    "PREGRASP_TOLERANCE",
     "CollisionChecker",
     "CollisionReport",
     "HandMetadata",
     "HandTable",
     "IKResult",
+    "IKTolerance",
     "InputError",
     "JointLimits",
     "KinematicsError",

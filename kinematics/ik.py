@@ -16,7 +16,24 @@ import pinocchio as pin
 from kinematics._checks import as_finite_array, as_transform
 from kinematics.robot import Robot
 
-__all__ = ["IKResult", "solve_ik"]
+__all__ = ["PREGRASP_TOLERANCE", "IKResult", "IKTolerance", "solve_ik"]
+
+
+@dataclass(frozen=True)
+class IKTolerance:
+    """When an IK solution counts as reached: ``position`` (m) and ``rotation`` (rad) errors of the frame."""
+
+    position: float
+    rotation: float
+
+    def kwargs(self) -> dict[str, float]:
+        """As :func:`solve_ik`'s ``position_tolerance`` and ``rotation_tolerance`` arguments."""
+        return {"position_tolerance": self.position, "rotation_tolerance": self.rotation}
+
+
+#: The pre-grasp's and every via pose's tolerance: 1 mm and 10 mrad. The grasp pose itself is solved to
+#: :func:`solve_ik`'s defaults (0.1 mm, 1 mrad).
+PREGRASP_TOLERANCE = IKTolerance(position=1e-3, rotation=1e-2)
 
 
 @dataclass(frozen=True)

@@ -10,10 +10,14 @@ import json
 from dataclasses import dataclass, field
 from pathlib import Path
 
+import numpy as np
+
 from kinematics.errors import RobotModelError
 
 METADATA_FILE = "hand.json"
 FORMAT_VERSION = 1
+#: How an arm can orient its hand (``hand.json``'s ``arm_orientation``; see :attr:`HandMetadata.orients_freely`).
+ARM_ORIENTATIONS = ("any", "vertical_plane")
 
 
 @dataclass(frozen=True)
@@ -85,7 +89,7 @@ class EnclosedVolume:
 
 @dataclass(frozen=True)
 class HandMetadata:
-    """Everything about a robot's hand that the model file does not say (DESIGN.md section 3)."""
+    """Everything about a robot's hand that the model file does not say (docs/robots.md)."""
 
     name: str
     description: str
@@ -105,11 +109,33 @@ class HandMetadata:
     max_finger_gap: float
     preshape: dict[str, tuple[float, float]] = field(default_factory=dict)
     drive: FingerDrive | None = None
+    arm_orientation: str = "any"
 
     @property
     def dof(self) -> int:
         """Dimension of theta: arm joints + actuated hand dofs."""
         return len(self.arm_joints) + len(self.hand_dofs)
+
+    @property
+    def orients_freely(self) -> bool:
+        """True where the arm reaches any hand orientation near a reachable pose (``arm_orientation`` "any",
+        a 6- or 7-dof arm); False for an arm whose approach axis stays in the vertical plane through its base
+        and the hand centre (``"vertical_plane"``, a 5-dof arm like the Katana's)."""
+        return self.arm_orientation == "any"
+
+    def preshape_bounds(self) -> tuple[np.ndarray, np.ndarray]:
+        """(lower, upper) of each hand dof's pre-shape, in ``hand_dofs`` order (rad or m): the ``preshape``
+        range where the metadata names one, the dof's ``open`` value otherwise."""
+        lo = np.array([self.preshape.get(d.name, (d.open, d.open))[0] for d in self.hand_dofs], dtype=np.float64)
+        hi = np.array([self.preshape.get(d.name, (d.open, d.open))[1] for d in self.hand_dofs], dtype=np.float64)
+        return lo, hi
+
+    def transform_pregrasp_to_world(self, transform_hand_to_world) -> np.ndarray:
+        """The pre-grasp hand pose of a grasp: the hand backed off ``pregrasp_standoff`` (m) along its approach
+        axis (the hand frame's x), same rotation. ``transform_hand_to_world`` is the grasp's 4x4 hand pose."""
+        T = np.array(transform_hand_to_world, dtype=np.float64)
+        T[:3, 3] -= self.pregrasp_standoff * T[:3, 0]
+        return T
 
 
 def load_metadata(path: Path) -> HandMetadata:
@@ -205,6 +231,7 @@ def load_metadata(path: Path) -> HandMetadata:
         max_finger_gap=_positive(path, r, "max_finger_gap"),
         preshape=preshape,
         drive=_drive(path, r) if "drive" in r.raw else None,
+        arm_orientation=_arm_orientation(path, r),
     )
     if len(meta.arm_actuators) != len(meta.arm_joints):
         nj, na = len(meta.arm_joints), len(meta.arm_actuators)
@@ -296,4 +323,15 @@ def _positive(path: Path, r: _Reader, key: str) -> float:
     value = r.get(key, float)
     if not value > 0:
         raise RobotModelError(f"{path}: field '{key}' must be positive (metres); got {value}")
+    return value
+
+
+def _arm_orientation(path: Path, r) -> str:
+    value = r.raw.get("arm_orientation", "any")
+    if value not in ARM_ORIENTATIONS:
+        raise RobotModelError(
+            f"{path}: field 'arm_orientation' is {value!r}; use one of {list(ARM_ORIENTATIONS)} ('any' for a 6- or "
+            "7-dof arm that orients the hand freely, 'vertical_plane' for a 5-dof arm whose approach stays in the "
+            "vertical plane through its base)"
+        )
     return value

@@ -1,5 +1,5 @@
 """Surface samples of shapes (their own frame, m): spheres, boxes, cylinders, capsules, convex hulls and the
-coal collision geometries of a robot model. The grasp rule of :mod:`grasp_opt.section_rule` and the
+coal collision geometries of a robot model. The grasp rule of :mod:`grasp_opt.methods.section_grasps` and the
 harness's ground truth (:mod:`sim.ideal_grasps`) sample hands and objects with them."""
 
 from __future__ import annotations

@@ -11,7 +11,7 @@ can plan a path for, are executed in the harness (``mode``, floating hand by def
 are executed too, so that the data holds good grasps and their near misses alike. Every
 ``arm_check_every``-th scene also runs its first grasp in arm mode (``arm_success``, NaN when not run): the
 measured agreement of floating and arm labels.
-Stored per grasp (:mod:`grasp_opt.datasets` defines the shard format): the features psi, the image features
+Stored per grasp (:mod:`grasp_opt.score.datasets` defines the shard format): the features psi, the image features
 at the hand centre's pixel, theta, the hand pose, and the outcome.
 
 Shards are written atomically; each finished scene is appended to ``trials.jsonl`` in the folder (the one

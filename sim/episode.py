@@ -1,4 +1,4 @@
-"""The one episode: scene -> observe -> plan -> execute -> record (DESIGN.md section 1).
+"""The one episode: scene -> observe -> plan -> execute -> record (docs/architecture.md).
 
 The demo, every benchmark and the labelling run this sequence and nothing else:
 

@@ -20,7 +20,7 @@ import numpy as np
 
 from sim.diffik import ArmDiffIK, PoseLine
 from sim.errors import SimError
-from sim.trial import ApproachEnd, EarlyEnd, Executor, TrialRun, smooth
+from sim.trial import ApproachEnd, EarlyEnd, Executor, TrialRun, smoothstep
 
 __all__ = ["ArmExecutor"]
 
@@ -57,7 +57,7 @@ class ArmExecutor(Executor):
             span = float(np.abs(q1 - q0).max())
             n = max(1, int(max(0.2, span / cfg.reach_speed) / run.dt))
             for k in range(n):
-                run.set_arm_ctrl(q0 + smooth((k + 1) / n) * (q1 - q0))
+                run.set_arm_ctrl(q0 + smoothstep((k + 1) / n) * (q1 - q0))
                 run.step(1, watch="reach")
             if run.failing_contacts:
                 return EarlyEnd("approach_collision", f"contacts while reaching: {run.failing_contacts[:3]}")
@@ -87,7 +87,7 @@ class ArmExecutor(Executor):
         fraction, stopped = 1.0, False
         self.approach_trace = [run.hand_pose()[:3, 3]]
         for k in range(n + 20):  # the line, then up to 20 ticks for the reference to converge at its end
-            s = smooth(min(1.0, (k + 1) / n))
+            s = smoothstep(min(1.0, (k + 1) / n))
             if k >= n and _pose_close(ik.hand_pose(), T_goal):
                 break
             run.set_arm_ctrl(ik.step(line.at(s), h))
@@ -127,7 +127,7 @@ class ArmExecutor(Executor):
         n = max(1, int(np.ceil(cfg.lift_s / (tick * run.dt))))
         max_rise = 0.0
         for k in range(n):
-            run.set_arm_ctrl(ik.step(line.at(smooth((k + 1) / n)), tick * run.dt))
+            run.set_arm_ctrl(ik.step(line.at(smoothstep((k + 1) / n)), tick * run.dt))
             for _ in range(tick):
                 run.step(1)
                 max_rise = max(max_rise, float(d.xpos[run.target_body][2] - run.z0))

@@ -15,7 +15,7 @@ import numpy as np
 from sim.diffik import PoseLine
 from sim.mjcf import FLOATING_MOCAP
 from sim.mujoco_state import mat_to_quat, quat_to_mat
-from sim.trial import ApproachEnd, EarlyEnd, Executor, TrialRun, smooth
+from sim.trial import ApproachEnd, EarlyEnd, Executor, TrialRun, smoothstep
 
 __all__ = ["FloatingExecutor"]
 
@@ -47,7 +47,7 @@ class FloatingExecutor(Executor):
         n = max(1, int(round(cfg.approach_s / run.dt)))
         fraction, stopped = 1.0, False
         for k in range(n):
-            s = smooth((k + 1) / n)
+            s = smoothstep((k + 1) / n)
             self._set_mocap(run, line.at(s))
             run.step(1, watch="approach")
             if run.guard_tripped():
@@ -64,7 +64,7 @@ class FloatingExecutor(Executor):
         max_rise = 0.0
         for k in range(n):
             T = T0.copy()
-            T[2, 3] += cfg.lift_height * smooth((k + 1) / n)
+            T[2, 3] += cfg.lift_height * smoothstep((k + 1) / n)
             self._set_mocap(run, T)
             run.step(1)
             max_rise = max(max_rise, float(d.xpos[run.target_body][2] - run.z0))

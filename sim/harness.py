@@ -1,4 +1,4 @@
-"""The grasp-and-lift harness (DESIGN.md section 6): executes a :class:`grasp_opt.GraspPlan` in MuJoCo and
+"""The grasp-and-lift harness (docs/harness.md): executes a :class:`grasp_opt.GraspPlan` in MuJoCo and
 judges the lift.
 
 The harness executes the plan as given and never re-solves it: no IK for the pre-grasp, no other path.

@@ -30,7 +30,7 @@ import numpy as np
 from scipy.spatial.transform import Rotation
 
 from grasp_opt import PointObject, least_width, section_grasps
-from kinematics import CollisionChecker, Robot, hand_table, solve_ik
+from kinematics import PREGRASP_TOLERANCE, CollisionChecker, Robot, hand_table, solve_ik
 from kinematics.surface_samples import (
     box_surface_points,
     cylinder_surface_points,
@@ -265,8 +265,7 @@ def _path(robot: Robot, chk: CollisionChecker, theta_pre: np.ndarray, T_pre: np.
     for lift in (0.25, 0.4):
         T_via = T_pre.copy()
         T_via[2, 3] += lift
-        ik = solve_ik(robot, T_via, hand=hand, theta_init=theta_pre, position_tolerance=1e-3,
-                      rotation_tolerance=1e-2)  # fmt: skip
+        ik = solve_ik(robot, T_via, hand=hand, theta_init=theta_pre, **PREGRASP_TOLERANCE.kwargs())
         if ik.success and free(home, ik.theta) and free(ik.theta, theta_pre):
             return np.array([home[:n_arm], ik.theta[:n_arm], theta_pre[:n_arm]])
     return None
@@ -309,8 +308,7 @@ def ideal_grasp(scene: Scene, index: int | None = None, max_ik: int = 12) -> Ide
         if not ik.success:
             reasons.append("no IK")
             continue
-        T_pre = cand.T.copy()
-        T_pre[:3, 3] -= meta.pregrasp_standoff * cand.T[:3, 0]
+        T_pre = meta.transform_pregrasp_to_world(cand.T)
         ik_pre = solve_ik(robot, T_pre, hand=cand.hand_values, theta_init=ik.theta, seed=tried)
         if not ik_pre.success or np.abs(ik_pre.theta - ik.theta).max() > 1.0:
             reasons.append("no IK for the pre-grasp near the grasp")

@@ -5,7 +5,7 @@ composed of boxes and capsules), with a mass drawn from a per-class range (0.02 
 per-class friction (the object's geoms have priority, so their friction is the one used), and a colour.
 The object frame's origin is the centre of its bounding box; z is up in its resting pose.
 
-Sizes are relative to the hand (DESIGN.md section 6): ``small`` fits inside the hand (longest extent up to
+Sizes are relative to the hand (docs/harness.md): ``small`` fits inside the hand (longest extent up to
 :data:`HAND_SIZE`), ``medium`` is 1.5-3 times the hand, ``large`` is bigger. Every class keeps one graspable
 dimension of at most 7 cm, as the objects of the paper had (a rim, a shaft, an edge).
 """

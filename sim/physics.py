@@ -1,4 +1,4 @@
-"""Physics settings of every simulated scene (DESIGN.md section 6), as one typed config."""
+"""Physics settings of every simulated scene (docs/harness.md), as one typed config."""
 
 from __future__ import annotations
 
@@ -11,7 +11,7 @@ __all__ = ["PhysicsConfig"]
 
 @dataclass(frozen=True)
 class PhysicsConfig:
-    """MuJoCo settings. Units: seconds, metres, N. Defaults are DESIGN.md's."""
+    """MuJoCo settings. Units: seconds, metres, N. Defaults: docs/harness.md."""
 
     timestep: float = 0.002  # [s]
     integrator: str = "implicitfast"

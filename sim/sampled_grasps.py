@@ -238,12 +238,6 @@ class SampledGrasp:
     width: float = float("nan")  # m between the pair
     params: dict = field(default_factory=dict)  # the drawn values (tilt_deg, depth or palm_gap, target, ...)
 
-    def transform_pregrasp_to_world(self, standoff: float) -> np.ndarray:
-        """The hand backed off ``standoff`` along its approach axis (the planners' pre-grasp)."""
-        T = self.transform_hand_to_world.copy()
-        T[:3, 3] -= standoff * T[:3, 0]
-        return T
-
     def as_dict(self) -> dict:
         return {
             "kind": self.kind,
@@ -317,10 +311,10 @@ class GraspSampler:
         geo = _object_geometry(obj.spec, obj.transform_object_to_world)
         self.checker = _HandChecker(scene, geo.hulls_object, obj.transform_object_to_world, self.cfg.clearance)
         self.table = hand_table(robot)
-        self.standoff = float(meta.pregrasp_standoff)
+        self.meta = meta
         dofs = meta.hand_dofs
         self.gripper = all(d.closing for d in dofs) and len(meta.fingertip_frames) <= 2
-        self.ranges = [tuple(meta.preshape.get(d.name, (d.open, d.open))) for d in dofs]
+        self.ranges = list(zip(*(b.tolist() for b in meta.preshape_bounds()), strict=True))
         self.closing = np.array([d.closing for d in dofs])
         self.tripod = tripod_spread(robot)
         palm = self.table.static_points
@@ -428,7 +422,7 @@ class GraspSampler:
         """Why the candidate is kinematically impossible ('' when it is not): the open hand touches the table
         or the object at the grasp, at the pre-grasp or on the straight approach between."""
         chk = self.checker
-        T, T_pre = g.transform_hand_to_world, g.transform_pregrasp_to_world(self.standoff)
+        T, T_pre = g.transform_hand_to_world, self.meta.transform_pregrasp_to_world(g.transform_hand_to_world)
         if chk.collides(T, g.hand):
             return "hand collides at the grasp"
         if chk.collides(T_pre, g.hand):
@@ -475,8 +469,7 @@ def _floating_pair(folder: str) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     robot = Robot(folder)
     theta_a = robot.theta_home.copy()
     H = robot.hand_pose(theta_a)
-    H_pre = H.copy()
-    H_pre[:3, 3] -= robot.metadata.pregrasp_standoff * H[:3, 0]
+    H_pre = robot.metadata.transform_pregrasp_to_world(H)
     ik = solve_ik(robot, H_pre, hand=theta_a[robot.n_arm :], theta_init=theta_a, position_tolerance=1e-6,
                   rotation_tolerance=1e-6)  # fmt: skip
     if not ik.success:
@@ -582,7 +575,7 @@ def _reaimed(scene: Scene, grasp: SampledGrasp, ctx: _ArmContext, seed: int, max
 
 def _finish(robot: Robot, ctx: _ArmContext, grasp: SampledGrasp, theta: np.ndarray, seed: int) -> GraspPlan:
     """The arm plan of a grasp whose IK is ``theta``: the pre-grasp's IK near it, the arm checks, the path."""
-    T_pre = grasp.transform_pregrasp_to_world(robot.metadata.pregrasp_standoff)
+    T_pre = robot.metadata.transform_pregrasp_to_world(grasp.transform_hand_to_world)
     ik_pre = solve_ik(robot, T_pre, hand=grasp.hand, theta_init=theta, seed=seed)
     if not ik_pre.success or np.abs(ik_pre.theta - theta).max() > 1.0:
         raise SimError("no IK for the pre-grasp near the grasp")

@@ -6,7 +6,7 @@ from __future__ import annotations
 import numpy as np
 
 from grasp_opt import GraspPlan
-from kinematics import Robot, solve_ik
+from kinematics import PREGRASP_TOLERANCE, Robot, solve_ik
 from sim.errors import SimError
 from sim.scene import Scene
 
@@ -40,10 +40,8 @@ def plan_from_theta(robot: Robot, theta, seed: int = 0) -> GraspPlan:
     theta = robot.check_theta(theta, "theta")
     n_arm = robot.n_arm
     T = robot.hand_pose(theta)
-    T_pre = T.copy()
-    T_pre[:3, 3] -= robot.metadata.pregrasp_standoff * T[:3, 0]
-    ik = solve_ik(robot, T_pre, hand=theta[n_arm:], theta_init=theta, seed=seed, position_tolerance=1e-3,
-                  rotation_tolerance=1e-2)  # fmt: skip
+    T_pre = robot.metadata.transform_pregrasp_to_world(T)
+    ik = solve_ik(robot, T_pre, hand=theta[n_arm:], theta_init=theta, seed=seed, **PREGRASP_TOLERANCE.kwargs())
     if not ik.success:
         raise SimError(
             f"no IK for the pre-grasp of this theta ({ik.position_error * 100:.1f} cm, "

@@ -63,7 +63,7 @@ __all__ = [
     "restore_state",
     "save_state",
     "slip",
-    "smooth",
+    "smoothstep",
 ]
 
 FAILURE_REASONS = (
@@ -89,7 +89,7 @@ DROPPED_RISE = 0.02  # m: an object that rose this much at some moment and ended
 
 @dataclass(frozen=True)
 class TrialConfig:
-    """Timings (s), distances (m), speeds, thresholds (N) of a trial. Defaults are DESIGN.md section 6's."""
+    """Timings (s), distances (m), speeds, thresholds (N) of a trial. Defaults are docs/harness.md's."""
 
     preshape_max_s: float = 1.0  # the fingers go to the plan's pre-shape at home before the reach (at most this)
     reach_speed: float = 1.5  # rad/s (m/s): largest joint speed on the reach and in the differential IK
@@ -189,7 +189,7 @@ class SimUnstable(Exception):
     """Raised inside a trial when the simulation diverged; the trial ends as ``sim_unstable``."""
 
 
-def smooth(s: float) -> float:
+def smoothstep(s: float) -> float:
     """Smoothstep on [0, 1]: zero speed at both ends."""
     return s * s * (3 - 2 * s)
 

@@ -8,12 +8,14 @@ from pathlib import Path
 
 import pytest
 
+from robots import robot_names
+
 os.environ.setdefault("MUJOCO_GL", "egl")
 # benchmarks/ is a folder of the clone, not installed: importable, after the installed packages (which the tests
 # exercise), for the tests and the docs' code that use it
 sys.path.append(str(Path(__file__).resolve().parents[1]))
 
-ROBOT_NAMES = ["katana_gripper", "wam_barrett"]
+ROBOT_NAMES = robot_names()
 
 
 @pytest.fixture(scope="session", params=ROBOT_NAMES)

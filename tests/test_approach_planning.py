@@ -17,7 +17,7 @@ from grasp_opt.approach import (
     path_length,
     support_obstacle,
 )
-from grasp_opt.approach.base import segment_states
+from grasp_opt.approach.family import segment_states
 from kinematics import CollisionChecker
 
 
@@ -148,8 +148,8 @@ def test_a_goal_in_collision_is_reported_without_planning(wam, wall):
 
 
 def test_the_table_box_lies_under_the_perceived_support(wam):
-    from grasp_opt.cloud import PreparedCloud, support_height
-    from grasp_opt.observation import Observation
+    from grasp_opt.perception.cloud import PreparedCloud, support_height
+    from grasp_opt.perception.observation import Observation
 
     rng = np.random.default_rng(0)
     table = np.column_stack([rng.uniform(0.2, 0.8, 4000), rng.uniform(-0.3, 0.3, 4000), rng.normal(0.1, 0.002, 4000)])
@@ -190,10 +190,10 @@ def test_the_planner_reports_its_approach(clutter_plan):
 def test_the_path_checker_holds_the_table_box(clutter_plan):
     scene, obs, planner, res = clutter_plan
     scored = planner.score(obs, seed=5)
-    assert "table_below" in scored.workspace.path_checker.obstacle_names
-    assert "table_below" not in scored.workspace.checker.obstacle_names  # the grasp checks are unchanged
+    assert "table_below" in scored.context.path_checker.obstacle_names
+    assert "table_below" not in scored.context.checker.obstacle_names  # the grasp checks are unchanged
     off = GraspPlanner(scene.robot, config=PlannerConfig(table_obstacle=False)).score(obs, seed=5)
-    assert "table_below" not in off.workspace.path_checker.obstacle_names
+    assert "table_below" not in off.context.path_checker.obstacle_names
 
 
 class _ForbidMidpoint(JointSpaceValidity):
@@ -222,7 +222,7 @@ def test_an_rrt_connect_detour_executes_in_the_harness_without_collision(wam):
     plan, n = res.plan, wam.n_arm
     start, goal = plan.path[0], plan.path[-1]
     scored = ep.score(seed=404)
-    v = _ForbidMidpoint(scored.workspace.path_checker, plan.theta[n:], (start + goal) / 2,
+    v = _ForbidMidpoint(scored.context.path_checker, plan.theta[n:], (start + goal) / 2,
                         0.25 * np.linalg.norm(goal - start))  # fmt: skip
     out = get_approach_planner("rrt_connect").solve(
         ApproachProblem(start, goal, wam.limits.lower[:n], wam.limits.upper[:n], v, 0.05, 20_000, 404)

@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 from grasp_opt import GraspPlanner, Observation, ObservationError, method_names
-from grasp_opt.cloud import PreparedCloud, check_scene
+from grasp_opt.perception.cloud import PreparedCloud, check_scene
 from grasp_opt.result import NO_GRASP_CAUSES
 from kinematics import load_robot
 
@@ -67,7 +67,7 @@ def test_a_cloud_without_a_table_is_no_support_plane_for_every_method(planner):
         assert res.status == "no_grasp" and res.cause == "no_support_plane", (method, res.reason)
         assert res.reason.startswith("no support plane") and "table included" in res.reason
         assert res.summary().startswith(f"no grasp ({method}): no support plane")
-    from grasp_opt.planner import clearance_checker  # geometric's checker without the target's column: empty
+    from grasp_opt.methods.clearance import clearance_checker  # geometric's checker without the target's column: empty
 
     assert not clearance_checker(planner.robot, np.zeros((0, 3))).check(planner.robot.theta_home).in_collision
     cropped = Observation.from_points(Observation.from_depth(depth_frame(), K, TRANSFORM_CAMERA_TO_WORLD).points)
@@ -102,7 +102,9 @@ def test_a_camera_frame_cloud_declared_world_is_refused_with_the_frame_fix(plann
     assert "pose_from_support" in res.reason
     right = Observation.from_camera_points(in_camera, T)
     assert check_scene(PreparedCloud.from_observation(right)) is None
-    from grasp_opt.camera_pose import pose_from_support  # the fix the message names, without a calibrated pose
+    from grasp_opt.perception.camera_pose import (
+        pose_from_support,  # the fix the message names, without a calibrated pose
+    )
 
     found = Observation.from_camera_points(in_camera, pose_from_support(in_camera).transform_camera_to_world)
     assert check_scene(PreparedCloud.from_observation(found)) is None
@@ -147,8 +149,8 @@ def test_a_fallback_is_named_by_the_result_and_its_summary(planner):
 def test_no_return_codes_and_far_points_are_dropped_and_counted(tmp_path):
     from PIL import Image
 
-    from grasp_opt.io import write_ply
-    from grasp_opt.observation import DEFAULT_MAX_RANGE_M
+    from grasp_opt.perception.io import write_ply
+    from grasp_opt.perception.observation import DEFAULT_MAX_RANGE_M
 
     depth_mm = np.round(depth_frame() * 1000).astype(np.uint16)
     holes = int((depth_mm == 0).sum())

@@ -39,7 +39,7 @@ def test_public_api_exists(module):
 
 
 def test_sim_uses_only_the_public_api_of_grasp_opt():
-    """sim may use the names grasp_opt exports (its public API), never its internals (DESIGN.md section 1)."""
+    """sim may use the names grasp_opt exports (its public API), never its internals (docs/architecture.md)."""
     import grasp_opt
 
     public = set(grasp_opt.__all__)

@@ -8,8 +8,8 @@ import numpy as np
 import pytest
 
 from grasp_opt import Observation, ObservationError
-from grasp_opt.camera_pose import SupportPose, pose_from_support
-from grasp_opt.io import read_pcd
+from grasp_opt.perception.camera_pose import SupportPose, pose_from_support
+from grasp_opt.perception.io import read_pcd
 
 TABLE_MUG = Path(__file__).resolve().parent / "data" / "real" / "gpd" / "table_mug.pcd"
 
@@ -150,8 +150,8 @@ def test_gpd_table_mug():
 
 def test_gqcnn_frame_agrees_with_its_calibration():
     """GQ-CNN's PrimeSense frame has a calibrated pose (primesense.tf): the plane found agrees with its table."""
-    from grasp_opt.io import load_depth, read_camera_pose, read_intrinsics
-    from grasp_opt.observation import backproject
+    from grasp_opt.perception.io import load_depth, read_camera_pose, read_intrinsics
+    from grasp_opt.perception.observation import backproject
 
     gqcnn = TABLE_MUG.parent.parent / "gqcnn"
     points_camera = backproject(load_depth(gqcnn / "depth_0.png"), read_intrinsics(gqcnn / "primesense.intr").K)

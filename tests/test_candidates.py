@@ -1,4 +1,4 @@
-"""Candidate hand centres (grasp_opt.candidates): unchanged where the target mask has valid points, and a
+"""Candidate hand centres (grasp_opt.methods.candidates): unchanged where the target mask has valid points, and a
 proposal for a target whose mask has none (a dark surface without depth)."""
 
 from __future__ import annotations
@@ -6,11 +6,11 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from grasp_opt.candidates import _farthest_points, _local_shape, mask_proposals, select_candidates
-from grasp_opt.cloud import CloudIndex, PreparedCloud
-from grasp_opt.image_term import LOG_HALF, ImageTerm
-from grasp_opt.model import GraspModel, default_model_path
-from grasp_opt.observation import Observation
+from grasp_opt.methods.candidates import _farthest_points, _local_shape, mask_proposals, select_candidates
+from grasp_opt.perception.cloud import CloudIndex, PreparedCloud
+from grasp_opt.perception.observation import Observation
+from grasp_opt.score.image_term import LOG_HALF, ImageTerm
+from grasp_opt.score.model import GraspModel, default_model_path
 
 # an oblique camera 0.6 m above a table at z = 0, looking at the origin (OpenCV: x right, y down, z forward)
 K = np.array([[160.0, 0, 87.5], [0, 160.0, 71.5], [0, 0, 1]])

@@ -130,7 +130,7 @@ def test_a_missing_gl_backend_is_a_readable_message(backend, when, tmp_path):
 
 def test_demo_takes_the_prior_by_name(tmp_path, capsys):
     out = tmp_path / "demo.png"
-    argv = ["demo", "--robot", "katana_gripper", "--scene", "single", "--seed", "2", "--model", "prior", "--out"]
+    argv = ["demo", "--robot", "katana_gripper", "--scene", "single", "--seed", "2", "--model", "heuristic", "--out"]
     assert main([*argv, str(out)]) == 0
     assert out.is_file()
 

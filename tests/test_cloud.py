@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from grasp_opt import Observation
-from grasp_opt.cloud import denoised_points, prepare_cloud, support_height
+from grasp_opt.perception.cloud import denoised_points, prepare_cloud, support_height
 from sim.layout import look_at
 from sim.sensors import DepthCameraConfig
 

@@ -1,4 +1,4 @@
-"""Ranking figures for the argmax (grasp_opt.evaluation), the image weight set from validation, stored in
+"""Ranking figures for the argmax (grasp_opt.score.evaluation), the image weight set from validation, stored in
 the model JSON and used by the planner's score."""
 
 from __future__ import annotations
@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 
 from grasp_opt.errors import ModelFileError
-from grasp_opt.evaluation import (
+from grasp_opt.score.evaluation import (
     IMAGE_WEIGHT_GRID,
     cross_fitted_within_scene_auc,
     fit_image_weight,
@@ -19,9 +19,9 @@ from grasp_opt.evaluation import (
     ranking_report,
     within_scene_auc,
 )
-from grasp_opt.image_term import LOG_HALF
-from grasp_opt.model import GraspModel, LogisticModel, default_model_path
-from grasp_opt.training import fit_model
+from grasp_opt.score.image_term import LOG_HALF
+from grasp_opt.score.model import GraspModel, LogisticModel, default_model_path
+from grasp_opt.score.training import fit_model
 
 
 def test_auc_matches_sklearn_with_ties():
@@ -102,7 +102,7 @@ def test_model_json_image_weight_round_trip_and_old_files(tmp_path):
 
 
 def test_fit_model_sets_the_weight_from_validation_and_reports_ranking():
-    from grasp_opt.image_features import IMAGE_FEATURE_VERSION, image_feature_names
+    from grasp_opt.score.image_features import IMAGE_FEATURE_VERSION, image_feature_names
 
     rng = np.random.default_rng(3)
     names = [f"f{i}" for i in range(4)]

@@ -6,10 +6,10 @@ import numpy as np
 import pytest
 from scipy.spatial import cKDTree
 
-from grasp_opt.cloud import CloudIndex
-from grasp_opt.features import HandGeometry, compute_features, feature_names
-from grasp_opt.features.base import PCA_RADII_M
-from grasp_opt.features.presence import SPHERE_RADII_M
+from grasp_opt.perception.cloud import CloudIndex
+from grasp_opt.score.features import HandGeometry, compute_features, feature_names
+from grasp_opt.score.features.family import PCA_RADII_M
+from grasp_opt.score.features.presence import SPHERE_RADII_M
 
 HAND = HandGeometry((-0.06, -0.06, -0.06), (0.06, 0.06, 0.06), 0.11, 2)
 EYE = np.eye(3)[None]

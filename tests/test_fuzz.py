@@ -19,7 +19,8 @@ from hypothesis import strategies as st
 from hypothesis.extra import numpy as hnp
 
 from grasp_opt import GraspOptError, Observation
-from grasp_opt.io import load_intrinsics, load_observation, load_transform_camera_to_world, write_pcd, write_ply
+from grasp_opt.perception.io import load_intrinsics, load_transform_camera_to_world, write_pcd, write_ply
+from grasp_opt.perception.observation import load_observation
 from kinematics import load_robot
 from kinematics.errors import KinematicsError
 from sim.errors import ObjectError

@@ -114,8 +114,8 @@ def test_the_visibility_mirror_finds_the_middle_of_a_half_seen_ball():
     """On the simulated sensor's view of a ball (raw points; the denoised ones probe the planes), the plane the
     sensor's free space contradicts least passes within 1.5 cm of the ball's centre along the view, and the
     completion's centroid is at least twice as close to it as the seen points' centroid."""
-    from grasp_opt.cloud import denoised_points
     from grasp_opt.methods.geometric import visibility_mirror
+    from grasp_opt.perception.cloud import denoised_points
 
     ep = Episode.start("wam_barrett", "single", 10003, object_class="ball", target="oracle")
     obs, truth = ep.observation, ep.truth
@@ -157,13 +157,13 @@ def test_the_least_violated_run_is_the_one_around_the_least():
 
 
 def test_a_fallback_after_unreachable_section_grasps_checks_the_whole_cloud():
-    from grasp_opt.planner import clearance_checker
+    from grasp_opt.methods.clearance import clearance_checker
 
     ep = Episode.start("katana_gripper", "single", 80000, object_class="box")
     scored = ep.score(method=GeometricGrasps(GeometricConfig(max_ik=0)))  # the rule's grasps: none tried
     assert scored.diagnostics["fallback"]["section_grasps"] > 0 and len(scored) > 0
-    ws = scored.workspace
-    full = clearance_checker(ws.robot, ws.cloud.points, ws.config)
+    ctx = scored.context
+    full = clearance_checker(ctx.robot, ctx.cloud.points, ctx.config)
     assert not any(full.check(th, stop_at_first=True).in_collision for th in scored.theta)
 
 

@@ -8,6 +8,7 @@ import pytest
 
 from grasp_opt import GraspPlan
 from kinematics import load_robot, solve_ik
+from robots import robot_names
 from sim.diffik import ArmDiffIK, PoseLine, arm_only_xml, interpolate_pose
 from sim.errors import SimError
 from sim.execute_arm import ArmExecutor
@@ -15,7 +16,7 @@ from sim.harness import FAILURE_REASONS, TrialConfig, TrialOutcome, run_disturba
 from sim.objects import Primitive, finish_object
 from sim.scene import make_scene
 from sim.scripted import plan_from_theta, top_down_grasp, top_down_plan
-from sim.trial import TrialRun, pose_error, smooth
+from sim.trial import TrialRun, pose_error, smoothstep
 
 HEIGHT = {"wam_barrett": 0.0, "katana_gripper": 0.01}  # hand centre above the block centre
 
@@ -30,7 +31,7 @@ def wam_block():
     return make_scene("single", load_robot("wam_barrett"), seed=3, object_class="block")
 
 
-@pytest.mark.parametrize("robot", ["katana_gripper", "wam_barrett"])
+@pytest.mark.parametrize("robot", robot_names())
 @pytest.mark.parametrize("mode", ["floating", "arm"])
 def test_a_scripted_good_grasp_of_a_block_lifts_it(robot, mode, tmp_path):
     scene = make_scene("single", load_robot(robot), seed=3, object_class="block")
@@ -173,7 +174,7 @@ def test_the_pose_line_is_a_segment_and_a_slerp():
         assert np.allclose(line.at(s)[:3, 3], (1 - s) * T_a[:3, 3] + s * T_b[:3, 3])
 
 
-@pytest.mark.parametrize("name", ["katana_gripper", "wam_barrett"])
+@pytest.mark.parametrize("name", robot_names())
 def test_the_ik_model_is_the_robot_arm(name):
     """The mink model (the robot's file without the hand joints) has the robot's arm forward kinematics and
     joint limits."""
@@ -202,7 +203,7 @@ def test_mink_tracks_a_line_and_ends_on_the_planned_joints(wam_block):
     ik.reset(plan.theta_pregrasp[: robot.n_arm], q_posture=plan.theta[: robot.n_arm])
     T0, T1 = robot.hand_pose(plan.theta_pregrasp), plan.transform_hand_to_world
     for k in range(60):
-        s = smooth(min(1.0, (k + 1) / 50))
+        s = smoothstep(min(1.0, (k + 1) / 50))
         q = ik.step(interpolate_pose(T0, T1, s), 0.01)
         dp, dr = pose_error(ik.hand_pose(), interpolate_pose(T0, T1, s))
         assert dp < 2e-3 and dr < 0.5

@@ -11,7 +11,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from grasp_opt.section_rule import TRIPOD_WIDTH
+from grasp_opt.methods.section_grasps import TRIPOD_WIDTH
 from sim.harness import run_trial
 from sim.ideal_grasps import hand_capacity, ideal_grasp, object_limits, primitive_points
 from sim.objects import Primitive

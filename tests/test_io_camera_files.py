@@ -12,7 +12,7 @@ import numpy as np
 import pytest
 
 from grasp_opt import Observation, ObservationError
-from grasp_opt.io import _parse_yaml, load_intrinsics, read_camera_pose, read_intrinsics
+from grasp_opt.perception.io import _parse_yaml, load_intrinsics, read_camera_pose, read_intrinsics
 
 REAL = Path(__file__).resolve().parent / "data" / "real"
 GQCNN = REAL / "gqcnn"

@@ -9,7 +9,7 @@ import pytest
 from PIL import Image
 
 from grasp_opt import Observation, ObservationError
-from grasp_opt.io import load_depth, load_intrinsics, load_transform_camera_to_world
+from grasp_opt.perception.io import load_depth, load_intrinsics, load_transform_camera_to_world
 from sim.layout import look_at
 
 K640 = np.array([[525.0, 0.0, 319.5], [0.0, 525.0, 239.5], [0.0, 0.0, 1.0]])  # a 640x480 (W x H) camera

@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 from grasp_opt import Observation, ObservationError
-from grasp_opt.io import lzf_compress, lzf_decompress, read_pcd, write_pcd, write_ply
+from grasp_opt.perception.io import lzf_compress, lzf_decompress, read_pcd, write_pcd, write_ply
 from sim.layout import look_at
 
 CAM = look_at([0.8, 0.0, 0.7], [0.0, 0.0, 0.0])  # camera pose (camera to world), OpenCV axes

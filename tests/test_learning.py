@@ -8,9 +8,9 @@ import sys
 import numpy as np
 import pytest
 
-from grasp_opt.datasets import load_dataset
-from grasp_opt.features import FEATURE_VERSION
-from grasp_opt.training import evaluate, fit_logistic
+from grasp_opt.score.datasets import load_dataset
+from grasp_opt.score.features import FEATURE_VERSION
+from grasp_opt.score.training import evaluate, fit_logistic
 from sim.dataset import DatasetConfig, generate_dataset
 from sim.errors import SimError
 
@@ -54,7 +54,7 @@ def test_train_needs_no_simulator(tmp_path):
 
     import numpy as np
 
-    from grasp_opt.datasets import write_shard
+    from grasp_opt.score.datasets import write_shard
 
     # a dataset of two scenes with a depth image of a box on a table, labels from a known rule
     (tmp_path / "ds").mkdir()

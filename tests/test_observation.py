@@ -1,4 +1,4 @@
-"""Observation: constructors, files, and every bad input of DESIGN.md section 8."""
+"""Observation: constructors, files, and every bad input of docs/bad_inputs.md."""
 
 from __future__ import annotations
 
@@ -7,7 +7,7 @@ import pytest
 from PIL import Image
 
 from grasp_opt import Observation, ObservationError
-from grasp_opt.io import write_ply
+from grasp_opt.perception.io import write_ply
 from sim.layout import look_at
 from sim.sensors import DepthCameraConfig
 
@@ -98,7 +98,7 @@ def test_files_round_trip(tmp_path):
 
 
 def test_tiny_clouds_are_refused_with_the_minimum():
-    from grasp_opt.observation import MIN_CLOUD_POINTS
+    from grasp_opt.perception.observation import MIN_CLOUD_POINTS
 
     for n in (1, 3, MIN_CLOUD_POINTS - 1):
         with pytest.raises(ObservationError, match=rf"holds {n} valid point\(s\); at least {MIN_CLOUD_POINTS}"):

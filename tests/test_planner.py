@@ -8,14 +8,15 @@ import numpy as np
 import pytest
 
 from grasp_opt import GraspPlanner, GraspResult, ModelFileError, Observation, PlannerInputError
-from grasp_opt.cloud import denoised_points
-from grasp_opt.features import FEATURE_VERSION, feature_names
-from grasp_opt.model import GraspModel, LogisticModel, default_model_path
-from grasp_opt.planner import clearance_checker
+from grasp_opt.methods.clearance import clearance_checker
+from grasp_opt.perception.cloud import denoised_points
+from grasp_opt.score.features import FEATURE_VERSION, feature_names
+from grasp_opt.score.model import GraspModel, LogisticModel, default_model_path
+from robots import robot_names
 from sim.scene import make_scene
 
 
-@pytest.fixture(scope="module", params=["wam_barrett", "katana_gripper"])
+@pytest.fixture(scope="module", params=robot_names())
 def planned(request):
     from kinematics import load_robot
 
@@ -106,7 +107,7 @@ def test_a_model_for_another_hand_is_refused(wam):
 
 def test_shipped_models_exist_and_were_trained_on_training_classes_only():
     training = {"plate", "bowl", "block"}
-    for name in ("katana_gripper", "wam_barrett"):
+    for name in robot_names():
         m = GraspModel.load(default_model_path(name))
         assert m.robot == name
         assert set(m.training["classes"]) <= training

@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 from scipy.spatial import cKDTree
 
-from grasp_opt.proximity import MAX_DENSE_CELLS, Proximity, any_within, first_touch
+from grasp_opt.perception.proximity import MAX_DENSE_CELLS, Proximity, any_within, first_touch
 
 
 @pytest.fixture(scope="module")
@@ -19,7 +19,7 @@ def cloud():
 @pytest.mark.parametrize("dense", [True, False])
 def test_any_within_equals_the_kd_tree(cloud, dense, monkeypatch):
     if not dense:
-        monkeypatch.setattr("grasp_opt.proximity.MAX_DENSE_CELLS", 0)
+        monkeypatch.setattr("grasp_opt.perception.proximity.MAX_DENSE_CELLS", 0)
     prox = Proximity.build(cloud, 0.003)
     assert prox.dense is dense and MAX_DENSE_CELLS > 0
     tree = cKDTree(cloud)
@@ -34,7 +34,7 @@ def test_any_within_equals_the_kd_tree(cloud, dense, monkeypatch):
 @pytest.mark.parametrize("dense", [True, False])
 def test_first_touch_equals_the_kd_tree_row_by_row(cloud, dense, monkeypatch):
     if not dense:
-        monkeypatch.setattr("grasp_opt.proximity.MAX_DENSE_CELLS", 0)
+        monkeypatch.setattr("grasp_opt.perception.proximity.MAX_DENSE_CELLS", 0)
     prox = Proximity.build(cloud, 0.003)
     tree = cKDTree(cloud)
     rng = np.random.default_rng(2)
@@ -71,7 +71,7 @@ def test_radii_beyond_the_cell_are_refused(cloud):
 
 
 def test_voxel_downsample_keeps_the_first_point_of_each_voxel_in_order():
-    from grasp_opt.cloud import voxel_downsample
+    from grasp_opt.perception.cloud import voxel_downsample
 
     rng = np.random.default_rng(3)
     p = rng.uniform(-0.3, 0.3, (5000, 3))

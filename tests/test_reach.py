@@ -32,7 +32,7 @@ def test_a_forward_kinematics_point_is_reachable_with_its_approach(robot):
         assert "is reachable" in res.message
         with_approach = reach_check(r, T[:3, 3], T[:3, 0])
         assert with_approach.position_reachable
-        if r.n_arm >= 6:  # a 6+-dof arm reaches any orientation it has shown; a 5-dof arm need not find the roll
+        if r.metadata.orients_freely:  # such an arm reaches any orientation it has shown; a 5-dof one need not
             assert with_approach.reachable, with_approach.message
 
 

@@ -79,7 +79,7 @@ def test_every_candidate_clears_the_table_at_the_pre_grasp(block_scene, block_gr
     for g in block_grasps.grasps:
         virtual, plan = floating_plan(block_scene, g)
         T_pre = virtual.robot.hand_pose(plan.theta_pregrasp)
-        assert np.allclose(T_pre, g.transform_pregrasp_to_world(meta.pregrasp_standoff), atol=1e-5)
+        assert np.allclose(T_pre, meta.transform_pregrasp_to_world(g.transform_hand_to_world), atol=1e-5)
         assert np.allclose(plan.transform_hand_to_world, g.transform_hand_to_world, atol=1e-9)
         poses = virtual.robot.geometry_poses(plan.theta_pregrasp)
         z = np.concatenate([(local[i] @ poses[i][:3, :3].T + poses[i][:3, 3])[:, 2] for i in idx])

@@ -1,11 +1,11 @@
-"""The sampler's fit of depth, centring and opening to the observed section (grasp_opt.sampler)."""
+"""The sampler's fit of depth, centring and opening to the observed section (grasp_opt.methods.sampler)."""
 
 import numpy as np
 import pytest
 
 from grasp_opt.hand_frame import hand_rotation
-from grasp_opt.sampler import ClosingPath, SamplerConfig, closing_tips_in_hand, fit_grasp_to_section
-from grasp_opt.section import (
+from grasp_opt.methods.sampler import ClosingPath, SamplerConfig, closing_tips_in_hand, fit_grasp_to_section
+from grasp_opt.methods.section_profile import (
     OPENING_NARROW,
     OPENING_NOT_OPPOSED,
     OPENING_OK,
@@ -14,6 +14,7 @@ from grasp_opt.section import (
     section_profile,
 )
 from kinematics import load_robot
+from robots import robot_names
 
 
 def box_points(width_y: float, width_x: float, height: float, spacing: float = 0.004) -> np.ndarray:
@@ -85,7 +86,7 @@ def test_barrett_spread_fingers_are_not_opposed(barrett):
     assert fit_grasp_to_section(pool, p, R, spread, 0.045, SamplerConfig(), rng)[1] in ("not_opposed", "narrow")
 
 
-@pytest.mark.parametrize("name", ["katana_gripper", "wam_barrett"])
+@pytest.mark.parametrize("name", robot_names())
 def test_closing_tips_equal_the_robots_own_forward_kinematics(name):
     """The fast path (``Robot.fingertips_in_hand``: one input check, only the frames used) gives exactly what
     ``Robot.fingertip_positions`` and ``Robot.hand_pose`` give, row by row, for random pre-shapes."""
@@ -122,7 +123,7 @@ def test_hand_rotation_is_a_right_handed_frame_on_the_approach():
         np.testing.assert_allclose(R[:, 2], np.cross(a, R[:, 1]), atol=0)  # the same arithmetic as np.cross
 
 
-@pytest.mark.parametrize("name", ["wam_barrett", "katana_gripper"])
+@pytest.mark.parametrize("name", robot_names())
 def test_lazy_closing_path_gives_the_full_paths_values(name):
     """``ClosingPath`` computes its two ends first and the middle rows on demand: the same values, bit for
     bit, as the whole path in one call, and a section fit with it gives the same centre and reason."""

@@ -1,4 +1,4 @@
-"""grasp_opt.segmentation: the planner's own target mask, on synthetic clouds and on simulated scenes."""
+"""grasp_opt.perception.segmentation: the planner's own target mask, on synthetic clouds and on simulated scenes."""
 
 from __future__ import annotations
 

@@ -6,7 +6,7 @@ import mujoco
 import numpy as np
 import pytest
 
-from grasp_opt.observation import backproject, project
+from grasp_opt.perception.observation import backproject, project
 from sim.layout import look_at
 from sim.sensors import DepthCameraConfig, capture_depth
 

@@ -7,9 +7,9 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from grasp_opt.cloud import CloudIndex, PreparedCloud
-from grasp_opt.features import HandGeometry, compute_features, feature_names
+from grasp_opt.perception.cloud import CloudIndex, PreparedCloud
 from grasp_opt.refine import Neighbourhood, NeighbourhoodSizes, refinement_problem, smooth_feature_function
+from grasp_opt.score.features import HandGeometry, compute_features, feature_names
 
 SIZES = NeighbourhoodSizes()
 

@@ -56,7 +56,7 @@ def test_provenance_records_commit_split_seeds_models_and_judge():
     ((name, digest),) = prov["models"].items()
     assert name == "wam_barrett.json" and len(digest) == 64
     assert set(git_state()) == {"commit", "dirty"}
-    assert model_hashes("wam_barrett", "prior") == {"prior": None}
+    assert model_hashes("wam_barrett", "heuristic") == {"heuristic": None}
     with pytest.raises(ValueError, match="split"):
         provenance("tests", 0, [], "wam_barrett")
 

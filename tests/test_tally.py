@@ -5,10 +5,10 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from grasp_opt.cloud import CloudIndex, prepare_cloud
-from grasp_opt.features import HandGeometry
-from grasp_opt.features.tally import tally
-from grasp_opt.grid import Grid
+from grasp_opt.perception.cloud import CloudIndex, prepare_cloud
+from grasp_opt.perception.grid import Grid
+from grasp_opt.score.features import HandGeometry
+from grasp_opt.score.features.tally import tally
 from sim.episode import Episode
 
 BOX = ((-0.02, -0.06, -0.015), (0.07, 0.06, 0.015))
@@ -120,7 +120,7 @@ def test_grid_refuses_an_extent_its_keys_cannot_hold():
 
 
 def test_features_of_no_configurations(wam):
-    from grasp_opt.features import compute_features, feature_names
+    from grasp_opt.score.features import compute_features, feature_names
 
     index = CloudIndex(np.random.default_rng(5).uniform(-0.1, 0.1, (500, 3)))
     hand = HandGeometry.from_robot(wam)
@@ -136,9 +136,9 @@ def test_warm_up_covers_the_planners_calls():
     import sys
 
     code = """
-from grasp_opt.features import tally as t
-from grasp_opt.jit import warm_up
-from grasp_opt.section import opening_test, section_edges, section_profile
+from grasp_opt.score.features import tally as t
+from grasp_opt.warm_up import warm_up
+from grasp_opt.methods.section_profile import opening_test, section_edges, section_profile
 from sim.episode import Episode
 warm_up()
 kernels = (t._tally_kernel, section_profile, section_edges, opening_test)

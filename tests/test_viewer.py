@@ -1,4 +1,4 @@
-"""The browser view (grasp_opt.viewer): started on a free localhost port, read back over HTTP and its
+"""The browser view (grasp_opt.pictures.viewer): started on a free localhost port, read back over HTTP and its
 websocket (the scene it serves: cloud, candidates, the robot's geometry, the panel)."""
 
 from __future__ import annotations
@@ -58,7 +58,7 @@ def planned(katana):
 
 
 def test_the_view_serves_the_cloud_candidates_and_the_hand(planned):
-    from grasp_opt.viewer import show_grasp
+    from grasp_opt.pictures.viewer import show_grasp
 
     obs, res, robot = planned
     assert res.ok
@@ -79,7 +79,7 @@ def test_the_view_serves_the_cloud_candidates_and_the_hand(planned):
 
 
 def test_without_a_grasp_the_panel_gives_the_reason(planned):
-    from grasp_opt.viewer import show_grasp
+    from grasp_opt.pictures.viewer import show_grasp
 
     obs, res, robot = planned
     none = GraspResult("no_grasp", method="paper", reason="none of 7 sampled configurations is feasible",
@@ -108,7 +108,7 @@ def test_a_missing_viser_names_the_extra(monkeypatch, planned):
     import sys
 
     from grasp_opt import GraspOptError
-    from grasp_opt.viewer import show_grasp
+    from grasp_opt.pictures.viewer import show_grasp
 
     obs, res, robot = planned
     monkeypatch.setitem(sys.modules, "viser", None)  # import viser -> ImportError

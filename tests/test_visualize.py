@@ -1,4 +1,4 @@
-"""Pictures of the grasp (grasp_opt.visualize): the robot's geometry as meshes, titles, the uncropped strip."""
+"""Pictures of the grasp (grasp_opt.pictures.visualize): the robot's geometry as meshes, titles, the uncropped strip."""
 
 from __future__ import annotations
 
@@ -9,7 +9,7 @@ import pytest
 from PIL import Image
 
 from grasp_opt import GraspPlanner, GraspResult
-from grasp_opt.visualize import draw_image_and_candidates, primitive_mesh, robot_meshes, save_grasp_figure
+from grasp_opt.pictures.visualize import draw_image_and_candidates, primitive_mesh, robot_meshes, save_grasp_figure
 
 
 def _closed(faces: np.ndarray) -> bool:

@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from grasp_opt import PlannerInputError
-from grasp_opt.quality import ferrari_canny_epsilon, force_closure, grasp_wrench_quality, primitive_wrenches
+from grasp_opt.score.quality import ferrari_canny_epsilon, force_closure, grasp_wrench_quality, primitive_wrenches
 
 MU = 0.6  # sim.physics' sliding friction
 

@@ -5,9 +5,13 @@ One file per planner: :mod:`~grasp_opt.approach.straight` (``straight``: the str
 nothing), :mod:`~grasp_opt.approach.rrt_connect` (``rrt_connect``: the straight segment where valid, else
 OMPL RRTConnect + simplification). A new planner derives from :class:`ApproachPlanner` and registers with
 :func:`register_approach_planner`. :func:`support_obstacle` gives the table box below the perceived support.
+
+Contract: an :class:`ApproachProblem` (start, goal, the collision checker against the cloud) in, an
+:class:`ApproachOutcome` (a joint path or a status, with diagnostics) out; depends on
+:mod:`grasp_opt.perception` and OMPL only, never on a score or a method. See docs/architecture.md.
 """
 
-from grasp_opt.approach.base import (
+from grasp_opt.approach.family import (
     APPROACH_STATUSES,
     ApproachDiagnostics,
     ApproachOutcome,

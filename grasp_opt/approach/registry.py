@@ -3,7 +3,7 @@
 
 from __future__ import annotations
 
-from grasp_opt.approach.base import ApproachPlanner
+from grasp_opt.approach.family import ApproachPlanner
 from grasp_opt.errors import PlannerInputError
 from grasp_opt.registry import Registry
 

@@ -1,7 +1,7 @@
 """``rrt_connect``: the straight joint segment where it is valid, else OMPL's RRTConnect in arm joint space
 (the joint limits as bounds) followed by OMPL's path simplification (vertex reduction, then shortcuts).
 
-Each state is checked by :class:`~grasp_opt.approach.base.JointSpaceValidity` (coal, through Pinocchio) and
+Each state is checked by :class:`~grasp_opt.approach.family.JointSpaceValidity` (coal, through Pinocchio) and
 each motion by OMPL's discrete motion validator at the problem's ``resolution_rad`` (its L2 joint step, set as
 OMPL's state-validity-checking resolution, a fraction of the space's maximum extent). Planning stops after the
 problem's ``max_checks`` state checks (a count: the status ``no_path``), or past ``safety_time_s`` (the status
@@ -17,16 +17,23 @@ from __future__ import annotations
 import time
 
 import numpy as np
+import ompl.base as ob
+import ompl.geometric as og
+import ompl.util as ou
 
-from grasp_opt.approach.base import ApproachDiagnostics, ApproachOutcome, ApproachPlanner, ApproachProblem, path_length
+from grasp_opt.approach.family import (
+    ApproachDiagnostics,
+    ApproachOutcome,
+    ApproachPlanner,
+    ApproachProblem,
+    path_length,
+)
 from grasp_opt.approach.straight import StraightLine
 
 __all__ = ["RRTConnect"]
 
 
 def _quiet_seed(seed: int) -> None:
-    import ompl.util as ou
-
     level = ou.getLogLevel()
     ou.setLogLevel(ou.LOG_NONE)
     try:
@@ -50,9 +57,6 @@ class RRTConnect(ApproachPlanner):
         outcome, blocked = StraightLine.run(problem, self.name, t0)
         if outcome is not None:
             return outcome
-        import ompl.base as ob
-        import ompl.geometric as og
-        import ompl.util as ou
 
         n = problem.n
         _quiet_seed(problem.seed)

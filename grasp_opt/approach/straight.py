@@ -7,7 +7,13 @@ import time
 
 import numpy as np
 
-from grasp_opt.approach.base import ApproachDiagnostics, ApproachOutcome, ApproachPlanner, ApproachProblem, path_length
+from grasp_opt.approach.family import (
+    ApproachDiagnostics,
+    ApproachOutcome,
+    ApproachPlanner,
+    ApproachProblem,
+    path_length,
+)
 
 __all__ = ["StraightLine", "check_endpoints"]
 

@@ -14,7 +14,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from grasp_opt.cloud import SUPPORT_BAND_M, PreparedCloud
+from grasp_opt.perception.cloud import SUPPORT_BAND_M, PreparedCloud
 
 __all__ = ["SupportBox", "support_obstacle"]
 

@@ -4,9 +4,16 @@ One file per method: :mod:`~grasp_opt.methods.paper_sampling` (``paper``), :mod:
 (``image_only``), :mod:`~grasp_opt.methods.refinement` (``paper_refined``),
 :mod:`~grasp_opt.methods.geometric` (``geometric``). A new method derives from
 :class:`GraspMethod` and registers with :func:`register_method`.
+
+Contract: a method gets the :class:`PlanContext` the planner builds from one observation and returns
+:class:`ScoredGrasps` (IK-feasible, clear of the cloud, scored); it depends on :mod:`grasp_opt.perception`,
+:mod:`grasp_opt.score` and :mod:`grasp_opt.refine`, never on the planner or the approach. Its shared parts:
+the candidate hand centres (:mod:`~.candidates`), the paper's sampler (:mod:`~.sampler`), the section rule
+(:mod:`~.section_profile`, :mod:`~.section_grasps`) and the clearance checker (:mod:`~.clearance`).
+See docs/architecture.md.
 """
 
-from grasp_opt.methods.base import GraspMethod, ScoredGrasps, Workspace
+from grasp_opt.methods.family import GraspMethod, PlanContext, ScoredGrasps
 from grasp_opt.methods.geometric import GeometricGrasps
 from grasp_opt.methods.image_only import ImageOnly
 from grasp_opt.methods.paper_sampling import PaperSampling
@@ -24,7 +31,7 @@ __all__ = [
     "PaperSampling",
     "RefinedSampling",
     "ScoredGrasps",
-    "Workspace",
+    "PlanContext",
     "get_method",
     "method_names",
     "register_method",

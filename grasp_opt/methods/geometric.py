@@ -1,4 +1,4 @@
-"""``geometric``: top-down pinch and tripod grasps of the observed target (:mod:`grasp_opt.section_rule`, the
+"""``geometric``: top-down pinch and tripod grasps of the observed target (:mod:`grasp_opt.methods.section_grasps`, the
 rule the harness's best-case grasps use on the true surface), ranked by the rule's own score.
 
 From the observation only: the target mask's points above the support (all points above it without a mask), as
@@ -15,7 +15,7 @@ rule's grasps are placed by inverse kinematics in the rule's order; a configurat
 the hand within ``position_tolerance`` of the rule's hand pose and ``rotation_tolerance_deg`` of its rotation,
 and the non-finger links are clear of the rest of the cloud. The hand's clearance from the target itself is
 the rule's sweep and closure test on the completed points (3 mm), so the method's grasp checker (the
-workspace's, which the planner's straight approach uses too) holds the cloud without the target's column (the
+plan context's, which the planner's straight approach uses too) holds the cloud without the target's column (the
 points within ``target_gap`` of the completed target's footprint, horizontally, at any height: the stray
 points a time-of-flight sensor puts above a silhouette are there); the path from the robot's start to the
 pre-grasp is checked against the whole cloud, every link. The learned score of each configuration's features
@@ -61,7 +61,7 @@ Where the target has no 3-D points (a dark surface returns no depth), the rule r
 silhouette (:func:`silhouette_prism`: the mask's rays meeting the support plane give the foot and width, the
 depth is taken equal to the width); ``diagnostics["dark_target"]`` gives the assumed depth. Where even that
 gives nothing or no section grasp is reachable, the method falls back to the paper's sampler (``paper``) on
-the same workspace, and says so: ``fallback`` is ``"paper"`` (the result's :meth:`~grasp_opt.GraspResult.summary`
+the same plan context, and says so: ``fallback`` is ``"paper"`` (the result's :meth:`~grasp_opt.GraspResult.summary`
 shows ``geometric -> paper`` and why), ``diagnostics["fallback"]`` holds the rule's rejections.
 """
 
@@ -75,12 +75,15 @@ from scipy.sparse import coo_matrix
 from scipy.sparse.csgraph import connected_components
 from scipy.spatial import cKDTree
 
-from grasp_opt.candidates import Candidates
-from grasp_opt.cloud import voxel_downsample
 from grasp_opt.errors import PlannerInputError
-from grasp_opt.features import compute_features
-from grasp_opt.methods.base import GraspMethod, ScoredGrasps, Workspace
-from grasp_opt.section_rule import PointObject, section_grasps
+from grasp_opt.methods.candidates import Candidates, mask_proposals
+from grasp_opt.methods.clearance import clearance_checker
+from grasp_opt.methods.family import GraspMethod, PlanContext, ScoredGrasps
+from grasp_opt.methods.paper_sampling import PaperSampling
+from grasp_opt.methods.section_grasps import PointObject, section_grasps
+from grasp_opt.perception.cloud import median_depth, voxel_downsample
+from grasp_opt.perception.observation import project
+from grasp_opt.score.features import compute_features
 from kinematics import solve_ik
 
 __all__ = [
@@ -236,8 +239,6 @@ def visibility_mirror(
     ``MirrorChoice.violation`` is the least violated fraction: NaN where nothing was scanned (fewer than 10
     points, or a camera within about 6 degrees of straight above them), inf where no plane had 10 mirrored
     points on pixels with depth."""
-    from grasp_opt.cloud import median_depth
-    from grasp_opt.observation import project
 
     if plane not in ("far", "mean"):
         raise PlannerInputError(f"visibility_mirror: plane must be 'far' or 'mean', got {plane!r}")
@@ -281,12 +282,11 @@ def visibility_mirror(
 
 def silhouette_prism(cloud, step: float) -> tuple[np.ndarray, float] | None:
     """Points ``(N, 3)`` (world) standing in for a target the sensor returned no depth on, and the assumed
-    depth (m); None where its mask says nothing (:func:`grasp_opt.candidates.mask_proposals` finds no
+    depth (m); None where its mask says nothing (:func:`grasp_opt.methods.candidates.mask_proposals` finds no
     ``"mask_rays"`` estimate). The mask's rays meet the support plane in the target's shadow, whose near edge
     is its foot and whose width across the view is its width; the target is taken as deep as it is wide (at
     most as deep as the shadow, 2-25 cm), and its silhouette, carried by the rays onto the vertical plane
     through its centre, is extruded along the view over that depth, every ``step`` m."""
-    from grasp_opt.candidates import mask_proposals
 
     prop = mask_proposals(cloud)
     if prop is None or prop.source != "mask_rays":
@@ -303,14 +303,14 @@ class GeometricGrasps(GraspMethod):
     def __init__(self, config: GeometricConfig | None = None):
         self.config = config or GeometricConfig()
 
-    def propose(self, ws: Workspace, candidates: Candidates) -> ScoredGrasps:
+    def propose(self, ctx: PlanContext, candidates: Candidates) -> ScoredGrasps:
         t = time.perf_counter()
         cfg = self.config
-        r = ws.robot
-        support = ws.cloud.support_z
-        names = ws.model.grasp_score.feature_names
-        target = ws.cloud.target_points
-        obs = ws.cloud.observation
+        r = ctx.robot
+        support = ctx.cloud.support_z
+        names = ctx.model.grasp_score.feature_names
+        target = ctx.cloud.target_points
+        obs = ctx.cloud.observation
         if cfg.raw_points:
             target = obs.points if obs.point_mask is None else obs.points[obs.point_mask]
         floor = (support if support is not None else float(target[:, 2].min() if len(target) else 0.0)) + (
@@ -320,13 +320,13 @@ class GeometricGrasps(GraspMethod):
         thetas, poses, priority, seeds = [], [], [], []
         rejected = {"no_target": 0, "no_section_grasp": 0, "ik": 0, "collision": 0}
         grasps = []
-        grasp_checker = ws.checker
+        grasp_checker = ctx.checker
         silhouette = None
         mirror_choice = None
         denoised_retry = False
         sections: dict = {}
         if len(target) < 10 and cfg.dark_targets and support is not None:
-            silhouette = silhouette_prism(ws.cloud, cfg.extrude_step)  # no depth on the target: its silhouette
+            silhouette = silhouette_prism(ctx.cloud, cfg.extrude_step)  # no depth on the target: its silhouette
             if silhouette is not None:
                 target = silhouette[0]
         if len(target) < 10:
@@ -335,7 +335,7 @@ class GeometricGrasps(GraspMethod):
             obj = (
                 largest_cluster(target, cfg.cluster_radius, cfg.cluster_keep_fraction) if silhouette is None else target
             )
-            denoised = ws.cloud.target_points  # the denoised target above the support: a steadier surface
+            denoised = ctx.cloud.target_points  # the denoised target above the support: a steadier surface
             denoised = denoised[denoised[:, 2] > floor] if len(denoised) else denoised
             probe = None  # its largest cluster, made once: it probes the mirror planes and is the retry's target
             vmirror = cfg.visibility_mirror and not cfg.mirror and silhouette is None
@@ -344,10 +344,10 @@ class GeometricGrasps(GraspMethod):
             def mirrored(points):
                 return visibility_mirror(points, obs.depth, obs.K, obs.transform_camera_to_world, probe,
                                          cfg.mirror_tolerance, cfg.mirror_max_violation, plane=cfg.mirror_plane,
-                                         depth_median=ws.cloud.depth_median)  # fmt: skip
+                                         depth_median=ctx.cloud.depth_median)  # fmt: skip
 
             if cfg.mirror and silhouette is None:
-                obj = mirror_about_top(obj, ws.cloud.camera_position, cfg.top_quantile, denoised)
+                obj = mirror_about_top(obj, ctx.cloud.camera_position, cfg.top_quantile, denoised)
             if vmirror:  # one completion at a time: ``mirror`` (off by default) replaces this one when set
                 probe = largest_cluster(denoised, cfg.cluster_radius, cfg.cluster_keep_fraction)
                 obj, mirror_choice = mirrored(obj)
@@ -370,13 +370,11 @@ class GeometricGrasps(GraspMethod):
             if not grasps:
                 rejected["no_section_grasp"] += 1
             else:
-                from grasp_opt.planner import clearance_checker
-
-                pts = ws.cloud.points
+                pts = ctx.cloud.points
                 near, _ = cKDTree(completed[:, :2]).query(pts[:, :2], distance_upper_bound=cfg.target_gap)
-                grasp_checker = clearance_checker(r, pts[~np.isfinite(near)], ws.config,
-                                                  include_fingers=ws.config.fingers_clear_at_grasp)  # fmt: skip
-        ws.timings["section_grasps"] = time.perf_counter() - t
+                grasp_checker = clearance_checker(r, pts[~np.isfinite(near)], ctx.config,
+                                                  include_fingers=ctx.config.fingers_clear_at_grasp)  # fmt: skip
+        ctx.timings["section_grasps"] = time.perf_counter() - t
         t = time.perf_counter()
         tol = np.radians(cfg.rotation_tolerance_deg)
         seen: list[np.ndarray] = []
@@ -386,7 +384,7 @@ class GeometricGrasps(GraspMethod):
             if any(np.allclose(g.T, s, atol=1e-6) for s in seen):
                 continue
             seen.append(g.T)
-            ik = solve_ik(r, g.T, hand=g.hand_values, seed=ws.seed + k)
+            ik = solve_ik(r, g.T, hand=g.hand_values, seed=ctx.seed + k)
             T_hand = r.hand_pose(ik.theta)
             dR = T_hand[:3, :3].T @ g.T[:3, :3]
             angle = float(np.arccos(np.clip((np.trace(dR) - 1.0) / 2.0, -1.0, 1.0)))
@@ -399,21 +397,21 @@ class GeometricGrasps(GraspMethod):
             thetas.append(ik.theta)
             poses.append(T_hand)
             priority.append(-g.score)
-            seeds.append(ws.seed + k)
-        ws.timings["ik"] = time.perf_counter() - t
+            seeds.append(ctx.seed + k)
+        ctx.timings["ik"] = time.perf_counter() - t
         n = len(thetas)
         if n:  # the rows' straight approach is checked without the target's column; a fallback keeps the cloud
-            ws.checker = grasp_checker
+            ctx.checker = grasp_checker
         theta = np.array(thetas).reshape(n, r.dof)
         T = np.array(poses).reshape(n, 4, 4)
         if n:
             t = time.perf_counter()
             dirs = np.array([r.closing_directions(th) for th in theta])
             tips = np.array([r.fingertip_positions(th) for th in theta])
-            F = compute_features(ws.cloud.index, T[:, :3, 3], T[:, :3, :3], dirs, ws.hand, tips)
-            lp_cloud = ws.model.grasp_score.log_prob(F)
-            lp_image = ws.model.image_weight * ws.image.log_prob(T[:, :3, 3])
-            ws.timings["features"] = time.perf_counter() - t
+            F = compute_features(ctx.cloud.index, T[:, :3, 3], T[:, :3, :3], dirs, ctx.hand, tips)
+            lp_cloud = ctx.model.grasp_score.log_prob(F)
+            lp_image = ctx.model.image_weight * ctx.image.log_prob(T[:, :3, 3])
+            ctx.timings["features"] = time.perf_counter() - t
         else:
             F, lp_cloud, lp_image = np.zeros((0, len(names))), np.zeros(0), np.zeros(0)
         reason = None
@@ -427,9 +425,7 @@ class GeometricGrasps(GraspMethod):
                 f"({rejected['ik']} unreachable (IK), {rejected['collision']} in collision)"
             )
         if not n and cfg.fallback:
-            from grasp_opt.methods.paper_sampling import PaperSampling
-
-            out = PaperSampling().propose(ws, candidates)
+            out = PaperSampling().propose(ctx, candidates)
             out.diagnostics["fallback"] = {"method": "paper", "why": reason, "rejected": rejected,
                                            "section_grasps": len(grasps),
                                            "silhouette": silhouette is not None}  # fmt: skip
@@ -448,7 +444,7 @@ class GeometricGrasps(GraspMethod):
             diagnostics["mirror"] = {"offset_m": mirror_choice.offset, "violation": v if np.isfinite(v) else None,
                                      "planes_scanned": mirror_choice.scanned}  # fmt: skip
         return ScoredGrasps(
-            self.name, theta, T, lp_cloud, lp_image, F, names, candidates, ws, len(seen), rejected,
+            self.name, theta, T, lp_cloud, lp_image, F, names, candidates, ctx, len(seen), rejected,
             path_seeds=np.array(seeds, dtype=int), max_plan_attempts=None, reason=reason,
             priority=np.array(priority, dtype=float),
             diagnostics=diagnostics, cause="no_target" if rejected["no_target"] and not n else None,

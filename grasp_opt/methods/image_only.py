@@ -10,9 +10,9 @@ import time
 
 import numpy as np
 
-from grasp_opt.candidates import Candidates
 from grasp_opt.hand_frame import hand_rotation
-from grasp_opt.methods.base import GraspMethod, ScoredGrasps, Workspace
+from grasp_opt.methods.candidates import Candidates
+from grasp_opt.methods.family import GraspMethod, PlanContext, ScoredGrasps
 from kinematics import solve_ik
 
 __all__ = ["ImageOnly"]
@@ -28,12 +28,12 @@ class ImageOnly(GraspMethod):
     def n_candidates(self, config) -> int:
         return 3
 
-    def propose(self, ws: Workspace, candidates: Candidates) -> ScoredGrasps:
+    def propose(self, ctx: PlanContext, candidates: Candidates) -> ScoredGrasps:
         t = time.perf_counter()
-        r = ws.robot
+        r = ctx.robot
         meta = r.metadata
-        hand = np.array([np.mean(meta.preshape.get(d.name, (d.open, d.open))) for d in meta.hand_dofs])
-        camera = ws.cloud.camera_position
+        hand = np.mean(meta.preshape_bounds(), axis=0)  # the middle of each dof's pre-shape range
+        camera = ctx.cloud.camera_position
         tries = 0
         thetas, poses, lps, seeds = [], [], [], []
         rejected = {"ik": 0, "collision": 0}
@@ -46,24 +46,25 @@ class ImageOnly(GraspMethod):
                 T = np.eye(4)
                 T[:3, :3] = hand_rotation(a, roll)
                 T[:3, 3] = p
+                weight = 1.0 if r.metadata.orients_freely else 0.3
                 ik = solve_ik(r, T, hand=hand, seed=tries, max_restarts=2, position_tolerance=1e-3,
-                              rotation_tolerance=2e-2, rotation_weight=1.0 if r.n_arm >= 6 else 0.3)  # fmt: skip
+                              rotation_tolerance=2e-2, rotation_weight=weight)  # fmt: skip
                 T_hand = r.hand_pose(ik.theta)
                 if np.linalg.norm(T_hand[:3, 3] - p) > POSITION_TOLERANCE_M:
                     rejected["ik"] += 1
                     continue
-                if ws.checker.check(ik.theta, stop_at_first=True).in_collision:
+                if ctx.checker.check(ik.theta, stop_at_first=True).in_collision:
                     rejected["collision"] += 1
                     continue
                 thetas.append(ik.theta)
                 poses.append(T_hand)
                 lps.append(candidates.log_p_image[i])  # where the image term was evaluated (within 5 mm)
                 seeds.append(tries)
-        ws.timings["sampling"] = time.perf_counter() - t
+        ctx.timings["sampling"] = time.perf_counter() - t
         n = len(thetas)
         return ScoredGrasps(
             self.name, np.array(thetas).reshape(n, r.dof), np.array(poses).reshape(n, 4, 4), np.zeros(n),
-            np.array(lps, dtype=float), None, [], candidates, ws, tries, rejected,
+            np.array(lps, dtype=float), None, [], candidates, ctx, tries, rejected,
             path_seeds=np.array(seeds, dtype=int), max_plan_attempts=None,
             reason=None if n else "no image candidate is reachable clear of the cloud",
         )  # fmt: skip

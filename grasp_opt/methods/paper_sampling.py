@@ -1,5 +1,5 @@
 """``paper``: Saxena, Wong & Ng (2008). Random sampling of likely configurations around the candidate hand
-centres (:func:`grasp_opt.sampler.sample_configurations`), each scored with the learned
+centres (:func:`grasp_opt.methods.sampler.sample_configurations`), each scored with the learned
 log P(y=1 | theta, R) of its features plus the image term log P(y=1 | theta, I) at its hand centre; the
 planner's argmax over the samples (those with a plan) is the grasp."""
 
@@ -9,10 +9,11 @@ import time
 
 import numpy as np
 
-from grasp_opt.candidates import Candidates
-from grasp_opt.features import compute_features
-from grasp_opt.methods.base import GraspMethod, ScoredGrasps, Workspace
-from grasp_opt.sampler import sample_configurations
+from grasp_opt.methods.candidates import Candidates
+from grasp_opt.methods.family import GraspMethod, PlanContext, ScoredGrasps
+from grasp_opt.methods.sampler import sample_configurations
+from grasp_opt.score.features import compute_features
+from kinematics import reach_check
 
 __all__ = ["PaperSampling"]
 
@@ -34,8 +35,6 @@ def _no_sample_reason(samples, robot=None, candidates: Candidates | None = None)
         text += ", and before IK: " + ", ".join(f"{n} {k.replace('_', ' ')}" for k, n in other.items())
     ik_only = r.get("ik", 0) > 0 and not (r.get("support", 0) or r.get("gap", 0) or r.get("collision", 0))
     if robot is not None and candidates is not None and len(candidates.points) and ik_only:
-        from kinematics import reach_check
-
         base = robot.transform_base_to_world[:3, 3]
         nearest = candidates.points[np.argmin(np.linalg.norm(candidates.points - base, axis=1))]
         reach = reach_check(robot, nearest)
@@ -56,34 +55,36 @@ class PaperSampling(GraspMethod):
     name = "paper"
     summary = "the paper's method: random sampling of likely configurations, learned 3-D score x image term"
 
-    def propose(self, ws: Workspace, candidates: Candidates) -> ScoredGrasps:
+    def propose(self, ctx: PlanContext, candidates: Candidates) -> ScoredGrasps:
         t = time.perf_counter()
         samples = sample_configurations(
-            ws.robot,
-            ws.cloud.index,
-            ws.checker,
+            ctx.robot,
+            ctx.cloud.index,
+            ctx.checker,
             candidates,
-            ws.budget,
-            ws.rng,
-            ws.config.sampler,
-            target=ws.cloud.target_points,
+            ctx.budget,
+            ctx.rng,
+            ctx.config.sampler,
+            target=ctx.cloud.target_points,
         )
-        ws.timings["sampling"] = time.perf_counter() - t
-        names = ws.model.grasp_score.feature_names
+        ctx.timings["sampling"] = time.perf_counter() - t
+        names = ctx.model.grasp_score.feature_names
         T = samples.transform_hand_to_world
         if len(samples) == 0:
             empty = np.zeros(0)
             return ScoredGrasps(self.name, samples.theta, T, empty, empty, np.zeros((0, len(names))), names,
-                                candidates, ws, samples.attempted, dict(samples.rejected),
-                                reason=_no_sample_reason(samples, ws.robot, candidates),
+                                candidates, ctx, samples.attempted, dict(samples.rejected),
+                                reason=_no_sample_reason(samples, ctx.robot, candidates),
                                 cause="no_target" if samples.attempted == 0 else None)  # fmt: skip
         t = time.perf_counter()
-        F = compute_features(ws.cloud.index, T[:, :3, 3], T[:, :3, :3], samples.directions, ws.hand, samples.fingertips)
-        ws.timings["features"] = time.perf_counter() - t
+        F = compute_features(
+            ctx.cloud.index, T[:, :3, 3], T[:, :3, :3], samples.directions, ctx.hand, samples.fingertips
+        )
+        ctx.timings["features"] = time.perf_counter() - t
         t = time.perf_counter()
-        lp_cloud = ws.model.grasp_score.log_prob(F)
-        lp_image = ws.model.image_weight * ws.image.log_prob(T[:, :3, 3])  # w log P(y=1 | I), w from validation
-        ws.timings["score"] = time.perf_counter() - t
-        return ScoredGrasps(self.name, samples.theta, T, lp_cloud, lp_image, F, names, candidates, ws,
+        lp_cloud = ctx.model.grasp_score.log_prob(F)
+        lp_image = ctx.model.image_weight * ctx.image.log_prob(T[:, :3, 3])  # w log P(y=1 | I), w from validation
+        ctx.timings["score"] = time.perf_counter() - t
+        return ScoredGrasps(self.name, samples.theta, T, lp_cloud, lp_image, F, names, candidates, ctx,
                             samples.attempted, dict(samples.rejected),
-                            max_plan_attempts=ws.config.max_plan_attempts)  # fmt: skip
+                            max_plan_attempts=ctx.config.max_plan_attempts)  # fmt: skip

@@ -2,7 +2,7 @@
 (DESIGN.md section 5; the problem is :mod:`grasp_opt.refine.problem`).
 
 1. Sample and score exactly as ``paper`` does (:class:`~grasp_opt.methods.paper_sampling.PaperSampling` is
-   called): by count (the workspace's budget) or, with ``time_budget_s``, in rounds of :data:`CHUNK` attempts
+   called): by count (the plan context's budget) or, with ``time_budget_s``, in rounds of :data:`CHUNK` attempts
    for a share ``sampling_share`` of that wall-clock budget (pure sampling, ``refine=False``, spends all of it
    sampling). Where that share has kept fewer than ``min_seeds`` feasible samples (default 1), sampling goes
    on, up to the whole budget, until it has them: refinement needs a seed, and an arm whose feasible samples
@@ -21,7 +21,7 @@
    quarter of its step are tried (:data:`STEP_FRACTIONS`), and the first that passes and scores higher is taken.
 
 Solver status, iterations, time and what the re-check decided are data: ``scored.diagnostics["refinement"]``
-(one entry per seed) and ``ws.timings["refinement"]``.
+(one entry per seed) and ``ctx.timings["refinement"]``.
 """
 
 from __future__ import annotations
@@ -31,11 +31,11 @@ import time
 
 import numpy as np
 
-from grasp_opt.candidates import Candidates
-from grasp_opt.features import compute_features
-from grasp_opt.methods.base import GraspMethod, ScoredGrasps, Workspace
+from grasp_opt.methods.candidates import Candidates
+from grasp_opt.methods.family import GraspMethod, PlanContext, ScoredGrasps
 from grasp_opt.methods.paper_sampling import PaperSampling
 from grasp_opt.refine import Neighbourhood, NeighbourhoodSizes, RefineOptions, refinement_problem
+from grasp_opt.score.features import compute_features
 
 __all__ = ["RefinedSampling", "sample_for"]
 
@@ -56,13 +56,13 @@ def _merge(parts: list[ScoredGrasps], name: str) -> ScoredGrasps:
     return ScoredGrasps(
         name, np.concatenate([p.theta for p in rows]), np.concatenate([p.transform_hand_to_world for p in rows]),
         np.concatenate([p.log_p_cloud for p in rows]), np.concatenate([p.log_p_image for p in rows]), features,
-        first.feature_names, first.candidates, first.workspace, sum(p.n_samples for p in parts), rejected,
+        first.feature_names, first.candidates, first.context, sum(p.n_samples for p in parts), rejected,
         max_plan_attempts=first.max_plan_attempts, reason=None if any(len(p) for p in parts) else parts[-1].reason,
     )  # fmt: skip
 
 
 def sample_for(
-    ws: Workspace,
+    ctx: PlanContext,
     candidates: Candidates,
     seconds: float,
     name: str = "paper_timed",
@@ -77,7 +77,7 @@ def sample_for(
     paper = PaperSampling()
     parts, spent, rows = [], {}, 0
     while True:
-        ws_round = dataclasses.replace(ws, budget=CHUNK, timings={})
+        ws_round = dataclasses.replace(ctx, budget=CHUNK, timings={})
         parts.append(paper.propose(ws_round, candidates))
         rows += len(parts[-1])
         for k, v in ws_round.timings.items():
@@ -85,14 +85,14 @@ def sample_for(
         elapsed = time.perf_counter() - t0
         if parts[-1].n_samples == 0 or elapsed >= limit or (elapsed >= seconds and rows >= min_rows):
             break
-    ws.timings.update(spent)
+    ctx.timings.update(spent)
     scored = _merge(parts, name)
-    scored.workspace = ws
+    scored.context = ctx
     return scored
 
 
 class RefinedSampling(GraspMethod):
-    """Sampling + refinement (see the module docstring). ``time_budget_s`` None: the workspace's sample
+    """Sampling + refinement (see the module docstring). ``time_budget_s`` None: the plan context's sample
     budget, then refinement of ``n_seeds`` (no time limit beyond IPOPT's per-solve bound)."""
 
     name = "paper_refined"
@@ -126,15 +126,15 @@ class RefinedSampling(GraspMethod):
         if not refine:
             self.name = "paper" if time_budget_s is None else "paper_timed"
 
-    def propose(self, ws: Workspace, candidates: Candidates) -> ScoredGrasps:
+    def propose(self, ctx: PlanContext, candidates: Candidates) -> ScoredGrasps:
         t_start = time.perf_counter()
         if self.time_budget_s is None:
-            scored = PaperSampling().propose(ws, candidates)  # the paper's samples and scores, then refinement
+            scored = PaperSampling().propose(ctx, candidates)  # the paper's samples and scores, then refinement
             scored.method = self.name
         else:
             share = self.sampling_share if self.refine else 1.0
             min_rows = self.min_seeds if self.refine else 0
-            scored = sample_for(ws, candidates, share * self.time_budget_s, self.name, min_rows, self.time_budget_s)
+            scored = sample_for(ctx, candidates, share * self.time_budget_s, self.name, min_rows, self.time_budget_s)
         if len(scored) == 0:
             return scored
         scored.theta = scored.theta.copy()
@@ -142,20 +142,20 @@ class RefinedSampling(GraspMethod):
         if self.refine and self.n_seeds > 0:
             deadline = None if self.time_budget_s is None else t_start + self.time_budget_s
             t = time.perf_counter()
-            scored.diagnostics["refinement"] = self._refine(ws, scored, deadline)
-            ws.timings["refinement"] = time.perf_counter() - t
+            scored.diagnostics["refinement"] = self._refine(ctx, scored, deadline)
+            ctx.timings["refinement"] = time.perf_counter() - t
         return scored
 
     # ------------------------------------------------------------------
-    def _refine(self, ws: Workspace, scored: ScoredGrasps, deadline: float | None) -> list[dict]:
-        robot = ws.robot
+    def _refine(self, ctx: PlanContext, scored: ScoredGrasps, deadline: float | None) -> list[dict]:
+        robot = ctx.robot
         problem = refinement_problem(robot, self.sizes, self.options)
-        m = ws.model.grasp_score
+        m = ctx.model.grasp_score
         beta = m.weights / m.scale
         beta0 = float(m.bias - np.sum(m.weights * m.mean / m.scale))
         # the exact checker tests the links against the octree's voxels (with the margin): a point's voxel
         # reaches about half a voxel diagonal beyond it, a support point's voxel up to a voxel above it
-        cfg = ws.config
+        cfg = ctx.config
         clear_m = cfg.collision_margin + cfg.octree_resolution * np.sqrt(3.0) / 2.0
         plane_m = cfg.collision_margin + cfg.octree_resolution
         report = []
@@ -165,7 +165,7 @@ class RefinedSampling(GraspMethod):
                 continue
             theta0 = scored.theta[i]
             c0 = scored.transform_hand_to_world[i][:3, 3]
-            nb = Neighbourhood.around(ws.cloud.index, c0, ws.hand.hand_radius,
+            nb = Neighbourhood.around(ctx.cloud.index, c0, ctx.hand.hand_radius,
                                       problem.sphere_centres_world(robot, theta0), self.sizes)  # fmt: skip
             params = problem.parameters(robot, theta0, c0, nb, beta, beta0)
             out = problem.solve(robot, theta0, params, clear_m, plane_m, nb.support_z is not None)
@@ -174,14 +174,14 @@ class RefinedSampling(GraspMethod):
                      "objective": out.objective, "score_seed": float(scored.score[i]),
                      "truncated": [k for k, v in nb.truncated.items() if v],
                      "theta_shift_max": float(np.max(np.abs(out.theta - theta0))),
-                     "centre_shift_m": float(np.linalg.norm(ws.robot.hand_pose(out.theta)[:3, 3] - c0))}  # fmt: skip
+                     "centre_shift_m": float(np.linalg.norm(ctx.robot.hand_pose(out.theta)[:3, 3] - c0))}  # fmt: skip
             usable = out.success or out.status in BOUNDED_STATUSES
             reasons = [] if usable else ["solver failed: seed kept"]
             for alpha in STEP_FRACTIONS if usable else ():
                 theta = theta0 + alpha * (out.theta - theta0)
-                why = self._invalid(ws, theta, c0)
+                why = self._invalid(ctx, theta, c0)
                 if why is None:
-                    new = self._rescore(ws, theta)
+                    new = self._rescore(ctx, theta)
                     score = float(new["log_p_cloud"] + new["log_p_image"])
                     if score > entry["score_seed"] + 1e-9:
                         for k in ("theta", "transform_hand_to_world", "log_p_cloud", "log_p_image", "features"):
@@ -199,31 +199,31 @@ class RefinedSampling(GraspMethod):
             report.append(entry)
         return report
 
-    def _invalid(self, ws: Workspace, theta: np.ndarray, c_seed: np.ndarray) -> str | None:
+    def _invalid(self, ctx: PlanContext, theta: np.ndarray, c_seed: np.ndarray) -> str | None:
         """Why ``theta`` fails the exact checks, or None when it passes them."""
-        robot, meta, cfg = ws.robot, ws.robot.metadata, ws.config.sampler
+        robot, meta, cfg = ctx.robot, ctx.robot.metadata, ctx.config.sampler
         if not np.all(np.isfinite(theta)) or not robot.limits.contains(theta, tol=1e-6):
             return "outside the joint limits"
         T = robot.hand_pose(theta)
         if np.linalg.norm(T[:3, 3] - c_seed) > self.sizes.reach_m + 1e-3:
             return "hand centre left the target"
         tips = robot.fingertip_positions(theta)
-        sz = ws.cloud.index.support_z
+        sz = ctx.cloud.index.support_z
         if sz is not None and (tips[:, 2].min() < sz - cfg.support_tolerance or T[2, 3] < sz + cfg.support_tolerance):
             return "into the support"
-        gap, _ = ws.cloud.index.tree.query(np.vstack([tips, T[:3, 3]]))
+        gap, _ = ctx.cloud.index.tree.query(np.vstack([tips, T[:3, 3]]))
         if gap.min() > meta.max_finger_gap:
             return "finger gap above the bound"
-        if ws.checker.check(theta, stop_at_first=True).in_collision or ws.checker.check_self(theta).in_collision:
+        if ctx.checker.check(theta, stop_at_first=True).in_collision or ctx.checker.check_self(theta).in_collision:
             return "in collision (exact check)"
         return None
 
-    def _rescore(self, ws: Workspace, theta: np.ndarray) -> dict:
-        robot = ws.robot
+    def _rescore(self, ctx: PlanContext, theta: np.ndarray) -> dict:
+        robot = ctx.robot
         T = robot.hand_pose(theta)
-        F = compute_features(ws.cloud.index, T[None, :3, 3], T[None, :3, :3], robot.closing_directions(theta)[None],
-                             ws.hand, robot.fingertip_positions(theta)[None])[0]  # fmt: skip
-        w_image = getattr(ws.model, "image_weight", 1.0)  # the weight the paper method's score gives the image term
+        F = compute_features(ctx.cloud.index, T[None, :3, 3], T[None, :3, :3], robot.closing_directions(theta)[None],
+                             ctx.hand, robot.fingertip_positions(theta)[None])[0]  # fmt: skip
+        w_image = getattr(ctx.model, "image_weight", 1.0)  # the weight the paper method's score gives the image term
         return {"theta": theta, "transform_hand_to_world": T, "features": F,
-                "log_p_cloud": float(ws.model.grasp_score.log_prob(F[None])[0]),
-                "log_p_image": float(w_image * ws.image.log_prob(T[None, :3, 3])[0])}  # fmt: skip
+                "log_p_cloud": float(ctx.model.grasp_score.log_prob(F[None])[0]),
+                "log_p_image": float(w_image * ctx.image.log_prob(T[None, :3, 3])[0])}  # fmt: skip

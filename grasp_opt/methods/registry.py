@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 from grasp_opt.errors import PlannerInputError
-from grasp_opt.methods.base import GraspMethod
+from grasp_opt.methods.family import GraspMethod
 from grasp_opt.registry import Registry
 
 __all__ = ["get_method", "method_names", "register_method"]

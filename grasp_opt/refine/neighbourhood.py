@@ -16,8 +16,8 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from grasp_opt.cloud import CloudIndex
-from grasp_opt.features.base import PCA_RADII_M
+from grasp_opt.perception.cloud import CloudIndex
+from grasp_opt.score.features.family import PCA_RADII_M
 
 __all__ = ["Neighbourhood", "NeighbourhoodSizes"]
 

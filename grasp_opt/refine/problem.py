@@ -30,9 +30,10 @@ import casadi as ca
 import coal
 import numpy as np
 
-from grasp_opt.features import FAMILIES, HandGeometry, SmoothContext, feature_names, smooth_features
-from grasp_opt.features.base import soft_min
 from grasp_opt.refine.neighbourhood import Neighbourhood, NeighbourhoodSizes
+from grasp_opt.score.features import FAMILIES, HandGeometry, SmoothContext, feature_names, smooth_features
+from grasp_opt.score.features.family import soft_min
+from kinematics.casadi_fk import casadi_kinematics
 
 __all__ = [
     "LinkSphere",
@@ -140,8 +141,6 @@ class RefinementProblem:
     """The symbolic problem of one robot and sizes, built once (:func:`refinement_problem` caches it)."""
 
     def __init__(self, robot, sizes: NeighbourhoodSizes, options: RefineOptions):
-        from kinematics.casadi_fk import casadi_kinematics
-
         t0 = time.perf_counter()
         self.robot_name = robot.name
         self.sizes = sizes.validate()
@@ -279,8 +278,7 @@ class RefinementProblem:
         self.build_s = time.perf_counter() - t0
         self.dof = dof
         self.n_arm = robot.n_arm
-        lo = np.array([meta.preshape.get(d.name, (d.lower, d.upper))[0] for d in meta.hand_dofs])
-        hi = np.array([meta.preshape.get(d.name, (d.lower, d.upper))[1] for d in meta.hand_dofs])
+        lo, hi = meta.preshape_bounds()
         self.hand_lo, self.hand_hi = lo, hi
 
     # ------------------------------------------------------------------

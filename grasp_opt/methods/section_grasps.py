@@ -1,0 +1,374 @@
+"""Top-down grasps of an object given as surface points: a small geometric search over pinch and tripod
+grasps (world frame, m, rad; the support plane horizontal at ``support_z``).
+
+The same rule serves the harness's best-case grasps from ground truth (:mod:`sim.ideal_grasps`, the true
+surface) and the planner's ``geometric`` method (:mod:`grasp_opt.methods.geometric`, the observed target
+completed down to the support); the gap between the two is what perception costs. It uses no class name.
+
+1. **Hand.** :func:`kinematics.hand_table`: the hand's geometry sampled along its closing, its maximal
+   opening; a tripod table for a hand with one spread dof and three or more fingertips.
+2. **Sections.** Approach straight down (approach = -z). The closing axis turns about z in 15 degree
+   steps. Across each closing axis the object's points in the band of the fingers (the hand's lateral
+   extent, centred on the centre of mass) give a cross-section; its occupied intervals along the closing
+   axis give the hand centre positions: the middle of the whole section (an enclosing grasp across the
+   object) and the middle of every interval (an edge or rim grasp: one finger outside the edge, the
+   other inside, as a real BarrettHand takes a plate by its rim). The section at a contact level holds the
+   points a finger descending to it would meet; for an object whose least width exceeds the hand's opening
+   the levels go up to its top in 5 mm steps (else 1 cm steps to mid-height), so that a raised rim stands
+   apart from the low middle inside it. Hand centre heights are searched in 1 cm steps, with the pre-shape
+   either fully ``open`` or fitted (the most closed pre-shape whose fingertip gap is the section width plus
+   2 cm on each side). An enclosing section wider than ``TRIPOD_WIDTH`` x the hand's opening is taken with
+   the tripod table where the hand has one, with the pinch only where the tripod finds no valid pose;
+   narrower sections and every edge or rim span are pinched. (Measured on the calibration scenes,
+   wam_barrett floating: the tripod on every enclosing span lifted plate bundles, medium plates and helmets
+   the pinch dropped but lost small bowls, a ball and a medium plate the pinch lifted; at 0.5 x the opening
+   it took a 15 cm section of a ski boot and lost it. The 0.6 threshold was chosen on those same scenes.)
+3. **Checks.** The hand at its pre-shape, swept along the straight approach from the pre-grasp
+   (``standoff`` back along the approach) to the grasp, keeps 3 mm from the points and the support. Each
+   closing dof then closes alone until its finger first comes within 2 mm of a point (a kinematic closure
+   on the samples); it must touch the object before its limit and before touching the support, and the
+   contacts must lie on both sides of the hand.
+4. **Choice.** The score (lower is better) is the torque arm (horizontal distance from the centre of mass
+   to the middle of the two sides' contacts; for the tripod, to the contacts' centroid) plus half the
+   distance of the contact height from its target (just below the widest section and at most mid-height,
+   never lower than the fingertip radius + 4 mm above the support), plus a quarter of the gripped width
+   and 0.3 x the gap between the palm and the object's top (the palm close to the object cages it), plus
+   0.01 for a fully open pre-shape where a fitted one exists. The antipodal excess (rad, summed over the
+   contacts, by which each contact's inward surface normal leaves atan(friction) + 5 deg of the line to the
+   other side's contacts) is reported but weighted 0: weighted 0.2 it lost 3 of 6 ski boots for 1 of 6
+   bowls (wam_barrett, floating).
+
+The arm is not checked here: inverse kinematics, the arm's collisions and the path are the caller's.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from scipy.spatial import cKDTree
+
+from grasp_opt.perception.proximity import Proximity, any_within, first_touch
+from kinematics import HandTable, Robot, hand_table
+from kinematics.closing_table import TIP_AHEAD
+
+__all__ = ["PointObject", "SectionGrasp", "least_width", "section_grasps"]
+
+CONTACT_TOL = 0.002  # m: a finger point this close to an object point touches it
+CLEARANCE = 0.003  # m kept from object and table during the approach
+FIT_MARGIN = 0.02  # m per side between the section and the fitted pre-shape's fingertips
+YAW_STEP_DEG = 15.0
+HEIGHT_STEP = 0.01  # m between the hand-centre heights searched
+WIDTH_WEIGHT = 0.25  # score per m of gripped width: across the narrowest extent
+HEIGHTS_KEPT = 3  # valid hand heights kept per span and pre-shape (the lowest ones)
+NORMAL_RADIUS = 0.006  # m: object samples around a contact that give its surface normal
+CONE_SLACK_DEG = 5.0  # added to the friction cone's half angle atan(friction) in the antipodal test
+ANTIPODAL_WEIGHT = 0.0  # score per rad of antipodal excess (measured: 0.2 did worse; see the docstring)
+PALM_WEIGHT = 0.3  # score per m between the palm face and the object's top: cage it, do not pinch from afar
+TRIPOD_WIDTH = 0.6  # enclosing sections wider than this fraction of the opening are taken by the tripod
+RIM_LEVEL_STEP = 0.005  # m between contact levels on an object too wide to enclose
+RIM_LEVELS = 10  # at most this many of them
+OPEN_WEIGHT = 0.01  # score added to a fully open pre-shape where a fitted one exists (its fingers swing further)
+
+
+@dataclass(frozen=True)
+class PointObject:
+    """An object as surface points ``(N, 3)`` (world, m), their k-d tree, their grid of :data:`CLEARANCE` cells
+    (the checks' proximity tests, :mod:`grasp_opt.perception.proximity`) and its centre of mass (world)."""
+
+    points_world: np.ndarray
+    tree: cKDTree
+    com_world: np.ndarray
+    proximity: Proximity
+
+    @classmethod
+    def from_points(cls, points_world: np.ndarray, com_world: np.ndarray | None = None) -> PointObject:
+        """``com_world`` defaults to the points' centroid."""
+        p = np.asarray(points_world, dtype=np.float64).reshape(-1, 3)
+        com = p.mean(0) if com_world is None else np.asarray(com_world, dtype=np.float64)
+        return cls(p, cKDTree(p), com, Proximity.build(p, max(CLEARANCE, CONTACT_TOL)))
+
+
+@dataclass(frozen=True)
+class SectionGrasp:
+    """One top-down grasp of a section (world frame, m, rad); lower ``score`` is better (see the module
+    docstring)."""
+
+    score: float
+    T: np.ndarray  # hand to world
+    hand_values: np.ndarray
+    kind: str
+    width: float
+    contact_height: float
+    torque_arm: float
+    preshape: str
+    antipodal_excess: float
+
+
+def _hand_frame(approach: np.ndarray, closing: np.ndarray, centre: np.ndarray) -> np.ndarray:
+    T = np.eye(4)
+    T[:3, :3] = np.c_[approach, closing, np.cross(approach, closing)]
+    T[:3, 3] = centre
+    return T
+
+
+def _intervals(u: np.ndarray, gap: float) -> list[tuple[float, float]]:
+    """Occupied intervals of sorted coordinates ``u`` split where the free space exceeds ``gap``."""
+    if len(u) == 0:
+        return []
+    u = np.sort(u)
+    cuts = np.where(np.diff(u) > gap)[0]
+    starts = np.r_[u[0], u[cuts + 1]]
+    ends = np.r_[u[cuts], u[-1]]
+    return list(zip(starts, ends, strict=True))
+
+
+def _fitted_index(cap: HandTable, width: float) -> int:
+    """Most closed table row whose fingertip gap still exceeds ``width`` + 2 * FIT_MARGIN (0: fully open)."""
+    need = width + 2 * FIT_MARGIN
+    ok = np.where((cap.tip_gap >= need) & (cap.tip_depth >= cap.palm_face + TIP_AHEAD))[0]
+    if len(ok) == 0:
+        return 0
+    # the first run of rows from open that keep the gap: the last row of it
+    run_end = ok[0]
+    for j in ok[1:]:
+        if j != run_end + 1:
+            break
+        run_end = j
+    return int(run_end) if ok[0] == 0 or run_end >= ok[0] else 0
+
+
+def _evaluate(cap: HandTable, geo: PointObject, T: np.ndarray, j0: int, standoff: float):
+    """Approach sweep and kinematic closure of a hand pose ``T`` with pre-shape row ``j0``.
+
+    Returns ``(contacts (n, 3), outward surface normals (n, 3))``, one per finger, or None when a check fails.
+    """
+    R, t = T[:3, :3], T[:3, 3]
+    hand0 = np.vstack([cap.static_points] + [cap.finger_points[k][j0] for k in cap.finger_points])
+    a = R[:, 0]
+    shifts = np.linspace(standoff, 0.0, 6)
+    W = (hand0 @ R.T + t)[None] - shifts[:, None, None] * a  # (6, M, 3): the hand along the approach
+    if W[..., 2].min() < CLEARANCE:
+        return None
+    if any_within(geo.proximity, W.reshape(-1, 3), CLEARANCE):
+        return None
+    contacts, normals = [], []
+    for table in cap.finger_points.values():
+        row, hit, finger = first_touch(geo.proximity, table, R, t, j0, CONTACT_TOL)
+        if row < 0:
+            return None
+        if row > j0 and (table[j0:row] @ R[2] + t[2]).min() < 0.0:
+            return None  # the finger reaches the table before the object
+        contacts.append(hit)
+        normals.append(_surface_normal(geo, hit, finger))
+    return np.array(contacts), np.array(normals)
+
+
+def _surface_normal(geo: PointObject, p: np.ndarray, towards: np.ndarray) -> np.ndarray:
+    """Outward normal of the object's surface at ``p`` (least-variance direction of the samples within
+    6 mm), turned towards ``towards`` (the touching finger, which is outside the object)."""
+    near = geo.points_world[geo.tree.query_ball_point(p, NORMAL_RADIUS)]
+    if len(near) < 3:
+        n = towards - p
+    else:
+        w, v = np.linalg.eigh(np.cov((near - near.mean(0)).T))
+        n = v[:, 0]
+    n = n / (np.linalg.norm(n) or 1.0)
+    return n if n @ (towards - p) >= 0 else -n
+
+
+def _antipodal_excess(contacts: np.ndarray, normals: np.ndarray, side: np.ndarray, cone: float) -> float:
+    """How far (rad, summed over the contacts) the squeeze leaves the friction cones: each contact should push
+    along the line to the other side's contacts within ``cone`` (half angle, rad) of its inward surface
+    normal, so the squeeze holds instead of popping the object out (a fingertip on a rim's top, a bowl's
+    sloped wall squeezed from outside). 0 for an antipodal grasp."""
+    excess = 0.0
+    for i in range(len(contacts)):
+        other = contacts[np.sign(side) != np.sign(side[i])].mean(0)
+        line = other - contacts[i]
+        line /= np.linalg.norm(line) or 1.0
+        angle = float(np.arccos(np.clip(-normals[i] @ line, -1.0, 1.0)))
+        excess += max(0.0, angle - cone)
+    return excess
+
+
+def least_width(points: np.ndarray) -> float:
+    """Least horizontal caliper width of world points (m), over directions 2 degrees apart."""
+    xy = points[:, :2]
+    return float(min(np.ptp(xy @ np.array([np.cos(t), np.sin(t)])) for t in np.radians(np.arange(0.0, 180.0, 2.0))))
+
+
+def _spans(geo: PointObject, cap: HandTable, band: float, z_floor: float):
+    """Sections a top-down pinch can take: ``(closing axis, lo, hi, kind, u of its points, z of its points)``.
+
+    Per closing axis (15 degree steps about z) and per contact level (from the lowest the fingertips may go,
+    in 1 cm steps up to mid-height; for an object whose least width exceeds the hand's opening, which only a
+    rim or an edge grasp can take, in 5 mm steps up to the top less the fingertip radius), the object's points
+    in the fingers' lateral band that a finger descending to that level would meet (those above it, less the
+    fingertip radius and the clearance) are split into occupied intervals along the closing axis, where the
+    free space between them fits a finger.
+    The whole section is an ``enclose`` span; with several intervals, or one wider than the hand opens,
+    every interval is also an ``edge`` span (a rim, a wall, an edge). Duplicates (to 5 mm) are dropped."""
+    P = geo.points_world
+    a = np.array([0.0, 0.0, -1.0])
+    r_f = cap.fingertip_radius
+    z_bottom, z_top = float(max(P[:, 2].min(), 0.0)), float(P[:, 2].max())
+    contact_levels = np.arange(z_floor, max(z_floor, 0.5 * (z_bottom + z_top)) + 1e-9, 0.01)[:4]
+    rel = P - geo.com_world
+    if least_width(P) > cap.max_opening:  # nothing to enclose: rims and edges up to the top, in 5 mm steps
+        contact_levels = np.arange(z_floor, max(z_floor, z_top - r_f) + 1e-9, RIM_LEVEL_STEP)[:RIM_LEVELS]
+    for psi in np.radians(np.arange(0.0, 180.0, YAW_STEP_DEG)):
+        c = np.array([np.cos(psi), np.sin(psi), 0.0])
+        lat = np.cross(a, c)
+        in_band = np.abs(rel @ lat) <= band
+        seen = set()
+        for level, zc in enumerate(contact_levels):
+            sel = in_band & (P[:, 2] >= zc - r_f - CLEARANCE)
+            if not sel.any():
+                continue
+            u_all, z_all = rel[sel] @ c, P[sel, 2]
+            sections = _intervals(u_all, 2 * r_f + 2 * CLEARANCE + 0.004)
+            spans = [(sections[0][0], sections[-1][1], "enclose")]
+            if len(sections) > 1 or (sections[0][1] - sections[0][0]) > cap.max_opening:
+                spans += [(lo, hi, "edge") for lo, hi in sections]
+            for lo, hi, kind in spans:
+                key = (round(lo / 0.005), round(hi / 0.005))
+                if key in seen:
+                    continue
+                seen.add(key)
+                m = (u_all >= lo - 1e-9) & (u_all <= hi + 1e-9)
+                yield level, c, float(lo), float(hi), kind, u_all[m], z_all[m]
+
+
+def _candidates(
+    robot: Robot, geo: PointObject, cap: HandTable, friction: float, max_sections: int | None, report: dict
+) -> list[SectionGrasp]:
+    cone = np.arctan(friction) + np.radians(CONE_SLACK_DEG)
+    meta = robot.metadata
+    P = geo.points_world
+    z_top = float(P[:, 2].max())
+    z_bottom = float(max(P[:, 2].min(), 0.0))
+    r_f = cap.fingertip_radius
+    band = float(max(abs(meta.enclosed_volume.lateral[0]), abs(meta.enclosed_volume.lateral[1])))
+    band = max(band, r_f + 0.005)
+    z_floor = z_bottom + r_f + 0.004
+    tripod = hand_table(robot, tripod=True)
+    tables = [cap] if tripod is None else [cap, tripod]
+    out = []
+    spans = [s for s in _spans(geo, cap, band, z_floor) if s[3] - s[2] <= cap.max_opening]
+    # level by level over every closing axis, so that a budget cut keeps every direction's low sections
+    spans.sort(key=lambda s: s[0])
+    report["sections"] = len(spans)
+    if max_sections is not None:
+        spans = spans[:max_sections]
+    report["sections_searched"] = len(spans)
+    for _, c, lo, hi, kind, us, zs in spans:
+        width = hi - lo
+        # width of the section per height: the widest section and the target contact height
+        levels = np.arange(z_bottom, z_top + 1e-9, 0.005)
+        w_lv = np.array([np.ptp(us[np.abs(zs - z) < 0.004]) if np.any(np.abs(zs - z) < 0.004) else 0.0
+                         for z in levels])  # fmt: skip
+        wide = levels[w_lv >= 0.98 * w_lv.max()]
+        z_wide = float(np.mean(wide))
+        z_target = max(z_floor, min(z_wide - 0.01, 0.5 * (z_bottom + z_top)))
+        centre_xy = geo.com_world + c * (lo + hi) / 2
+        # a wide section is enclosed by the tripod (the pinch where the tripod finds nothing); the rest pinched
+        wide_span = kind == "enclose" and width > TRIPOD_WIDTH * cap.max_opening
+        for tab in sorted(tables, key=lambda t: t.tripod != wide_span):
+            if tab.tripod and not wide_span:
+                continue
+            if width > tab.max_opening:
+                continue
+            found = _table_candidates(tab, geo, c, kind, width, centre_xy, z_floor, z_top, z_bottom, z_target, cone,
+                                      meta.pregrasp_standoff)  # fmt: skip
+            out += found
+            if found:
+                break
+    out.sort(key=lambda k: k.score)
+    return out
+
+
+def _table_candidates(
+    cap: HandTable,
+    geo: PointObject,
+    c,
+    kind,
+    width,
+    centre_xy,
+    z_floor,
+    z_top,
+    z_bottom,
+    z_target,
+    cone,
+    standoff,
+) -> list[SectionGrasp]:
+    """The valid hand heights over one span with the pre-shapes of one hand table (pinch or tripod)."""
+    a = np.array([0.0, 0.0, -1.0])
+    out = []
+    fit = _fitted_index(cap, width)
+    prefix = "tripod " if cap.tripod else ""
+    for pre_name, j0 in (("fitted", fit), ("open", 0)) if fit > 0 else (("open", 0),):
+        if cap.tip_gap[j0] < width + 2 * CLEARANCE:
+            continue
+        reach = float(cap.tip_depth[j0:].max())  # deepest the fingertips go while closing from j0
+        # hand centre heights: the fingertips' deepest reach from 3 cm below the table clearance to 2 cm above
+        # the object's top (the closure check rejects what hits the table first)
+        z_hand = np.arange(z_floor + reach - 0.03, z_top + reach + 0.02, HEIGHT_STEP)
+        valid = 0
+        for zh in z_hand:
+            if valid >= HEIGHTS_KEPT:
+                break  # higher hands only add palm gap and lift the contacts further from their target
+            T = _hand_frame(a, c, np.array([centre_xy[0], centre_xy[1], zh]))
+            found = _evaluate(cap, geo, T, j0, standoff)
+            if found is None:
+                continue
+            contacts, normals = found
+            side = (contacts - T[:3, 3]) @ c
+            if not (side.max() > 0 and side.min() < 0):
+                continue
+            if cap.tripod:  # three fingers at equal angles press with equal forces: their centroid
+                mid = contacts.mean(0)
+            else:  # one side against the other: fingers 1 and 2 share the load of finger 3
+                mid = (contacts[side > 0].mean(0) + contacts[side < 0].mean(0)) / 2
+            arm = float(np.linalg.norm((mid - geo.com_world)[:2]))
+            zc = float(mid[2])
+            palm_gap = max(0.0, float(zh - cap.palm_face) - z_top)  # palm face above the object's top
+            score = arm + 0.5 * abs(zc - z_target) + WIDTH_WEIGHT * width + PALM_WEIGHT * palm_gap
+            excess = _antipodal_excess(contacts, normals, side, cone)
+            score += ANTIPODAL_WEIGHT * excess
+            if pre_name == "open" and fit > 0:
+                score += OPEN_WEIGHT
+            values = cap.values[j0].copy()
+            valid += 1
+            out.append(
+                SectionGrasp(score, T, values, kind, float(width), zc - z_bottom, arm, prefix + pre_name, excess)
+            )
+    return out
+
+
+def section_grasps(
+    robot: Robot,
+    obj: PointObject,
+    friction: float = 0.5,
+    support_z: float = 0.0,
+    max_sections: int | None = None,
+    report: dict | None = None,
+) -> list[SectionGrasp]:
+    """Every top-down grasp of ``obj`` that passes the hand's checks (module docstring), best first.
+
+    ``support_z``: the height of the horizontal support plane (world, m) the object stands on; the hand's
+    transforms are in the world frame. ``max_sections``: the search's budget, a count of sections that fit
+    the hand's opening, taken contact level by contact level over every closing axis (None: all, as the
+    harness's ideal grasps do). ``report``, when given, receives ``sections`` (how many fit) and
+    ``sections_searched``. Empty when no section fits the hand or every pose fails a check."""
+    if max_sections is not None and (isinstance(max_sections, bool) or int(max_sections) < 1):
+        raise ValueError(f"max_sections must be a positive count of sections or None; got {max_sections!r}")
+    report = {} if report is None else report
+    if support_z != 0.0:  # the rule's support is z = 0: shift the object down, the grasps back up
+        shift = np.array([0.0, 0.0, support_z])
+        moved = PointObject.from_points(obj.points_world - shift, obj.com_world - shift)
+        out = _candidates(robot, moved, hand_table(robot), friction, max_sections, report)
+        for g in out:
+            g.T[2, 3] += support_z
+        return out
+    return _candidates(robot, obj, hand_table(robot), friction, max_sections, report)

@@ -1,0 +1,78 @@
+"""Per-pixel image features for P(y=1 | theta, I): the filter bank of Saxena et al. (2006).
+
+The RGB image is first reduced to :data:`BASE_WIDTH` pixels wide (area averaging). On the intensity channel
+Y: Laws' 3x3 masks (the 9 outer products of L3 = [1 2 1], E3 = [-1 0 1], S3 = [-1 2 -1]) and 6 oriented
+edge filters (derivatives of a Gaussian, sigma 1 px, at 0, 30, ..., 150 degrees); and the two colour
+channels Cb, Cr. Each response's energy (absolute value; the colour channels as they are) is averaged
+over a 3x3 patch, at three scales (the base image, and reduced by 3 and by 9, brought back to the base
+grid): 17 filters x 3 scales = 51 features per pixel, named ``{filter}_s{scale}``.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from PIL import Image
+from scipy import ndimage
+
+__all__ = ["BASE_WIDTH", "IMAGE_FEATURE_VERSION", "image_feature_maps", "image_feature_names", "sample_maps"]
+
+IMAGE_FEATURE_VERSION = "filterbank-v1"
+BASE_WIDTH = 160
+_L3, _E3, _S3 = np.array([1.0, 2.0, 1.0]), np.array([-1.0, 0.0, 1.0]), np.array([-1.0, 2.0, -1.0])
+_KERNELS_1D = {"L": _L3, "E": _E3, "S": _S3}
+_LAWS = {f"laws_{a}{b}": np.outer(u, v) for a, u in _KERNELS_1D.items() for b, v in _KERNELS_1D.items()}
+_ANGLES = (0, 30, 60, 90, 120, 150)
+SCALES = (1, 3, 9)
+
+
+def _filter_names() -> list[str]:
+    return list(_LAWS) + [f"edge_{a}" for a in _ANGLES] + ["cb", "cr"]
+
+
+def image_feature_names() -> list[str]:
+    return [f"{n}_s{s}" for s in SCALES for n in _filter_names()]
+
+
+def _base(rgb: np.ndarray) -> np.ndarray:
+    h, w = rgb.shape[:2]
+    bw = min(BASE_WIDTH, w)
+    bh = max(1, round(h * bw / w))
+    return np.asarray(Image.fromarray(rgb).resize((bw, bh), Image.BOX), dtype=np.float64) / 255.0
+
+
+def _responses(img: np.ndarray) -> list[np.ndarray]:
+    r, g, b = img[..., 0], img[..., 1], img[..., 2]
+    y = 0.299 * r + 0.587 * g + 0.114 * b
+    cb, cr = b - y, r - y
+    out = [np.abs(ndimage.convolve(y, k, mode="nearest")) for k in _LAWS.values()]
+    gx = ndimage.gaussian_filter(y, 1.0, order=(0, 1), mode="nearest")
+    gy = ndimage.gaussian_filter(y, 1.0, order=(1, 0), mode="nearest")
+    out += [np.abs(np.cos(np.radians(a)) * gx + np.sin(np.radians(a)) * gy) for a in _ANGLES]
+    out += [cb, cr]
+    return [ndimage.uniform_filter(o, 3, mode="nearest") for o in out]
+
+
+def image_feature_maps(rgb: np.ndarray) -> np.ndarray:
+    """Feature maps ``(51, h, w)`` on the base grid (``w`` = :data:`BASE_WIDTH`) of an ``(H, W, 3)`` uint8 image."""
+    base = _base(rgb)
+    h, w = base.shape[:2]
+    maps = []
+    for s in SCALES:
+        if s == 1:
+            img = base
+        else:
+            img = np.stack([ndimage.uniform_filter(base[..., c], s, mode="nearest")[::s, ::s] for c in range(3)], -1)
+        for resp in _responses(img):
+            if s != 1:
+                resp = ndimage.zoom(resp, (h / resp.shape[0], w / resp.shape[1]), order=1, mode="nearest")[:h, :w]
+            maps.append(resp)
+    return np.stack(maps)
+
+
+def sample_maps(maps: np.ndarray, uv: np.ndarray, image_shape: tuple[int, int]) -> np.ndarray:
+    """Features ``(N, 51)`` at pixel coordinates ``uv`` ``(N, 2)`` of the original image (nearest base pixel)."""
+    h, w = maps.shape[1:]
+    H, W = image_shape
+    u = np.clip(np.round(uv[:, 0] * w / W - 0.5 * (1 - w / W)).astype(int), 0, w - 1)
+    v = np.clip(np.round(uv[:, 1] * h / H - 0.5 * (1 - h / H)).astype(int), 0, h - 1)
+    return maps[:, v, u].T

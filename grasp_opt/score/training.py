@@ -1,0 +1,142 @@
+"""Fitting the learned models from labelled grasps (scikit-learn), and measuring them.
+
+Both parts are L2-regularised logistic regressions on standardised features, the regularisation chosen by
+stratified 5-fold cross-validation over C in 10^-3 .. 10^2 (ROC AUC as the criterion), classes weighted to
+balance.
+The training summary records the data size, class balance, the chosen regularisation, the cross-validated
+AUC and, when held-out validation data is given, its ROC AUC and accuracy, and the ranking figures the
+planner's argmax needs (:func:`grasp_opt.score.evaluation.ranking_report`: the within-scene and pooled AUC of the
+grasp score, the image term and their product). The image term's weight in the product is set there, on the
+validation grasps (:func:`grasp_opt.score.evaluation.fit_image_weight`; it may be 0); without validation data it
+stays 1, the paper's product, and the summary says so.
+"""
+
+from __future__ import annotations
+
+import warnings
+
+import numpy as np
+from sklearn.linear_model import LogisticRegression
+from sklearn.metrics import accuracy_score, roc_auc_score
+from sklearn.model_selection import StratifiedKFold
+from threadpoolctl import threadpool_limits
+
+from grasp_opt.errors import TrainingDataError
+from grasp_opt.score.evaluation import ranking_report
+from grasp_opt.score.features import FEATURE_VERSION
+from grasp_opt.score.image_features import IMAGE_FEATURE_VERSION, image_feature_names
+from grasp_opt.score.model import GraspModel, LogisticModel
+
+__all__ = ["MIN_GRASPS", "MIN_PER_CLASS", "check_training_data", "evaluate", "fit_logistic", "fit_model"]
+
+MIN_GRASPS = 50  # fewer labelled grasps cannot support 5-fold cross-validation over ~30-55 features
+MIN_PER_CLASS = 10  # each of the 5 folds must hold both classes (2 per fold at least) for its ROC AUC
+
+
+def check_training_data(y: np.ndarray, what: str = "the grasp score") -> None:
+    """Raise :class:`TrainingDataError` when labels ``y`` are too few or too unbalanced to fit ``what``."""
+    y = np.asarray(y).astype(int)
+    n, pos = int(len(y)), int(y.sum())
+    neg = n - pos
+    if n < MIN_GRASPS or min(pos, neg) < MIN_PER_CLASS:
+        kind = "labels hold one class only" if min(pos, neg) == 0 else "too little data"
+        raise TrainingDataError(
+            f"{kind} to fit {what}: {n} grasps, {pos} successes and {neg} failures; need at least "
+            f"{MIN_GRASPS} grasps and {MIN_PER_CLASS} of each class. Label more (grasp-opt dataset --trials N, "
+            f"rerun with a larger N to continue the same folder"
+            + ("; few successes: add object classes the hand can hold, or more grasps per scene" if pos < neg else "")
+            + ")"
+        )
+
+
+def fit_logistic(X: np.ndarray, y: np.ndarray, names: list[str], version: str, seed: int = 0, what: str = "the model"):
+    """Fit one part; returns (LogisticModel, summary dict). Refuses (:class:`TrainingDataError`) fewer than
+    :data:`MIN_GRASPS` grasps or fewer than :data:`MIN_PER_CLASS` of either class. The warnings scikit-learn
+    raises during the 50 cross-validation fits (ConvergenceWarning and the like) are caught, counted in the
+    summary (``sklearn_warnings``: message -> count) and reported by one warning."""
+    X, y = np.asarray(X, float), np.asarray(y).astype(int)
+    check_training_data(y, what)
+
+    # the fits are small: BLAS threads only contend (measured 9x slower on 2 cores than one thread, same weights)
+    with warnings.catch_warnings(record=True) as caught, threadpool_limits(1):
+        warnings.simplefilter("always")
+        model, summary = _fit(X, y, names, version, seed)
+    counts: dict[str, int] = {}
+    for w in caught:
+        if "sklearn" in str(w.filename) or type(w.message).__module__.startswith("sklearn"):
+            key = f"{w.category.__name__}: {str(w.message).splitlines()[0][:160]}"
+            counts[key] = counts.get(key, 0) + 1
+        else:  # not scikit-learn's: pass it on as raised
+            warnings.warn_explicit(w.message, w.category, w.filename, w.lineno)
+    summary["sklearn_warnings"] = counts
+    if counts:
+        listed = "; ".join(f"{n} x {k}" for k, n in counts.items())
+        warnings.warn(f"fitting {what}: scikit-learn warned {sum(counts.values())} times ({listed})", stacklevel=2)
+    return model, summary
+
+
+def _fit(X: np.ndarray, y: np.ndarray, names: list[str], version: str, seed: int):
+
+    mean = X.mean(0)
+    scale = X.std(0)
+    scale[scale < 1e-9] = 1.0
+    Z = (X - mean) / scale
+    folds = list(StratifiedKFold(5, shuffle=True, random_state=seed).split(Z, y))
+    cv = {}
+    for C in np.logspace(-3, 2, 10):
+        aucs = []
+        for tr, te in folds:
+            m = LogisticRegression(C=C, class_weight="balanced", max_iter=5000).fit(Z[tr], y[tr])
+            aucs.append(roc_auc_score(y[te], m.decision_function(Z[te])))
+        cv[float(C)] = float(np.mean(aucs))
+    best = max(cv, key=cv.get)
+    clf = LogisticRegression(C=best, class_weight="balanced", max_iter=5000).fit(Z, y)
+    model = LogisticModel(clf.coef_[0].copy(), float(clf.intercept_[0]), mean, scale, list(names), version)
+    summary = {
+        "n": int(len(y)),
+        "positives": int(y.sum()),
+        "positive_fraction": float(y.mean()),
+        "C": best,
+        "cv_roc_auc": cv[best],
+    }
+    return model, summary
+
+
+def evaluate(model: LogisticModel, X: np.ndarray, y: np.ndarray) -> dict:
+    """ROC AUC and accuracy (threshold 0.5) on labelled data."""
+    y = np.asarray(y).astype(int)
+    p = model.prob(np.asarray(X, float))
+    out = {"n": int(len(y)), "positive_fraction": float(y.mean()) if len(y) else float("nan")}
+    out["roc_auc"] = float(roc_auc_score(y, p)) if len(np.unique(y)) == 2 else float("nan")
+    out["accuracy"] = float(accuracy_score(y, p >= 0.5)) if len(y) else float("nan")
+    return out
+
+
+def fit_model(robot: str, train: dict, names: list[str], validation: dict | None = None, seed: int = 0) -> GraspModel:
+    """Fit both parts from arrays ``features``, ``image_features``, ``success`` (and optional validation)."""
+    score, s_sum = fit_logistic(train["features"], train["success"], names, FEATURE_VERSION, seed, "the grasp score")
+    image = None
+    i_sum = None
+    ok = np.all(np.isfinite(train["image_features"]), axis=1)
+    try:
+        check_training_data(train["success"][ok], "the image classifier")
+    except TrainingDataError as exc:  # the grasp score alone is still a model; say why the image part is missing
+        i_sum = {"skipped": str(exc)}
+    else:
+        image, i_sum = fit_logistic(train["image_features"][ok], train["success"][ok], image_feature_names(),
+                                    IMAGE_FEATURE_VERSION, seed, "the image classifier")  # fmt: skip
+    summary = {"grasp_score": s_sum, "image_classifier": i_sum}
+    model = GraspModel(robot, score, image, summary)
+    summary["image_weight"] = {"weight": 1.0, "source": "default: no validation data (the paper's product)"}
+    if validation is not None and len(validation["success"]):
+        summary["validation"] = {"grasp_score": evaluate(score, validation["features"], validation["success"])}
+        vok = np.all(np.isfinite(validation["image_features"]), axis=1)
+        if image is not None and vok.any():
+            summary["validation"]["image_classifier"] = evaluate(
+                image, validation["image_features"][vok], validation["success"][vok]
+            )
+        ranking = ranking_report(model, validation, fit_weight=True, seed=seed)
+        summary["validation"]["ranking"] = ranking
+        model.image_weight = ranking["image_weight"]["weight"]
+        summary["image_weight"] = {"weight": model.image_weight, "source": "validation: max within-scene AUC"}
+    return model
