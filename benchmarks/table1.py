@@ -28,22 +28,12 @@ top-1's success over that rate says whether the score or the candidates limit th
 from __future__ import annotations
 
 import argparse
-import json
-import sys
 import time
 from pathlib import Path
 
 import numpy as np
 
-from benchmarks._common import (
-    add_judge_arguments,
-    check_judge_arguments,
-    environment,
-    guard_test_run,
-    provenance,
-    save_figure,
-    write_json,
-)
+from benchmarks._common import add_judge_arguments, check_judge_arguments, save_figure
 
 
 def trial_row(
@@ -148,38 +138,148 @@ def chart(payload: dict, out: Path) -> Path:
     return save_figure(fig, out)
 
 
-def trial_plan(args, parser) -> tuple[list[tuple[str | None, object, int]], list[str]]:
-    """The trials ``(class or None, mesh spec or None, scene seed)`` of the run and the object names in order."""
+def trial_plan(split: str, n: int, seed_offset: int, mesh=None) -> tuple[list[tuple], list[str]]:
+    """The trials ``(class or None, mesh spec or None, scene seed)`` of a run and the object names in order:
+    ``n`` per novel class (``test``), per held-out training-class scene set and validation mesh
+    (``validation``), or on ``mesh`` (a :class:`sim.mesh_objects` spec; split ``user``)."""
+    from benchmarks.runner import SpecError
     from benchmarks.splits import VALIDATION_MESHES, validation_dir, validation_scene_seeds
-    from sim.errors import ObjectError
     from sim.mesh_objects import load_mesh_object
     from sim.objects import NOVEL_CLASSES, TRAINING_CLASSES
 
-    n = args.trials_per_class
-    if args.mesh:
-        try:
-            mesh = load_mesh_object(args.mesh, scale=args.mesh_scale, mass=args.mass, allow_open=args.allow_open)
-        except ObjectError as e:
-            parser.error(f"--mesh {args.mesh}: {e} (flags: --mesh-scale to rescale, --allow-open with --mass for an "
-                         "open mesh)")  # fmt: skip
-        return [(None, mesh, 5000 + args.seed + t) for t in range(n)], [mesh.object_class]
-    if args.split == "test":
-        trials = [(c, None, 10_000 * (i + 1) + args.seed + t) for i, c in enumerate(NOVEL_CLASSES) for t in range(n)]
+    if mesh is not None:
+        return [(None, mesh, 5000 + seed_offset + t) for t in range(n)], [mesh.object_class]
+    if split == "test":
+        trials = [(c, None, 10_000 * (i + 1) + seed_offset + t) for i, c in enumerate(NOVEL_CLASSES) for t in range(n)]
         return trials, list(NOVEL_CLASSES)
-    trials = [(c, None, s) for c in TRAINING_CLASSES for s in validation_scene_seeds(c, n, args.seed)]
+    trials = [(c, None, s) for c in TRAINING_CLASSES for s in validation_scene_seeds(c, n, seed_offset)]
     names = list(TRAINING_CLASSES)
     folder = validation_dir()
     if not folder.is_dir():
-        parser.error(f"--split validation: no validation meshes at {folder}; set GRASP_OPT_VALIDATION to their folder")
+        raise SpecError(f"split validation: no validation meshes at {folder}; set GRASP_OPT_VALIDATION to their folder")
     for i, vm in enumerate(VALIDATION_MESHES):
         spec = load_mesh_object(folder / vm.file, mass=vm.mass_kg)
-        base = validation_scene_seeds(TRAINING_CLASSES[0], 1, 100 + 10 * i + args.seed)[0]
+        base = validation_scene_seeds(TRAINING_CLASSES[0], 1, 100 + 10 * i + seed_offset)[0]
         trials += [(None, spec, base + t) for t in range(n)]
         names.append(spec.object_class)
     return trials, names
 
 
+class Table1:
+    """Table 1 as a runner benchmark (:mod:`benchmarks.runner`): one run per robot and method; a unit is one
+    trial (class or mesh, scene seed), keyed in the log by seed, method and class. Options: ``model`` (a model
+    JSON, ``"prior"``, or None: the shipped one), ``budget`` (sampling attempts per plan; None: the planner's),
+    ``oracle`` (K: also execute the next K ranked plannable grasps), ``mesh`` (a user mesh instead of the
+    classes; split ``user``), ``mesh_scale``, ``mass`` (kg) and ``allow_open`` for it."""
+
+    name = "table1"
+    key_fields = ("seed", "method", "class")
+    pair_fields = ("class", "seed")
+    together = False
+    options = {"model": None, "budget": None, "oracle": 0, "mesh": None, "mesh_scale": 1.0, "mass": None,
+               "allow_open": False}  # fmt: skip
+
+    def prepare(self, spec, robot_name: str, methods, out: Path):
+        import sim  # noqa: F401
+        from benchmarks.runner import Prepared, SpecError
+        from grasp_opt import GraspModel, get_method
+        from kinematics import load_robot
+        from sim.errors import ObjectError
+        from sim.harness import TrialConfig
+        from sim.mesh_objects import load_mesh_object
+
+        o = {**self.options, **spec.options}
+        (method,) = methods
+        if o["oracle"] < 0:
+            raise SpecError("option oracle must be >= 0")
+        if (spec.split == "user") != (o["mesh"] is not None):
+            raise SpecError("split 'user' runs a mesh (option mesh) and a mesh runs split 'user'")
+        try:
+            get_method(method)
+        except (KeyError, ValueError) as e:
+            raise SpecError(str(e)) from None
+        robot = load_robot(robot_name)
+        if o["model"] == "prior":
+            model = GraspModel.geometric_prior(robot)
+        else:
+            model = GraspModel.load(o["model"]) if o["model"] else None
+        mesh = None
+        if o["mesh"] is not None:
+            try:
+                mesh = load_mesh_object(o["mesh"], scale=o["mesh_scale"], mass=o["mass"], allow_open=o["allow_open"])
+            except ObjectError as e:
+                raise SpecError(f"--mesh {o['mesh']}: {e} (flags: --mesh-scale to rescale, --allow-open with --mass "
+                                "for an open mesh)") from None  # fmt: skip
+        trials, names = trial_plan(spec.split, spec.trials_per_unit, spec.seed_offset, mesh)
+        grip = spec.judge.grip_force
+        run_id = f"{robot.name}/{method}/{spec.judge.target}/model={o['model']}/budget={o['budget']}/grip={grip}"
+        config = {"robot": robot_name, "split": spec.split, "trials_per_class": spec.trials_per_unit, "method": method,
+                  "model": o["model"], "budget": o["budget"], "target": spec.judge.target, "grip_force": grip,
+                  "mesh": o["mesh"], "mesh_scale": o["mesh_scale"], "mass": o["mass"], "allow_open": o["allow_open"],
+                  "seed": spec.seed_offset, "out": str(out), "oracle": o["oracle"], "classes": names}  # fmt: skip
+        state = {"trials": trials, "names": names, "model": model, "budget": o["budget"], "oracle": o["oracle"],
+                 "trial_config": TrialConfig(grip_force=grip)}  # fmt: skip
+        return Prepared(robot, tuple(methods), run_id, [s for _, _, s in trials], len(trials), o["model"],
+                        spec.judge.target, {"grip_force": grip}, config, state)  # fmt: skip
+
+    def units(self, run, log):
+        return run.state["trials"]
+
+    def run_unit(self, run, unit, log) -> None:
+        cls, mesh, seed = unit
+        (method,) = run.methods
+        name = cls if mesh is None else mesh.object_class
+        if log.done(seed=seed, method=method, **{"class": name}):
+            return
+        st = run.state
+        log.append(trial_row(run.robot, cls, mesh, seed, method, st["model"], st["budget"], st["oracle"],
+                             run.target, st["trial_config"]))  # fmt: skip
+
+    def describe(self, run, row: dict, log) -> str:
+        rows = log.select(method=run.methods[0])
+        ok = sum(r["success"] for r in rows)
+        return (f"{row['class']}: prediction {row['prediction']}, success {row['success']} ({row['failure_reason']}); "
+                f"{ok}/{len(rows)} successes")  # fmt: skip
+
+    def payload(self, run, log, prov: dict) -> dict:
+        from sim.trial_log import aggregate, aggregate_by
+
+        (method,) = run.methods
+        names = run.state["names"]
+        keys = {(s, cls if mesh is None else mesh.object_class) for cls, mesh, s in run.state["trials"]}
+        rows = [r for r in log.select(method=method) if (r["seed"], r["class"]) in keys]
+        return {
+            "benchmark": "table1",
+            "config": run.config,
+            "provenance": prov,
+            "per_class": aggregate_by(rows, "class", names),
+            "per_size": aggregate_by(rows, "size", ("small", "medium", "large")),
+            "overall": aggregate(rows),
+            "plan_s_median": float(np.median([r["plan_s"] for r in rows])) if rows else float("nan"),
+            "failure_reasons": {
+                f: sum(str(r["failure_reason"]) == f for r in rows)
+                for f in sorted({str(r["failure_reason"]) for r in rows})
+            },  # fmt: skip
+            "oracle": oracle_summary(rows),
+            "seeds": [r["seed"] for r in rows],
+            "paper": {"prediction_rate": 0.813, "success_rate": 0.76},
+            "trials": rows,
+        }
+
+    def finish(self, payload: dict, out: Path) -> dict:
+        if payload["trials"]:
+            chart(payload, out.with_suffix(".png"))
+        return {k: payload[k] for k in ("overall", "per_size", "plan_s_median", "oracle")}
+
+
+BENCHMARK = Table1()
+
+
 def main(argv: list[str] | None = None) -> int:
+    """The Table 1 command line: its arguments made into a :class:`benchmarks.runner.Spec` and run."""
+    from benchmarks.runner import Judge, Spec, SpecError, run_spec
+    from benchmarks.splits import SplitProtocolError
+
     p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("--robot", default="wam_barrett", help="built-in robot name or robot folder (default %(default)s)")
     p.add_argument("--split", choices=("test", "validation"), default="test",
@@ -202,63 +302,15 @@ def main(argv: list[str] | None = None) -> int:
     if args.seed < 0 or args.trials_per_class < 1 or args.oracle < 0:
         p.error("--seed and --oracle must be >= 0 and --trials-per-class >= 1")
     check_judge_arguments(p, args)
-    split = "user" if args.mesh else args.split
-    out = Path(args.out or f"results/table1_{args.method}.json")
-    import sim  # noqa: F401
-    from grasp_opt import GraspModel, get_method
-    from kinematics import load_robot
-    from sim.harness import TrialConfig
-    from sim.trial_log import TrialLog, aggregate, aggregate_by
-
-    get_method(args.method)  # an unknown name fails here, listing the known ones
-    robot = load_robot(args.robot)
-    if args.model == "prior":
-        model = GraspModel.geometric_prior(robot)
-    else:
-        model = GraspModel.load(args.model) if args.model else None
-    trials, names = trial_plan(args, p)
-    run = f"{robot.name}/{args.method}/{args.target}/model={args.model}/budget={args.budget}/grip={args.grip_force}"
-    prov = provenance(split, args.seed, [s for _, _, s in trials], robot.name, args.model, args.target,
-                      grip_force=args.grip_force, run=run)  # fmt: skip
-    guard_test_run(p, prov, out, "table1")
-    trial_config = TrialConfig(grip_force=args.grip_force)
-    log = TrialLog(out.with_suffix(".trials.jsonl"), ("seed", "method", "class"))
-    t0 = time.time()
-    for k, (cls, mesh, seed) in enumerate(trials):
-        name = cls if mesh is None else mesh.object_class
-        if log.done(seed=seed, method=args.method, **{"class": name}):
-            continue
-        row = trial_row(robot, cls, mesh, seed, args.method, model, args.budget, args.oracle, args.target,
-                        trial_config)  # fmt: skip
-        log.append(row)
-        rows = log.select(method=args.method)
-        ok = sum(r["success"] for r in rows)
-        print(f"[table1] {k + 1}/{len(trials)} {row['class']}: prediction {row['prediction']}, success {row['success']}"
-              f" ({row['failure_reason']}); {ok}/{len(rows)} successes, {time.time() - t0:.0f} s", file=sys.stderr,
-              flush=True)  # fmt: skip
-    keys = {(s, cls if mesh is None else mesh.object_class) for cls, mesh, s in trials}
-    rows = [r for r in log.select(method=args.method) if (r["seed"], r["class"]) in keys]
-    payload = {
-        "benchmark": "table1",
-        "config": {**vars(args), "classes": names},
-        "provenance": prov,
-        "per_class": aggregate_by(rows, "class", names),
-        "per_size": aggregate_by(rows, "size", ("small", "medium", "large")),
-        "overall": aggregate(rows),
-        "plan_s_median": float(np.median([r["plan_s"] for r in rows])) if rows else float("nan"),
-        "failure_reasons": {
-            f: sum(str(r["failure_reason"]) == f for r in rows)
-            for f in sorted({str(r["failure_reason"]) for r in rows})
-        },  # fmt: skip
-        "oracle": oracle_summary(rows),
-        "seeds": [r["seed"] for r in rows],
-        "paper": {"prediction_rate": 0.813, "success_rate": 0.76},
-        "trials": rows,
-        **environment(),
-    }
-    write_json(payload, out)
-    chart(payload, out.with_suffix(".png"))
-    print(json.dumps({k: payload[k] for k in ("overall", "per_size", "plan_s_median", "oracle")}, indent=2))
+    options = {"model": args.model, "budget": args.budget, "oracle": args.oracle, "mesh": args.mesh,
+               "mesh_scale": args.mesh_scale, "mass": args.mass, "allow_open": args.allow_open}  # fmt: skip
+    try:
+        spec = Spec("table1", "table1", "user" if args.mesh else args.split, (args.robot,), (args.method,),
+                    args.trials_per_class, args.seed, Judge(args.target, args.grip_force),
+                    args.out or f"results/table1_{args.method}.json", options=options)  # fmt: skip
+        run_spec(spec)
+    except (SpecError, SplitProtocolError) as e:
+        p.error(str(e))
     return 0
 
 
