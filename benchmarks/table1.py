@@ -29,6 +29,7 @@ from __future__ import annotations
 
 import argparse
 import time
+from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
@@ -138,13 +139,35 @@ def chart(payload: dict, out: Path) -> Path:
     return save_figure(fig, out)
 
 
+@dataclass(frozen=True)
+class MeshFile:
+    """A mesh of the validation split, loaded (once per process) only when a trial on it runs."""
+
+    path: Path
+    mass_kg: float
+
+    @property
+    def object_class(self) -> str:
+        return f"mesh:{self.path.stem}"  # the class sim.mesh_objects gives a loaded mesh
+
+    def load(self):
+        key = (str(self.path), self.mass_kg)
+        if key not in _LOADED:
+            from sim.mesh_objects import load_mesh_object
+
+            _LOADED[key] = load_mesh_object(self.path, mass=self.mass_kg)
+        return _LOADED[key]
+
+
+_LOADED: dict = {}
+
+
 def trial_plan(split: str, n: int, seed_offset: int, mesh=None) -> tuple[list[tuple], list[str]]:
-    """The trials ``(class or None, mesh spec or None, scene seed)`` of a run and the object names in order:
-    ``n`` per novel class (``test``), per held-out training-class scene set and validation mesh
-    (``validation``), or on ``mesh`` (a :class:`sim.mesh_objects` spec; split ``user``)."""
+    """The trials ``(class or None, mesh or None, scene seed)`` of a run and the object names in order: ``n`` per
+    novel class (``test``), per training class (held-out scenes) and per validation mesh (a :class:`MeshFile`;
+    ``validation``), or on ``mesh`` (a loaded :mod:`sim.mesh_objects` spec; split ``user``)."""
     from benchmarks.runner import SpecError
     from benchmarks.splits import VALIDATION_MESHES, validation_dir, validation_scene_seeds
-    from sim.mesh_objects import load_mesh_object
     from sim.objects import NOVEL_CLASSES, TRAINING_CLASSES
 
     if mesh is not None:
@@ -158,10 +181,10 @@ def trial_plan(split: str, n: int, seed_offset: int, mesh=None) -> tuple[list[tu
     if not folder.is_dir():
         raise SpecError(f"split validation: no validation meshes at {folder}; set GRASP_OPT_VALIDATION to their folder")
     for i, vm in enumerate(VALIDATION_MESHES):
-        spec = load_mesh_object(folder / vm.file, mass=vm.mass_kg)
+        mesh_file = MeshFile(folder / vm.file, vm.mass_kg)
         base = validation_scene_seeds(TRAINING_CLASSES[0], 1, 100 + 10 * i + seed_offset)[0]
-        trials += [(None, spec, base + t) for t in range(n)]
-        names.append(spec.object_class)
+        trials += [(None, mesh_file, base + t) for t in range(n)]
+        names.append(mesh_file.object_class)
     return trials, names
 
 
@@ -232,6 +255,8 @@ class Table1:
         if log.done(seed=seed, method=method, **{"class": name}):
             return
         st = run.state
+        if isinstance(mesh, MeshFile):
+            mesh = mesh.load()
         log.append(trial_row(run.robot, cls, mesh, seed, method, st["model"], st["budget"], st["oracle"],
                              run.target, st["trial_config"]))  # fmt: skip
 

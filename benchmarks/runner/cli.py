@@ -20,8 +20,8 @@ def _parser() -> argparse.ArgumentParser:
     r.add_argument("--out", default=None, help="result JSON, or a template of {robot} and {method} for several "
                    "runs (default: the spec's)")  # fmt: skip
     r.add_argument("--seed-offset", type=int, default=None, help="offset of every scene seed (default: the spec's)")
-    r.add_argument("--limit", type=int, default=None, help="run at most K units not yet in the logs, then write "
-                   "what is done (the result says complete: false)")  # fmt: skip
+    r.add_argument("--limit", type=int, default=None, help="run at most K units not yet in the log, per run, "
+                   "then write what is done (the result says complete: false)")  # fmt: skip
     r.add_argument("--robot", action="append", default=None, help="only this robot of the spec (repeatable)")
     r.add_argument("--method", action="append", default=None, help="only this method of the spec (repeatable)")
     sub.add_parser("list", help="name the specs under benchmarks/specs/")

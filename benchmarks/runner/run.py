@@ -142,7 +142,8 @@ def run_spec(
     spec_file: Path | None = None,
     stream=None,
 ) -> list[RunResult]:
-    """Run ``spec`` (every run, or those of ``robots`` / ``methods``), at most ``limit`` new units in all.
+    """Run ``spec`` (every run, or those of ``robots`` / ``methods``), at most ``limit`` new units per run (the
+    arms of a comparison then run the same first units).
     ``out`` replaces the spec's output template and ``seed_offset`` its seed offset. Raises
     :class:`~benchmarks.runner.spec.SpecError` for a spec that cannot run and
     :class:`benchmarks.splits.SplitProtocolError` for a test run the protocol refuses (before any trial)."""
@@ -175,19 +176,17 @@ def run_spec(
                           **run.extra, run=run.run_id, spec=spec.name, spec_sha256=spec_hash)  # fmt: skip
         check_test_run(prov, path, bench.name)
         prepared.append((path, run, prov))
-    results, left = [], limit
+    results = []
     for path, run, prov in prepared:
         log = TrialLog(path.with_suffix(".trials.jsonl"), bench.key_fields)
         new, complete, t0 = 0, True, time.time()
         for unit in bench.units(run, log):
-            if left is not None and left <= 0:
+            if limit is not None and new >= limit:
                 complete = False
                 break
             before = len(log.rows)
             bench.run_unit(run, unit, log)
-            if len(log.rows) > before:
-                new += 1
-                left = None if left is None else left - 1
+            new += len(log.rows) > before
             for row in log.rows[before:]:
                 count = f"{len(log.rows)}" + (f"/{run.total}" if run.total is not None else "")
                 print(f"[{bench.name}] {count} {bench.describe(run, row, log)}; {time.time() - t0:.0f} s",

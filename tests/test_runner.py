@@ -1,0 +1,91 @@
+"""benchmarks.runner: a tiny spec run end to end (real planner, real harness; validation split, into tmp_path),
+interrupted by its unit limit and resumed without redoing a trial, with its provenance and its pre-registered
+comparison; the test-split guard refusing before any trial; the sign test."""
+
+from __future__ import annotations
+
+import io
+import json
+
+import pytest
+
+from benchmarks.runner import Comparison, Spec, SpecError, run_spec, sign_test_p
+from benchmarks.splits import SplitProtocolError, validation_dir
+
+pytestmark = pytest.mark.skipif(not validation_dir().is_dir(), reason="no validation meshes (GRASP_OPT_VALIDATION)")
+
+
+def tiny(tmp_path, **kw) -> Spec:
+    args = dict(name="tiny", benchmark="table1", split="validation", robots=("wam_barrett",),
+                methods=("geometric", "paper"), trials_per_unit=1, out=str(tmp_path / "t1_{robot}_{method}.json"),
+                comparison=Comparison("Does geometric lift more than paper here?", ("geometric", "paper")))  # fmt: skip
+    return Spec(**{**args, **kw})
+
+
+def test_a_spec_runs_stops_at_its_limit_and_resumes_without_redoing_a_trial(tmp_path):
+    spec = tiny(tmp_path)
+    err = io.StringIO()
+    first = run_spec(spec, limit=1, stream=err)
+    assert [(r.methods, r.new_units, r.complete) for r in first] == [(("geometric",), 1, False), (("paper",), 1, False)]
+    assert err.getvalue().count("[table1] ") == 2  # one progress line per trial
+    geo = tmp_path / "t1_wam_barrett_geometric.json"
+    log = geo.with_suffix(".trials.jsonl")
+    before = log.read_text().splitlines()
+    assert len(before) == 1
+
+    err = io.StringIO()
+    again = run_spec(spec, limit=2, stream=err)  # resumed: the logged trials are not redone
+    assert [r.new_units for r in again] == [2, 2]
+    after = log.read_text().splitlines()
+    assert after[:1] == before  # the first row untouched (its wall times too: not rerun)
+    assert len(after) == 3 and err.getvalue().count("[table1] ") == 4
+
+    payload = json.loads(geo.read_text())
+    rows = payload["trials"]
+    assert [(r["class"], r["seed"]) for r in rows] == [("plate", 2_000_000), ("bowl", 2_001_000), ("block", 2_002_000)]
+    assert payload["complete"] is False and payload["overall"]["trials"] == 3
+    prov = payload["provenance"]
+    for field in ("commit", "dirty", "split", "seed_offset", "seeds", "models", "judge_version", "target", "run"):
+        assert field in prov, field
+    assert prov["split"] == "validation" and prov["seed_offset"] == 0 and prov["target"] == "segmented"
+    assert prov["seeds"][:3] == [r["seed"] for r in rows] and len(prov["seeds"]) == 3 + 16  # the whole plan
+    assert prov["run"] == "wam_barrett/geometric/segmented/model=None/budget=None/grip=None"
+    assert prov["spec"] == "tiny" and payload["spec"]["methods"] == ["geometric", "paper"]
+    assert payload["versions"]["mujoco"] and payload["machine"]["cpu_count"]
+
+    comp = payload["comparison"]  # the same record in both arms' results, on the three paired scenes
+    assert comp == json.loads((tmp_path / "t1_wam_barrett_paper.json").read_text())["comparison"]
+    assert comp["pairs"] == 3 and comp["arms"] == ["geometric", "paper"] and comp["complete"] is False
+    assert comp["a_only"] + comp["b_only"] + comp["both"] + comp["neither"] == 3
+    assert comp["rate"]["geometric"] == payload["overall"]["success_rate"]
+    assert comp["p_value"] == sign_test_p(comp["a_only"], comp["b_only"])
+
+
+def test_a_refused_test_run_runs_no_trial(tmp_path, monkeypatch):
+    monkeypatch.delenv("GRASP_OPT_ALLOW_TEST_RERUN", raising=False)
+    monkeypatch.setattr("benchmarks.splits.RESULTS_DIR", tmp_path.resolve())
+    run = "wam_barrett/geometric/segmented/model=None/budget=None/grip=None"
+    earlier = {"benchmark": "table1", "provenance": {"split": "test", "seed_offset": 7, "run": run}}
+    (tmp_path / "table1_earlier.json").write_text(json.dumps(earlier))
+    spec = tiny(tmp_path, split="test", methods=("geometric",), comparison=None, seed_offset=7)
+    with pytest.raises(SplitProtocolError, match="clean commit|seed offset 7"):
+        run_spec(spec)
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["table1_earlier.json"]  # nothing ran, nothing written
+
+
+def test_a_spec_that_cannot_run_is_refused_before_it_starts(tmp_path):
+    with pytest.raises(SpecError, match="takes no options"):
+        run_spec(tiny(tmp_path, options={"budgte": 5}))
+    with pytest.raises(SpecError, match="unknown grasp method"):
+        run_spec(tiny(tmp_path, methods=("nope",), comparison=None))
+    with pytest.raises(SpecError, match="arms"):
+        tiny(tmp_path, methods=("geometric",))
+    assert not list(tmp_path.iterdir())
+
+
+def test_the_sign_test_is_the_exact_binomial_tail():
+    assert sign_test_p(0, 0) == 1.0
+    assert sign_test_p(3, 3) == 1.0
+    assert sign_test_p(0, 5) == pytest.approx(2 / 32)
+    assert sign_test_p(6, 0) == pytest.approx(2 / 64)
+    assert sign_test_p(1, 9) == pytest.approx(2 * 11 / 1024)
