@@ -38,13 +38,10 @@ from __future__ import annotations
 import argparse
 import inspect
 import json
-import sys
 import time
 from pathlib import Path
 
 import numpy as np
-
-from benchmarks._common import environment, provenance, write_json
 
 MODES = ("floating", "arm")
 SOURCES = ("sampled", "rule")
@@ -357,7 +354,161 @@ def _read_log(log: Path) -> list[dict]:
     return [json.loads(line) for line in log.read_text().splitlines() if line.strip()] if log.is_file() else []
 
 
+class HarnessCalibration:
+    """The calibration as a runner benchmark (:mod:`benchmarks.runner`): one run per robot, no method (so the
+    test-split guard does not apply); a unit is one scene (class, pose seed) with a row per mode, keyed by class,
+    seed and mode; ``trials_per_unit`` poses per class; the seed offset must be 0 (the seed rule is fixed). The
+    split is ``validation`` for training classes only, else ``test``. Options: ``source`` (``sampled`` or
+    ``rule``), ``candidates`` and ``sample_seed`` (sampled), ``classes`` (None: all 18), ``modes``, ``strips``
+    (rule: a folder for a PNG strip of every trial), ``rule_out`` (sampled: the rule's results JSON shown
+    beside)."""
+
+    name = "harness_calibration"
+    key_fields = ("class", "seed", "mode")
+    pair_fields = None
+    together = False
+    guarded = False
+    options = {"source": "sampled", "candidates": DEFAULT_CANDIDATES, "sample_seed": 0, "classes": None,
+               "modes": MODES, "strips": None, "rule_out": None}  # fmt: skip
+
+    def prepare(self, spec, robot_name: str, methods, out: Path):
+        import sim  # noqa: F401  (sets MUJOCO_GL)
+        from benchmarks.runner import Prepared, SpecError
+        from kinematics import load_robot
+        from sim.objects import NOVEL_CLASSES
+        from sim.trial_log import TrialLog
+
+        o = {**self.options, **spec.options}
+        if methods:
+            raise SpecError("the harness calibration runs no method: its spec names methods=()")
+        if spec.seed_offset != 0:
+            raise SpecError("the calibration's scene seeds are fixed (1000 * (class index + 1) + pose): seed offset 0")
+        if o["source"] not in SOURCES:
+            raise SpecError(f"option source must be one of {', '.join(SOURCES)}; got {o['source']!r}")
+        if o["candidates"] < 1:
+            raise SpecError(f"option candidates must be at least 1; got {o['candidates']}")
+        known = all_classes()
+        classes = list(o["classes"]) if o["classes"] else known
+        unknown = sorted(set(classes) - set(known))
+        if unknown:
+            raise SpecError(f"unknown classes {unknown}; known: {', '.join(known)}")
+        modes = list(o["modes"])
+        if not modes or not set(modes) <= set(MODES):
+            raise SpecError(f"modes takes {', '.join(MODES)}; got {modes!r}")
+        split = "test" if any(c in NOVEL_CLASSES for c in classes) else "validation"
+        if spec.split != split:
+            raise SpecError(f"these classes are of the {split} split; the spec names {spec.split!r}")
+        log = TrialLog(out.with_suffix(".trials.jsonl"), self.key_fields)
+        if o["source"] == "sampled":  # a log of other candidates or another seed is not continued
+            other = {(r.get("candidates"), r.get("sample_seed")) for r in log.rows}
+            other -= {(o["candidates"], o["sample_seed"])}
+            if other:
+                raise SpecError(f"{log.path} holds rows of other candidates/sample_seed {sorted(other)}: pass another "
+                                "--out")  # fmt: skip
+        strips = Path(o["strips"]) if o["strips"] else None
+        if strips:
+            strips.mkdir(parents=True, exist_ok=True)
+        robot = load_robot(robot_name)
+        plan = [(c, 1000 * (known.index(c) + 1) + t) for c in classes for t in range(spec.trials_per_unit)]
+        sampled = o["source"] == "sampled"
+        config = {"robot": robot_name, "source": o["source"], "candidates": o["candidates"],
+                  "sample_seed": o["sample_seed"], "poses": spec.trials_per_unit, "classes": classes, "modes": modes,
+                  "strips": o["strips"], "out": str(out), "rule_out": o["rule_out"],
+                  "seed_rule": "1000 * (class index + 1) + pose"}  # fmt: skip
+        extra = {"source": o["source"], "candidates": o["candidates"] if sampled else None,
+                 "sample_seed": o["sample_seed"] if sampled else None}  # fmt: skip
+        state = {"plan": plan, "classes": classes, "modes": modes, "strips": strips, "options": o}
+        return Prepared(robot, (), f"{robot.name}/calibration/{o['source']}", [s for _, s in plan], len(plan), None,
+                        "oracle", extra, config, state)  # fmt: skip
+
+    def units(self, run, log):
+        return run.state["plan"]
+
+    def run_unit(self, run, unit, log) -> None:
+        cls, seed = unit
+        st, o = run.state, run.state["options"]
+        todo = [m for m in st["modes"] if not log.done(seed=seed, mode=m, **{"class": cls})]
+        if not todo:
+            return
+        if o["source"] == "sampled":
+            new = sampled_scene_rows(run.robot, cls, seed, todo, o["candidates"], o["sample_seed"])
+        else:
+            new = scene_rows(run.robot, cls, seed, todo, st["strips"])
+        for row in new:
+            log.append(row)
+
+    def describe(self, run, row: dict, log) -> str:
+        text = f"{row['class']} seed {row['seed']} {row['mode']}: {'ok' if row['success'] else row['failure_reason']}"
+        if row.get("source") == "sampled" and "lifted" in row:
+            text += f" ({row['lifted']}/{row['sampled']} candidates lifted)"
+        return text
+
+    def payload(self, run, log, prov: dict) -> dict:
+        from sim.ideal_grasps import hand_capacity
+
+        st, o = run.state, run.state["options"]
+        classes, modes = st["classes"], st["modes"]
+        wanted = set(st["plan"])
+        rows = [dict(r) for r in log.rows if (r["class"], r["seed"]) in wanted and r["mode"] in modes]
+        cap = hand_capacity(run.robot)
+
+        def refresh(rs):  # the limits against the hand as it is now (a log may span a change of the hand's figures)
+            for r in rs:
+                r["max_opening"], r["friction_grip"] = cap.max_opening, r["friction"] * cap.total_grip_force
+                r["too_wide"], r["too_heavy"] = r["min_width"] > cap.max_opening, r["weight"] > r["friction_grip"]
+                if "min_part_width" in r:
+                    r["no_part_fits"] = r["min_part_width"] > cap.max_opening
+
+        refresh(rows)
+        seeds = sorted({r["seed"] for r in rows})
+        prov["seeds"] = seeds
+        payload = {
+            "benchmark": "harness_calibration",
+            "source": o["source"],
+            "config": run.config,
+            "provenance": prov,
+            "hand": {
+                "max_opening_m": cap.max_opening,
+                "fingertip_radius_m": cap.fingertip_radius,
+                "grip_force_per_dof_n": cap.grip_force_per_dof,
+                "total_grip_force_n": cap.total_grip_force,
+            },  # fmt: skip
+            **aggregate(rows, classes, modes, o["source"]),
+            "seeds": seeds,
+        }
+        if o["source"] == "sampled":
+            per_trial = [r["floating_trial_s"] for r in rows if r["mode"] == "floating" and "floating_trial_s" in r]
+            payload["timing"] = {
+                "floating_trial_s_median": float(np.median(per_trial)) if per_trial else float("nan"),
+                "scene_s_median": float(np.median([r["scene_s"] for r in rows])) if rows else float("nan"),
+            }
+            rule_default = Path(f"results/harness_calibration_{run.config['robot']}.json")
+            rule_log = Path(o["rule_out"] or rule_default).with_suffix(".trials.jsonl")
+            rule_rows = [r for r in _read_log(rule_log) if r.get("source", "rule") == "rule"]
+            if rule_rows:
+                refresh(rule_rows)
+                payload["rule"] = {"log": str(rule_log), **rule_beside(rule_rows, rows, modes, payload["graspable"])}
+                if not payload["rule"]["scenes"]:
+                    del payload["rule"]
+        payload["trials"] = rows
+        payload["table_markdown"] = table_markdown(payload)
+        return payload
+
+    def finish(self, payload: dict, out: Path) -> dict:
+        print(payload["table_markdown"])
+        return {k: payload[k] for k in ("overall", "excluded", "targets")}
+
+
+BENCHMARK = HarnessCalibration()
+
+
 def main(argv: list[str] | None = None) -> int:
+    """The calibration's command line: its arguments made into a :class:`benchmarks.runner.Spec` and run
+    (``--report-only``: no unit run, the log aggregated)."""
+    from benchmarks.runner import Judge, Spec, SpecError, run_spec
+    from benchmarks.splits import SplitProtocolError
+    from sim.objects import NOVEL_CLASSES
+
     p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("--robot", default="wam_barrett")
     p.add_argument("--source", choices=SOURCES, default="sampled",
@@ -384,111 +535,22 @@ def main(argv: list[str] | None = None) -> int:
     args = p.parse_args(argv)
     if args.candidates < 1:
         p.error(f"--candidates must be at least 1; got {args.candidates}")
-    rule_default = Path(f"results/harness_calibration_{args.robot}.json")
-    if args.out:
-        out = Path(args.out)
-    else:
-        out = rule_default if args.source == "rule" else Path(f"results/harness_calibration_sampled_{args.robot}.json")
-    import sim  # noqa: F401  (sets MUJOCO_GL)
-    from kinematics import load_robot
-    from sim.ideal_grasps import hand_capacity
-    from sim.objects import NOVEL_CLASSES
-
-    robot = load_robot(args.robot)
-    known = all_classes()
-    classes = args.classes.split(",") if args.classes else known
-    unknown = sorted(set(classes) - set(known))
-    if unknown:
-        p.error(f"unknown classes {unknown}; known: {', '.join(known)}")
-    modes = [m for m in args.modes.split(",") if m]
-    if not set(modes) <= set(MODES):
-        p.error(f"--modes takes {', '.join(MODES)}; got {args.modes!r}")
-    strips = Path(args.strips) if args.strips else None
-    if strips:
-        strips.mkdir(parents=True, exist_ok=True)
-    plan = [(c, 1000 * (known.index(c) + 1) + t) for c in classes for t in range(args.poses)]
-    log = out.with_suffix(".trials.jsonl")
-    out.parent.mkdir(parents=True, exist_ok=True)
-    rows = _read_log(log)
-    if args.source == "sampled":  # a log of other candidates or another seed is not continued
-        other = {(r.get("candidates"), r.get("sample_seed")) for r in rows} - {(args.candidates, args.sample_seed)}
-        if other:
-            p.error(f"{log} holds rows of other --candidates/--sample-seed {sorted(other)}: pass another --out")
-    done = {(r["class"], r["seed"], r["mode"]) for r in rows}
-    t0 = time.time()
-    for k, (cls, seed) in enumerate(plan):
-        todo = [m for m in modes if (cls, seed, m) not in done]
-        if not todo or args.report_only:
-            continue
-        if args.source == "sampled":
-            new = sampled_scene_rows(robot, cls, seed, todo, args.candidates, args.sample_seed)
-        else:
-            new = scene_rows(robot, cls, seed, todo, strips)
-        with open(log, "a") as fh:
-            for row in new:
-                fh.write(json.dumps(row, default=float) + "\n")
-        rows += new
-        summary = ", ".join(f"{r['mode']} {'ok' if r['success'] else r['failure_reason']}" for r in new)
-        if args.source == "sampled":
-            summary += f" ({new[0]['lifted']}/{new[0]['sampled']} candidates lifted)"
-        print(f"[harness_calibration {robot.name} {args.source}] {k + 1}/{len(plan)} {cls} seed {seed}: {summary} "
-              f"({time.time() - t0:.0f} s)", file=sys.stderr, flush=True)  # fmt: skip
-    wanted = {(c, s) for c, s in plan}
-    rows = [r for r in rows if (r["class"], r["seed"]) in wanted and r["mode"] in modes]
-    cap = hand_capacity(robot)
-
-    def refresh(rs):  # the limits against the hand as it is now (a log may span a change of the hand's figures)
-        for r in rs:
-            r["max_opening"], r["friction_grip"] = cap.max_opening, r["friction"] * cap.total_grip_force
-            r["too_wide"], r["too_heavy"] = r["min_width"] > cap.max_opening, r["weight"] > r["friction_grip"]
-            if "min_part_width" in r:
-                r["no_part_fits"] = r["min_part_width"] > cap.max_opening
-
-    refresh(rows)
-    seeds = sorted({r["seed"] for r in rows})
-    split = "test" if any(c in NOVEL_CLASSES for c in classes) else "validation"
-    payload = {
-        "benchmark": "harness_calibration",
-        "source": args.source,
-        "config": {**vars(args), "classes": classes, "modes": modes, "seed_rule": "1000 * (class index + 1) + pose"},
-        "provenance": provenance(
-            split,
-            0,
-            seeds,
-            robot.name,
-            target="oracle",
-            source=args.source,
-            candidates=args.candidates if args.source == "sampled" else None,
-            sample_seed=args.sample_seed if args.source == "sampled" else None,
-        ),  # fmt: skip
-        "hand": {
-            "max_opening_m": cap.max_opening,
-            "fingertip_radius_m": cap.fingertip_radius,
-            "grip_force_per_dof_n": cap.grip_force_per_dof,
-            "total_grip_force_n": cap.total_grip_force,
-        },  # fmt: skip
-        **aggregate(rows, classes, modes, args.source),
-        "seeds": seeds,
-    }
-    if args.source == "sampled":
-        per_trial = [r["floating_trial_s"] for r in rows if r["mode"] == "floating" and "floating_trial_s" in r]
-        payload["timing"] = {
-            "floating_trial_s_median": float(np.median(per_trial)) if per_trial else float("nan"),
-            "scene_s_median": float(np.median([r["scene_s"] for r in rows])) if rows else float("nan"),
-        }
-        rule_log = Path(args.rule_out or rule_default).with_suffix(".trials.jsonl")
-        rule_rows = [r for r in _read_log(rule_log) if r.get("source", "rule") == "rule"]
-        if rule_rows:
-            refresh(rule_rows)
-            payload["rule"] = {"log": str(rule_log), **rule_beside(rule_rows, rows, modes, payload["graspable"])}
-            if not payload["rule"]["scenes"]:
-                del payload["rule"]
-    payload["trials"] = rows
-    payload.update(environment())
-    payload["table_markdown"] = table_markdown(payload)
-    write_json(payload, out)
-    print(payload["table_markdown"])
-    print(json.dumps({k: payload[k] for k in ("overall", "excluded", "targets")}, indent=2))
+    prefix = "harness_calibration_" if args.source == "rule" else "harness_calibration_sampled_"
+    out = args.out or f"results/{prefix}{{robot}}.json"
+    classes = tuple(args.classes.split(",")) if args.classes else None
+    known = set(all_classes())
+    if classes and not set(classes) <= known:
+        p.error(f"unknown classes {sorted(set(classes) - known)}; known: {', '.join(all_classes())}")
+    options = {"source": args.source, "candidates": args.candidates, "sample_seed": args.sample_seed,
+               "classes": classes, "modes": tuple(m for m in args.modes.split(",") if m), "strips": args.strips,
+               "rule_out": args.rule_out}  # fmt: skip
+    try:
+        split = "test" if any(c in NOVEL_CLASSES for c in classes or all_classes()) else "validation"
+        spec = Spec("harness_calibration", "harness_calibration", split,
+                    (args.robot,), (), args.poses, 0, Judge("oracle"), out, options=options)  # fmt: skip
+        run_spec(spec, limit=0 if args.report_only else None)
+    except (SpecError, SplitProtocolError) as e:
+        p.error(str(e))
     return 0
 
 

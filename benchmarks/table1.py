@@ -199,6 +199,7 @@ class Table1:
     key_fields = ("seed", "method", "class")
     pair_fields = ("class", "seed")
     together = False
+    guarded = True
     options = {"model": None, "budget": None, "oracle": 0, "mesh": None, "mesh_scale": 1.0, "mass": None,
                "allow_open": False}  # fmt: skip
 

@@ -23,21 +23,12 @@ paper: 75% for its method in these scenes, under 5% for image-only. Writes the J
 from __future__ import annotations
 
 import argparse
-import json
-import sys
 import time
 from pathlib import Path
 
 import numpy as np
 
-from benchmarks._common import (
-    add_judge_arguments,
-    environment,
-    guard_test_run,
-    provenance,
-    save_figure,
-    write_json,
-)
+from benchmarks._common import add_judge_arguments, save_figure
 
 KINDS = {"clutter_terrain": ("cardboard_tube", "rock"), "clutter_kitchen": ("plate", "bowl")}
 SEED_BASE = {"clutter_terrain": 50_000, "clutter_kitchen": 60_000}
@@ -135,7 +126,102 @@ def failure_counts(rows: list[dict]) -> dict[str, int]:
     return {f: reasons.count(f) for f in sorted(set(reasons))}
 
 
+class Table2:
+    """Table 2 as a runner benchmark (:mod:`benchmarks.runner`): one run per robot with all its methods on the
+    same scenes; a unit is one scene (kind, seed), drawn per kind until every target class has
+    ``trials_per_unit`` trials of the first method; rows keyed by seed and method. Split ``test`` only. Options:
+    ``model`` (a model JSON; None: the shipped one), ``kinds`` (the scene kinds), ``max_scenes`` (per kind)."""
+
+    name = "table2"
+    key_fields = ("seed", "method")
+    pair_fields = ("seed",)
+    together = True
+    guarded = True
+    options = {"model": None, "kinds": tuple(KINDS), "max_scenes": 80}
+
+    def prepare(self, spec, robot_name: str, methods, out: Path):
+        from benchmarks.runner import Prepared, SpecError
+        from grasp_opt import GraspModel, get_method
+        from kinematics import load_robot
+
+        o = {**self.options, **spec.options}
+        if spec.split != "test":
+            raise SpecError("Table 2's scenes are of the test split: a spec of it names split 'test'")
+        if spec.judge.grip_force is not None:
+            raise SpecError("Table 2 takes no judge grip_force (the harness uses hand.json's)")
+        if not methods:
+            raise SpecError("Table 2 runs at least one method")
+        for m in methods:
+            try:
+                get_method(m)
+            except ValueError as e:
+                raise SpecError(str(e)) from None
+        kinds = list(o["kinds"])
+        unknown = set(kinds) - set(KINDS)
+        if unknown:
+            raise SpecError(f"unknown kinds {sorted(unknown)}; Table 2's kinds: {', '.join(KINDS)}")
+        if o["max_scenes"] < 1:
+            raise SpecError("option max_scenes must be >= 1")
+        robot = load_robot(robot_name)
+        model = GraspModel.load(o["model"]) if o["model"] else None
+        run_id = f"{robot.name}/{','.join(methods)}/{spec.judge.target}/model={o['model']}"
+        config = {"robot": robot_name, "trials_per_class": spec.trials_per_unit, "max_scenes": o["max_scenes"],
+                  "methods": list(methods), "kinds": kinds, "model": o["model"], "target": spec.judge.target,
+                  "seed": spec.seed_offset, "out": str(out), "targets": {k: list(KINDS[k]) for k in kinds}}  # fmt: skip
+        state = {"model": model, "kinds": kinds, "max_scenes": o["max_scenes"], "trials": spec.trials_per_unit,
+                 "offset": spec.seed_offset}  # fmt: skip
+        return Prepared(robot, tuple(methods), run_id, [], None, o["model"], spec.judge.target, {}, config, state)
+
+    def units(self, run, log):
+        st, first = run.state, run.methods[0]
+        for kind in st["kinds"]:
+            for k in range(st["max_scenes"]):
+                seed = SEED_BASE[kind] + st["offset"] + k
+                used = set(run.seeds)
+                mine = [r for r in log.rows if r["seed"] in used and r["method"] == first]
+                if min(sum(r["class"] == c for r in mine) for c in KINDS[kind]) >= st["trials"]:
+                    break
+                run.seeds.append(seed)
+                yield kind, seed
+
+    def run_unit(self, run, unit, log) -> None:
+        kind, seed = unit
+        scene_rows(run.robot, kind, seed, run.methods, log, run.state["model"], run.target)
+
+    def describe(self, run, row: dict, log) -> str:
+        return (f"{row['kind']} seed {row['seed']} {row['class']} {row['method']}: prediction {row['prediction']}, "
+                f"success {row['success']} ({row['failure_reason']}), approach {row.get('approach_used')}")  # fmt: skip
+
+    def payload(self, run, log, prov: dict) -> dict:
+        methods = list(run.methods)
+        used = sorted(set(run.seeds))
+        rows = [r for r in log.rows if r["seed"] in set(used) and r["method"] in methods]
+        prov["seeds"] = used
+        return {
+            "benchmark": "table2",
+            "provenance": prov,
+            "config": run.config,
+            **summarise(rows, methods),
+            "failure_reasons": {m: failure_counts([r for r in rows if r["method"] == m]) for m in methods},
+            "paper": {"paper_success_rate": 0.75, "image_only_success_rate_below": 0.05},
+            "seeds": used,
+            "trials": rows,
+        }
+
+    def finish(self, payload: dict, out: Path) -> dict:
+        if payload["trials"]:
+            chart(payload, out.with_suffix(".png"))
+        return {k: payload[k] for k in ("per_kind_class", "overall", "approach")}
+
+
+BENCHMARK = Table2()
+
+
 def main(argv: list[str] | None = None) -> int:
+    """The Table 2 command line: its arguments made into a :class:`benchmarks.runner.Spec` and run."""
+    from benchmarks.runner import Judge, Spec, SpecError, run_spec
+    from benchmarks.splits import SplitProtocolError
+
     p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("--robot", default="wam_barrett")
     p.add_argument("--trials-per-class", type=int, default=20, help="trials per target class (default %(default)s)")
@@ -149,53 +235,15 @@ def main(argv: list[str] | None = None) -> int:
     args = p.parse_args(argv)
     if args.trials_per_class < 1 or args.max_scenes < 1 or args.seed < 0:
         p.error("--trials-per-class and --max-scenes must be >= 1, --seed >= 0")
-    from grasp_opt import GraspModel, get_method
-    from kinematics import load_robot
-    from sim.trial_log import TrialLog
-
-    methods = [m for m in args.methods.split(",") if m]
-    for m in methods:
-        get_method(m)  # an unknown name fails here, listing the known ones
-    kinds = [k for k in args.kinds.split(",") if k]
-    unknown = set(kinds) - set(KINDS)
-    if unknown:
-        p.error(f"unknown kinds {sorted(unknown)}; Table 2's kinds: {', '.join(KINDS)}")
-    robot = load_robot(args.robot)
-    model = GraspModel.load(args.model) if args.model else None
-    out = Path(args.out)
-    run = f"{robot.name}/{','.join(methods)}/{args.target}/model={args.model}"
-    prov = provenance("test", args.seed, [], robot.name, args.model, args.target, run=run)
-    guard_test_run(p, prov, out, "table2")
-    log = TrialLog(out.with_suffix(".trials.jsonl"), ("seed", "method"))
-    t0 = time.time()
-    used_seeds: list[int] = []
-    for kind in kinds:
-        for k in range(args.max_scenes):
-            seed = SEED_BASE[kind] + args.seed + k
-            mine = [r for r in log.rows if r["seed"] in used_seeds and r["method"] == methods[0]]
-            if min(sum(r["class"] == c for r in mine) for c in KINDS[kind]) >= args.trials_per_class:
-                break
-            used_seeds.append(seed)
-            for row in scene_rows(robot, kind, seed, methods, log, model, args.target):
-                print(f"[table2] {kind} seed {seed} {row['class']} {row['method']}: prediction {row['prediction']}, "
-                      f"success {row['success']} ({row['failure_reason']}), approach {row.get('approach_used')}; "
-                      f"{time.time() - t0:.0f} s", file=sys.stderr, flush=True)  # fmt: skip
-    rows = [r for r in log.rows if r["seed"] in set(used_seeds) and r["method"] in methods]
-    prov["seeds"] = sorted(set(used_seeds))
-    payload = {
-        "benchmark": "table2",
-        "provenance": prov,
-        "config": {**vars(args), "methods": methods, "kinds": kinds, "targets": {k: list(KINDS[k]) for k in kinds}},
-        **summarise(rows, methods),
-        "failure_reasons": {m: failure_counts([r for r in rows if r["method"] == m]) for m in methods},
-        "paper": {"paper_success_rate": 0.75, "image_only_success_rate_below": 0.05},
-        "seeds": sorted(set(used_seeds)),
-        "trials": rows,
-        **environment(),
-    }
-    write_json(payload, out)
-    chart(payload, out.with_suffix(".png"))
-    print(json.dumps({k: payload[k] for k in ("per_kind_class", "overall", "approach")}, indent=2))
+    methods = tuple(m for m in args.methods.split(",") if m)
+    options = {"model": args.model, "kinds": tuple(k for k in args.kinds.split(",") if k),
+               "max_scenes": args.max_scenes}  # fmt: skip
+    try:
+        spec = Spec("table2", "table2", "test", (args.robot,), methods, args.trials_per_class, args.seed,
+                    Judge(args.target), args.out, options=options)  # fmt: skip
+        run_spec(spec)
+    except (SpecError, SplitProtocolError) as e:
+        p.error(str(e))
     return 0
 
 

@@ -23,22 +23,12 @@ from __future__ import annotations
 
 import argparse
 import dataclasses
-import json
-import sys
 import time
 from pathlib import Path
 
 import numpy as np
 
-from benchmarks._common import (
-    add_judge_arguments,
-    check_judge_arguments,
-    environment,
-    guard_test_run,
-    provenance,
-    save_figure,
-    write_json,
-)
+from benchmarks._common import add_judge_arguments, check_judge_arguments, save_figure
 from benchmarks.table2 import approach_fields
 
 CLASSES = ("plate", "bowl", "mug")
@@ -109,8 +99,6 @@ def unload_rack(
             remaining.remove(item)
         else:
             failures[item] += 1
-        print(f"[table3] rack {seed} round {rnd}: {row['class']} (item {item}) success {row['success']} "
-              f"({row['failure_reason']}); {len(remaining)} left", file=sys.stderr, flush=True)  # fmt: skip
     else:
         stop = "max rounds"
     classes = [o.spec.object_class for o in base.objects]
@@ -163,7 +151,87 @@ def chart(payload: dict, out: Path) -> Path:
     return save_figure(fig, out)
 
 
+class Table3:
+    """Table 3 as a runner benchmark (:mod:`benchmarks.runner`): one run per robot and method; a unit is one rack
+    (``trials_per_unit`` racks), unloaded round by round, each executed attempt one row keyed by rack seed, round
+    and method (a logged round is replayed, not rerun). Split ``test`` only; no paired comparison (racks diverge
+    after the first round). Options: ``model`` (a model JSON; None: the shipped one), ``max_rounds`` per rack."""
+
+    name = "table3"
+    key_fields = ("rack_seed", "round", "method")
+    pair_fields = None
+    together = False
+    guarded = True
+    options = {"model": None, "max_rounds": 8}
+
+    def prepare(self, spec, robot_name: str, methods, out: Path):
+        from benchmarks.runner import Prepared, SpecError
+        from grasp_opt import GraspModel, get_method
+        from kinematics import load_robot
+
+        o = {**self.options, **spec.options}
+        if spec.split != "test":
+            raise SpecError("Table 3's racks are of the test split: a spec of it names split 'test'")
+        if o["max_rounds"] < 1:
+            raise SpecError("option max_rounds must be >= 1")
+        (method,) = methods
+        try:
+            get_method(method)
+        except ValueError as e:
+            raise SpecError(str(e)) from None
+        robot = load_robot(robot_name)
+        model = GraspModel.load(o["model"]) if o["model"] else None
+        grip = spec.judge.grip_force
+        rack_seeds = [SEED_BASE + spec.seed_offset + k for k in range(spec.trials_per_unit)]
+        run_id = f"{robot.name}/{method}/{spec.judge.target}/model={o['model']}/grip={grip}"
+        config = {"robot": robot_name, "racks": spec.trials_per_unit, "method": method, "model": o["model"],
+                  "max_rounds": o["max_rounds"], "target": spec.judge.target, "grip_force": grip,
+                  "seed": spec.seed_offset, "out": str(out)}  # fmt: skip
+        state = {"model": model, "max_rounds": o["max_rounds"], "grip_force": grip, "rack_seeds": rack_seeds,
+                 "racks": {}}  # fmt: skip
+        return Prepared(robot, (method,), run_id, rack_seeds, len(rack_seeds), o["model"], spec.judge.target,
+                        {"grip_force": grip}, config, state)  # fmt: skip
+
+    def units(self, run, log):
+        return run.state["rack_seeds"]
+
+    def run_unit(self, run, unit, log) -> None:
+        st = run.state
+        st["racks"][unit] = unload_rack(run.robot, unit, run.methods[0], log, st["max_rounds"], st["model"],
+                                        run.target, st["grip_force"])  # fmt: skip
+
+    def describe(self, run, row: dict, log) -> str:
+        return (f"rack {row['rack_seed']} round {row['round']}: {row['class']} (item {row['item']} of "
+                f"{row['items_in_rack']}) success {row['success']} ({row['failure_reason']})")  # fmt: skip
+
+    def payload(self, run, log, prov: dict) -> dict:
+        racks = [run.state["racks"][s] for s in run.state["rack_seeds"] if s in run.state["racks"]]
+        seeds = {rk["rack_seed"] for rk in racks}
+        rows = [r for r in log.select(method=run.methods[0]) if r["rack_seed"] in seeds]
+        return {
+            "benchmark": "table3",
+            "config": run.config,
+            "provenance": prov,
+            **summarise(rows, racks),
+            "racks": racks,
+            "paper": PAPER,
+            "trials": rows,
+        }
+
+    def finish(self, payload: dict, out: Path) -> dict:
+        if payload["trials"]:
+            chart(payload, out.with_suffix(".png"))
+        return {k: payload[k] for k in ("per_class", "items_unloaded_per_rack", "racks_emptied")}
+
+
+BENCHMARK = Table3()
+
+
 def main(argv: list[str] | None = None) -> int:
+    """The Table 3 command line: its arguments made into a :class:`benchmarks.runner.Spec` and run."""
+    from benchmarks.runner import Judge, Spec, SpecError, run_spec
+    from benchmarks.splits import SplitProtocolError
+
     p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("--robot", default="katana_gripper")
     p.add_argument("--racks", type=int, default=10, help="racks to unload (default %(default)s)")
@@ -177,37 +245,13 @@ def main(argv: list[str] | None = None) -> int:
     if args.racks < 1 or args.max_rounds < 1 or args.seed < 0:
         p.error("--racks and --max-rounds must be >= 1, --seed >= 0")
     check_judge_arguments(p, args)
-    from grasp_opt import GraspModel, get_method
-    from kinematics import load_robot
-    from sim.trial_log import TrialLog
-
-    get_method(args.method)
-    robot = load_robot(args.robot)
-    model = GraspModel.load(args.model) if args.model else None
-    out = Path(args.out)
-    rack_seeds = [SEED_BASE + args.seed + k for k in range(args.racks)]
-    run = f"{robot.name}/{args.method}/{args.target}/model={args.model}/grip={args.grip_force}"
-    prov = provenance("test", args.seed, rack_seeds, robot.name, args.model, args.target, grip_force=args.grip_force,
-                      run=run)  # fmt: skip
-    guard_test_run(p, prov, out, "table3")
-    log = TrialLog(out.with_suffix(".trials.jsonl"), ("rack_seed", "round", "method"))
-    racks = [unload_rack(robot, s, args.method, log, args.max_rounds, model, args.target, args.grip_force)
-             for s in rack_seeds]  # fmt: skip
-    seeds = {rk["rack_seed"] for rk in racks}
-    rows = [r for r in log.select(method=args.method) if r["rack_seed"] in seeds]
-    payload = {
-        "benchmark": "table3",
-        "config": vars(args),
-        "provenance": prov,
-        **summarise(rows, racks),
-        "racks": racks,
-        "paper": PAPER,
-        "trials": rows,
-        **environment(),
-    }
-    write_json(payload, out)
-    chart(payload, out.with_suffix(".png"))
-    print(json.dumps({k: payload[k] for k in ("per_class", "items_unloaded_per_rack", "racks_emptied")}, indent=2))
+    try:
+        spec = Spec("table3", "table3", "test", (args.robot,), (args.method,), args.racks, args.seed,
+                    Judge(args.target, args.grip_force), args.out,
+                    options={"model": args.model, "max_rounds": args.max_rounds})  # fmt: skip
+        run_spec(spec)
+    except (SpecError, SplitProtocolError) as e:
+        p.error(str(e))
     return 0
 
 

@@ -51,9 +51,11 @@ class Benchmark(Protocol):
     ``name`` (the result's ``benchmark``), ``key_fields`` (the trial log's key), ``pair_fields`` (the fields that
     name a unit across methods, for a comparison; None: the benchmark has no paired comparison), ``together``
     (True: a robot's methods run on the same scenes into one result), ``options`` (the spec options it takes,
-    name to default)."""
+    name to default), ``guarded`` (False: the benchmark runs no method, so a test-split run of it is not a test
+    run of a method and :func:`benchmarks.splits.check_test_run` does not apply)."""
 
     name: str
+    guarded: bool
     key_fields: tuple[str, ...]
     pair_fields: tuple[str, ...] | None
     together: bool
@@ -87,6 +89,9 @@ class RunResult:
     methods: tuple[str, ...]
     new_units: int
     complete: bool
+
+
+_END = object()
 
 
 def benchmark_of(spec: Spec) -> Benchmark:
@@ -165,24 +170,29 @@ def run_spec(
         if want and not set(want) <= set(have):
             raise SpecError(f"{sorted(set(want) - set(have))} are not among the spec's {what} {list(have)}")
     runs = [(r, ms) for r, ms in runs if (not robots or r in robots) and (not methods or set(ms) & set(methods))]
-    if out is not None and len(runs) > 1 and out == output_path(spec, "x", ("y",), out).as_posix():
-        raise SpecError(f"--out {out}: the spec has {len(runs)} runs; give a template with {{robot}} and {{method}}")
+    paths = [output_path(spec, robot, ms, out) for robot, ms in runs]
+    if len(set(paths)) < len(paths):
+        raise SpecError(f"output {out or spec.out}: {len(runs)} runs would share a file; name {{robot}} and {{method}}")
     spec_hash = file_sha256(spec_file) if spec_file is not None else None
     prepared = []  # all refusals before the first trial
-    for robot, ms in runs:
-        path = output_path(spec, robot, ms, out)
+    for (robot, ms), path in zip(runs, paths, strict=True):
         run = bench.prepare(spec, robot, ms, path)
         prov = provenance(spec.split, spec.seed_offset, run.seeds, run.robot.name, run.model, run.target,
                           **run.extra, run=run.run_id, spec=spec.name, spec_sha256=spec_hash)  # fmt: skip
-        check_test_run(prov, path, bench.name)
+        if bench.guarded:
+            check_test_run(prov, path, bench.name)
         prepared.append((path, run, prov))
     results = []
     for path, run, prov in prepared:
         log = TrialLog(path.with_suffix(".trials.jsonl"), bench.key_fields)
         new, complete, t0 = 0, True, time.time()
-        for unit in bench.units(run, log):
-            if limit is not None and new >= limit:
+        units = iter(bench.units(run, log))
+        while True:
+            if limit is not None and new >= limit:  # before drawing the next unit (a draw may pick a scene)
                 complete = False
+                break
+            unit = next(units, _END)
+            if unit is _END:
                 break
             before = len(log.rows)
             bench.run_unit(run, unit, log)
