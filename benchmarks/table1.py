@@ -162,10 +162,10 @@ class MeshFile:
 _LOADED: dict = {}
 
 
-def trial_plan(split: str, n: int, seed_offset: int, mesh=None) -> tuple[list[tuple], list[str]]:
+def trial_plan(split: str, n: int, seed_offset: int, mesh=None, meshes: bool = True) -> tuple[list[tuple], list[str]]:
     """The trials ``(class or None, mesh or None, scene seed)`` of a run and the object names in order: ``n`` per
-    novel class (``test``), per training class (held-out scenes) and per validation mesh (a :class:`MeshFile`;
-    ``validation``), or on ``mesh`` (a loaded :mod:`sim.mesh_objects` spec; split ``user``)."""
+    novel class (``test``), per training class (held-out scenes) and, with ``meshes``, per validation mesh (a
+    :class:`MeshFile`; ``validation``), or on ``mesh`` (a loaded :mod:`sim.mesh_objects` spec; split ``user``)."""
     from benchmarks.runner import SpecError
     from benchmarks.splits import VALIDATION_MESHES, validation_dir, validation_scene_seeds
     from sim.objects import NOVEL_CLASSES, TRAINING_CLASSES
@@ -177,6 +177,8 @@ def trial_plan(split: str, n: int, seed_offset: int, mesh=None) -> tuple[list[tu
         return trials, list(NOVEL_CLASSES)
     trials = [(c, None, s) for c in TRAINING_CLASSES for s in validation_scene_seeds(c, n, seed_offset)]
     names = list(TRAINING_CLASSES)
+    if not meshes:
+        return trials, names
     folder = validation_dir()
     if not folder.is_dir():
         raise SpecError(f"split validation: no validation meshes at {folder}; set GRASP_OPT_VALIDATION to their folder")
@@ -192,7 +194,8 @@ class Table1:
     """Table 1 as a runner benchmark (:mod:`benchmarks.runner`): one run per robot and method; a unit is one
     trial (class or mesh, scene seed), keyed in the log by seed, method and class. Options: ``model`` (a model
     JSON, ``"prior"``, or None: the shipped one), ``budget`` (sampling attempts per plan; None: the planner's),
-    ``oracle`` (K: also execute the next K ranked plannable grasps), ``mesh`` (a user mesh instead of the
+    ``oracle`` (K: also execute the next K ranked plannable grasps), ``meshes`` (validation: False leaves the
+    scanned meshes out, the held-out training-class scenes only), ``mesh`` (a user mesh instead of the
     classes; split ``user``), ``mesh_scale``, ``mass`` (kg) and ``allow_open`` for it."""
 
     name = "table1"
@@ -200,8 +203,8 @@ class Table1:
     pair_fields = ("class", "seed")
     together = False
     guarded = True
-    options = {"model": None, "budget": None, "oracle": 0, "mesh": None, "mesh_scale": 1.0, "mass": None,
-               "allow_open": False}  # fmt: skip
+    options = {"model": None, "budget": None, "oracle": 0, "meshes": True, "mesh": None, "mesh_scale": 1.0,
+               "mass": None, "allow_open": False}  # fmt: skip
 
     def prepare(self, spec, robot_name: str, methods, out: Path):
         import sim  # noqa: F401
@@ -234,13 +237,14 @@ class Table1:
             except ObjectError as e:
                 raise SpecError(f"--mesh {o['mesh']}: {e} (flags: --mesh-scale to rescale, --allow-open with --mass "
                                 "for an open mesh)") from None  # fmt: skip
-        trials, names = trial_plan(spec.split, spec.trials_per_unit, spec.seed_offset, mesh)
+        trials, names = trial_plan(spec.split, spec.trials_per_unit, spec.seed_offset, mesh, o["meshes"])
         grip = spec.judge.grip_force
         run_id = f"{robot.name}/{method}/{spec.judge.target}/model={o['model']}/budget={o['budget']}/grip={grip}"
         config = {"robot": robot_name, "split": spec.split, "trials_per_class": spec.trials_per_unit, "method": method,
                   "model": o["model"], "budget": o["budget"], "target": spec.judge.target, "grip_force": grip,
                   "mesh": o["mesh"], "mesh_scale": o["mesh_scale"], "mass": o["mass"], "allow_open": o["allow_open"],
-                  "seed": spec.seed_offset, "out": str(out), "oracle": o["oracle"], "classes": names}  # fmt: skip
+                  "seed": spec.seed_offset, "out": str(out), "oracle": o["oracle"], "classes": names,
+                  "meshes": o["meshes"]}  # fmt: skip
         state = {"trials": trials, "names": names, "model": model, "budget": o["budget"], "oracle": o["oracle"],
                  "trial_config": TrialConfig(grip_force=grip)}  # fmt: skip
         return Prepared(robot, tuple(methods), run_id, [s for _, _, s in trials], len(trials), o["model"],
