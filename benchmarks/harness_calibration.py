@@ -2,6 +2,7 @@
 
     python -m benchmarks.harness_calibration --robot wam_barrett --candidates 32
     python -m benchmarks.harness_calibration --robot wam_barrett --source rule
+    python -m benchmarks run harness_calibration    # the spec: both robots, sampled
 
 For every object class (the 3 training classes, the 13 novel ones and the extras mug and rock), ``--poses``
 random poses (``single`` scenes, seed = 1000 * (class index + 1) + pose index) and two best-case sources:

@@ -3,6 +3,7 @@
     python -m benchmarks.table1 --robot wam_barrett --trials-per-class 10 --method paper \\
         --out results/table1_paper.json --seed 7
     python -m benchmarks.table1 --split validation --method geometric --trials-per-class 4
+    python -m benchmarks run table1_validation    # the spec: both robots, both methods, the comparison
 
 ``--split test`` (the default) runs the 13 novel classes: a test run needs a clean commit and a seed offset
 (``--seed``) that no earlier Table 1 test result in the output folder used (:func:`benchmarks.splits.check_test_run`).
@@ -23,6 +24,9 @@ Each trial is one :class:`sim.episode.Episode`; rows are appended to ``<out>.tri
 planner's choice (``Episode.score`` / ``plan_path`` / ``execute``, the same scored set as the plan) and
 reports in how many scenes at least one of the K + 1 lifts (the per-scene oracle of the candidates): the
 top-1's success over that rate says whether the score or the candidates limit the success rate.
+
+The command line makes its arguments into a :class:`benchmarks.runner.Spec` and runs it (:class:`Table1` is the
+benchmark the runner calls); the shipped specs are ``benchmarks/specs/table1_*.py``.
 """
 
 from __future__ import annotations

@@ -1,6 +1,7 @@
 """The paper's Table 2: grasping in clutter, the target given only as an image mask.
 
     python -m benchmarks.table2 --trials-per-class 20 --out results/table2.json
+    python -m benchmarks run table2_test --seed-offset N    # the spec (benchmarks/specs/table2_test.py)
 
 Scenes: ``clutter_terrain`` (target a cardboard tube or a rock, on uneven ground) and ``clutter_kitchen`` (target a
 plate or a bowl), more than five objects each, touching allowed. The planner sees the observation only; the target is

@@ -1,6 +1,7 @@
 """The paper's Table 3: unloading a dishwasher rack with katana_gripper, one item at a time.
 
     python -m benchmarks.table3 --racks 10 --out results/table3.json
+    python -m benchmarks run table3_test --seed-offset N    # the spec (benchmarks/specs/table3_test.py)
 
 A rack (``dishwasher`` scene: three or more plates, bowls and mugs) is unloaded in rounds: re-observe the rack, take
 the remaining items in turn as the target (named by a click and found by the planner's segmenter, ``--target
