@@ -1,7 +1,8 @@
-"""The results report: ``docs/results.md`` and the README's results table, generated from ``results/*.json``.
+"""The results report: ``docs/results.md`` and the README's results table, generated from ``results/*.json``,
+and a model card ``grasp_opt/models/<robot>.md`` beside each shipped model, generated from its JSON.
 
-    python -m benchmarks.report          # write docs/results.md and the README's table
-    python -m benchmarks.report --check  # exit 1, naming what differs, when either is stale
+    python -m benchmarks.report          # write docs/results.md, the README's table and the model cards
+    python -m benchmarks.report --check  # exit 1, naming what differs, when any of them is stale
 
 Results with a ``provenance`` entry (the frozen splits, judge version 2 and after) are the current yardstick:
 each is shown with its split, target, judge version, commit, whether the tree was dirty, and its seeds.
@@ -27,12 +28,18 @@ __all__ = [
     "END",
     "SECTIONS",
     "START",
+    "MODELS",
     "ReportError",
     "Result",
+    "ShippedModel",
     "check",
+    "load_models",
     "load_results",
+    "model_card",
+    "model_cards",
     "render_docs",
     "render_readme",
+    "shipped_models",
     "write",
 ]
 
@@ -726,11 +733,250 @@ def provenance_table(results: list[Result]) -> list[str]:
     )
 
 
+# ---------------------------------------------------------------------------------------------- shipped models
+
+#: Where the shipped models live; each ``<robot>.json`` gets a card ``<robot>.md`` beside it.
+MODELS = ROOT / "grasp_opt" / "models"
+
+
+@dataclass(frozen=True)
+class ShippedModel:
+    """One model file: ``name`` as the report writes it (``grasp_opt/models/<file>``), its JSON (None when
+    unreadable) and why it could not be read."""
+
+    name: str
+    data: dict | None
+    error: str | None = None
+
+    @property
+    def robot(self) -> str:
+        robot = self.data.get("robot") if isinstance(self.data, dict) else None
+        return str(robot) if robot else Path(self.name).stem
+
+    @property
+    def card(self) -> str:
+        """The card's file name, beside the JSON."""
+        return str(Path(self.name).with_suffix(".md"))
+
+    def get(self, *keys, default=None):
+        """The value at ``data[k0][k1]...``, or ``default`` where a key is missing."""
+        node = self.data
+        for k in keys:
+            if not isinstance(node, dict) or k not in node:
+                return default
+            node = node[k]
+        return node
+
+
+def load_models(folder: str | Path = MODELS) -> list[ShippedModel]:
+    """Every ``*.json`` in ``folder`` (the shipped models), sorted by file name."""
+    out = []
+    for path in sorted(Path(folder).glob("*.json")):
+        name = f"grasp_opt/models/{path.name}"
+        try:
+            data = json.loads(path.read_text())
+        except (OSError, ValueError) as e:
+            out.append(ShippedModel(name, None, f"{type(e).__name__}: {e}"))
+            continue
+        ok = isinstance(data, dict)
+        out.append(
+            ShippedModel(name, data if ok else None, None if ok else f"not a JSON object ({type(data).__name__})")
+        )
+    return out
+
+
+def _count_share(n, k) -> str:
+    n, k = _num(n), _num(k)
+    if n is None or k is None:
+        return "-"
+    return f"{k:.0f} ({100 * k / n:.1f}%)" if n else f"{k:.0f}"
+
+
+def _sig(x) -> str:
+    x = _num(x)
+    return "-" if x is None else f"{x:.3g}"
+
+
+def _auc_band(e) -> str:
+    """``"0.643 (0.570-0.716)"``: a within-scene AUC with its interval, ``(at chance)`` where it holds 0.5."""
+    if not isinstance(e, dict):
+        return "-"
+    text = fixed(e.get("within_scene"), 3)
+    lo, hi = _num(e.get("within_scene_low")), _num(e.get("within_scene_high"))
+    if text != "-" and lo is not None and hi is not None:
+        text += f" ({lo:.3f}-{hi:.3f})"
+    return text + (" (at chance)" if e.get("at_chance") else "")
+
+
+def _scenes(e) -> str:
+    if not isinstance(e, dict) or "scenes_ranked" not in e:
+        return "-"
+    return f"{e['scenes_ranked']} of {e['scenes_ranked'] + e.get('scenes_skipped', 0)}"
+
+
+def _classes(xs) -> str:
+    return ", ".join(str(x) for x in xs) if isinstance(xs, list) and xs else "not recorded"
+
+
+def _test_classes(xs) -> list[str]:
+    """The classes of ``xs`` that belong to the test split (the novel classes of Table 1)."""
+    from sim.objects import NOVEL_CLASSES
+
+    return sorted(set(xs) & set(NOVEL_CLASSES)) if isinstance(xs, list) else []
+
+
+def _fits(m: ShippedModel) -> list[str]:
+    """The two fits on training data: grasps, positives, the chosen C, the cross-validated AUC."""
+    rows = []
+    for part, label in (
+        ("grasp_score", "grasp score P(y=1 | theta, R)"),
+        ("image_classifier", "image classifier P(y=1 | theta, I)"),
+    ):
+        s = m.get("training", part, default=None)
+        f = m.get(part, default=None)
+        width = len(f["feature_names"]) if isinstance(f, dict) and isinstance(f.get("feature_names"), list) else "-"
+        version = code(f["feature_version"]) if isinstance(f, dict) and f.get("feature_version") else "-"
+        if not isinstance(s, dict) or "skipped" in (s or {}):
+            why = s.get("skipped") if isinstance(s, dict) else "not recorded"
+            rows.append([label, width, version, "-", "-", "-", f"- ({why})" if f is None else "-"])
+            continue
+        rows.append([label, width, version, s.get("n", "-"), _count_share(s.get("n"), s.get("positives")),
+                     _sig(s.get("C")), fixed(s.get("cv_roc_auc"), 3)])  # fmt: skip
+    return table(["part", "features", "version", "training grasps", "positives", "C", "5-fold CV ROC AUC"], rows)
+
+
+def _validation(m: ShippedModel) -> list[str]:
+    """The validation figures: pooled and within-scene AUC of the grasp score, the image term and the product."""
+    ranking = m.get("training", "validation", "ranking", default=None)
+    if not isinstance(ranking, dict):
+        return ["No validation recorded.", ""]
+    rows = []
+    for key, label in (("grasp_score", "grasp score"), ("image_term", "image term"), ("product", "product (chosen w)"),
+                       ("product_w1", "product, w = 1 (the paper's)")):  # fmt: skip
+        e = ranking.get(key)
+        if isinstance(e, dict):
+            rows.append([label, e.get("n", "-"), fixed(e.get("pooled"), 3), _auc_band(e), _scenes(e)])
+    return table(["score", "grasps", "pooled AUC", "within-scene AUC (95% CI)", "scenes ranked"], rows)
+
+
+def _image_weight(m: ShippedModel) -> str:
+    """``w = 0 (validation: max within-scene AUC; cross-fitted ...)``: the image weight and how it was chosen."""
+    w = _num(m.get("image_weight", default=None))
+    source = m.get("training", "image_weight", "source", default="how chosen is not recorded")
+    cf = m.get("training", "validation", "ranking", "image_weight", "cross_fitted", default=None)
+    text = f"w = {'1 (the file has none)' if w is None else f'{w:g}'} ({source}"
+    if isinstance(cf, dict) and _num(cf.get("within_scene")) is not None:
+        weights = ", ".join(f"{x:g}" for x in cf.get("weights", []) if _num(x) is not None)
+        text += f"; chosen on half the scenes and scored on the other half: weights {weights}, "
+        text += f"within-scene AUC {cf['within_scene']:.3f}"
+    return text + ")" + (", which switches the image term off" if w == 0 else "")
+
+
+def _label_source(m: ShippedModel) -> str:
+    t = m.get("training", default={}) or {}
+    parts = [f"{k}: {t[k]}" for k in ("label_source", "judge", "judge_version", "grip_force") if k in t]
+    return "; ".join(parts) if parts else "not recorded in the model file"
+
+
+def shipped_models(models: list[ShippedModel]) -> list[str]:
+    """The section of ``docs/results.md``: one row per shipped model, from its ``training`` summary."""
+    if not models:
+        return ["No shipped model.", ""]
+    rows = []
+    for m in models:
+        if m.data is None:
+            rows.append([code(m.name), "-", "-", "-", "-", "-", "-", "-", "-", m.error])
+            continue
+        s = m.get("training", "grasp_score", default={}) or {}
+        v = m.get("training", "validation", "ranking", "grasp_score", default={}) or {}
+        val_classes = m.get("training", "validation_classes", default=None)
+        note = ", ".join(_test_classes(val_classes))
+        rows.append(
+            [
+                code(m.name),
+                m.robot,
+                s.get("n", "-"),
+                _count_share(s.get("n"), s.get("positives")),
+                _sig(s.get("C")),
+                fixed(s.get("cv_roc_auc"), 3),
+                f"{code(str(m.get('training', 'validation_data', default='-')))} ({_classes(val_classes)})",
+                fixed(v.get("pooled"), 3),
+                _auc_band(v),
+                _image_weight(m) + ("; chosen on test classes" if note else ""),
+            ]
+        )
+    return [
+        "The grasp models in `grasp_opt/models/`, from each file's `training` summary (the grasp score's fit; "
+        "the card beside each file, `grasp_opt/models/<robot>.md`, has both parts). Training scenes and the "
+        "label source are shown where the file records them.",
+        "",
+    ] + table(
+        ["model", "robot", "training grasps", "positives", "C", "CV AUC", "validation data (classes)",
+         "pooled AUC", "within-scene AUC (95% CI)", "image weight (how chosen)"],
+        rows,
+    )  # fmt: skip
+
+
+def model_card(m: ShippedModel) -> str:
+    """The card ``grasp_opt/models/<robot>.md`` of one shipped model, from its JSON alone."""
+    t = m.get("training", default={}) or {}
+    val_classes = t.get("validation_classes")
+    test = _test_classes(val_classes)
+    lines = [
+        f"# Model card: {m.robot}",
+        "",
+        f"Generated by `python -m benchmarks.report` from `{Path(m.name).name}`; do not edit by hand.",
+        "",
+        f"The grasp model of the `{m.robot}` robot (format version {m.get('format_version', default='-')}): two "
+        "logistic regressions on standardised features, the grasp score P(y=1 | theta, R) on the depth "
+        "features and the image classifier P(y=1 | theta, I) on the image features. The planner ranks "
+        "candidate grasps by log P_R + w log P_I, with " + _image_weight(m) + ".",
+        "",
+        "## Training data",
+        "",
+        f"Data `{t.get('data', 'not recorded')}`; classes: {_classes(t.get('classes'))}; scenes: "
+        f"{t.get('scenes', 'not recorded')}; labels: {_label_source(m)}.",
+        "",
+    ]
+    lines += _fits(m)
+    lines += [
+        "## Validation",
+        "",
+        f"Data `{t.get('validation_data') or 'none'}`; classes: {_classes(val_classes)}. Within-scene AUC: the mean "
+        "over scenes of the AUC among one scene's grasps (what the planner's argmax sees), over the scenes that hold "
+        "both labels.",
+        "",
+    ]
+    lines += _validation(m)
+    lines += [
+        "## Intended use and limits",
+        "",
+        f"- Ranking grasps for the `{m.robot}` hand only, with features of the versions above (another version "
+        "is refused on loading).",
+        "- Fitted on simulated grasps of the training classes; how it does on novel objects, clutter and the "
+        "dishwasher is in [docs/results.md](../../docs/results.md), not here.",
+    ]
+    if test:
+        lines.append(
+            f"- Its validation data holds test classes ({', '.join(test)}): the image "
+            "weight was chosen on them, so its validation figures are not held-out evidence; `grasp-opt train` "
+            "refuses such validation data."
+        )
+    if m.get("training", "validation", "ranking", "image_term", "at_chance", default=False):
+        lines.append("- The image term ranks at chance within scenes on the validation data.")
+    return "\n".join(lines).rstrip() + "\n"
+
+
+def model_cards(models: list[ShippedModel]) -> dict[str, str]:
+    """Card file name (``grasp_opt/models/<robot>.md``) -> its text, for every readable model."""
+    return {m.card: model_card(m) for m in models if m.data is not None}
+
+
 # ---------------------------------------------------------------------------------------------- pages
 
 
-def render_docs(results: list[Result]) -> str:
-    """The text of ``docs/results.md``."""
+def render_docs(results: list[Result], models: list[ShippedModel] | None = None) -> str:
+    """The text of ``docs/results.md``; ``models`` defaults to the shipped ones (:data:`MODELS`)."""
     from sim.trial import JUDGE_VERSION
 
     current = [r for r in results if r.current]
@@ -754,6 +1000,7 @@ def render_docs(results: list[Result]) -> str:
         lines += ["### Provenance", ""] + provenance_table(current) + _sections(current, "###")
     else:
         lines += [NO_CURRENT, ""]
+    lines += ["## Shipped models", ""] + shipped_models(load_models() if models is None else models)
     lines += [
         "## History",
         "",
@@ -860,11 +1107,18 @@ def _diff(old: str, new: str, label: str) -> str:
     return "\n".join(lines[:24] + ([f"... {len(lines) - 24} more diff lines"] if len(lines) > 24 else []))
 
 
-def check(results_dir: Path, readme: Path, docs: Path) -> list[str]:
-    """What differs from the generated text: one message per stale file (empty when both are up to date)."""
+def check(results_dir: Path, readme: Path, docs: Path, models_dir: Path = MODELS) -> list[str]:
+    """What differs from the generated text: one message per stale file (empty when all are up to date): the
+    docs page, the README's block and the model cards in ``models_dir``."""
     results = load_results(results_dir)
+    models = load_models(models_dir)
     problems = []
-    want = render_docs(results)
+    for name, want in model_cards(models).items():
+        card = models_dir / Path(name).name
+        have = card.read_text() if card.is_file() else ""
+        if have != want:
+            problems.append(f"{name} differs from what benchmarks.report generates:\n{_diff(have, want, name)}")
+    want = render_docs(results, models)
     have = docs.read_text() if docs.is_file() else ""
     if have != want:
         problems.append(f"{docs.name} differs from what benchmarks.report generates:\n{_diff(have, want, docs.name)}")
@@ -879,14 +1133,18 @@ def check(results_dir: Path, readme: Path, docs: Path) -> list[str]:
     return problems
 
 
-def write(results_dir: Path, readme: Path, docs: Path) -> list[Result]:
-    """Write ``docs`` and the README's block from the files in ``results_dir``."""
+def write(results_dir: Path, readme: Path, docs: Path, models_dir: Path = MODELS) -> list[Result]:
+    """Write ``docs`` and the README's block from the files in ``results_dir``, and a card beside each model in
+    ``models_dir``."""
     results = load_results(results_dir)
+    models = load_models(models_dir)
     text = readme.read_text()
     start, end = _readme_block(text, readme)
     readme.write_text(text[:start] + render_readme(results) + text[end:])
     docs.parent.mkdir(parents=True, exist_ok=True)
-    docs.write_text(render_docs(results))
+    docs.write_text(render_docs(results, models))
+    for name, card in model_cards(models).items():
+        (models_dir / Path(name).name).write_text(card)
     return results
 
 
@@ -896,6 +1154,7 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--results", type=Path, default=ROOT / "results", help="the results folder (default %(default)s)")
     p.add_argument("--readme", type=Path, default=ROOT / "README.md", help="default %(default)s")
     p.add_argument("--docs", type=Path, default=ROOT / "docs" / "results.md", help="default %(default)s")
+    p.add_argument("--models", type=Path, default=MODELS, help="the shipped models' folder (default %(default)s)")
     args = p.parse_args(argv)
     try:
         return _run(args)
@@ -906,15 +1165,16 @@ def main(argv: list[str] | None = None) -> int:
 
 def _run(args) -> int:
     if args.check:
-        problems = check(args.results, args.readme, args.docs)
+        problems = check(args.results, args.readme, args.docs, args.models)
         for msg in problems:
             print(msg, file=sys.stderr)
         if problems:
-            print("run `python -m benchmarks.report` and commit README.md and docs/results.md", file=sys.stderr)
+            print("run `python -m benchmarks.report` and commit README.md, docs/results.md and the model cards",
+                  file=sys.stderr)  # fmt: skip
             return 1
-        print(f"{args.readme.name} and {args.docs.name} match {args.results}")
+        print(f"{args.readme.name}, {args.docs.name} and the model cards match {args.results} and {args.models}")
         return 0
-    results = write(args.results, args.readme, args.docs)
+    results = write(args.results, args.readme, args.docs, args.models)
     n = sum(r.current for r in results)
     print(f"wrote {args.docs} and {args.readme.name}'s table: {len(results)} results, {n} on the current yardstick")
     return 0

@@ -1,11 +1,13 @@
-"""benchmarks.report: the committed README table and docs/results.md match results/*.json (a stale table fails
-here); current-yardstick results are kept apart from history; intervals come from the counts where a file has
-none; unknown benchmarks are listed; the output is deterministic and ``--check`` names what differs."""
+"""benchmarks.report: the committed README table, docs/results.md and the model cards match results/*.json and
+grasp_opt/models/*.json (a stale table or card fails here); current-yardstick results are kept apart from
+history; intervals come from the counts where a file has none; unknown benchmarks are listed; the output is
+deterministic and ``--check`` names what differs; each shipped model gets a card from its JSON alone."""
 
 from __future__ import annotations
 
 import json
 import random
+import shutil
 from pathlib import Path
 
 import pytest
@@ -18,8 +20,8 @@ README = "# grasp-opt\n\nBefore.\n\n<!-- results:start -->\nstale\n<!-- results:
 
 
 def test_the_committed_report_is_current():
-    """README.md's results table and docs/results.md are what ``python -m benchmarks.report`` makes of results/:
-    after writing a result, run it and commit both."""
+    """README.md's results table, docs/results.md and the model cards are what ``python -m benchmarks.report``
+    makes of results/ and grasp_opt/models/: after writing a result or a model, run it and commit them."""
     problems = report.check(ROOT / "results", ROOT / "README.md", ROOT / "docs" / "results.md")
     assert not problems, "\n\n".join(problems)
 
@@ -87,11 +89,18 @@ def repo(tmp_path):
     _write(res, "table1_paper.json", old)
     _write(res, "mystery.json", {"benchmark": "mystery_bench", "numbers": [1, 2]})
     (tmp_path / "README.md").write_text(README)
+    (tmp_path / "models").mkdir()
+    shutil.copy(report.MODELS / "katana_gripper.json", tmp_path / "models")
     return tmp_path
 
 
 def _paths(repo: Path) -> tuple[Path, Path, Path]:
     return repo / "results", repo / "README.md", repo / "docs" / "results.md"
+
+
+def _args(repo: Path) -> list[str]:
+    res, readme, docs = _paths(repo)
+    return ["--results", str(res), "--readme", str(readme), "--docs", str(docs), "--models", str(repo / "models")]
 
 
 def test_current_results_are_apart_from_history(repo):
@@ -144,7 +153,7 @@ def test_readme_table_holds_only_the_current_yardstick(repo, tmp_path):
 
 def test_write_then_check_and_check_names_what_differs(repo, capsys):
     res, readme, docs = _paths(repo)
-    args = ["--results", str(res), "--readme", str(readme), "--docs", str(docs)]
+    args = _args(repo)
     assert report.main(["--check", *args]) == 1
     err = capsys.readouterr().err
     assert "results.md differs" in err and "README.md's results table" in err and "benchmarks.report" in err
@@ -155,11 +164,11 @@ def test_write_then_check_and_check_names_what_differs(repo, capsys):
     assert report.main(["--check", *args]) == 0
     assert report.main(args) == 0 and (readme.read_text(), docs.read_text()) == first  # deterministic
     _write(res, "table1_image_only.json", _table1("image_only", {"ball": 0, "apple": 0}, _provenance()))
-    problems = report.check(res, readme, docs)
+    problems = report.check(res, readme, docs, repo / "models")
     assert len(problems) == 2 and all("table1_image_only.json" in p for p in problems)
     readme.write_text("# no markers\n")
     with pytest.raises(report.ReportError, match="results:start"):
-        report.check(res, readme, docs)
+        report.check(res, readme, docs, repo / "models")
     assert report.main(["--check", *args]) == 2
 
 
@@ -262,3 +271,53 @@ def test_every_known_benchmark_renders(tmp_path):
     assert text.index("| wam_barrett | 24 |") < text.index("| wam_barrett | unlimited |")
     block = report.render_readme(report.load_results(res))
     assert "Table 2 (clutter)" in block and "Table 3 (dishwasher)" in block
+
+
+def _model(**training) -> dict:
+    """A model file's JSON: the shipped Katana model with its ``training`` summary replaced by ``training``."""
+    payload = json.loads((report.MODELS / "katana_gripper.json").read_text())
+    return {**payload, "training": {**payload["training"], **training}}
+
+
+def test_model_cards_are_written_beside_each_model_and_checked(repo, capsys):
+    """A card ``<robot>.md`` beside each model JSON, generated from it; a stale or missing card fails --check,
+    by name; the docs page lists every model with its training and validation figures."""
+    models = repo / "models"
+    card = models / "katana_gripper.md"
+    assert report.main(["--check", *_args(repo)]) == 1
+    assert "katana_gripper.md differs" in capsys.readouterr().err
+    assert report.main(_args(repo)) == 0 and report.main(["--check", *_args(repo)]) == 0
+    text = card.read_text()
+    assert text.startswith("# Model card: katana_gripper\n") and "do not edit by hand" in text
+    assert len(text.splitlines()) <= 40  # short
+    t = json.loads((models / "katana_gripper.json").read_text())["training"]
+    s = t["grasp_score"]
+    assert f"| {s['n']} | {s['positives']} (" in text and f"| {s['cv_roc_auc']:.3f} |" in text
+    assert "classes: block, bowl, plate" in text and "## Validation" in text and "## Intended use and limits" in text
+    pooled = t["validation"]["ranking"]["grasp_score"]["pooled"]
+    docs = _paths(repo)[2].read_text()
+    section = docs.split("## Shipped models")[1].split("## History")[0]
+    assert "`grasp_opt/models/katana_gripper.json` | katana_gripper |" in section and f"{pooled:.3f}" in section
+    card.write_text(text.replace("block, bowl, plate", "plates"))  # edited by hand
+    problems = report.check(*_paths(repo), models)
+    assert len(problems) == 1 and "katana_gripper.md differs" in problems[0]
+    card.unlink()
+    assert len(report.check(*_paths(repo), models)) == 1
+
+
+def test_a_card_says_what_the_model_file_records_and_what_it_does_not(tmp_path):
+    """Scenes and the label source are shown where recorded, else 'not recorded'; validation data holding test
+    classes is called out; an unreadable model file is listed with its error and gets no card."""
+    _write(tmp_path, "a.json", _model(scenes=150, label_source="sim.trial, arm mode", validation_classes=["ball"]))
+    _write(tmp_path, "b.json", _model())
+    (tmp_path / "c.json").write_text("{not json")
+    models = report.load_models(tmp_path)
+    cards = report.model_cards(models)
+    assert sorted(cards) == ["grasp_opt/models/a.md", "grasp_opt/models/b.md"]
+    a, b = cards["grasp_opt/models/a.md"], cards["grasp_opt/models/b.md"]
+    assert "scenes: 150" in a and "label_source: sim.trial, arm mode" in a
+    assert "holds test classes (ball)" in a and "test classes" not in b
+    assert "scenes: not recorded" in b and "labels: not recorded" in b
+    section = "\n".join(report.shipped_models(models))
+    assert "`grasp_opt/models/c.json`" in section and "JSONDecodeError" in section
+    assert "chosen on test classes" in section.split("a.json")[1].split("\n")[0]
