@@ -2,7 +2,7 @@
 
 :func:`compiled` is ``numba.njit(cache=True, nogil=True)``: the machine code is cached on disk (next to the
 module, or in the user's cache directory, or ``NUMBA_CACHE_DIR``), so only the first run on a machine
-compiles (a few seconds); later processes load it (~0.3 s on the first call). Where no cache location is
+compiles; later processes load it on the first call. Where no cache location is
 writable (a read-only install with no writable home), it compiles in each process instead of failing.
 :func:`grasp_opt.warm_up.warm_up` makes the first calls of every compiled loop on tiny inputs;
 :class:`grasp_opt.GraspPlanner` calls it when it is made, so that no plan's timings include the loading.

@@ -194,7 +194,7 @@ class CollisionChecker:
         """Robot at ``theta`` against every obstacle.
 
         With ``compute_distance`` the minimum signed distance over all (active geometry, obstacle) pairs is
-        computed too (slower: about 1 ms per pair against a large octree).
+        computed too (slower: a distance query per pair, costly against a large octree).
         """
         gm, gd = self._obstacle_model()
         names = self.robot.geometry_names

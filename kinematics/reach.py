@@ -32,11 +32,11 @@ from kinematics.robot import Robot
 
 __all__ = ["ReachMap", "ReachResult", "placement_problem", "reach_check", "reach_map"]
 
-N_SAMPLES = 4000  # hand-centre samples of a reach map: ~0.3 s of forward kinematics
+N_SAMPLES = 4000  # hand-centre samples of a reach map (forward kinematics, once per robot folder)
 N_ROLLS = 8  # rolls about the approach direction tried by the IK
 #: A target higher above the base origin than this share of the arm's reach (the reach map's radius) is "far
 #: above the base": the arm gets there only stretched up, where hardly an approach is left (the built-in robots
-#: stand 0.1 to 0.3 m below or beside their targets: 3 to 20 % of their reach).
+#: stand below or beside their targets, well under this share).
 FAR_BELOW_FRACTION = 0.5
 
 

@@ -9,8 +9,8 @@ can plan a path for, are executed in the harness (``mode``, floating hand by def
 (the random ones first, then the perturbed copies that succeed, up to ``explore_successes`` in all),
 ``explore_per_success`` perturbed copies (arm joints +-``explore_arm_rad``, hand dofs +-``explore_hand``, normal)
 are executed too, so that the data holds good grasps and their near misses alike. Every
-``arm_check_every``-th scene also runs its first grasp in arm mode (``arm_success``, NaN when not run): the
-measured agreement of floating and arm labels.
+``arm_check_every``-th scene also runs its first grasp in arm mode (``arm_success``, NaN when not run), so the
+data carries the agreement of floating and arm labels.
 Stored per grasp (:mod:`grasp_opt.score.datasets` defines the shard format): the features psi, the image features
 at the hand centre's pixel, theta, the hand pose, and the outcome.
 

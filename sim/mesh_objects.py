@@ -8,7 +8,7 @@ re-oriented consistently and outward, and small holes (a boundary loop at most :
 the mesh's size) closed with a fan. A mesh that is still open after that is refused with the number of
 boundary edges and holes and what to do; pass ``allow_open=True`` with ``mass`` to use it anyway.
 
-The convex decomposition (CoACD) is slow for big meshes (measured up to 105 s for a 16k-face scan), so it
+The convex decomposition (CoACD) is slow for big meshes (its time grows with the face count), so it
 reports progress (a message before with the face count and a time estimate, and the elapsed time after)
 and is cached on disk in :func:`cache_dir` (``$GRASP_OPT_CACHE/convex`` or ``~/.cache/grasp-opt/convex``),
 keyed by the file's bytes, the scale and the settings, so the second load of a mesh is instant.
@@ -39,10 +39,8 @@ MAX_HOLE_FRACTION = 0.2
 #: Vertices closer than this fraction of the mesh's largest extent are one vertex (scans duplicate seam
 #: vertices exactly or to float precision).
 MERGE_FRACTION = 1e-7
-#: CoACD seconds per face with the settings below, for the estimate printed before a decomposition. Measured
-#: on this project's 2-core machine: 0.2 to 0.6 ms per face (bumpy spheres of 1280 to 20480 faces: 0.5 to
-#: 3.2 s; noisy tori of 4096 and 16384 faces: 2.2 and 10.2 s); a 16k-face household scan took up to 105 s
-#: (6.4 ms per face), the worst case quoted.
+#: CoACD seconds per face with the settings below, typical and worst case (a large household scan), for the
+#: estimate printed before a decomposition.
 COACD_SECONDS_PER_FACE = 0.0006
 COACD_WORST_SECONDS_PER_FACE = 0.0065
 CACHE_VERSION = "v3"  # bump when the repair pipeline changes what is decomposed

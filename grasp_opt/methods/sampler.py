@@ -32,9 +32,8 @@ Around each candidate centre p with surface normal n (towards the camera), a sam
   uniform in ``depth_range`` from p, as before.
 
 The fingers' clearance from the cloud at the pre-grasp is the planner's path check (every link, fingers
-included); at the grasp it is :attr:`grasp_opt.PlannerConfig.fingers_clear_at_grasp`, off by default: on
-30 random feasible wam_barrett grasps of training-class scenes it halved the feasible samples and did not
-raise the floating-hand success (4/27 with it, 6/30 without).
+included); at the grasp it is :attr:`grasp_opt.PlannerConfig.fingers_clear_at_grasp`, off by default: it
+rejects many feasible samples without raising the floating-hand success (docs/decisions.md).
 
 Inverse kinematics then places the hand (arm joints only). A sample is kept when IK lands within 5 mm of
 the centre and 20 degrees of the approach (the other rotation axes count too for arms of 6 or more dofs),

@@ -57,7 +57,7 @@ def fit_logistic(X: np.ndarray, y: np.ndarray, names: list[str], version: str, s
     X, y = np.asarray(X, float), np.asarray(y).astype(int)
     check_training_data(y, what)
 
-    # the fits are small: BLAS threads only contend (measured 9x slower on 2 cores than one thread, same weights)
+    # the fits are small: BLAS threads only contend; one thread gives the same weights, faster
     with warnings.catch_warnings(record=True) as caught, threadpool_limits(1):
         warnings.simplefilter("always")
         model, summary = _fit(X, y, names, version, seed)
