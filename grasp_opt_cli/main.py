@@ -78,15 +78,8 @@ def cmd_train(args: argparse.Namespace) -> int:
     robot_name = str(train["robot"])
     robot = load_robot(robot_name)
     validation = load_dataset(args.validation) if args.validation else None
-    if validation is not None:
-        from sim.objects import NOVEL_CLASSES
-
-        test = sorted(set(validation["object_class"].tolist()) & set(NOVEL_CLASSES))
-        if test:
-            print(f"grasp-opt train: error: {args.validation} holds test classes {test}: the validation data that "
-                  "chooses the image weight must be held-out training-class scenes (grasp-opt dataset "
-                  "--validation)", file=sys.stderr)  # fmt: skip
-            return 2
+    if validation is not None and _holds_test_classes("train", validation, args.validation):
+        return 2
     names = feature_names(len(robot.metadata.closing_directions))
     model = fit_model(robot_name, train, names, validation, seed=args.seed)
     model.training.update(
@@ -100,6 +93,52 @@ def cmd_train(args: argparse.Namespace) -> int:
         from grasp_opt.score.evaluation import format_ranking
 
         print(format_ranking(model.training["validation"]["ranking"]))
+    print(f"wrote {args.out}")
+    return 0
+
+
+def _holds_test_classes(command: str, validation: dict, path) -> bool:
+    """Say so (and return True) when validation data hold a novel (test) class: the data that choose the image
+    weight must be held-out training-class scenes."""
+    from sim.objects import NOVEL_CLASSES
+
+    test = sorted(set(validation["object_class"].tolist()) & set(NOVEL_CLASSES))
+    if test:
+        print(f"grasp-opt {command}: error: {path} holds test classes {test}: the validation data that chooses "
+              "the image weight must be held-out training-class scenes (grasp-opt dataset --validation)",
+              file=sys.stderr)  # fmt: skip
+    return bool(test)
+
+
+def cmd_reweigh(args: argparse.Namespace) -> int:
+    """Choose a trained model's image weight again on held-out validation data; the grasp score and the image
+    classifier stay as they are. Writes the model with its new validation figures."""
+    import json
+
+    from grasp_opt.score.datasets import load_dataset
+    from grasp_opt.score.evaluation import format_ranking
+    from grasp_opt.score.model import GraspModel
+    from grasp_opt.score.training import choose_image_weight
+
+    model = GraspModel.load(args.model)
+    validation = load_dataset(args.validation)
+    if validation["split"] != "validation":
+        print(f"grasp-opt reweigh: error: {args.validation} is a {validation['split']} dataset; label held-out "
+              "scenes with grasp-opt dataset --validation", file=sys.stderr)  # fmt: skip
+        return 2
+    if str(validation["robot"]) != model.robot:
+        print(f"grasp-opt reweigh: error: {args.validation} is labelled for {validation['robot']}, the model is "
+              f"{model.robot}'s", file=sys.stderr)  # fmt: skip
+        return 2
+    if _holds_test_classes("reweigh", validation, args.validation):
+        return 2
+    choose_image_weight(model, validation, seed=args.seed)
+    model.training.update({"validation_data": str(args.validation),
+                           "validation_classes": sorted(set(validation["object_class"].tolist())),
+                           "validation_scenes": int(len(set(validation["scene_seed"].tolist())))})  # fmt: skip
+    model.save(args.out)
+    print(json.dumps(model.training["image_weight"]))
+    print(format_ranking(model.training["validation"]["ranking"]))
     print(f"wrote {args.out}")
     return 0
 
@@ -248,6 +287,11 @@ def build_parser() -> argparse.ArgumentParser:
                    "--validation; empty: none)")  # fmt: skip
     s.add_argument("--out", required=True, help="output model JSON")
     s.add_argument("--seed", type=int, default=0, help="seed of the cross-validation folds (non-negative)")
+    s = _sub(sub, "reweigh", "choose a trained model's image weight again on held-out validation data", cmd_reweigh)
+    s.add_argument("--model", required=True, help="the model JSON (from grasp-opt train)")
+    s.add_argument("--validation", required=True, help="held-out validation dataset (grasp-opt dataset --validation)")
+    s.add_argument("--out", required=True, help="output model JSON (may be the input)")
+    s.add_argument("--seed", type=int, default=0, help="seed of the bootstrap intervals (non-negative)")
     s = _sub(sub, "demo", "plan and execute one grasp end to end, and write a picture of it", cmd_demo)
     s.add_argument("--robot", default="wam_barrett", help="built-in robot name or a robot folder")
     s.add_argument("--scene", default="clutter_kitchen", help=SCENES_HELP)
@@ -275,7 +319,14 @@ def build_parser() -> argparse.ArgumentParser:
 _NON_NEGATIVE = ("seed", "port", "seconds")
 _POSITIVE = ("trials", "per_scene", "width", "height", "workers")
 #: what each command's --out names: a file with this suffix, or a folder
-_OUT_KIND = {"render-robot": ".png", "objects": ".png", "demo": ".png", "train": ".json", "dataset": "folder"}
+_OUT_KIND = {
+    "render-robot": ".png",
+    "objects": ".png",
+    "demo": ".png",
+    "train": ".json",
+    "reweigh": ".json",
+    "dataset": "folder",
+}
 
 
 def _check_numbers(args: argparse.Namespace) -> str | None:
@@ -332,7 +383,7 @@ def main(argv: list[str] | None = None) -> int:
 
     errors: tuple[type[Exception], ...] = (KinematicsError, GraspOptError)
     try:
-        if args.command not in ("train", "robots"):  # those two need no simulator
+        if args.command not in ("train", "reweigh", "robots"):  # these need no simulator
             from sim.errors import SimError
             from sim.render import import_mujoco
 

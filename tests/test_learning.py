@@ -101,3 +101,58 @@ def test_fit_recovers_a_known_logistic_rule():
     assert model.weights[0] > 0 and model.weights[1] < 0 and model.weights[3] > 0
     with pytest.raises(ValueError, match="one class"):
         fit_logistic(X, np.zeros(2000), [f"f{i}" for i in range(5)], FEATURE_VERSION)
+
+
+def _write_box_dataset(folder, split: str, object_class: str = "block", robot_name: str = "katana_gripper"):
+    """Two scenes of a box on a table (a depth image), 40 random configurations each, labelled by a known rule."""
+    import json
+
+    import numpy as np
+
+    from grasp_opt.score.datasets import write_shard
+    from kinematics import load_robot
+
+    folder.mkdir()
+    (folder / "dataset.json").write_text(json.dumps({"config": {"robot": robot_name}, "split": split}))
+    robot = load_robot(robot_name)
+    rng = np.random.default_rng(0)
+    K = np.array([[150.0, 0, 88], [0, 150.0, 72], [0, 0, 1]])
+    T_cam = np.array([[0, -1, 0, 0.1], [-1, 0, 0, 0], [0, 0, -1, 0.8], [0, 0, 0, 1.0]])
+    depth = np.full((144, 176), 0.8)
+    depth[50:90, 70:110] = 0.75
+    for seed in (0, 1):
+        theta = robot.random_theta(rng, 40)
+        n = len(theta)
+        write_shard(folder, seed, {
+            "features": np.zeros((n, 1)), "image_features": rng.normal(size=(n, 51)), "theta": theta,
+            "transform_hand_to_world": np.array([robot.hand_pose(t) for t in theta]),
+            "success": theta[:, 0] > np.median(theta[:, 0]), "strict": np.zeros(n, bool), "lift": np.zeros(n),
+            "reason": np.array([""] * n), "arm_success": np.full(n, np.nan),
+            "object_class": np.array([object_class] * n), "size_class": np.array(["small"] * n), "scene_seed": np.full(n, seed), "feasible": np.array(n),
+            "depth": depth, "K": K, "transform_camera_to_world": T_cam, "transform_base_to_world": np.eye(4),
+        })  # fmt: skip
+
+
+def test_reweigh_chooses_the_image_weight_on_held_out_scenes_only(tmp_path):
+    import json
+
+    from grasp_opt_cli.main import main
+
+    _write_box_dataset(tmp_path / "train", "training")
+    _write_box_dataset(tmp_path / "val", "validation")
+    _write_box_dataset(tmp_path / "novel", "validation", object_class="ball")
+    model = tmp_path / "model.json"
+    assert main(["train", "--data", str(tmp_path / "train"), "--out", str(model)]) == 0
+    before = json.loads(model.read_text())
+    assert before["training"]["image_weight"]["source"].startswith("default")
+    out = tmp_path / "reweighed.json"
+    assert main(["reweigh", "--model", str(model), "--validation", str(tmp_path / "val"), "--out", str(out)]) == 0
+    after = json.loads(out.read_text())
+    assert after["grasp_score"] == before["grasp_score"]  # the score's weights are kept
+    assert after["training"]["image_weight"]["source"] == "validation: max within-scene AUC"
+    assert after["image_weight"] == after["training"]["image_weight"]["weight"]
+    assert after["training"]["validation_classes"] == ["block"] and after["training"]["validation_scenes"] == 2
+    assert "ranking" in after["training"]["validation"]
+    # a test class, or training data, never choose the weight
+    assert main(["reweigh", "--model", str(model), "--validation", str(tmp_path / "novel"), "--out", str(out)]) == 2
+    assert main(["reweigh", "--model", str(model), "--validation", str(tmp_path / "train"), "--out", str(out)]) == 2

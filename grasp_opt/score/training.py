@@ -27,7 +27,15 @@ from grasp_opt.score.features import FEATURE_VERSION
 from grasp_opt.score.image_features import IMAGE_FEATURE_VERSION, image_feature_names
 from grasp_opt.score.model import GraspModel, LogisticModel
 
-__all__ = ["MIN_GRASPS", "MIN_PER_CLASS", "check_training_data", "evaluate", "fit_logistic", "fit_model"]
+__all__ = [
+    "MIN_GRASPS",
+    "MIN_PER_CLASS",
+    "check_training_data",
+    "choose_image_weight",
+    "evaluate",
+    "fit_logistic",
+    "fit_model",
+]
 
 MIN_GRASPS = 50  # fewer labelled grasps cannot support 5-fold cross-validation over ~30-55 features
 MIN_PER_CLASS = 10  # each of the 5 folds must hold both classes (2 per fold at least) for its ROC AUC
@@ -129,14 +137,29 @@ def fit_model(robot: str, train: dict, names: list[str], validation: dict | None
     model = GraspModel(robot, score, image, summary)
     summary["image_weight"] = {"weight": 1.0, "source": "default: no validation data (the paper's product)"}
     if validation is not None and len(validation["success"]):
-        summary["validation"] = {"grasp_score": evaluate(score, validation["features"], validation["success"])}
-        vok = np.all(np.isfinite(validation["image_features"]), axis=1)
-        if image is not None and vok.any():
-            summary["validation"]["image_classifier"] = evaluate(
-                image, validation["image_features"][vok], validation["success"][vok]
-            )
-        ranking = ranking_report(model, validation, fit_weight=True, seed=seed)
-        summary["validation"]["ranking"] = ranking
-        model.image_weight = ranking["image_weight"]["weight"]
-        summary["image_weight"] = {"weight": model.image_weight, "source": "validation: max within-scene AUC"}
+        choose_image_weight(model, validation, seed)
+    return model
+
+
+def choose_image_weight(model: GraspModel, validation: dict, seed: int = 0) -> GraspModel:
+    """Measure ``model`` on held-out ``validation`` grasps and choose its image weight there (in place): the
+    pooled figures of both parts, the within-scene ranking (:func:`grasp_opt.score.evaluation.ranking_report`)
+    and the weight that maximises the within-scene AUC (one-standard-error rule) go to
+    ``model.training["validation"]`` and ``model.training["image_weight"]``. The grasp score's and the image
+    classifier's weights are not changed. Returns ``model``."""
+    if not len(validation["success"]):
+        raise TrainingDataError(
+            "the validation data hold no grasp: label held-out scenes (grasp-opt dataset --validation)"
+        )
+    out = {"grasp_score": evaluate(model.grasp_score, validation["features"], validation["success"])}
+    vok = np.all(np.isfinite(validation["image_features"]), axis=1)
+    if model.image_classifier is not None and vok.any():
+        out["image_classifier"] = evaluate(
+            model.image_classifier, validation["image_features"][vok], validation["success"][vok]
+        )
+    ranking = ranking_report(model, validation, fit_weight=True, seed=seed)
+    out["ranking"] = ranking
+    model.training["validation"] = out
+    model.image_weight = ranking["image_weight"]["weight"]
+    model.training["image_weight"] = {"weight": model.image_weight, "source": "validation: max within-scene AUC"}
     return model
