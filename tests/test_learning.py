@@ -128,7 +128,8 @@ def _write_box_dataset(folder, split: str, object_class: str = "block", robot_na
             "transform_hand_to_world": np.array([robot.hand_pose(t) for t in theta]),
             "success": theta[:, 0] > np.median(theta[:, 0]), "strict": np.zeros(n, bool), "lift": np.zeros(n),
             "reason": np.array([""] * n), "arm_success": np.full(n, np.nan),
-            "object_class": np.array([object_class] * n), "size_class": np.array(["small"] * n), "scene_seed": np.full(n, seed), "feasible": np.array(n),
+            "object_class": np.array([object_class] * n), "size_class": np.array(["small"] * n),
+            "scene_seed": np.full(n, seed), "feasible": np.array(n),
             "depth": depth, "K": K, "transform_camera_to_world": T_cam, "transform_base_to_world": np.eye(4),
         })  # fmt: skip
 
