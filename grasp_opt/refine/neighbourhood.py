@@ -33,9 +33,11 @@ class NeighbourhoodSizes:
     n_clear: int = 96
     per_sphere: int = 12
     reach_m: float = 0.02  # [m] how far the hand centre may move from its seed
+    n_contact: int = 96  # surface points the contact constraints see (the nearest to the fingers at closure)
+    contact_per_sphere: int = 8
 
     def validate(self) -> NeighbourhoodSizes:
-        for name in ("n_fine", "n_coarse", "n_clear", "per_sphere"):
+        for name in ("n_fine", "n_coarse", "n_clear", "per_sphere", "n_contact", "contact_per_sphere"):
             if getattr(self, name) < 2:
                 raise ValueError(f"NeighbourhoodSizes.{name} must be >= 2; got {getattr(self, name)}")
         if not 0.0 < self.reach_m <= 0.1:

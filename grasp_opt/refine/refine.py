@@ -1,0 +1,205 @@
+"""Refinement as a step any method can end with: :func:`refine` takes any method's :class:`ScoredGrasps` and
+returns them with their best rows refined (DESIGN.md section 5; the NLP is :mod:`grasp_opt.refine.problem`).
+
+1. The contact surface: the workspace's target points completed by their mirror image
+   (:class:`~grasp_opt.refine.contact.ContactSurface`), made once per call.
+2. For each of the ``n_seeds`` best rows (:meth:`ScoredGrasps.order`: the score, or a method's own priority):
+   one IPOPT solve, warm-started at the row, of the learned log-probability of the smooth features under the
+   contact, opposition, clearance, support, reach and joint-limit constraints, within ``max_iter`` iterations.
+3. Every end point of a converged solve, or of one stopped by its iteration budget, is re-checked exactly: joint
+   limits, the hand centre within reach of the seed's, the sampler's support and gap tests, the planner's
+   clearance checker (coal, the non-finger links with margin) and self-collision; then its exact features and
+   image term give its score. It replaces its row only if it is valid and scores higher; where the full step
+   fails, half and a quarter of it are tried (:data:`STEP_FRACTIONS`). A failed solve (infeasible, restoration
+   failed, an invalid number, an evaluation error) keeps the row.
+
+Everything is a count (seeds, iterations, steps), so the same input refines the same way under any load. Each
+solve is a :class:`SolveReport` in ``diagnostics["refinement"]`` (as a dict); the call's wall time (measured,
+never used to decide) is ``workspace.timings["refinement"]``.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import time
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from grasp_opt.features import compute_features
+from grasp_opt.methods.base import ScoredGrasps, Workspace
+from grasp_opt.refine.contact import ContactSurface
+from grasp_opt.refine.neighbourhood import NeighbourhoodSizes
+from grasp_opt.refine.problem import RefineOptions, refinement_problem
+
+__all__ = ["STEP_FRACTIONS", "RefineConfig", "SolveReport", "refine"]
+
+BOUNDED_STATUSES = ("Maximum_Iterations_Exceeded",)  # a stop by the iteration budget: its end point is re-checked
+STEP_FRACTIONS = (1.0, 0.5, 0.25)  # the solve's step, then shorter ones, until one passes the exact re-check
+
+
+@dataclass(frozen=True)
+class RefineConfig:
+    """What :func:`refine` does: how many of the best rows it refines (``n_seeds``), the neighbourhood sizes of a
+    solve and the solver's options (:class:`RefineOptions`: iteration budget, tolerances)."""
+
+    n_seeds: int = 3
+    sizes: NeighbourhoodSizes = field(default_factory=NeighbourhoodSizes)
+    options: RefineOptions = field(default_factory=RefineOptions)
+
+    def validate(self) -> RefineConfig:
+        if self.n_seeds < 0:
+            raise ValueError(f"RefineConfig.n_seeds must be >= 0; got {self.n_seeds}")
+        self.sizes.validate()
+        self.options.validate()
+        return self
+
+
+@dataclass
+class SolveReport:
+    """One solve, as data: which row (``rank`` among the refined, ``row`` in the result), IPOPT's status,
+    whether it converged and in how many iterations, its wall time (s, measured only), the smooth objective
+    at the seed and at the end, the largest violation of the hard constraints at the end, each finger's signed
+    contact distance at closure (m) and opposition margin (cosine beyond the cone's; >= 0 met; None for a
+    finger with no opposite side) at the seed and at the end, the score of the seed and of the refined row
+    (None where none was accepted), how far theta and the hand centre moved, and the re-check's verdict
+    (``decision``: ``"accepted"`` or why the full step was not; ``step_reasons``: each step tried)."""
+
+    rank: int
+    row: int
+    status: str
+    converged: bool
+    iterations: int
+    time_s: float
+    objective_seed: float
+    objective: float
+    constraint_violation: float
+    contact_seed_m: list[float]
+    contact_m: list[float]
+    opposition_seed: list[float | None]
+    opposition: list[float | None]
+    closure: list[float]
+    score_seed: float
+    decision: str
+    step_reasons: list[str]
+    theta_shift_max: float
+    centre_shift_m: float
+    contact_points: int
+    truncated: list[str]
+    score_refined: float | None = None
+    step_fraction: float | None = None
+
+    @property
+    def success(self) -> bool:
+        return self.converged
+
+    def as_dict(self) -> dict:
+        out = dataclasses.asdict(self)
+        out["success"] = self.converged
+        return out
+
+
+def _floats(v) -> list:
+    return [None if not np.isfinite(x) else float(x) for x in np.asarray(v, dtype=float).ravel()]
+
+
+def refine(scored: ScoredGrasps, config: RefineConfig | None = None) -> ScoredGrasps:
+    """``scored`` with its ``config.n_seeds`` best rows refined (see the module docstring); the rows are copied,
+    the input is not changed. The result keeps the method's name, priority and other fields."""
+    config = (config or RefineConfig()).validate()
+    out = dataclasses.replace(scored, diagnostics=dict(scored.diagnostics))
+    if len(scored) == 0 or config.n_seeds == 0:
+        return out
+    for k in ("theta", "transform_hand_to_world", "log_p_cloud", "log_p_image"):
+        setattr(out, k, getattr(scored, k).copy())
+    if scored.features is not None:
+        out.features = scored.features.copy()
+    ws = scored.workspace
+    t = time.perf_counter()
+    out.diagnostics["refinement"] = [r.as_dict() for r in _refine_rows(ws, out, config)]
+    ws.timings["refinement"] = ws.timings.get("refinement", 0.0) + time.perf_counter() - t
+    return out
+
+
+def _refine_rows(ws: Workspace, scored: ScoredGrasps, config: RefineConfig) -> list[SolveReport]:
+    robot = ws.robot
+    problem = refinement_problem(robot, config.sizes, config.options)
+    surface = ContactSurface.from_target(ws.cloud.target_points, ws.cloud.camera_position, ws.cloud.support_z)
+    if surface is None:  # too few target points: the cloud's points near the rows stand in for the target
+        surface = ContactSurface.from_target(ws.cloud.index.points, ws.cloud.camera_position, None, mirror=False)
+    m = ws.model.grasp_score
+    beta = m.weights / m.scale
+    beta0 = float(m.bias - np.sum(m.weights * m.mean / m.scale))
+    # the exact checker tests the links against the octree's voxels (with the margin): a point's voxel
+    # reaches about half a voxel diagonal beyond it, a support point's voxel up to a voxel above it
+    cfg = ws.config
+    clear_m = cfg.collision_margin + cfg.octree_resolution * np.sqrt(3.0) / 2.0
+    plane_m = cfg.collision_margin + cfg.octree_resolution
+    reports = []
+    for rank, i in enumerate(scored.order()[: config.n_seeds]):
+        theta0 = scored.theta[i].copy()
+        c0 = scored.transform_hand_to_world[i][:3, 3].copy()
+        score0 = float(scored.score[i])
+        setup = problem.prepare(robot, theta0, ws.cloud.index, surface, beta, beta0)
+        out = problem.solve(robot, setup, clear_m, plane_m, setup.neighbourhood.support_z is not None)
+        usable = out.converged or out.status in BOUNDED_STATUSES
+        reasons = [] if usable else ["solver failed: seed kept"]
+        accepted = None
+        for alpha in STEP_FRACTIONS if usable else ():
+            theta = theta0 + alpha * (out.theta - theta0)
+            why = _invalid(ws, theta, c0, config.sizes.reach_m)
+            if why is None:
+                new = _rescore(ws, theta)
+                score = float(new["log_p_cloud"] + new["log_p_image"])
+                if score > score0 + 1e-9:
+                    for k in ("theta", "transform_hand_to_world", "log_p_cloud", "log_p_image", "features"):
+                        if getattr(scored, k) is not None:
+                            getattr(scored, k)[i] = new[k]
+                    accepted = (score, alpha)
+                    why = "accepted"
+                else:
+                    why = "no better than the seed"
+            reasons.append(why)
+            if why == "accepted":
+                break
+        reports.append(SolveReport(
+            rank, int(i), out.status, out.converged, out.iterations, out.time_s, out.objective_seed, out.objective,
+            out.constraint_violation, _floats(out.contact_seed_m), _floats(out.contact_m),
+            _floats(out.opposition_seed), _floats(out.opposition), _floats(out.closure), score0,
+            "accepted" if accepted else reasons[0], reasons, float(np.max(np.abs(out.theta - theta0))),
+            float(np.linalg.norm(robot.hand_pose(out.theta)[:3, 3] - c0)), setup.contact_points,
+            [k for k, v in setup.neighbourhood.truncated.items() if v],
+            None if accepted is None else accepted[0], None if accepted is None else accepted[1],
+        ))  # fmt: skip
+    return reports
+
+
+def _invalid(ws: Workspace, theta: np.ndarray, c_seed: np.ndarray, reach_m: float) -> str | None:
+    """Why ``theta`` fails the exact checks, or None when it passes them."""
+    robot, meta, cfg = ws.robot, ws.robot.metadata, ws.config.sampler
+    if not np.all(np.isfinite(theta)) or not robot.limits.contains(theta, tol=1e-6):
+        return "outside the joint limits"
+    T = robot.hand_pose(theta)
+    if np.linalg.norm(T[:3, 3] - c_seed) > reach_m + 1e-3:
+        return "hand centre left the target"
+    tips = robot.fingertip_positions(theta)
+    sz = ws.cloud.index.support_z
+    if sz is not None and (tips[:, 2].min() < sz - cfg.support_tolerance or T[2, 3] < sz + cfg.support_tolerance):
+        return "into the support"
+    gap, _ = ws.cloud.index.tree.query(np.vstack([tips, T[:3, 3]]))
+    if gap.min() > meta.max_finger_gap:
+        return "finger gap above the bound"
+    if ws.checker.check(theta, stop_at_first=True).in_collision or ws.checker.check_self(theta).in_collision:
+        return "in collision (exact check)"
+    return None
+
+
+def _rescore(ws: Workspace, theta: np.ndarray) -> dict:
+    robot = ws.robot
+    T = robot.hand_pose(theta)
+    F = compute_features(ws.cloud.index, T[None, :3, 3], T[None, :3, :3], robot.closing_directions(theta)[None],
+                         ws.hand, robot.fingertip_positions(theta)[None])[0]  # fmt: skip
+    w_image = getattr(ws.model, "image_weight", 1.0)  # the weight the paper method's score gives the image term
+    return {"theta": theta, "transform_hand_to_world": T, "features": F,
+            "log_p_cloud": float(ws.model.grasp_score.log_prob(F[None])[0]),
+            "log_p_image": float(w_image * ws.image.log_prob(T[None, :3, 3])[0])}  # fmt: skip
