@@ -1,5 +1,6 @@
-"""The refinement method: solves are data, refined rows pass the exact checks and score better than their
-seeds, a failed solve keeps its seed, the problem is built once per robot, and a time budget is kept."""
+"""Refinement: solves are data, refined rows pass the exact checks and score better than their seeds, a failed
+solve keeps its seed, the problem is built once per robot, solves converge on training-class scenes, the same
+input refines the same way, and any method's rows can be refined (``geometric_refined``)."""
 
 from __future__ import annotations
 
@@ -10,9 +11,11 @@ import pytest
 
 from grasp_opt import GraspPlanner
 from grasp_opt.features import compute_features
-from grasp_opt.methods import RefinedSampling, get_method, method_names
-from grasp_opt.refine import Neighbourhood, refinement_problem
+from grasp_opt.methods import RefinedGeometric, RefinedSampling, get_method, method_names
+from grasp_opt.refine import CONVERGED_STATUSES, ContactSurface, RefineConfig, refine, refinement_problem
 from sim.scene import make_scene
+
+N_SEEDS = 4
 
 
 @pytest.fixture(scope="module", params=["wam_barrett", "katana_gripper"])
@@ -20,27 +23,34 @@ def refined(request):
     from kinematics import load_robot
 
     robot = load_robot(request.param)
-    scene = make_scene("single", robot, seed=4, object_class="block" if robot.n_arm < 6 else "mug")
+    scene = make_scene("single", robot, seed=4, object_class="block")
     obs, _ = scene.observe()
     planner = GraspPlanner(scene.robot)
     seeds = planner.score(obs, seed=3, budget=60, method="paper")
-    scored = planner.score(obs, seed=3, budget=60, method=RefinedSampling(n_seeds=3))
+    scored = refine(seeds, RefineConfig(n_seeds=N_SEEDS))
     return scene.robot, planner, obs, seeds, scored
 
 
 def test_registered_by_name():
-    assert "paper_refined" in method_names()
+    assert {"paper_refined", "geometric_refined"} <= set(method_names())
     assert isinstance(get_method("paper_refined"), RefinedSampling)
+    assert isinstance(get_method("geometric_refined"), RefinedGeometric)
 
 
 def test_solves_are_data_and_refined_rows_are_valid_and_better(refined):
     robot, planner, obs, seeds, scored = refined
     report = scored.diagnostics["refinement"]
-    assert len(report) == min(3, len(seeds)) and len(scored) == len(seeds)
+    assert len(report) == min(N_SEEDS, len(seeds)) and len(scored) == len(seeds)
+    assert "refinement" not in seeds.diagnostics  # the input is not changed
     ws = scored.workspace
+    max_iter = RefineConfig().options.max_iter
     for e in report:
-        assert {"status", "success", "iterations", "time_s", "decision", "score_seed"} <= set(e)
-        assert 0 <= e["iterations"] <= 30 and e["time_s"] > 0
+        assert {"status", "converged", "iterations", "time_s", "decision", "score_seed", "objective_seed",
+                "objective", "constraint_violation", "contact_m", "opposition", "closure"} <= set(e)  # fmt: skip
+        assert 0 <= e["iterations"] <= max_iter and e["time_s"] > 0
+        assert e["converged"] == (e["status"] in CONVERGED_STATUSES)
+        assert len(e["contact_m"]) == len(robot.metadata.fingertip_frames)
+        assert all(0.0 <= f <= 1.0 for f in e["closure"])
         i = e["row"]
         if e["decision"] == "accepted":
             assert scored.score[i] == pytest.approx(e["score_refined"]) and e["score_refined"] > e["score_seed"]
@@ -57,17 +67,38 @@ def test_solves_are_data_and_refined_rows_are_valid_and_better(refined):
     assert "refinement" in ws.timings
 
 
+def test_solves_converge_and_meet_the_contacts(refined):
+    """On a training-class block (not a test-split scene), most solves end converged within the iteration
+    budget, and a converged solve ends feasible: its hard constraints met, its smooth objective no worse than
+    at the seed."""
+    report = refined[4].diagnostics["refinement"]
+    converged = [e for e in report if e["converged"]]
+    assert len(converged) >= len(report) - 1
+    for e in converged:
+        assert e["constraint_violation"] < 1e-3
+        assert e["objective"] <= e["objective_seed"] + 1e-6
+
+
+def test_same_input_refines_the_same_way(refined):
+    """Budgets are counts: the same rows give the same refined rows, iterations and decisions."""
+    seeds, scored = refined[3], refined[4]
+    again = refine(seeds, RefineConfig(n_seeds=N_SEEDS))
+    np.testing.assert_array_equal(again.theta, scored.theta)
+    first, second = scored.diagnostics["refinement"], again.diagnostics["refinement"]
+    assert [e["iterations"] for e in first] == [e["iterations"] for e in second]
+    assert [e["decision"] for e in first] == [e["decision"] for e in second]
+
+
 def test_failed_solve_reports_its_status_and_keeps_the_seed(refined):
     robot, planner, obs, seeds, scored = refined
     problem = refinement_problem(robot)
     i = int(seeds.order()[0])
-    th, c = seeds.theta[i], seeds.transform_hand_to_world[i][:3, 3]
     ws = seeds.workspace
-    nb = Neighbourhood.around(ws.cloud.index, c, ws.hand.hand_radius, problem.sphere_centres_world(robot, th),
-                              problem.sizes)  # fmt: skip
-    nb.fine[:] = np.nan  # an invalid number in the problem data
-    out = problem.solve(robot, th, problem.parameters(robot, th, c, nb, np.ones(problem.n_features), 0.0))
-    assert not out.success and out.status != "Solve_Succeeded"
+    surface = ContactSurface.from_target(ws.cloud.target_points, ws.cloud.camera_position, ws.cloud.support_z)
+    setup = problem.prepare(robot, seeds.theta[i], ws.cloud.index, surface, np.ones(problem.n_features), 0.0)
+    problem._param(setup.params, "fine")[:] = np.nan  # an invalid number in the problem data
+    out = problem.solve(robot, setup)
+    assert not out.converged and out.status not in CONVERGED_STATUSES
     assert np.all(np.isfinite(out.theta))
 
 
@@ -78,39 +109,23 @@ def test_problem_is_built_once_per_robot_whatever_its_placement(refined):
     assert refinement_problem(robot) is refinement_problem(robot.placed(T))
 
 
-def test_time_budget_is_kept_and_pure_sampling_spends_it_sampling(refined):
-    robot, planner, obs, seeds, scored = refined
-    attempts = {}
-    for budget in (0.2, 0.6):
-        for method in (RefinedSampling(time_budget_s=budget), RefinedSampling(time_budget_s=budget, refine=False)):
-            s = planner.score(obs, seed=1, method=method)
-            spent = sum(s.workspace.timings.get(k, 0.0) for k in ("sampling", "features", "score", "refinement"))
-            # one sampling round and one solve (<= 0.1 s) may run past the deadline; slack for a loaded machine
-            assert spent < budget + 0.5
-            assert ("refinement" in s.diagnostics) == method.refine
-            attempts[budget, method.refine] = s.n_samples
-            if method.refine:
-                assert s.workspace.timings.get("refinement", 0.0) > 0.0
-    assert attempts[0.6, False] > attempts[0.2, False]  # more time, more samples
-    # refinement takes its time from sampling: never more samples (sampling runs in rounds, so on a slow
-    # machine both may stop after the same round; measured 48 and 48 once in CI)
-    assert attempts[0.6, False] >= attempts[0.6, True]
-
-
-def test_sampling_goes_on_past_its_share_until_it_has_seeds(refined):
-    """Refinement needs a seed: where the sampling share kept fewer than ``min_seeds`` feasible samples,
-    sampling goes on (up to the whole budget); with ``min_seeds=0`` it stops at its share."""
-    from grasp_opt.methods.refinement import CHUNK
-
-    robot, planner, obs, seeds, scored = refined
-    kw = dict(n_seeds=0, time_budget_s=0.6, sampling_share=0.01)
-    short = planner.score(obs, seed=1, method=RefinedSampling(min_seeds=0, **kw))
-    wanting = planner.score(obs, seed=1, method=RefinedSampling(min_seeds=10**6, **kw))
-    assert short.n_samples == CHUNK  # one round: 6 ms of sampling is spent by the first
-    assert wanting.n_samples > short.n_samples
-    assert wanting.workspace.timings["sampling"] > 0.4  # it sampled to (about) the end of its 0.6 s budget
-    with pytest.raises(ValueError, match="min_seeds"):
-        RefinedSampling(min_seeds=-1)
+def test_any_method_can_end_with_refinement(refined):
+    """``geometric_refined`` refines the rule's rows (ranked by the rule's priority); ``refine=False`` gives the
+    rule's rows unchanged; ``paper_refined`` is the paper's samples refined."""
+    robot, planner, obs, seeds, _ = refined
+    plain = planner.score(obs, seed=3, method="geometric")
+    same = planner.score(obs, seed=3, method=RefinedGeometric(refine=False))
+    ref = planner.score(obs, seed=3, method=RefinedGeometric(n_seeds=2))
+    assert ref.method == "geometric_refined" and len(ref) == len(plain)
+    np.testing.assert_array_equal(same.theta, plain.theta)
+    if plain.fallback is None and len(plain):
+        report = ref.diagnostics["refinement"]
+        assert [e["row"] for e in report] == [int(i) for i in plain.order()[:2]]
+        np.testing.assert_array_equal(ref.priority, plain.priority)
+    sampled = planner.score(obs, seed=3, budget=60, method=RefinedSampling(n_seeds=1))
+    assert sampled.method == "paper_refined" and len(sampled.diagnostics["refinement"]) == 1
+    with pytest.raises(ValueError, match="n_seeds"):
+        RefinedSampling(n_seeds=-1)
 
 
 def test_five_dof_sampler_draws_approaches_the_arm_reaches(katana):

@@ -92,38 +92,51 @@ def test_neighbourhood_has_a_fixed_size_whatever_the_cloud(observations):
 
 
 def test_objective_and_constraint_gradients_equal_central_differences(robot, observations):
-    """d/dtheta of the whole refinement objective (features through the CasADi FK) and of every constraint."""
+    """d/dz of the whole refinement objective (features through the CasADi FK) and of every constraint, the
+    contact distances and opposition margins at closure included, over every decision variable (the scaled
+    theta, the closure fractions, the slacks)."""
+    from grasp_opt.refine import ContactSurface
+
     pc = observations["mug"]
     problem = refinement_problem(robot)
     rng = np.random.default_rng(3)
     F = problem.n_features
     beta, beta0 = rng.normal(0, 1, F), 0.3
     h = 1e-6
+    active = 0
     for _ in range(3):
         theta = robot.random_theta(rng)
         # move the cloud next to this configuration's hand, so that every term is active
         c = robot.hand_pose(theta)[:3, 3]
         shift = c - pc.index.points.mean(axis=0)
         index = CloudIndex(pc.index.points + shift)
-        nb = Neighbourhood.around(index, c, problem.hand.hand_radius, problem.sphere_centres_world(robot, theta), SIZES)
-        p = problem.parameters(robot, theta, c + 0.003, nb, beta, beta0, t=1.0)
-        grad = np.array(problem.objective_gradient(theta, p)).ravel()
-        g0, J = (np.array(v) for v in problem.constraints(theta, p))
-        for k in range(robot.dof):
-            d = np.zeros(robot.dof)
+        surface = ContactSurface.from_target(index.points, c + [0.0, -1.0, 0.5], None, mirror=False)
+        setup = problem.prepare(robot, theta, index, surface, beta, beta0, t=1.0)
+        p = setup.params
+        z = problem.z_seed(np.clip(setup.closure_seed, 0.2, 0.8)) + rng.normal(0, 0.05, problem.n_z)
+        grad = np.array(problem.objective_gradient(z, p)).ravel()
+        g0, J = (np.array(v) for v in problem.constraints(z, p))
+        for k in range(problem.n_z):
+            d = np.zeros(problem.n_z)
             d[k] = h
-            fd = (float(problem.objective(theta + d, p)[0]) - float(problem.objective(theta - d, p)[0])) / (2 * h)
-            assert fd == pytest.approx(grad[k], rel=1e-4, abs=1e-5), f"objective, theta[{k}]"
-            gd = np.array(problem.constraints(theta + d, p)[0]) - np.array(problem.constraints(theta - d, p)[0])
-            np.testing.assert_allclose(gd.ravel() / (2 * h), J[:, k], rtol=1e-4, atol=1e-5, err_msg=f"g, theta[{k}]")
+            fd = (float(problem.objective(z + d, p)[0]) - float(problem.objective(z - d, p)[0])) / (2 * h)
+            assert fd == pytest.approx(grad[k], rel=1e-4, abs=1e-5), f"objective, z[{k}]"
+            gd = np.array(problem.constraints(z + d, p)[0]) - np.array(problem.constraints(z - d, p)[0])
+            np.testing.assert_allclose(gd.ravel() / (2 * h), J[:, k], rtol=1e-4, atol=1e-5, err_msg=f"g, z[{k}]")
         assert np.all(np.isfinite(g0))
+        dist = np.array(problem.contact_terms(z, p)[0]).ravel()
+        active += int(np.any(np.abs(dist) < 0.05))  # a finger near the surface: the contact rows are exercised
+    assert active >= 1
 
 
 def test_problem_size_does_not_depend_on_the_cloud(wam, observations):
+    from grasp_opt.refine import ContactSurface
+
     problem = refinement_problem(wam)
     sizes = set()
     for pc in observations.values():
         c = pc.index.points[0]
-        nb = Neighbourhood.around(pc.index, c, 0.11, problem.sphere_centres_world(wam, wam.theta_home), SIZES)
-        sizes.add(problem.parameters(wam, wam.theta_home, c, nb, np.zeros(problem.n_features), 0.0).shape)
+        surface = ContactSurface.from_target(pc.index.points, c + [0.0, -1.0, 0.5], pc.support_z)
+        setup = problem.prepare(wam, wam.theta_home, pc.index, surface, np.zeros(problem.n_features), 0.0)
+        sizes.add(setup.params.shape)
     assert sizes == {(problem.solver.size_in("p")[0],)}
