@@ -6,8 +6,8 @@ same samples (issue 11: "does it climb the score into grasps that fail?").
 
 Per trial: a ``single`` scene of one of the 13 novel classes (the Table 1 seeds), the simulated sensors, the
 planner with the shipped model and its default sample budget, and the arm-mode harness, twice on the same
-scene with the same planner seed, so both arms draw the same samples (``--max-iter`` and ``--max-wall-s``
-change the refined arm's IPOPT bounds, to see what a longer climb of the score does):
+scene with the same planner seed, so both arms draw the same samples (``--max-iter``
+changes the refined arm's IPOPT iteration budget, to see what a longer climb of the score does):
 
 - ``sampled``: the paper's method (``paper``: the best-scored sample with a plan is executed);
 - ``refined``: the same samples, the best-scored one refined by IPOPT on the learned score
@@ -124,7 +124,6 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--classes", default=None, help="comma-separated subset of the novel classes")
     p.add_argument("--seed", type=int, default=0, help="offset of every scene seed")
     p.add_argument("--max-iter", type=int, default=None, help="IPOPT iterations per solve (default RefineOptions')")
-    p.add_argument("--max-wall-s", type=float, default=None, help="IPOPT wall time per solve (default RefineOptions')")
     args = p.parse_args(argv)
     if args.trials_per_class < 1:
         p.error("--trials-per-class must be >= 1")
@@ -133,8 +132,6 @@ def main(argv: list[str] | None = None) -> int:
     options = RefineOptions()
     if args.max_iter is not None:
         options = dataclasses.replace(options, max_iter=args.max_iter)
-    if args.max_wall_s is not None:
-        options = dataclasses.replace(options, max_wall_s=args.max_wall_s)
     out = Path(args.out or f"results/refinement_same_samples_{args.robot}.json")
     import sim  # noqa: F401
     from grasp_opt.refine import refinement_problem

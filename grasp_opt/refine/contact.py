@@ -7,9 +7,10 @@ frame, metres).
   distance to the surface at the finger's closure is the contact distance.
 - :class:`ContactSurface`: the target's observed points completed with their mirror image about the vertical
   plane through the target's top facing the camera (:func:`grasp_opt.methods.geometric.mirror_about_top`; a
-  sensor sees the near half of an object), one point per ``voxel``, each with an outward unit normal (the
-  least-variance direction of its neighbours within ``normal_radius``, turned away from the centroid of the
-  completed points within ``orient_radius``).
+  sensor sees the near half of an object), one point per ``voxel``; the points a solve uses get an outward unit
+  normal (the least-variance direction of their neighbours within ``normal_radius``, turned away from the
+  centroid of the completed points within ``orient_radius``: outward on a solid, but on a thin wall (a bowl's,
+  a plate's) the side away from the object's middle).
 - :func:`seed_closure`: where each closing dof of a seed first brings its finger's spheres onto the surface,
   as a fraction of the way from the pre-shape to the ``closed`` value (the kinematic closure on the points, in
   ``steps`` steps; 1 where the finger closes fully without touching).
@@ -95,12 +96,14 @@ def contact_spheres(robot) -> list[ContactSphere]:
 
 @dataclass
 class ContactSurface:
-    """The completed target surface: ``points`` ``(N, 3)`` and outward unit ``normals`` ``(N, 3)`` (world), with
-    their KD-tree."""
+    """The completed target surface: ``points`` ``(N, 3)`` (world) with their KD-tree; the outward unit normals
+    of the points a solve uses are computed on first use (:meth:`normals_at`) and kept."""
 
     points: np.ndarray
-    normals: np.ndarray
     tree: cKDTree
+    normal_radius: float = 0.015
+    orient_radius: float = 0.1
+    _normals: np.ndarray | None = None
 
     @classmethod
     def from_target(
@@ -125,20 +128,25 @@ class ContactSurface:
         if mirror:
             pts = mirror_about_top(pts, camera_position)
         pts = voxel_downsample(pts, voxel)
-        tree = cKDTree(pts)
-        normals = np.zeros_like(pts)
-        for i, nb in enumerate(tree.query_ball_point(pts, normal_radius)):
-            q = pts[nb]
+        return cls(pts, cKDTree(pts), normal_radius, orient_radius)
+
+    def normals_at(self, idx: np.ndarray) -> np.ndarray:
+        """Outward unit normals ``(len(idx), 3)`` of the points ``idx``: the least-variance direction of the
+        points within ``normal_radius``, turned away from the centroid of those within ``orient_radius`` (that
+        direction itself where fewer than 3 neighbours are near)."""
+        if self._normals is None:
+            self._normals = np.full_like(self.points, np.nan)
+        idx = np.asarray(idx, dtype=int)
+        for i in np.unique(idx[np.isnan(self._normals[idx, 0])]):
+            p = self.points[i]
+            q = self.points[self.tree.query_ball_point(p, self.normal_radius)]
+            out = p - self.points[self.tree.query_ball_point(p, self.orient_radius)].mean(0)
+            n = out
             if len(q) >= 3:
-                _, v = np.linalg.eigh(np.cov((q - q.mean(0)).T))
-                normals[i] = v[:, 0]
-        centres = np.array([pts[nb].mean(0) for nb in tree.query_ball_point(pts, orient_radius)])
-        out = pts - centres
-        flat = np.linalg.norm(normals, axis=1) < 0.5  # too few neighbours: away from the local centroid
-        normals[flat] = out[flat]
-        normals *= np.where(np.sum(normals * out, axis=1) < 0.0, -1.0, 1.0)[:, None]
-        normals /= np.maximum(np.linalg.norm(normals, axis=1), 1e-12)[:, None]
-        return cls(pts, normals, tree)
+                v = np.linalg.eigh(np.cov((q - q.mean(0)).T))[1][:, 0]
+                n = v if v @ out >= 0.0 else -v
+            self._normals[i] = n / max(float(np.linalg.norm(n)), 1e-12)
+        return self._normals[idx]
 
 
 def closing_rows(robot, theta: np.ndarray, fractions: np.ndarray) -> np.ndarray:
@@ -162,28 +170,41 @@ def sphere_centres_numeric(robot, spheres: list[ContactSphere], theta: np.ndarra
 
 
 def seed_closure(
-    robot, spheres: list[ContactSphere], surface: ContactSurface, theta: np.ndarray, steps: int = 25
+    robot,
+    spheres: list[ContactSphere],
+    surface: ContactSurface,
+    theta: np.ndarray,
+    steps: int = 25,
+    bisections: int = 5,
 ) -> np.ndarray:
     """The closure fraction of each closing dof at a seed (see the module docstring): the first of ``steps``
-    fractions in (0, 1] at which a sphere of a finger that dof moves reaches the surface points."""
+    fractions in (0, 1] at which a sphere of a finger that dof moves reaches the surface points, narrowed by
+    ``bisections`` halvings of the step before it."""
     meta = robot.metadata
     closing = [i for i, d in enumerate(meta.hand_dofs) if d.closing]
     radii = np.array([sp.radius for sp in spheres])
     finger = np.array([sp.finger for sp in spheres])
     out = np.ones(len(closing))
-    grid = np.linspace(0.0, 1.0, steps)[1:]
+    grid = np.linspace(0.0, 1.0, steps)
     for j, i in enumerate(closing):
         moved = _fingers_moved_by(robot, theta, robot.n_arm + i)
-        finger_mask = np.isin(finger, moved)
-        if not finger_mask.any():
+        mask = np.isin(finger, moved)
+        if not mask.any():
             continue
-        for f in grid:
+
+        def touches(f: float, j: int = j, mask: np.ndarray = mask) -> bool:
             frac = np.zeros(len(closing))
             frac[j] = f
-            c = sphere_centres_numeric(robot, spheres, closing_rows(robot, theta, frac))[finger_mask]
+            c = sphere_centres_numeric(robot, spheres, closing_rows(robot, theta, frac))[mask]
             d, _ = surface.tree.query(c)
-            if np.any(d - radii[finger_mask] <= 0.0):
-                out[j] = f
+            return bool(np.any(d - radii[mask] <= 0.0))
+
+        for a, b in zip(grid[:-1], grid[1:], strict=True):
+            if touches(b):
+                for _ in range(bisections):
+                    mid = 0.5 * (a + b)
+                    a, b = (a, mid) if touches(mid) else (mid, b)
+                out[j] = b
                 break
     return out
 
@@ -211,5 +232,6 @@ def contact_set(
     pts = np.tile(centres[0] + [0.0, 0.0, 10.0], (n, 1))
     nrm = np.tile([0.0, 0.0, 1.0], (n, 1))
     mask = np.zeros(n)
-    pts[: len(chosen)], nrm[: len(chosen)], mask[: len(chosen)] = surface.points[chosen], surface.normals[chosen], 1.0
+    pts[: len(chosen)], nrm[: len(chosen)] = surface.points[chosen], surface.normals_at(chosen)
+    mask[: len(chosen)] = 1.0
     return pts, nrm, mask

@@ -30,11 +30,15 @@ Hessian by L-BFGS unless ``hessian="exact"``). Everything that changes per solve
 neighbourhoods, contact surface, base, support, model weights, temperature), so :func:`refinement_problem`
 builds the IPOPT solver once per (robot, sizes, options) and caches it; a solve is then one call.
 
-Convergence: IPOPT's ``Solve_Succeeded`` (``tol``) or ``Solved_To_Acceptable_Level`` (``acceptable_iter``
-consecutive iterations with the scaled optimality error below ``acceptable_tol``, the constraint violation below
-``acceptable_constr_viol_tol`` and the objective changing by less than ``acceptable_obj_change_tol``). The
-planarity features' closed-form eigen-decomposition has kinks where two eigenvalues cross, so the strict test is
-rarely met where they weigh; the acceptable test is a stationary objective at a feasible point.
+Convergence: IPOPT's ``Solve_Succeeded`` (``tol``) or ``Solved_To_Acceptable_Level`` (``acceptable_iter`` = 3
+consecutive iterations with the scaled optimality error below ``acceptable_tol`` = 1, the constraint violation
+below ``acceptable_constr_viol_tol`` = 0.01 cm and the objective changing by less than
+``acceptable_obj_change_tol`` = 0.1 %): a feasible point where the objective has stopped moving. The planarity
+features' closed-form eigen-decomposition has kinks where two eigenvalues cross (and the symmetry features are
+rough at the voxel scale), so the dual infeasibility stalls near 0.1-1 there and the strict test is rarely met:
+on 36 validation seeds (wam_barrett, offset 0), with the planarity and symmetry weights set to 0 the same
+solves converged 86 % of the time against 6-47 % with one of those families alone. The options were chosen
+on those seeds (``benchmarks.refinement`` measures on others).
 
 Link spheres (:func:`link_spheres`): the non-finger collision geometries within ``LINK_RANGE_M`` of the hand
 centre at the home configuration (palm, wrist, forearm), each covered by spheres along its axis: a sphere
@@ -75,6 +79,7 @@ __all__ = [
 ]
 
 LINK_RANGE_M = 0.25
+CM = 100.0  # the constraint rows' unit: centimetres (cm^2 for the reach), so that their violations compare
 TAU_CLEAR_M = 0.001  # soft-min width of the clearance constraints (its under-estimate is <= tau log N)
 
 
@@ -154,10 +159,10 @@ class RefineOptions:
     step_rad: float = 0.2
     max_iter: int = 100
     tol: float = 1e-4
-    acceptable_tol: float = 0.3
+    acceptable_tol: float = 1.0
     acceptable_iter: int = 3
     acceptable_obj_change_tol: float = 1e-3
-    acceptable_constr_viol_tol: float = 1e-4
+    acceptable_constr_viol_tol: float = 1e-2
     hessian: str = "limited-memory"
     support_tolerance_m: float = 0.005
     clearance_margin_m: float = 0.005
@@ -187,7 +192,7 @@ class RefineOutcome:
     """One solve: the refined theta, IPOPT's status (``converged``: one of :data:`CONVERGED_STATUSES`) and
     iterations, the wall time (s, measured, never used to decide), the smooth objective at the seed and at the
     end (lower is better), the largest violation of the hard constraints at the end (``constraint_violation``,
-    in the rows' units: m, m^2 for the reach), each finger's signed contact distance (m) and opposition
+    in the rows' unit: cm, cm^2 for the reach), each finger's signed contact distance (m) and opposition
     margin (cosine over the cone's; >= 0 met) at the seed and at the end, and the closure fractions."""
 
     theta: np.ndarray
@@ -366,11 +371,11 @@ class RefinementProblem:
             return slice(n0, n0 + m)
 
         dc = c - P["c_seed"]
-        self._reach_rows = rows(1e4 * ca.dot(dc, dc), -ca.inf, 1e4 * sizes.reach_m**2)
+        self._reach_rows = rows(CM**2 * ca.dot(dc, dc), -ca.inf, CM**2 * sizes.reach_m**2)
         hs = P["has_support"]
         tol = o.support_tolerance_m
-        rows(hs * (tips[2, :].T - P["support_z"] + tol), 0.0, ca.inf, relax=True)
-        rows(hs * (c[2] - P["support_z"] - tol), 0.0, ca.inf, relax=True)
+        rows(CM * hs * (tips[2, :].T - P["support_z"] + tol), 0.0, ca.inf, relax=True)
+        rows(CM * hs * (c[2] - P["support_z"] - tol), 0.0, ca.inf, relax=True)
         if self.spheres:
             farc = (1.0 - P["clear_mask"]) * 10.0
             spheres_w = world(spheres_base)
@@ -379,16 +384,17 @@ class RefinementProblem:
             dl = _distances(spheres_w, P["clear"]) + ca.repmat(farc, S, 1)  # (S, Nk)
             shift = P["clear_shift"]  # each sphere's nearest distance at the seed: exp() stays in range
             soft = shift - TAU_CLEAR_M * ca.log(ca.sum2(ca.exp(-(dl - ca.repmat(shift, 1, nk)) / TAU_CLEAR_M)))
-            self._clear_rows = rows(soft - radii, o.clearance_margin_m, ca.inf, relax=True)
-            self._plane_rows = rows(hs * (spheres_w[2, :].T - radii - P["support_z"]), o.clearance_margin_m, ca.inf,
+            self._clear_rows = rows(CM * (soft - radii), CM * o.clearance_margin_m, ca.inf, relax=True)
+            self._plane_rows = rows(CM * hs * (spheres_w[2, :].T - radii - P["support_z"]), CM * o.clearance_margin_m,
+                                    ca.inf,
                                     relax=True)  # fmt: skip
             self.sphere_centres = ca.Function("sphere_centres", [z, P["theta_seed"], P["scale"], Rb, pb], [spheres_w])
         else:
             self.sphere_centres = None
             self._clear_rows = self._plane_rows = slice(0, 0)
-        ct = 100.0 * o.contact_tolerance_m
-        self._contact_rows = rows(100.0 * dist - slack_c, -ca.inf, ct)
-        rows(100.0 * dist + slack_c, -ct, ca.inf)
+        ct = CM * o.contact_tolerance_m
+        self._contact_rows = rows(CM * dist - slack_c, -ca.inf, ct)
+        rows(CM * dist + slack_c, -ct, ca.inf)
         self._opposition_rows = rows(P["opposed"] * opposition + slack_o, 0.0, ca.inf)
         self._relaxed = np.array(relaxed, dtype=int)
         p_all = ca.vertcat(*[ca.vec(v) for v in P.values()])
@@ -547,12 +553,12 @@ class RefinementProblem:
         d0, o0 = (np.array(v).ravel() for v in self.contact_terms(z0, params)[:2])
         K = self.n_fingers
         opposed = self._param(params, "opposed")
-        z0[-2 * K : -K] = np.maximum(0.0, 100.0 * (np.abs(d0) - self.options.contact_tolerance_m))
+        z0[-2 * K : -K] = np.maximum(0.0, CM * (np.abs(d0) - self.options.contact_tolerance_m))
         z0[-K:] = np.maximum(0.0, -opposed * o0)
         lbg = self.lbg.copy()
         m = self.options.clearance_margin_m
-        lbg[self._clear_rows] = m if clearance_m is None else clearance_m
-        lbg[self._plane_rows] = (m if plane_clearance_m is None else plane_clearance_m) if has_support else 0.0
+        lbg[self._clear_rows] = CM * (m if clearance_m is None else clearance_m)
+        lbg[self._plane_rows] = CM * (m if plane_clearance_m is None else plane_clearance_m) if has_support else 0.0
         g0 = np.array(self.constraints(z0, params)[0]).ravel()
         r = self._relaxed
         lbg[r] = np.minimum(lbg[r], g0[r] - 1e-9)

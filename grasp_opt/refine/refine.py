@@ -59,9 +59,10 @@ class RefineConfig:
 class SolveReport:
     """One solve, as data: which row (``rank`` among the refined, ``row`` in the result), IPOPT's status,
     whether it converged and in how many iterations, its wall time (s, measured only), the smooth objective
-    at the seed and at the end, the largest violation of the hard constraints at the end, each finger's signed
-    contact distance at closure (m) and opposition margin (cosine beyond the cone's; >= 0 met; None for a
-    finger with no opposite side) at the seed and at the end, the score of the seed and of the refined row
+    at the seed and at the end, the largest violation of the hard constraints at the end (cm; cm^2 for the
+    reach), each finger's signed contact distance at closure (m) and opposition margin (cosine beyond the
+    cone's; >= 0 met; None for a finger with no opposite side) at the seed and at the end, the closure
+    fractions at the end, the score of the seed and of the refined row
     (None where none was accepted), how far theta and the hand centre moved, and the re-check's verdict
     (``decision``: ``"accepted"`` or why the full step was not; ``step_reasons``: each step tried)."""
 
