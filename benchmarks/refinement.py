@@ -2,7 +2,7 @@
 what does refinement add to the plan time (DESIGN.md section 5; issue #22 item 4).
 
     python -m benchmarks.refinement --robot wam_barrett --per-class 4 --meshes 8 \\
-        --out results/refinement_wam_barrett.json
+        --out results/refinement_convergence_wam_barrett.json
 
 Per scene (held-out training-class scenes, :func:`benchmarks.splits.validation_scene_seeds` at offset 500, and
 one pose of each of the first ``--meshes`` validation meshes): the simulated sensors, the planner with the
@@ -18,7 +18,9 @@ surface at closure and every opposition margin is met, the re-check's decision. 
 JSON gives, per arm, the fraction of solves converged, the median iterations, the median and 95th percentile of
 the plan time, and the per-scene ratio of refined to unrefined plan time; the targets are at least 80% of the
 solves converged and, for the WAM, a refined plan time of at most 1.0 s median and 2.0 s p95. Rows go to
-``<out>.trials.jsonl`` (key seed x object x arm): a rerun resumes. Progress goes to stderr.
+``<out>.trials.jsonl`` (key seed x object x arm): a rerun resumes. Progress goes to stderr. The benchmark is named
+``refinement_convergence`` in its JSON: the equal-budget comparison of earlier versions (``refinement`` files in
+results/, on the test split, with a wall-clock budget this refinement no longer has) is kept as it was.
 """
 
 from __future__ import annotations
@@ -142,7 +144,7 @@ def summarise(rows: list[dict]) -> dict:
 def main(argv: list[str] | None = None) -> int:
     p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("--robot", default="wam_barrett")
-    p.add_argument("--out", default=None, help="output JSON (default results/refinement_<robot>.json)")
+    p.add_argument("--out", default=None, help="output JSON (default results/refinement_convergence_<robot>.json)")
     p.add_argument("--per-class", type=int, default=4, help="held-out scenes per training class")
     p.add_argument("--meshes", type=int, default=8, help="validation meshes, one pose each (0-16)")
     p.add_argument("--n-seeds", type=int, default=3, help="rows refined per plan, best first")
@@ -157,7 +159,7 @@ def main(argv: list[str] | None = None) -> int:
     options = RefineOptions()
     if args.max_iter is not None:
         options = dataclasses.replace(options, max_iter=args.max_iter)
-    out = Path(args.out or f"results/refinement_{args.robot}.json")
+    out = Path(args.out or f"results/refinement_convergence_{args.robot}.json")
     t = time.perf_counter()
     refinement_problem(load_robot(args.robot), options=options)  # built once, outside the timed plans
     build_s = time.perf_counter() - t
@@ -176,7 +178,7 @@ def main(argv: list[str] | None = None) -> int:
     keys = {(s, c if v is None else v.name) for c, v, s in plan}
     rows = [r for r in log.rows if (r["seed"], r["object"]) in keys]
     payload = {
-        "benchmark": "refinement",
+        "benchmark": "refinement_convergence",
         "config": {**vars(args), "refine_options": dataclasses.asdict(options), "problem_build_s": build_s},
         "summary": summarise(rows),
         "targets": {"converged_fraction": 0.8, "wam_refined_plan_s_median": 1.0, "wam_refined_plan_s_p95": 2.0},
