@@ -157,7 +157,7 @@ def refinement_speed(scenes: int, robot_names=("wam_barrett", "katana_gripper"))
                      "solve_ms_median": float(np.median(solves) * 1e3) if solves else None,
                      "iteration_ms_median": float(np.median(per_iter) * 1e3) if per_iter else None,
                      "iterations_median": float(np.median(iters)) if iters else None,
-                     "decisions": statuses, "n_variables": robot.dof, "n_constraints": len(problem.lbg)}  # fmt: skip
+                     "decisions": statuses, "n_variables": problem.n_z, "n_constraints": len(problem.lbg)}  # fmt: skip
         print(f"[planner_speed] refinement {name}: {out[name]}", flush=True)
     return out
 
