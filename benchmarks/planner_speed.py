@@ -130,8 +130,7 @@ def candidates_speed(scenes: int, counts=(3, 6, 12, 24), robot_name: str = "wam_
 def refinement_speed(scenes: int, names: list[str] | None = None) -> dict:
     """One refinement solve and one IPOPT iteration (medians over the seeds of ``paper_refined`` plans)."""
     from grasp_opt import GraspPlanner
-    from grasp_opt.methods import RefinedSampling
-    from grasp_opt.refine import refinement_problem
+    from grasp_opt.refine import RefinedSampling, refinement_problem
     from kinematics import load_robot
     from sim.scene import make_scene
 
@@ -158,7 +157,7 @@ def refinement_speed(scenes: int, names: list[str] | None = None) -> dict:
                      "solve_ms_median": float(np.median(solves) * 1e3) if solves else None,
                      "iteration_ms_median": float(np.median(per_iter) * 1e3) if per_iter else None,
                      "iterations_median": float(np.median(iters)) if iters else None,
-                     "decisions": statuses, "n_variables": robot.dof, "n_constraints": len(problem.lbg)}  # fmt: skip
+                     "decisions": statuses, "n_variables": problem.n_z, "n_constraints": len(problem.lbg)}  # fmt: skip
         print(f"[planner_speed] refinement {name}: {out[name]}", flush=True)
     return out
 

@@ -21,6 +21,7 @@ from grasp_opt.perception.observation import Observation
 from grasp_opt.perception.segmentation import Segmentation, SegmenterConfig, segment, with_target
 from grasp_opt.plan import GraspPlan
 from grasp_opt.planner import GraspPlanner
+from grasp_opt.refine import RefineConfig  # importing it registers paper_refined and geometric_refined
 from grasp_opt.registry import Registry
 from grasp_opt.result import GraspResult
 from grasp_opt.score.datasets import load_dataset, shard_path, write_shard
@@ -43,6 +44,7 @@ __all__ = [
     "PlannerConfig",
     "PointObject",
     "PlannerInputError",
+    "RefineConfig",
     "Registry",
     "SectionGrasp",
     "Segmentation",

@@ -11,13 +11,13 @@ import pytest
 ROOT = Path(__file__).resolve().parent.parent / "grasp_opt"
 
 #: Bottom to top. A module may import its own layer and the layers below it, never one above. Modules of one
-#: layer that is split by "|" may not import each other's side (methods and approach are siblings).
+#: layer that is split by "|" may not import each other's side (refine and approach are siblings).
 LAYERS: list[tuple[str, ...]] = [
     ("grasp_opt.errors", "grasp_opt.registry", "grasp_opt.jit", "grasp_opt.hand_frame"),
     ("grasp_opt.perception",),
     ("grasp_opt.score",),
-    ("grasp_opt.refine",),
-    ("grasp_opt.methods", "|", "grasp_opt.approach"),
+    ("grasp_opt.methods",),
+    ("grasp_opt.refine", "|", "grasp_opt.approach"),
     ("grasp_opt.config", "grasp_opt.plan", "grasp_opt.result", "grasp_opt.planner", "grasp_opt.warm_up"),
     ("grasp_opt.pictures",),
     ("grasp_opt",),  # the package's own __init__: the public API
