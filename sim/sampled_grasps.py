@@ -29,6 +29,22 @@ z = 0, the robot's hand metadata, hand table and collision geometry), never a cl
      pre-shape range, a spread dof at its range's low end (fingers 1 and 2 together), at the tripod spread
      (:func:`kinematics.closing_table.tripod_spread`) or uniform in its range (a quarter, a quarter, a half).
 
+   Every candidate belongs to one **grasp family** by contact (``SampledGrasp.family``, also in its ``params``;
+   the split is ``SamplingConfig.families``, n candidates shared by weight, a family that finds fewer leaving
+   the rest to the others):
+
+   - ``enclose``: the draws above (the approach at most ``max_tilt_deg`` from straight down);
+   - ``rim_pinch``: the closing axis across a thin wall, wire, ledge or edge with the fingertips straddling it
+     (a plate's rim, a bowl's or mug's lip, a helmet's visor, a coil's wire, a boot's shaft): an antipodal pair
+     at most ``rim_max_width`` wide whose first point is at most ``rim_depth`` below the object's top near it
+     or ``rim_edge`` inside its horizontal outline, the pair at most ``rim_tip_band`` behind the closing
+     fingertips, the approach perpendicular to the closing axis anywhere from straight down to level (a
+     vertical closing axis across a ledge is reached level), the pre-shape fitted (for the BarrettHand the
+     pinch table's spread, fingers 1 and 2 side by side against the thumb, at the narrowest flex the
+     pre-shape range allows); any hand;
+   - ``side``: the draws of ``enclose`` with the approach within ``side_band_deg`` of horizontal (tall
+     objects, an object beside a neighbour; an antipodal pair's closing axis may then be vertical).
+
    Kinematic rejection: the hand alone at its pre-shape (its collision geometry, fingers included,
    :class:`kinematics.CollisionChecker` with ``clearance`` as margin) must not touch the table or the object's
    parts (convex hulls, as :mod:`sim.ideal_grasps` checks the arm) at the grasp, at the pre-grasp (backed off
@@ -57,7 +73,7 @@ from dataclasses import dataclass, field
 from functools import lru_cache
 
 import numpy as np
-from scipy.spatial import ConvexHull
+from scipy.spatial import ConvexHull, QhullError
 
 from grasp_opt import GraspPlan, least_width
 from kinematics import CollisionChecker, Robot, hand_table, solve_ik
@@ -69,6 +85,7 @@ from sim.objects import ObjectSpec, Primitive
 from sim.scene import Scene
 
 __all__ = [
+    "FAMILIES",
     "BestOfN",
     "GraspSampler",
     "SampledGrasp",
@@ -87,6 +104,7 @@ __all__ = [
 SURFACE_SPACING = 0.003  # m between surface samples
 INSIDE_TOLERANCE = 0.001  # m: a sample deeper than this inside another part is an inner face, dropped
 MIN_CONTACT_Z = 0.002  # m above the table top: lower samples rest on the table (no finger gets there)
+FAMILIES = ("enclose", "rim_pinch", "side")  # grasp families by contact (see the module docstring)
 
 
 # ---------------------------------------------------------------------------- surface samples with normals
@@ -211,8 +229,27 @@ class SamplingConfig:
     centre_probability: float = 0.5  # approach candidates: towards the centre of mass (else a surface point)
     pinch_probability: float = 0.5  # a hand with a spread dof or 3+ fingers: share of antipodal (pinch) draws
     max_draws_per_candidate: int = 200  # give up after this many draws per requested candidate
+    # the family mix: (family, weight); n candidates are split by weight (largest remainders), a family that
+    # finds fewer than its share leaves the rest to the others in this order
+    families: tuple[tuple[str, float], ...] = (("enclose", 0.5), ("rim_pinch", 0.25), ("side", 0.25))
+    rim_max_width: float = 0.04  # rim pinch: the pair at most this wide (a thin wall, wire or edge)
+    rim_depth: float = 0.02  # rim pinch: the first contact at most this far below the object's top near it
+    rim_edge: float = 0.01  # rim pinch: ... or at most this far inside the object's horizontal outline
+    rim_tip_band: float = 0.005  # rim pinch: the pair this far at most behind the closing fingertips
+    side_band_deg: float = 30.0  # side: the approach within this of horizontal
 
     def validate(self) -> SamplingConfig:
+        names = [f for f, _ in self.families]
+        unknown = sorted(set(names) - set(FAMILIES))
+        if unknown or len(set(names)) != len(names):
+            raise SimError(f"SamplingConfig.families names each of {', '.join(FAMILIES)} at most once; got {names}")
+        weights = [w for _, w in self.families]
+        if any(not np.isfinite(w) or w < 0 for w in weights) or sum(weights) <= 0:
+            raise SimError(f"SamplingConfig.families weights must be >= 0 with a positive sum; got {weights}")
+        if not 0.0 < self.side_band_deg <= 90.0:
+            raise SimError(f"SamplingConfig.side_band_deg must be in (0, 90]; got {self.side_band_deg}")
+        if not 0.0 < self.rim_max_width:
+            raise SimError(f"SamplingConfig.rim_max_width must be positive; got {self.rim_max_width}")
         if self.approach_checks < 2:
             raise SimError(
                 f"SamplingConfig.approach_checks must be >= 2 (pre-grasp and grasp); got {self.approach_checks}"
@@ -226,8 +263,9 @@ class SamplingConfig:
 
 @dataclass(frozen=True)
 class SampledGrasp:
-    """One candidate (world frame, m): the hand pose at the grasp, the pre-shape (hand dof values), how it was
-    drawn (``kind`` "antipodal" or "approach"; for a pair its points, normals and width) and its draw number."""
+    """One candidate (world frame, m): the hand pose at the grasp, the pre-shape (hand dof values), its grasp
+    ``family``, how it was drawn (``kind`` "antipodal" or "approach"; for a pair its points, normals and width)
+    and its draw number."""
 
     transform_hand_to_world: np.ndarray
     hand: np.ndarray
@@ -236,10 +274,12 @@ class SampledGrasp:
     contacts: np.ndarray | None = None  # (2, 3) the antipodal pair
     normals: np.ndarray | None = None  # (2, 3) their outward normals
     width: float = float("nan")  # m between the pair
-    params: dict = field(default_factory=dict)  # the drawn values (tilt_deg, depth or palm_gap, target, ...)
+    params: dict = field(default_factory=dict)  # the drawn values (family, tilt_deg, depth or palm_gap, ...)
+    family: str = "enclose"  # the grasp family by contact: "enclose", "rim_pinch" or "side"
 
     def as_dict(self) -> dict:
         return {
+            "family": self.family,
             "kind": self.kind,
             "draw": self.draw,
             "width": self.width,
@@ -258,6 +298,14 @@ class SampledGrasps:
     draws: int
     rejected: dict[str, int]
     seconds: float
+    family_draws: dict[str, int] = field(default_factory=dict)  # draws per family
+
+    def by_family(self) -> dict[str, int]:
+        """Candidates per family."""
+        out: dict[str, int] = {}
+        for g in self.grasps:
+            out[g.family] = out.get(g.family, 0) + 1
+        return out
 
 
 class _HandChecker:
@@ -321,6 +369,20 @@ class GraspSampler:
         self.palm_face = float(self.table.palm_face)
         self.palm_radius = float(np.hypot(palm[:, 1], palm[:, 2]).max())
         self.cos_tilt = float(np.cos(np.radians(self.cfg.max_tilt_deg)))
+        self.rim = np.flatnonzero(
+            _rim_mask(self.surface.points, self.cfg.rim_depth, self.cfg.rim_edge)
+            & (self.surface.points[:, 2] > MIN_CONTACT_Z)
+        )
+
+    def tilt_band(self, family: str) -> tuple[float, float]:
+        """The family's approach tilt from straight down, (least, most) in radians: ``enclose`` up to
+        ``max_tilt_deg``, ``rim_pinch`` up to horizontal (a vertical closing axis across a ledge needs a level
+        approach), ``side`` within ``side_band_deg`` of horizontal."""
+        if family == "side":
+            return float(np.radians(90.0 - self.cfg.side_band_deg)), float(np.pi / 2)
+        if family == "rim_pinch":
+            return 0.0, float(np.pi / 2)
+        return 0.0, float(np.radians(self.cfg.max_tilt_deg))
 
     # ------------------------------------------------------------------ the two kinds of draw
     def _preshape_fitted(self, width: float) -> np.ndarray:
@@ -333,13 +395,18 @@ class GraspSampler:
         hi = np.array([max(r) for r in self.ranges])
         return np.clip(vals, lo, hi)
 
-    def _draw_antipodal(self, rng) -> tuple[SampledGrasp | None, str]:
+    def _draw_antipodal(self, rng, family: str = "enclose") -> tuple[SampledGrasp | None, str]:
         s, cfg = self.surface, self.cfg
-        i = int(rng.choice(self.pool))
+        rim = family == "rim_pinch"
+        if rim and not len(self.rim):
+            return None, "no rim point"
+        i = int(rng.choice(self.rim if rim else self.pool))
         p1, n1 = s.points[i], s.normals[i]
         v = s.points - p1
         dist = np.linalg.norm(v, axis=1)
         wmax = self.table.max_opening - 2 * cfg.clearance
+        if rim:
+            wmax = min(wmax, cfg.rim_max_width)
         ok = (dist > cfg.min_pair_width) & (dist < wmax)
         dh = v / np.where(dist > 1e-12, dist, 1.0)[:, None]
         cos_c = np.cos(np.arctan(cfg.cone_scale * self.friction))
@@ -353,36 +420,57 @@ class GraspSampler:
         y = dh[j]
         if rng.random() < 0.5:  # either finger on either point
             y = -y
+        a = self._approach_about(y, family, rng)
+        if a is None:
+            return None, "closing axis too steep for the family's approach"
         down = np.array([0.0, 0.0, -1.0])
-        a0 = down - (down @ y) * y
-        if np.linalg.norm(a0) < 1e-6:
-            return None, "closing axis vertical"
-        a0 /= np.linalg.norm(a0)
-        c0 = float(a0 @ down)  # cosine of the most downward approach's tilt
-        if c0 < self.cos_tilt:
-            return None, "closing axis too steep for an approach from above"
-        phi_max = float(np.arccos(np.clip(self.cos_tilt / c0, -1.0, 1.0)))
-        phi = rng.uniform(-phi_max, phi_max)
-        a = np.cos(phi) * a0 + np.sin(phi) * np.cross(y, a0)
         t = self.table
         x_lo = self.palm_face + t.fingertip_radius + cfg.clearance
         u_w = float(np.interp(dist[j], t.tip_gap[::-1], t.u[::-1]))  # where the closing tips are the pair's width apart
         x_hi = max(x_lo, float(np.interp(u_w, t.u, t.tip_depth)) - t.fingertip_radius)
+        if rim:  # the fingertips straddle the wall: the pair just behind the closing tips
+            x_lo = max(x_lo, x_hi - cfg.rim_tip_band)
         x_c = rng.uniform(x_lo, x_hi)  # the pair's depth in the hand frame (approach coordinate)
         mid = 0.5 * (p1 + p2)
         T = _frame(a, y, mid - x_c * a)
         width = float(dist[j])
-        if rng.random() < 0.5:
+        if not rim and rng.random() < 0.5:
             hand = self.table.values[0].copy()
             hand = np.clip(hand, [min(r) for r in self.ranges], [max(r) for r in self.ranges])
-        else:
+        else:  # fitted; a rim pinch always (the narrowest pre-shape the range allows, spread of the pinch table)
             hand = self._preshape_fitted(width + 2 * cfg.fit_margin)
-        params = {"tilt_deg": float(np.degrees(np.arccos(np.clip(a @ down, -1, 1)))), "depth": float(x_c)}
-        return SampledGrasp(T, hand, "antipodal", 0, np.array([p1, p2]), np.array([n1, n2]), width, params), ""
+        params = {"family": family, "tilt_deg": float(np.degrees(np.arccos(np.clip(a @ down, -1, 1)))),
+                  "depth": float(x_c)}  # fmt: skip
+        return (
+            SampledGrasp(T, hand, "antipodal", 0, np.array([p1, p2]), np.array([n1, n2]), width, params, family),
+            "",
+        )
 
-    def _draw_approach(self, rng) -> tuple[SampledGrasp | None, str]:
+    def _approach_about(self, y: np.ndarray, family: str, rng) -> np.ndarray | None:
+        """A random approach perpendicular to the closing axis ``y`` whose tilt from straight down lies in the
+        family's band (:meth:`tilt_band`), uniform in the angle about ``y``; None when there is none."""
+        lo, hi = self.tilt_band(family)
+        down = np.array([0.0, 0.0, -1.0])
+        a0 = down - (down @ y) * y
+        if np.linalg.norm(a0) < 1e-6:  # a vertical closing axis: every perpendicular approach is level
+            if hi < np.pi / 2 - 1e-9:
+                return None
+            az = rng.uniform(0.0, 2 * np.pi)
+            a = np.array([np.cos(az), np.sin(az), 0.0])
+            return _normalised(a - (a @ y) * y)
+        a0 /= np.linalg.norm(a0)
+        c0 = float(a0 @ down)  # cosine of the most downward approach's tilt
+        cos_lo, cos_hi = np.cos(lo), np.cos(hi)
+        if c0 < cos_hi - 1e-12:
+            return None
+        phi_lo = float(np.arccos(np.clip(cos_lo / c0, -1.0, 1.0))) if c0 > 1e-12 else np.pi / 2
+        phi_hi = float(np.arccos(np.clip(cos_hi / c0, -1.0, 1.0))) if c0 > 1e-12 else np.pi / 2
+        phi = rng.uniform(phi_lo, phi_hi) * (1.0 if rng.random() < 0.5 else -1.0)
+        return np.cos(phi) * a0 + np.sin(phi) * np.cross(y, a0)
+
+    def _draw_approach(self, rng, family: str = "enclose") -> tuple[SampledGrasp | None, str]:
         s, cfg = self.surface, self.cfg
-        tilt = rng.uniform(0.0, np.radians(cfg.max_tilt_deg))  # uniform in the angle: denser near straight down
+        tilt = rng.uniform(*self.tilt_band(family))  # uniform in the angle: denser near straight down
         cos_t, sin_t = np.cos(tilt), np.sin(tilt)
         az = rng.uniform(0.0, 2 * np.pi)
         a = -np.array([sin_t * np.cos(az), sin_t * np.sin(az), cos_t])
@@ -413,9 +501,19 @@ class GraspSampler:
                     hand[k] = self.tripod
                 else:
                     hand[k] = rng.uniform(lo, hi)
-        params = {"tilt_deg": float(np.degrees(tilt)), "palm_gap": float(gap),
+        params = {"family": family, "tilt_deg": float(np.degrees(tilt)), "palm_gap": float(gap),
                   "target": "centre" if centre else "surface", "footprint": bool(foot.any())}  # fmt: skip
-        return SampledGrasp(T, hand, "approach", 0, params=params), ""
+        return SampledGrasp(T, hand, "approach", 0, params=params, family=family), ""
+
+    def draw(self, family: str, rng) -> tuple[SampledGrasp | None, str]:
+        """One draw of the family (before the collision check): ``rim_pinch`` an antipodal pair across a thin
+        wall; ``enclose`` and ``side`` a pair for a two-finger gripper, for another hand a pair with
+        ``pinch_probability`` else an approach."""
+        if family not in FAMILIES:
+            raise SimError(f"unknown grasp family {family!r}; known: {', '.join(FAMILIES)}")
+        if family == "rim_pinch" or self.gripper or rng.random() < self.cfg.pinch_probability:
+            return self._draw_antipodal(rng, family)
+        return self._draw_approach(rng, family)
 
     # ------------------------------------------------------------------ rejection and the loop
     def reject(self, g: SampledGrasp) -> str:
@@ -435,25 +533,85 @@ class GraspSampler:
         return ""
 
     def sample(self, n: int, seed: int = 0) -> SampledGrasps:
-        """``n`` collision-free candidates (fewer when ``max_draws_per_candidate * n`` draws do not find them)."""
+        """``n`` collision-free candidates split over the families by ``SamplingConfig.families`` (largest
+        remainders; families in the config's order). Each family draws until it has its share or
+        ``max_draws_per_candidate`` draws per share; what a family could not find, the families that did not run
+        out then draw in the config's order, with the same budget per candidate (fewer than ``n`` when none
+        finds them)."""
         if n < 1:
             raise SimError(f"n must be a positive number of candidates; got {n}")
         t0 = time.perf_counter()
         rng = np.random.default_rng([int(seed), int(self.scene.seed)])
-        pinch = 1.0 if self.gripper else self.cfg.pinch_probability
         out: list[SampledGrasp] = []
         rejected: dict[str, int] = {}
-        draws = 0
-        while len(out) < n and draws < self.cfg.max_draws_per_candidate * n:
-            g, why = self._draw_antipodal(rng) if rng.random() < pinch else self._draw_approach(rng)
-            draws += 1
-            if g is not None:
-                why = self.reject(g)
-            if why:
-                rejected[why] = rejected.get(why, 0) + 1
-                continue
-            out.append(dataclasses.replace(g, draw=draws - 1))
-        return SampledGrasps(out, draws, rejected, time.perf_counter() - t0)
+        fam_draws: dict[str, int] = {}
+        budget = self.cfg.max_draws_per_candidate
+
+        def run(family: str, want: int) -> int:
+            got = used = 0
+            while got < want and used < budget * want:
+                g, why = self.draw(family, rng)
+                used += 1
+                if g is not None:
+                    why = self.reject(g)
+                if why:
+                    key = f"{family}: {why}"
+                    rejected[key] = rejected.get(key, 0) + 1
+                else:
+                    out.append(dataclasses.replace(g, draw=sum(fam_draws.values()) + used - 1))
+                    got += 1
+            fam_draws[family] = fam_draws.get(family, 0) + used
+            return got
+
+        shares = family_shares(n, self.cfg.families)
+        short, spent = 0, set()
+        for family, want in shares:
+            got = run(family, want)
+            short += want - got
+            if got < want:
+                spent.add(family)
+        for family, _ in shares:
+            if short > 0 and family not in spent:
+                short -= run(family, short)
+        return SampledGrasps(out, sum(fam_draws.values()), rejected, time.perf_counter() - t0, fam_draws)
+
+
+def family_shares(n: int, families) -> list[tuple[str, int]]:
+    """``n`` split over ``families`` ((name, weight) pairs) by weight, largest remainders first (ties in
+    order); families of weight 0 get none and are left out."""
+    fam = [(f, float(w)) for f, w in families if w > 0]
+    total = sum(w for _, w in fam)
+    exact = [n * w / total for _, w in fam]
+    counts = [int(np.floor(e)) for e in exact]
+    order = sorted(range(len(fam)), key=lambda k: (-(exact[k] - counts[k]), k))
+    for k in order[: n - sum(counts)]:
+        counts[k] += 1
+    return [(f, c) for (f, _), c in zip(fam, counts, strict=True)]
+
+
+def _rim_mask(points: np.ndarray, depth: float, edge: float) -> np.ndarray:
+    """Which surface points lie at most ``depth`` below the object's top near them (the highest point within
+    ``depth / 2`` to ``depth`` horizontally: a grid of ``depth / 2`` cells and their neighbours) or at most
+    ``edge`` inside its outline (the horizontal convex hull of all the points): where a wall, a wire, a ledge or
+    an edge can be pinched with the fingertips from outside."""
+    xy, z = points[:, :2], points[:, 2]
+    cell = 0.5 * depth
+    ij = np.floor((xy - xy.min(0)) / cell).astype(int)
+    top = np.full(tuple(ij.max(0) + 3), -np.inf)
+    np.maximum.at(top, (ij[:, 0] + 1, ij[:, 1] + 1), z)
+    local = top.copy()
+    for di in (-1, 0, 1):
+        for dj in (-1, 0, 1):
+            local[1:-1, 1:-1] = np.maximum(
+                local[1:-1, 1:-1], top[1 + di : top.shape[0] - 1 + di, 1 + dj : top.shape[1] - 1 + dj]
+            )
+    near_top = local[ij[:, 0] + 1, ij[:, 1] + 1] - z <= depth
+    try:
+        eq = ConvexHull(xy).equations
+        near_edge = -(xy @ eq[:, :2].T + eq[:, 2]).max(axis=1) <= edge
+    except QhullError:  # a degenerate outline (all points on a line): every point is on the boundary
+        near_edge = np.ones(len(points), bool)
+    return near_top | near_edge
 
 
 def sample_grasps(scene: Scene, n: int, seed: int = 0, config: SamplingConfig | None = None) -> SampledGrasps:
@@ -563,7 +721,9 @@ def _reaimed(scene: Scene, grasp: SampledGrasp, ctx: _ArmContext, seed: int, max
                 continue
             T = robot.hand_pose(th)
             turn = float(np.degrees(np.arccos(np.clip(T[:3, 0] @ T0[:3, 0], -1.0, 1.0))))
-            if turn > max_turn_deg or -T[2, 0] < ctx.sampler.cos_tilt:
+            lo, hi = ctx.sampler.tilt_band(grasp.family)
+            tilt = float(np.arccos(np.clip(-T[2, 0], -1.0, 1.0)))
+            if turn > max_turn_deg or not lo - 1e-9 <= tilt <= hi + 1e-9:
                 continue
             if any(np.allclose(T, f[1].transform_hand_to_world, atol=1e-3) for f in found):
                 continue

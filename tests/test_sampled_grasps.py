@@ -1,6 +1,7 @@
 """The calibration's independent best-case source (sim.sampled_grasps): surface normals, reproducible and
 collision-free candidates, antipodal pairs inside the friction cone, the floating plan at the candidate, a block
-lifted by the best of 8, and the benchmark's exclusion by part."""
+lifted by the best of 8, the benchmark's exclusion by part, and the grasp families (a bowl's lip pinched, side
+approaches to a tall boot, the family mix)."""
 
 from __future__ import annotations
 
@@ -8,9 +9,11 @@ import numpy as np
 import pytest
 
 from kinematics.surface_samples import geometry_surface_points
+from sim.errors import SimError
 from sim.objects import Primitive
 from sim.sampled_grasps import (
     GraspSampler,
+    SamplingConfig,
     best_of_n,
     floating_plan,
     sample_grasps,
@@ -139,3 +142,77 @@ def test_the_benchmark_excludes_by_part_for_the_sampled_source():
     assert agg["overall"]["floating"]["trials"] == 6 and agg["overall"]["floating"]["success_rate"] == 0.5
     rule = aggregate(rows, ["ring", "slab", "cube"], ("floating", "arm"), "rule")
     assert set(rule["excluded"]) == {"ring", "slab"}  # the rule's exclusion by the whole object's width
+
+
+# ---------------------------------------------------------------------------- grasp families
+def _only(family):
+    return SamplingConfig(families=((family, 1.0),))
+
+
+@pytest.mark.parametrize("robot_name", ["wam_barrett", "katana_gripper"])
+def test_a_bowls_lip_gives_rim_pinches_with_their_contacts_on_the_lip(robot_name, request):
+    robot = request.getfixturevalue("wam" if robot_name == "wam_barrett" else "katana")
+    scene = make_scene("single", robot, seed=2000, object_class="bowl")
+    sampler = GraspSampler(scene, _only("rim_pinch"))
+    got = sampler.sample(6, seed=0)
+    assert got.by_family() == {"rim_pinch": 6}, got.rejected
+    # ground truth independent of the sampler's own pool: the lip is the top of the wall tiles (the bowl's
+    # highest points, at the largest radius from its axis); a pair across the 8 mm wall sits there
+    obj = scene.objects[scene.target]
+    T = obj.transform_object_to_world
+    pts = np.vstack([p.object_points() for p in obj.spec.parts]) @ T[:3, :3].T + T[:3, 3]  # the parts' corners
+    top = pts[:, 2].max()
+    axis = T[:2, 3]
+    rim_radius = np.linalg.norm(pts[:, :2] - axis, axis=1).max()
+    cos_c = np.cos(np.arctan(sampler.friction))
+    for g in got.grasps:
+        assert g.kind == "antipodal" and g.family == "rim_pinch" and g.params["family"] == "rim_pinch"
+        assert g.width <= sampler.cfg.rim_max_width
+        p1, p2 = g.contacts
+        assert min(p1[2], p2[2]) > top - 0.03, (g.draw, p1, p2, top)  # within 3 cm of the lip
+        r = np.linalg.norm(g.contacts[:, :2] - axis, axis=1)
+        assert r.min() > rim_radius - 0.04, (r, rim_radius)  # on the wall's top, not across the floor
+        d = (p2 - p1) / np.linalg.norm(p2 - p1)
+        assert g.normals[0] @ -d >= cos_c - 1e-9 and g.normals[1] @ d >= cos_c - 1e-9
+        # the fingertips straddle the wall: the pair no more than rim_tip_band behind the closing tips
+        t = sampler.table
+        u_w = float(np.interp(g.width, t.tip_gap[::-1], t.u[::-1]))
+        x_hi = float(np.interp(u_w, t.u, t.tip_depth)) - t.fingertip_radius
+        assert x_hi - sampler.cfg.rim_tip_band - 1e-9 <= g.params["depth"] <= x_hi + 1e-9
+        assert sampler.reject(g) == ""
+    if robot_name == "wam_barrett":  # two fingers side by side against the thumb, the narrowest pre-shape
+        g = got.grasps[0]
+        assert g.hand[0] == 0.0 and np.allclose(g.hand[1:], sampler.ranges[1][1])
+
+
+@pytest.mark.parametrize("robot_name", ["wam_barrett", "katana_gripper"])
+def test_side_grasps_approach_within_the_band_of_horizontal(robot_name, request):
+    robot = request.getfixturevalue("wam" if robot_name == "wam_barrett" else "katana")
+    scene = make_scene("single", robot, seed=9000, object_class="ski_boot")  # a tall object
+    sampler = GraspSampler(scene, _only("side"))
+    got = sampler.sample(6, seed=0)
+    assert got.by_family() == {"side": 6}, got.rejected
+    for g in got.grasps:
+        tilt = np.degrees(np.arccos(np.clip(-g.transform_hand_to_world[2, 0], -1.0, 1.0)))
+        assert 90.0 - sampler.cfg.side_band_deg - 1e-6 <= tilt <= 90.0 + 1e-6, tilt
+        assert abs(tilt - g.params["tilt_deg"]) < 1e-6
+        if g.kind == "antipodal":
+            assert abs(g.transform_hand_to_world[:3, 0] @ g.transform_hand_to_world[:3, 1]) < 1e-9
+        assert sampler.reject(g) == ""
+
+
+def test_the_family_mix_splits_the_candidates_and_a_missing_family_leaves_its_share(block_scene):
+    from sim.sampled_grasps import family_shares
+
+    assert family_shares(16, (("enclose", 0.5), ("rim_pinch", 0.25), ("side", 0.25))) == [
+        ("enclose", 8), ("rim_pinch", 4), ("side", 4)]  # fmt: skip
+    assert family_shares(5, (("enclose", 1.0), ("rim_pinch", 0.0), ("side", 1.0))) == [("enclose", 3), ("side", 2)]
+    # a block has no wall thin enough for a rim pinch: its share goes to the families that find candidates
+    got = sample_grasps(block_scene, 8, seed=0, config=SamplingConfig(families=(("rim_pinch", 0.5), ("side", 0.5))))
+    assert len(got.grasps) == 8 and "rim_pinch" not in got.by_family()
+    assert got.family_draws["rim_pinch"] == 4 * SamplingConfig().max_draws_per_candidate
+    assert [g.draw for g in got.grasps] == sorted(g.draw for g in got.grasps)
+    with pytest.raises(SimError, match="families"):
+        SamplingConfig(families=(("wrap", 1.0),)).validate()
+    with pytest.raises(SimError, match="weights"):
+        SamplingConfig(families=(("side", 0.0),)).validate()
