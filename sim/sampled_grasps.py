@@ -48,7 +48,8 @@ z = 0, the robot's hand metadata, hand table and collision geometry), never a cl
    Kinematic rejection: the hand alone at its pre-shape (its collision geometry, fingers included,
    :class:`kinematics.CollisionChecker` with ``clearance`` as margin) must not touch the table or the object's
    parts (convex hulls, as :mod:`sim.ideal_grasps` checks the arm) at the grasp, at the pre-grasp (backed off
-   by the robot's ``pregrasp_standoff``) and at ``approach_checks - 2`` poses evenly between. A seeded
+   by the robot's ``pregrasp_standoff``) and at poses evenly between, at least ``approach_checks - 2`` and
+   at most ``approach_step`` apart (so that no finger passes through a thin wall unseen). A seeded
    generator (``numpy.random.default_rng([seed, scene.seed])``) makes the candidates reproducible.
 3. **Floating mode** (:func:`floating_trial`): each candidate becomes a :class:`grasp_opt.GraspPlan` the
    floating executor runs unchanged. The floating executor reads only the hand's poses (the forward kinematics
@@ -221,6 +222,7 @@ class SamplingConfig:
 
     clearance: float = 0.003  # the open hand's margin to the table and the object (grasp, pre-grasp, between)
     approach_checks: int = 3  # poses checked on the straight approach, pre-grasp and grasp included (>= 2)
+    approach_step: float = 0.01  # ... and at most this far apart (m): no finger passes through a thin wall
     max_tilt_deg: float = 80.0  # the approach at most this far from straight down
     cone_scale: float = 1.0  # antipodal pairs: friction cone half-angle atan(cone_scale * friction)
     min_pair_width: float = 0.002  # antipodal pairs at least this far apart
@@ -246,6 +248,8 @@ class SamplingConfig:
         weights = [w for _, w in self.families]
         if any(not np.isfinite(w) or w < 0 for w in weights) or sum(weights) <= 0:
             raise SimError(f"SamplingConfig.families weights must be >= 0 with a positive sum; got {weights}")
+        if not self.approach_step > 0.0:
+            raise SimError(f"SamplingConfig.approach_step must be positive; got {self.approach_step}")
         if not 0.0 < self.side_band_deg <= 90.0:
             raise SimError(f"SamplingConfig.side_band_deg must be in (0, 90]; got {self.side_band_deg}")
         if not 0.0 < self.rim_max_width:
@@ -518,14 +522,17 @@ class GraspSampler:
     # ------------------------------------------------------------------ rejection and the loop
     def reject(self, g: SampledGrasp) -> str:
         """Why the candidate is kinematically impossible ('' when it is not): the open hand touches the table
-        or the object at the grasp, at the pre-grasp or on the straight approach between."""
+        or the object at the grasp, at the pre-grasp or on the straight approach between (``approach_checks``
+        poses or more, at most ``approach_step`` apart)."""
         chk = self.checker
         T, T_pre = g.transform_hand_to_world, self.meta.transform_pregrasp_to_world(g.transform_hand_to_world)
         if chk.collides(T, g.hand):
             return "hand collides at the grasp"
         if chk.collides(T_pre, g.hand):
             return "hand collides at the pre-grasp"
-        for s in np.linspace(0.0, 1.0, self.cfg.approach_checks)[1:-1]:
+        span = float(np.linalg.norm(T_pre[:3, 3] - T[:3, 3]))
+        checks = max(self.cfg.approach_checks, int(np.ceil(span / self.cfg.approach_step)) + 1)
+        for s in np.linspace(0.0, 1.0, checks)[1:-1]:
             Ts = T.copy()
             Ts[:3, 3] = (1 - s) * T_pre[:3, 3] + s * T[:3, 3]
             if chk.collides(Ts, g.hand):
