@@ -669,6 +669,47 @@ def wrench_quality(results: list[Result]) -> list[str]:
     return table(["robot", "measure", "executed grasps", "lifts", "ROC AUC for success (95% CI)", "file"], rows)
 
 
+def score_ranking(results: list[Result]) -> list[str]:
+    rows = []
+    for r in sorted(results, key=lambda r: (r.robot, r.name)):
+        ci = r.get("top1_gain_over_random_ci") or [None, None]
+        vs = r.get("top1_vs_rank2") or {}
+        rows.append([r.robot, r.get("scenes", default="-"), pct(r.get("top1_rate")), pct(r.get("rank2_rate")),
+                     pct(r.get("rank3_rate")), pct(r.get("random_rate")),
+                     f"{pct(r.get('top1_gain_over_random'))} ({pct(ci[0])} to {pct(ci[1])})",
+                     f"{vs.get('wins', '-')}:{vs.get('losses', '-')}, p = {fixed(vs.get('sign_test_p'), 3)}",
+                     code(r.name)])  # fmt: skip
+    return table(["robot", "scenes", "top-1", "rank 2", "rank 3", "random", "top-1 - random (95% CI)",
+                  "top-1 vs rank 2 (sign test)", "file"], rows)  # fmt: skip
+
+
+def refinement_convergence(results: list[Result]) -> list[str]:
+    rows = []
+    for r in sorted(results, key=lambda r: (r.robot, r.name)):
+        for arm, s in _sorted_items(r.get("summary") or {}):
+            if not isinstance(s, dict) or "solves" not in s:
+                continue
+            rows.append([r.robot, code(arm), s.get("solves", "-"), pct(s.get("converged_fraction")),
+                         fixed(s.get("iterations_median"), 1), pct(s.get("contacts_met_fraction")),
+                         pct(s.get("opposition_met_fraction")), s.get("accepted", "-"),
+                         f"{fixed(s.get('plan_time_ratio_median'))} ({fixed(s.get('plan_time_ratio_p95'))})",
+                         code(r.name)])  # fmt: skip
+    return table(["robot", "arm", "solves", "converged", "iterations (median)", "contacts met", "opposition met",
+                  "accepted", "plan time ratio to unrefined, median (p95)", "file"], rows)  # fmt: skip
+
+
+def refinement_lift(results: list[Result]) -> list[str]:
+    rows = []
+    for r in sorted(results, key=lambda r: (r.robot, r.name)):
+        s = r.get("summary") or {}
+        n = s.get("compared_scenes", "-")
+        arms = [f"{(s.get(a) or {}).get('lifts', '-')} / {(s.get(a) or {}).get('robust', '-')}"
+                for a in ("sampled", "refined", "perturbed")]  # fmt: skip
+        rows.append([r.robot, s.get("scenes", "-"), n, *arms, code(r.name)])
+    return table(["robot", "scenes", "compared", "unrefined: lifts / robust", "refined", "random move of the same size",
+                  "file"], rows)  # fmt: skip
+
+
 #: benchmark name -> (title, renderer of that benchmark's results), in the report's order.
 SECTIONS: dict[str, tuple[str, Callable[[list[Result]], list[str]]]] = {
     "table1": ("Table 1: single novel objects", table1),
@@ -684,6 +725,9 @@ SECTIONS: dict[str, tuple[str, Callable[[list[Result]], list[str]]]] = {
     "planner_speed.approach": ("Approach planning", approach_speed),
     "kinematics_speed": ("Kinematics speed", kinematics_speed),
     "sim_speed": ("Simulation speed", sim_speed),
+    "refinement_convergence": ("Refinement: convergence and plan time (validation)", refinement_convergence),
+    "refinement_lift": ("Refinement: executed, against its seeds and a random move", refinement_lift),
+    "score_ranking": ("The learned score's ranking: top-1 against a random choice (validation)", score_ranking),
     "learning_curve": ("Learning curves", learning_curve),
     "wrench_quality": ("Wrench-space quality", wrench_quality),
 }
