@@ -39,7 +39,8 @@ def warm_up() -> None:
         return
     from grasp_opt.features.tally import tally
     from grasp_opt.grid import Grid
-    from grasp_opt.proximity import Proximity, any_within, first_touch
+    from grasp_opt.point_groups import PointGroups
+    from grasp_opt.proximity import Proximity, any_below, any_within, first_touch, sweep_blocked
     from grasp_opt.section import opening_test, section_edges, section_profile
 
     pts = np.array([[0.0, 0.0, 0.0], [0.01, 0.0, 0.0], [0.0, 0.01, 0.0], [0.0, 0.0, 0.01]])
@@ -49,7 +50,12 @@ def warm_up() -> None:
     u, v, _, contact = section_profile(pts, pts[0], T[:3, :3], 0.02, 0.01, 0.95, 0.75)
     section_edges(u, v, float(contact) + 0.01)
     opening_test(np.zeros((2, 2, 3)), -0.01, 0.01, 0.01, np.cos(np.radians(30.0)))
+    table = np.stack([pts, pts])
+    groups, flat = PointGroups.build(table), PointGroups.build(pts)
     for prox in (Proximity.build(pts, 0.003), Proximity.build(pts * 1e3, 0.003)):  # dense and sparse maps
         any_within(prox, pts, 0.003)
         first_touch(prox, pts[None], T[:3, :3], T[:3, 3], 0, 0.002)
+        first_touch(prox, table, T[:3, :3], T[:3, 3], 0, 0.002, groups)
+        sweep_blocked(prox, pts, flat, T[:3, :3], T[:3, 3], np.linspace(0.1, 0.0, 6), 0.003, 0.003)
+        any_below(table, groups, T[:3, :3], T[:3, 3], 0, 2, 0.0)
     _WARM = True

@@ -44,11 +44,13 @@ The arm is not checked here: inverse kinematics, the arm's collisions and the pa
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import cached_property
 
 import numpy as np
 from scipy.spatial import cKDTree
 
-from grasp_opt.proximity import Proximity, any_within, first_touch
+from grasp_opt.point_groups import PointGroups, point_groups
+from grasp_opt.proximity import Proximity, any_below, first_touch, sweep_blocked
 from kinematics import HandTable, Robot, hand_table
 from kinematics.closing_table import TIP_AHEAD
 
@@ -73,20 +75,27 @@ OPEN_WEIGHT = 0.01  # score added to a fully open pre-shape where a fitted one e
 
 @dataclass(frozen=True)
 class PointObject:
-    """An object as surface points ``(N, 3)`` (world, m), their k-d tree, their grid of :data:`CLEARANCE` cells
-    (the checks' proximity tests, :mod:`grasp_opt.proximity`) and its centre of mass (world)."""
+    """An object as surface points ``(N, 3)`` (world, m) and its centre of mass (world); their k-d tree and their
+    grid of :data:`CLEARANCE` cells (the checks' proximity tests, :mod:`grasp_opt.proximity`) are made on first
+    use."""
 
     points_world: np.ndarray
-    tree: cKDTree
     com_world: np.ndarray
-    proximity: Proximity
 
     @classmethod
     def from_points(cls, points_world: np.ndarray, com_world: np.ndarray | None = None) -> PointObject:
         """``com_world`` defaults to the points' centroid."""
         p = np.asarray(points_world, dtype=np.float64).reshape(-1, 3)
         com = p.mean(0) if com_world is None else np.asarray(com_world, dtype=np.float64)
-        return cls(p, cKDTree(p), com, Proximity.build(p, max(CLEARANCE, CONTACT_TOL)))
+        return cls(p, com)
+
+    @cached_property
+    def tree(self) -> cKDTree:
+        return cKDTree(self.points_world)
+
+    @cached_property
+    def proximity(self) -> Proximity:
+        return Proximity.build(self.points_world, max(CLEARANCE, CONTACT_TOL))
 
 
 @dataclass(frozen=True)
@@ -106,8 +115,11 @@ class SectionGrasp:
 
 
 def _hand_frame(approach: np.ndarray, closing: np.ndarray, centre: np.ndarray) -> np.ndarray:
+    a, c = approach, closing
     T = np.eye(4)
-    T[:3, :3] = np.c_[approach, closing, np.cross(approach, closing)]
+    T[:3, 0] = a
+    T[:3, 1] = c
+    T[:3, 2] = (a[1] * c[2] - a[2] * c[1], a[2] * c[0] - a[0] * c[2], a[0] * c[1] - a[1] * c[0])  # a x c
     T[:3, 3] = centre
     return T
 
@@ -138,26 +150,42 @@ def _fitted_index(cap: HandTable, width: float) -> int:
     return int(run_end) if ok[0] == 0 or run_end >= ok[0] else 0
 
 
+_SWEEP: dict[tuple[int, int], tuple[HandTable, np.ndarray, PointGroups]] = {}
+
+
+def _sweep_points(cap: HandTable, j0: int) -> tuple[np.ndarray, PointGroups]:
+    """The hand's points at pre-shape row ``j0`` (palm, then each finger; hand frame) and their groups, made once
+    per table and row."""
+    hit = _SWEEP.get((id(cap), j0))
+    if hit is not None and hit[0] is cap:
+        return hit[1], hit[2]
+    tables = [cap.static_points] + [cap.finger_points[k] for k in cap.finger_points]
+    hand0 = np.vstack([cap.static_points] + [table[j0] for table in tables[1:]])
+    parts = [point_groups(cap.static_points)] + [point_groups(table).row(j0) for table in tables[1:]]
+    groups = PointGroups.concatenate(parts, [len(cap.static_points)] + [table.shape[1] for table in tables[1:]])
+    if len(_SWEEP) > 1024:
+        _SWEEP.clear()
+    _SWEEP[(id(cap), j0)] = (cap, hand0, groups)
+    return hand0, groups
+
+
 def _evaluate(cap: HandTable, geo: PointObject, T: np.ndarray, j0: int, standoff: float):
     """Approach sweep and kinematic closure of a hand pose ``T`` with pre-shape row ``j0``.
 
     Returns ``(contacts (n, 3), outward surface normals (n, 3))``, one per finger, or None when a check fails.
     """
     R, t = T[:3, :3], T[:3, 3]
-    hand0 = np.vstack([cap.static_points] + [cap.finger_points[k][j0] for k in cap.finger_points])
-    a = R[:, 0]
-    shifts = np.linspace(standoff, 0.0, 6)
-    W = (hand0 @ R.T + t)[None] - shifts[:, None, None] * a  # (6, M, 3): the hand along the approach
-    if W[..., 2].min() < CLEARANCE:
-        return None
-    if any_within(geo.proximity, W.reshape(-1, 3), CLEARANCE):
+    hand0, groups = _sweep_points(cap, j0)
+    shifts = np.linspace(standoff, 0.0, 6)  # the hand along the approach, from the pre-grasp to the grasp
+    if sweep_blocked(geo.proximity, hand0, groups, R, t, shifts, CLEARANCE, CLEARANCE):
         return None
     contacts, normals = [], []
     for table in cap.finger_points.values():
-        row, hit, finger = first_touch(geo.proximity, table, R, t, j0, CONTACT_TOL)
+        groups = point_groups(table)
+        row, hit, finger = first_touch(geo.proximity, table, R, t, j0, CONTACT_TOL, groups)
         if row < 0:
             return None
-        if row > j0 and (table[j0:row] @ R[2] + t[2]).min() < 0.0:
+        if row > j0 and any_below(table, groups, R, t, j0, row, 0.0):
             return None  # the finger reaches the table before the object
         contacts.append(hit)
         normals.append(_surface_normal(geo, hit, finger))
