@@ -3,11 +3,12 @@
 A table of points ``(rows, P, 3)`` (hand frame, m: a finger along its closing, one row per closing value; or
 ``(P, 3)``, one row) is split once into groups of points that lie close together in its first and last rows
 (cells of :data:`GROUP_CELL`; a finger's points on one link move together, so a group stays small in every
-row). Each row has each group's bounding sphere (the centroid of its points and the largest distance from it)
-and the whole row's. A loop that knows a lower bound on the distance from a sphere's centre to the object
+row). Each row has each group's bounding sphere (the centroid of its points and the largest distance from it),
+and each group the distance its points can have travelled since the first row (the sum of its points' largest
+step from row to row). A loop that knows a lower bound on the distance from a sphere's centre to the object
 (:class:`grasp_opt.proximity.Proximity`) skips a group whose bound less its radius exceeds the distance it
-tests; the points of the groups it does not skip are tested one by one, so the answers are those of testing
-every point.
+tests by some slack, and the later rows until the group has travelled that slack; the points of the groups it
+does not skip are tested one by one, so the answers are those of testing every point.
 """
 
 from __future__ import annotations
@@ -18,19 +19,19 @@ import numpy as np
 
 __all__ = ["GROUP_CELL", "PointGroups", "point_groups"]
 
-GROUP_CELL = 0.015  # m: points in one such cell of the first row and one of the last row are one group
+GROUP_CELL = 0.02  # m: points in one such cell of the first row and one of the last row are one group
 
 
 @dataclass(frozen=True)
 class PointGroups:
-    """A partition of a table's ``P`` points into ``G`` groups and their bounding spheres per row (hand frame)."""
+    """A partition of a table's ``P`` points into ``G`` groups, their bounding spheres per row and how far their
+    points can have travelled from row to row (hand frame, m)."""
 
     order: np.ndarray  # (P,) int64: the point indices, group by group (ascending within a group)
     starts: np.ndarray  # (G + 1,) int64: group g is order[starts[g]:starts[g + 1]]
     centres: np.ndarray  # (rows, G, 3) float64: each group's centroid per row
     radii: np.ndarray  # (rows, G) float64: the largest distance of a group's points from its centroid
-    row_centres: np.ndarray  # (rows, 3) float64: the centroid of the whole row
-    row_radii: np.ndarray  # (rows,) float64: the largest distance of a row's points from its centroid
+    travel: np.ndarray  # (rows, G) float64: sum over the rows before of the largest step of a group's points
 
     @classmethod
     def build(cls, table: np.ndarray, cell: float = GROUP_CELL) -> PointGroups:
@@ -42,7 +43,7 @@ class PointGroups:
         if P == 0:
             empty = np.zeros(0, dtype=np.int64)
             return cls(empty, np.zeros(1, dtype=np.int64), np.zeros((rows, 0, 3)), np.zeros((rows, 0)),
-                       np.zeros((rows, 3)), np.zeros(rows))  # fmt: skip
+                       np.zeros((rows, 0)))  # fmt: skip
         ij = np.hstack([np.floor(table[0] / cell), np.floor(table[-1] / cell)]).astype(np.int64)
         ij -= ij.min(axis=0)
         span = ij.max(axis=0) + 1
@@ -57,14 +58,16 @@ class PointGroups:
         centres = np.add.reduceat(grouped, starts[:-1], axis=1) / counts[None, :, None]
         dist = np.linalg.norm(grouped - np.repeat(centres, counts, axis=1), axis=2)  # (rows, P)
         radii = np.maximum.reduceat(dist, starts[:-1], axis=1)
-        row_centres = table.mean(axis=1)
-        row_radii = np.linalg.norm(table - row_centres[:, None], axis=2).max(axis=1)
-        return cls(order, starts, centres, radii, row_centres, row_radii)
+        travel = np.zeros((rows, len(counts)))
+        if rows > 1:
+            step = np.maximum.reduceat(np.linalg.norm(np.diff(grouped, axis=0), axis=2), starts[:-1], axis=1)
+            travel[1:] = np.cumsum(step, axis=0)
+        return cls(order, starts, centres, radii, travel)
 
     def row(self, j: int) -> PointGroups:
         """The groups of row ``j`` alone (one row)."""
         return PointGroups(self.order, self.starts, self.centres[j : j + 1], self.radii[j : j + 1],
-                           self.row_centres[j : j + 1], self.row_radii[j : j + 1])  # fmt: skip
+                           np.zeros((1, len(self.starts) - 1)))  # fmt: skip
 
     @staticmethod
     def concatenate(parts: list[PointGroups], sizes: list[int]) -> PointGroups:
@@ -75,12 +78,7 @@ class PointGroups:
         starts = np.r_[0, np.cumsum(np.concatenate([np.diff(g.starts) for g in parts]))].astype(np.int64)
         centres = np.concatenate([g.centres[:1] for g in parts], axis=1)
         radii = np.concatenate([g.radii[:1] for g in parts], axis=1)
-        all_points_weight = np.array(sizes, dtype=np.float64)
-        row_centre = (np.stack([g.row_centres[0] for g in parts]) * all_points_weight[:, None]).sum(0) / max(
-            all_points_weight.sum(), 1.0
-        )
-        row_radius = max(float(np.linalg.norm(g.row_centres[0] - row_centre) + g.row_radii[0]) for g in parts)
-        return PointGroups(order, starts, centres, radii, row_centre[None], np.array([row_radius]))
+        return PointGroups(order, starts, centres, radii, np.zeros((1, len(starts) - 1)))
 
 
 _CACHE: dict[int, tuple[np.ndarray, PointGroups]] = {}

@@ -37,7 +37,7 @@ from grasp_opt.point_groups import PointGroups
 __all__ = ["BOUND_CELL", "MAX_DENSE_CELLS", "Proximity", "any_below", "any_within", "first_touch", "sweep_blocked"]
 
 MAX_DENSE_CELLS = 5_000_000  # cells of the dense maps at most (five bytes each)
-BOUND_CELL = 0.008  # m: cells of the distance bound map
+BOUND_CELL = 0.006  # m: cells of the distance bound map
 BOUND_MARGIN = 3  # cells of the bound map around the points' bounding box
 SLACK = 1e-9  # m taken off every distance bound (rounding of the moved points and of their cells)
 
@@ -174,7 +174,7 @@ def first_touch(
                            prox.dense, table, R, t, int(j0), r * r, hit, finger)  # fmt: skip
     else:
         row = _first_touch_grouped(*prox._args(), table, groups.order, groups.starts, groups.centres, groups.radii,
-                                   groups.row_centres, groups.row_radii, R, t, int(j0), r, hit, finger)  # fmt: skip
+                                   groups.travel, R, t, int(j0), r, hit, finger)  # fmt: skip
     return int(row), hit, finger
 
 
@@ -224,11 +224,18 @@ def _nearest(points, keys, origin, dims, cell, near, starts, dense, x, y, z, r2)
     if dense:
         if not (0 <= i0 < dims[0] and 0 <= j0 < dims[1] and 0 <= k0 < dims[2]) or not near[i0, j0, k0]:
             return found
-    klo, khi = max(k0 - 1, 0), min(k0 + 1, dims[2] - 1)
+    # only the cells the ball of radius sqrt(r2) (and a slack) overlaps, of the 27 around (x, y, z)
+    r = np.sqrt(r2) + SLACK
+    ilo = max(i0 - 1, int(np.floor((x - r - origin[0]) / cell)), 0)
+    ihi = min(i0 + 1, int(np.floor((x + r - origin[0]) / cell)), dims[0] - 1)
+    jlo = max(j0 - 1, int(np.floor((y - r - origin[1]) / cell)), 0)
+    jhi = min(j0 + 1, int(np.floor((y + r - origin[1]) / cell)), dims[1] - 1)
+    klo = max(k0 - 1, int(np.floor((z - r - origin[2]) / cell)), 0)
+    khi = min(k0 + 1, int(np.floor((z + r - origin[2]) / cell)), dims[2] - 1)
     if klo > khi:
         return found
-    for i in range(max(i0 - 1, 0), min(i0 + 2, dims[0])):
-        for j in range(max(j0 - 1, 0), min(j0 + 2, dims[1])):
+    for i in range(ilo, ihi + 1):
+        for j in range(jlo, jhi + 1):
             base = (i * dims[1] + j) * dims[2]
             if dense:
                 start, stop = starts[base + klo], starts[base + khi + 1]
@@ -298,25 +305,27 @@ def _lower_bound(bound, bound_origin, box, has_bound, x, y, z):
 
 @compiled
 def _first_touch_grouped(points, keys, origin, dims, cell, near, starts, dense, bound, bound_origin, box, has_bound,
-                         table, order, gstarts, centres, radii, row_centres, row_radii, R, t, j0, r, hit,
-                         finger):  # fmt: skip
+                         table, order, gstarts, centres, radii, travel, R, t, j0, r, hit, finger):  # fmt: skip
     r2 = r * r
-    n_points = table.shape[1]
+    rows, n_points, n_groups = table.shape[0], table.shape[1], gstarts.shape[0] - 1
     touch = np.full(n_points, -1, dtype=np.int64)
-    for row in range(j0, table.shape[0]):
-        a, b, c = row_centres[row, 0], row_centres[row, 1], row_centres[row, 2]
-        x = R[0, 0] * a + R[0, 1] * b + R[0, 2] * c + t[0]
-        y = R[1, 0] * a + R[1, 1] * b + R[1, 2] * c + t[1]
-        z = R[2, 0] * a + R[2, 1] * b + R[2, 2] * c + t[2]
-        if _lower_bound(bound, bound_origin, box, has_bound, x, y, z) - row_radii[row] >= r:
-            continue
+    next_row = np.full(n_groups, j0, dtype=np.int64)  # a group cannot touch before this row
+    for row in range(j0, rows):
         n = 0
-        for g in range(gstarts.shape[0] - 1):
+        for g in range(n_groups):
+            if row < next_row[g]:
+                continue
             a, b, c = centres[row, g, 0], centres[row, g, 1], centres[row, g, 2]
             x = R[0, 0] * a + R[0, 1] * b + R[0, 2] * c + t[0]
             y = R[1, 0] * a + R[1, 1] * b + R[1, 2] * c + t[1]
             z = R[2, 0] * a + R[2, 1] * b + R[2, 2] * c + t[2]
-            if _lower_bound(bound, bound_origin, box, has_bound, x, y, z) - radii[row, g] >= r:
+            slack = _lower_bound(bound, bound_origin, box, has_bound, x, y, z) - radii[row, g] - r
+            if slack >= 0.0:  # every point of the group is at least r + slack away until it travels slack
+                limit = travel[row, g] + slack
+                nxt = row + 1
+                while nxt < rows and travel[nxt, g] < limit:
+                    nxt += 1
+                next_row[g] = nxt
                 continue
             for q in range(gstarts[g], gstarts[g + 1]):
                 p = order[q]
@@ -351,15 +360,24 @@ def _first_touch_grouped(points, keys, origin, dims, cell, near, starts, dense, 
 def _sweep_blocked(points, keys, origin, dims, cell, near, starts, dense, bound, bound_origin, box, has_bound, hand,
                    order, gstarts, centres, radii, R, t, shifts, r, z_min):  # fmt: skip
     r2 = r * r
+    n_groups = gstarts.shape[0] - 1
+    next_shift = np.zeros(n_groups, dtype=np.int64)  # a group cannot be in the way before this shift
     for s in range(shifts.shape[0]):
         sx, sy, sz = shifts[s] * R[0, 0], shifts[s] * R[1, 0], shifts[s] * R[2, 0]
-        for g in range(gstarts.shape[0] - 1):
+        for g in range(n_groups):
+            if s < next_shift[g]:
+                continue
             a, b, c = centres[g, 0], centres[g, 1], centres[g, 2]
             x = R[0, 0] * a + R[0, 1] * b + R[0, 2] * c + t[0] - sx
             y = R[1, 0] * a + R[1, 1] * b + R[1, 2] * c + t[1] - sy
             z = R[2, 0] * a + R[2, 1] * b + R[2, 2] * c + t[2] - sz
-            low = z - radii[g] - SLACK < z_min
-            if not low and _lower_bound(bound, bound_origin, box, has_bound, x, y, z) - radii[g] >= r:
+            high = z - radii[g] - SLACK - z_min  # how far the group's lowest point can be above z_min
+            slack = min(high, _lower_bound(bound, bound_origin, box, has_bound, x, y, z) - radii[g] - r)
+            if slack >= 0.0:  # the hand moves by |shift difference| (the approach is a unit vector)
+                nxt = s + 1
+                while nxt < shifts.shape[0] and abs(shifts[nxt] - shifts[s]) < slack - SLACK:
+                    nxt += 1
+                next_shift[g] = nxt
                 continue
             for q in range(gstarts[g], gstarts[g + 1]):
                 p = order[q]

@@ -43,12 +43,13 @@ The arm is not checked here: inverse kinematics, the arm's collisions and the pa
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from functools import cached_property
 
 import numpy as np
 from scipy.spatial import cKDTree
 
+from grasp_opt.jit import compiled
 from grasp_opt.point_groups import PointGroups, point_groups
 from grasp_opt.proximity import Proximity, any_below, first_touch, sweep_blocked
 from kinematics import HandTable, Robot, hand_table
@@ -111,7 +112,14 @@ class SectionGrasp:
     contact_height: float
     torque_arm: float
     preshape: str
-    antipodal_excess: float
+    # what the antipodal excess is computed from, on first use: the object (in the rule's frame, support at z = 0),
+    # each finger's contact and the mean of its touching points there, the contacts' sides, the cone's half angle
+    excess_inputs: tuple = field(repr=False, compare=False)
+
+    @cached_property
+    def antipodal_excess(self) -> float:
+        """The antipodal excess (rad, see the module docstring): how far the squeeze leaves the friction cones."""
+        return _excess_of(*self.excess_inputs)
 
 
 def _hand_frame(approach: np.ndarray, closing: np.ndarray, centre: np.ndarray) -> np.ndarray:
@@ -124,11 +132,10 @@ def _hand_frame(approach: np.ndarray, closing: np.ndarray, centre: np.ndarray) -
     return T
 
 
-def _intervals(u: np.ndarray, gap: float) -> list[tuple[float, float]]:
-    """Occupied intervals of sorted coordinates ``u`` split where the free space exceeds ``gap``."""
+def _sorted_intervals(u: np.ndarray, gap: float) -> list[tuple[float, float]]:
+    """Occupied intervals of coordinates ``u`` (sorted ascending) split where the free space exceeds ``gap``."""
     if len(u) == 0:
         return []
-    u = np.sort(u)
     cuts = np.where(np.diff(u) > gap)[0]
     starts = np.r_[u[0], u[cuts + 1]]
     ends = np.r_[u[cuts], u[-1]]
@@ -172,14 +179,15 @@ def _sweep_points(cap: HandTable, j0: int) -> tuple[np.ndarray, PointGroups]:
 def _evaluate(cap: HandTable, geo: PointObject, T: np.ndarray, j0: int, standoff: float):
     """Approach sweep and kinematic closure of a hand pose ``T`` with pre-shape row ``j0``.
 
-    Returns ``(contacts (n, 3), outward surface normals (n, 3))``, one per finger, or None when a check fails.
+    Returns ``(contacts (n, 3), touching (n, 3))``, one per finger (the mean of the object points each finger
+    first touches and of its touching points; world), or None when a check fails.
     """
     R, t = T[:3, :3], T[:3, 3]
     hand0, groups = _sweep_points(cap, j0)
     shifts = np.linspace(standoff, 0.0, 6)  # the hand along the approach, from the pre-grasp to the grasp
     if sweep_blocked(geo.proximity, hand0, groups, R, t, shifts, CLEARANCE, CLEARANCE):
         return None
-    contacts, normals = [], []
+    contacts, touching = [], []
     for table in cap.finger_points.values():
         groups = point_groups(table)
         row, hit, finger = first_touch(geo.proximity, table, R, t, j0, CONTACT_TOL, groups)
@@ -188,8 +196,8 @@ def _evaluate(cap: HandTable, geo: PointObject, T: np.ndarray, j0: int, standoff
         if row > j0 and any_below(table, groups, R, t, j0, row, 0.0):
             return None  # the finger reaches the table before the object
         contacts.append(hit)
-        normals.append(_surface_normal(geo, hit, finger))
-    return np.array(contacts), np.array(normals)
+        touching.append(finger)
+    return np.array(contacts), np.array(touching)
 
 
 def _surface_normal(geo: PointObject, p: np.ndarray, towards: np.ndarray) -> np.ndarray:
@@ -203,6 +211,13 @@ def _surface_normal(geo: PointObject, p: np.ndarray, towards: np.ndarray) -> np.
         n = v[:, 0]
     n = n / (np.linalg.norm(n) or 1.0)
     return n if n @ (towards - p) >= 0 else -n
+
+
+def _excess_of(geo: PointObject, contacts: np.ndarray, touching: np.ndarray, side: np.ndarray, cone: float) -> float:
+    """The antipodal excess of ``contacts`` (each with the mean of the finger points touching there, ``touching``)
+    on the sides ``side`` of the hand, with the surface normals of ``geo`` at them."""
+    normals = np.array([_surface_normal(geo, h, f) for h, f in zip(contacts, touching, strict=True)])
+    return _antipodal_excess(contacts, normals, side, cone)
 
 
 def _antipodal_excess(contacts: np.ndarray, normals: np.ndarray, side: np.ndarray, cone: float) -> float:
@@ -222,8 +237,39 @@ def _antipodal_excess(contacts: np.ndarray, normals: np.ndarray, side: np.ndarra
 
 def least_width(points: np.ndarray) -> float:
     """Least horizontal caliper width of world points (m), over directions 2 degrees apart."""
-    xy = points[:, :2]
-    return float(min(np.ptp(xy @ np.array([np.cos(t), np.sin(t)])) for t in np.radians(np.arange(0.0, 180.0, 2.0))))
+    angles = np.radians(np.arange(0.0, 180.0, 2.0))
+    directions = np.ascontiguousarray(np.stack([np.cos(angles), np.sin(angles)], axis=1))
+    return float(_least_width(np.ascontiguousarray(points[:, :2], dtype=np.float64), directions))
+
+
+@compiled
+def _least_width(xy, directions):
+    """The least over ``directions`` ``(D, 2)`` of the extent of ``xy`` ``(N, 2)`` along it (inf for no points)."""
+    best = np.inf
+    for d in range(directions.shape[0]):
+        cx, cy = directions[d, 0], directions[d, 1]
+        lo, hi = np.inf, -np.inf
+        for i in range(xy.shape[0]):
+            u = xy[i, 0] * cx + xy[i, 1] * cy
+            lo = min(lo, u)
+            hi = max(hi, u)
+        best = min(best, hi - lo)
+    return best
+
+
+@compiled
+def _level_widths(us, zs, levels, half):
+    """Per height of ``levels``: the extent of ``us`` over the points with ``|zs - level| < half`` (0 for none)."""
+    out = np.zeros(levels.shape[0])
+    for k in range(levels.shape[0]):
+        lo, hi = np.inf, -np.inf
+        for i in range(us.shape[0]):
+            if abs(zs[i] - levels[k]) < half:
+                lo = min(lo, us[i])
+                hi = max(hi, us[i])
+        if hi >= lo:
+            out[k] = hi - lo
+    return out
 
 
 def _spans(geo: PointObject, cap: HandTable, band: float, z_floor: float):
@@ -245,17 +291,27 @@ def _spans(geo: PointObject, cap: HandTable, band: float, z_floor: float):
     rel = P - geo.com_world
     if least_width(P) > cap.max_opening:  # nothing to enclose: rims and edges up to the top, in 5 mm steps
         contact_levels = np.arange(z_floor, max(z_floor, z_top - r_f) + 1e-9, RIM_LEVEL_STEP)[:RIM_LEVELS]
+    # the points whose height reaches a level's are a prefix of the points from the highest down
+    z_rank = np.empty(len(P), dtype=np.int64)
+    z_rank[np.argsort(-P[:, 2], kind="stable")] = np.arange(len(P))
+    z_desc = -np.sort(P[:, 2])[::-1]
+    reach = [int(np.searchsorted(z_desc, -(zc - r_f - CLEARANCE), side="right")) for zc in contact_levels]
+    gap = 2 * r_f + 2 * CLEARANCE + 0.004
     for psi in np.radians(np.arange(0.0, 180.0, YAW_STEP_DEG)):
         c = np.array([np.cos(psi), np.sin(psi), 0.0])
         lat = np.cross(a, c)
-        in_band = np.abs(rel @ lat) <= band
+        band_idx = np.flatnonzero(np.abs(rel @ lat) <= band)
+        u_band = rel[band_idx] @ c
+        by_u = np.argsort(u_band, kind="stable")  # the band along the closing axis: a section is a slice of it
+        u_band, band_idx = u_band[by_u], band_idx[by_u]
+        z_band, rank_band = P[band_idx, 2], z_rank[band_idx]
         seen = set()
-        for level, zc in enumerate(contact_levels):
-            sel = in_band & (P[:, 2] >= zc - r_f - CLEARANCE)
-            if not sel.any():
+        for level in range(len(contact_levels)):
+            keep = rank_band < reach[level]  # z >= the level's contact height less the fingertip and clearance
+            if not keep.any():
                 continue
-            u_all, z_all = rel[sel] @ c, P[sel, 2]
-            sections = _intervals(u_all, 2 * r_f + 2 * CLEARANCE + 0.004)
+            u_all, z_all = u_band[keep], z_band[keep]  # u ascending
+            sections = _sorted_intervals(u_all, gap)
             spans = [(sections[0][0], sections[-1][1], "enclose")]
             if len(sections) > 1 or (sections[0][1] - sections[0][0]) > cap.max_opening:
                 spans += [(lo, hi, "edge") for lo, hi in sections]
@@ -264,8 +320,9 @@ def _spans(geo: PointObject, cap: HandTable, band: float, z_floor: float):
                 if key in seen:
                     continue
                 seen.add(key)
-                m = (u_all >= lo - 1e-9) & (u_all <= hi + 1e-9)
-                yield level, c, float(lo), float(hi), kind, u_all[m], z_all[m]
+                i0 = int(np.searchsorted(u_all, lo - 1e-9, side="left"))
+                i1 = int(np.searchsorted(u_all, hi + 1e-9, side="right"))
+                yield level, c, float(lo), float(hi), kind, u_all[i0:i1], z_all[i0:i1]
 
 
 def _candidates(
@@ -294,8 +351,7 @@ def _candidates(
         width = hi - lo
         # width of the section per height: the widest section and the target contact height
         levels = np.arange(z_bottom, z_top + 1e-9, 0.005)
-        w_lv = np.array([np.ptp(us[np.abs(zs - z) < 0.004]) if np.any(np.abs(zs - z) < 0.004) else 0.0
-                         for z in levels])  # fmt: skip
+        w_lv = _level_widths(us, zs, levels, 0.004)
         wide = levels[w_lv >= 0.98 * w_lv.max()]
         z_wide = float(np.mean(wide))
         z_target = max(z_floor, min(z_wide - 0.01, 0.5 * (z_bottom + z_top)))
@@ -350,7 +406,7 @@ def _table_candidates(
             found = _evaluate(cap, geo, T, j0, standoff)
             if found is None:
                 continue
-            contacts, normals = found
+            contacts, touching = found
             side = (contacts - T[:3, 3]) @ c
             if not (side.max() > 0 and side.min() < 0):
                 continue
@@ -362,15 +418,15 @@ def _table_candidates(
             zc = float(mid[2])
             palm_gap = max(0.0, float(zh - cap.palm_face) - z_top)  # palm face above the object's top
             score = arm + 0.5 * abs(zc - z_target) + WIDTH_WEIGHT * width + PALM_WEIGHT * palm_gap
-            excess = _antipodal_excess(contacts, normals, side, cone)
-            score += ANTIPODAL_WEIGHT * excess
+            excess_inputs = (geo, contacts, touching, side, cone)
+            if ANTIPODAL_WEIGHT != 0.0:  # weighted 0, the excess is computed only where it is asked for
+                score += ANTIPODAL_WEIGHT * _excess_of(*excess_inputs)
             if pre_name == "open" and fit > 0:
                 score += OPEN_WEIGHT
-            values = cap.values[j0].copy()
+            grasp = SectionGrasp(score, T, cap.values[j0].copy(), kind, float(width), zc - z_bottom, arm,
+                                 prefix + pre_name, excess_inputs)  # fmt: skip
             valid += 1
-            out.append(
-                SectionGrasp(score, T, values, kind, float(width), zc - z_bottom, arm, prefix + pre_name, excess)
-            )
+            out.append(grasp)
     return out
 
 
