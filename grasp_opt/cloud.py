@@ -25,6 +25,7 @@ from scipy.spatial import cKDTree
 
 from grasp_opt.errors import ImplausibleInputWarning
 from grasp_opt.grid import Grid
+from grasp_opt.jit import compiled
 from grasp_opt.observation import Observation, backproject
 
 EDGE_JUMP_M = 0.05
@@ -188,8 +189,43 @@ def prepare_cloud(obs: Observation) -> PreparedCloud:
 
 
 def median_depth(depth: np.ndarray, size: int = 5) -> np.ndarray:
-    """Median of the valid (> 0) depths in each ``size`` x ``size`` window (0 where the pixel was a hole),
-    through a stack of shifted images (vectorised)."""
+    """Median of the valid (> 0) depths in each ``size`` x ``size`` window (0 where the pixel was a hole), the
+    image's edge pixels repeated beyond it (compiled: each window's valid depths sorted; of an even count, the mean
+    of the two middle ones, as ``numpy.nanmedian``; in the dtype ``numpy.where(depth > 0, depth, nan)`` has)."""
+    valid = np.where(depth > 0, depth, np.nan)
+    if not np.isfinite(valid[depth > 0]).all():  # an infinite depth: numpy's own ordering of it
+        return _median_depth_numpy(depth, size)
+    return _median_depth(np.ascontiguousarray(valid), size // 2)
+
+
+@compiled
+def _median_depth(valid, r):
+    h, w = valid.shape
+    out = np.zeros_like(valid)
+    buf = np.empty((2 * r + 1) ** 2, dtype=valid.dtype)
+    for i in range(h):
+        for j in range(w):
+            if np.isnan(valid[i, j]):
+                continue  # a hole stays 0
+            n = 0
+            for a in range(i - r, i + r + 1):
+                ia = min(max(a, 0), h - 1)
+                for b in range(j - r, j + r + 1):
+                    v = valid[ia, min(max(b, 0), w - 1)]
+                    if not np.isnan(v):  # insertion into the sorted buffer
+                        k = n
+                        while k > 0 and buf[k - 1] > v:
+                            buf[k] = buf[k - 1]
+                            k -= 1
+                        buf[k] = v
+                        n += 1
+            lo, hi = buf[(n - 1) // 2], buf[n // 2]
+            out[i, j] = (lo + hi) / 2  # the middle one twice for an odd count (exact)
+    return out
+
+
+def _median_depth_numpy(depth: np.ndarray, size: int = 5) -> np.ndarray:
+    """:func:`median_depth` through a stack of shifted images (vectorised)."""
     h, w = depth.shape
     r = size // 2
     padded = np.pad(np.where(depth > 0, depth, np.nan), r, mode="edge")

@@ -62,4 +62,7 @@ def warm_up() -> None:
 
     _least_width(pts[:, :2].copy(), np.eye(2))
     _level_widths(pts[:, 0].copy(), pts[:, 2].copy(), np.zeros(2), 0.004)
+    from grasp_opt.cloud import median_depth
+
+    median_depth(np.ones((3, 4)))
     _WARM = True

@@ -260,13 +260,17 @@ def _least_width(xy, directions):
 @compiled
 def _level_widths(us, zs, levels, half):
     """Per height of ``levels``: the extent of ``us`` over the points with ``|zs - level| < half`` (0 for none)."""
+    order = np.argsort(zs)
+    z, u = zs[order], us[order]
     out = np.zeros(levels.shape[0])
     for k in range(levels.shape[0]):
         lo, hi = np.inf, -np.inf
-        for i in range(us.shape[0]):
-            if abs(zs[i] - levels[k]) < half:
-                lo = min(lo, us[i])
-                hi = max(hi, us[i])
+        i = np.searchsorted(z, levels[k] - half - 1e-9)  # the window, and a slack: the test below decides
+        while i < z.shape[0] and z[i] <= levels[k] + half + 1e-9:
+            if abs(z[i] - levels[k]) < half:
+                lo = min(lo, u[i])
+                hi = max(hi, u[i])
+            i += 1
         if hi >= lo:
             out[k] = hi - lo
     return out
@@ -293,7 +297,7 @@ def _spans(geo: PointObject, cap: HandTable, band: float, z_floor: float):
         contact_levels = np.arange(z_floor, max(z_floor, z_top - r_f) + 1e-9, RIM_LEVEL_STEP)[:RIM_LEVELS]
     # the points whose height reaches a level's are a prefix of the points from the highest down
     z_rank = np.empty(len(P), dtype=np.int64)
-    z_rank[np.argsort(-P[:, 2], kind="stable")] = np.arange(len(P))
+    z_rank[np.argsort(-P[:, 2])] = np.arange(len(P))  # (equal heights: on one side of any level, in any order)
     z_desc = -np.sort(P[:, 2])[::-1]
     reach = [int(np.searchsorted(z_desc, -(zc - r_f - CLEARANCE), side="right")) for zc in contact_levels]
     gap = 2 * r_f + 2 * CLEARANCE + 0.004
@@ -302,7 +306,7 @@ def _spans(geo: PointObject, cap: HandTable, band: float, z_floor: float):
         lat = np.cross(a, c)
         band_idx = np.flatnonzero(np.abs(rel @ lat) <= band)
         u_band = rel[band_idx] @ c
-        by_u = np.argsort(u_band, kind="stable")  # the band along the closing axis: a section is a slice of it
+        by_u = np.argsort(u_band)  # the band along the closing axis: a section is a slice of it
         u_band, band_idx = u_band[by_u], band_idx[by_u]
         z_band, rank_band = P[band_idx, 2], z_rank[band_idx]
         seen = set()

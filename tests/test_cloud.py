@@ -39,3 +39,17 @@ def test_support_plane_found_despite_the_noise():
     prep = prepare_cloud(obs)
     assert prep.support_z == pytest.approx(0.02, abs=0.004)
     assert prep.index.points[:, 2].min() > prep.support_z + 0.015
+
+
+@pytest.mark.parametrize("dtype", [np.float64, np.float32])
+def test_the_compiled_median_depth_equals_numpys_nanmedian_of_the_windows(dtype):
+    from grasp_opt.cloud import _median_depth_numpy, median_depth
+
+    rng = np.random.default_rng(7)
+    for shape, holes in (((40, 53), 0.0), ((40, 53), 0.3), ((7, 5), 0.8), ((3, 3), 1.0)):
+        depth = (0.5 + rng.random(shape)).astype(dtype)
+        depth[rng.random(shape) < holes] = 0.0
+        depth[0, 0] = depth[0, 1] if shape[1] > 1 else depth[0, 0]  # equal depths: ties in a window
+        got, expected = median_depth(depth), _median_depth_numpy(depth)
+        assert got.dtype == expected.dtype
+        np.testing.assert_array_equal(got, expected)  # bit for bit, even counts (two middle values) included
