@@ -58,11 +58,14 @@ def warm_up() -> None:
         first_touch(prox, table, T[:3, :3], T[:3, 3], 0, 0.002, groups)
         sweep_blocked(prox, pts, flat, T[:3, :3], T[:3, 3], np.linspace(0.1, 0.0, 6), 0.003, 0.003)
         any_below(table, groups, T[:3, :3], T[:3, 3], 0, 2, 0.0)
-    from grasp_opt.section_rule import _least_width, _level_widths
+    from grasp_opt.section_rule import _band_intervals, _least_width, _level_widths
 
     _least_width(pts[:, :2].copy(), np.eye(2))
-    _level_widths(pts[:, 0].copy(), pts[:, 2].copy(), np.zeros(2), 0.004)
+    _band_intervals(pts[:, 0].copy(), pts[:, 2].copy(), 0.0, 0.03)
+    _level_widths(pts[:, 0].copy(), pts[:, 2].copy(), np.array([0.0, 0.005]), 0.004, 0.005)
     from grasp_opt.cloud import median_depth
+    from grasp_opt.methods.geometric import complete_to_support
 
     median_depth(np.ones((3, 4)))
+    complete_to_support(pts, -0.01, 0.004, 0.003)
     _WARM = True

@@ -41,6 +41,7 @@ from grasp_opt.observation import Observation
 from grasp_opt.plan import GraspPlan
 from grasp_opt.prior import warn_no_model
 from grasp_opt.result import GraspResult
+from grasp_opt.section_rule import prepare as prepare_section_rule
 from kinematics import CollisionChecker, Robot, placement_problem, reach_check, solve_ik
 
 __all__ = ["GraspPlanner", "PlannerConfig"]
@@ -71,6 +72,7 @@ class GraspPlanner:
         self.model = model
         get_approach_planner(self.config.approach_planner)  # an unknown name fails here, listing the known ones
         warm_up()  # the compiled loops' machine code, loaded here rather than in the first plan's timings
+        prepare_section_rule(robot)  # the hand tables of ``geometric``'s section rule, kept per robot folder
         self.hand = HandGeometry.from_robot(robot)
         names = feature_names(self.hand.n_directions)
         if model.grasp_score.feature_names != names:

@@ -66,15 +66,9 @@ class Proximity:
         if len(grid.points) == 0 or float(np.prod(np.asarray(dims, dtype=float))) > MAX_DENSE_CELLS:
             return cls(grid, np.zeros((1, 1, 1), dtype=np.bool_), np.zeros(1, dtype=np.int32), False, *extra)
         ijk = np.floor((grid.points - grid.origin) / grid.cell).astype(np.int64)
-        occupied = np.zeros(dims, dtype=np.bool_)
-        occupied[ijk[:, 0], ijk[:, 1], ijk[:, 2]] = True
-        near = occupied.copy()
-        padded = np.pad(occupied, 1)
-        for di in range(3):
-            for dj in range(3):
-                for dk in range(3):
-                    near |= padded[di : di + dims[0], dj : dj + dims[1], dk : dk + dims[2]]
-        starts = np.searchsorted(grid.keys, np.arange(int(np.prod(dims)) + 1), side="left").astype(np.int32)
+        near = _near_map(ijk, np.asarray(dims, dtype=np.int64))
+        counts = np.bincount(grid.keys, minlength=int(np.prod(dims)))  # starts[c]: how many keys lie below c
+        starts = np.concatenate([[0], np.cumsum(counts)]).astype(np.int32)
         return cls(grid, near, starts, True, *extra)
 
     def _args(self) -> tuple:
@@ -99,6 +93,19 @@ def _bound_map(points: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray, 
     occupied = np.zeros(tuple(int(d) for d in dims), dtype=np.bool_)
     occupied[ijk[:, 0], ijk[:, 1], ijk[:, 2]] = True
     return _chessboard(occupied), origin, box, True
+
+
+@compiled
+def _near_map(ijk, dims):
+    """The cells ``(dims)`` with a point's cell ``ijk`` ``(N, 3)`` among their 27 (bool)."""
+    near = np.zeros((dims[0], dims[1], dims[2]), dtype=np.bool_)
+    for p in range(ijk.shape[0]):
+        i, j, k = ijk[p, 0], ijk[p, 1], ijk[p, 2]
+        for a in range(max(i - 1, 0), min(i + 2, dims[0])):
+            for b in range(max(j - 1, 0), min(j + 2, dims[1])):
+                for c in range(max(k - 1, 0), min(k + 2, dims[2])):
+                    near[a, b, c] = True
+    return near
 
 
 @compiled

@@ -55,7 +55,7 @@ from grasp_opt.proximity import Proximity, any_below, first_touch, sweep_blocked
 from kinematics import HandTable, Robot, hand_table
 from kinematics.closing_table import TIP_AHEAD
 
-__all__ = ["PointObject", "SectionGrasp", "least_width", "section_grasps"]
+__all__ = ["PointObject", "SectionGrasp", "least_width", "prepare", "section_grasps"]
 
 CONTACT_TOL = 0.002  # m: a finger point this close to an object point touches it
 CLEARANCE = 0.003  # m kept from object and table during the approach
@@ -130,16 +130,6 @@ def _hand_frame(approach: np.ndarray, closing: np.ndarray, centre: np.ndarray) -
     T[:3, 2] = (a[1] * c[2] - a[2] * c[1], a[2] * c[0] - a[0] * c[2], a[0] * c[1] - a[1] * c[0])  # a x c
     T[:3, 3] = centre
     return T
-
-
-def _sorted_intervals(u: np.ndarray, gap: float) -> list[tuple[float, float]]:
-    """Occupied intervals of coordinates ``u`` (sorted ascending) split where the free space exceeds ``gap``."""
-    if len(u) == 0:
-        return []
-    cuts = np.where(np.diff(u) > gap)[0]
-    starts = np.r_[u[0], u[cuts + 1]]
-    ends = np.r_[u[cuts], u[-1]]
-    return list(zip(starts, ends, strict=True))
 
 
 def _fitted_index(cap: HandTable, width: float) -> int:
@@ -258,26 +248,29 @@ def _least_width(xy, directions):
 
 
 @compiled
-def _level_widths(us, zs, levels, half):
-    """Per height of ``levels``: the extent of ``us`` over the points with ``|zs - level| < half`` (0 for none)."""
-    order = np.argsort(zs)
-    z, u = zs[order], us[order]
-    out = np.zeros(levels.shape[0])
-    for k in range(levels.shape[0]):
-        lo, hi = np.inf, -np.inf
-        i = np.searchsorted(z, levels[k] - half - 1e-9)  # the window, and a slack: the test below decides
-        while i < z.shape[0] and z[i] <= levels[k] + half + 1e-9:
-            if abs(z[i] - levels[k]) < half:
-                lo = min(lo, u[i])
-                hi = max(hi, u[i])
-            i += 1
-        if hi >= lo:
-            out[k] = hi - lo
+def _level_widths(us, zs, levels, half, step):
+    """Per height of ``levels`` (``step`` m apart): the extent of ``us`` over the points with ``|zs - level| < half``
+    (0 for none)."""
+    n_levels = levels.shape[0]
+    lo, hi = np.full(n_levels, np.inf), np.full(n_levels, -np.inf)
+    for i in range(us.shape[0]):
+        z = zs[i]
+        k0 = max(int(np.floor((z - half - levels[0]) / step)) - 1, 0)  # the levels near z, and one more each side:
+        k1 = min(int(np.floor((z + half - levels[0]) / step)) + 2, n_levels)  # the test below decides
+        for k in range(k0, k1):
+            if abs(z - levels[k]) < half:
+                lo[k] = min(lo[k], us[i])
+                hi[k] = max(hi[k], us[i])
+    out = np.zeros(n_levels)
+    for k in range(n_levels):
+        if hi[k] >= lo[k]:
+            out[k] = hi[k] - lo[k]
     return out
 
 
 def _spans(geo: PointObject, cap: HandTable, band: float, z_floor: float):
-    """Sections a top-down pinch can take: ``(closing axis, lo, hi, kind, u of its points, z of its points)``.
+    """Sections a top-down pinch can take: ``(level, closing axis, lo, hi, kind, section)`` (the section's points:
+    :func:`_members`).
 
     Per closing axis (15 degree steps about z) and per contact level (from the lowest the fingertips may go,
     in 1 cm steps up to mid-height; for an object whose least width exceeds the hand's opening, which only a
@@ -295,38 +288,70 @@ def _spans(geo: PointObject, cap: HandTable, band: float, z_floor: float):
     rel = P - geo.com_world
     if least_width(P) > cap.max_opening:  # nothing to enclose: rims and edges up to the top, in 5 mm steps
         contact_levels = np.arange(z_floor, max(z_floor, z_top - r_f) + 1e-9, RIM_LEVEL_STEP)[:RIM_LEVELS]
-    # the points whose height reaches a level's are a prefix of the points from the highest down
-    z_rank = np.empty(len(P), dtype=np.int64)
-    z_rank[np.argsort(-P[:, 2])] = np.arange(len(P))  # (equal heights: on one side of any level, in any order)
-    z_desc = -np.sort(P[:, 2])[::-1]
-    reach = [int(np.searchsorted(z_desc, -(zc - r_f - CLEARANCE), side="right")) for zc in contact_levels]
     gap = 2 * r_f + 2 * CLEARANCE + 0.004
     for psi in np.radians(np.arange(0.0, 180.0, YAW_STEP_DEG)):
         c = np.array([np.cos(psi), np.sin(psi), 0.0])
         lat = np.cross(a, c)
         band_idx = np.flatnonzero(np.abs(rel @ lat) <= band)
-        u_band = rel[band_idx] @ c
-        by_u = np.argsort(u_band)  # the band along the closing axis: a section is a slice of it
-        u_band, band_idx = u_band[by_u], band_idx[by_u]
-        z_band, rank_band = P[band_idx, 2], z_rank[band_idx]
+        u_band, z_band = rel[band_idx] @ c, np.ascontiguousarray(P[band_idx, 2])
         seen = set()
-        for level in range(len(contact_levels)):
-            keep = rank_band < reach[level]  # z >= the level's contact height less the fingertip and clearance
-            if not keep.any():
+        for level, zc in enumerate(contact_levels):
+            low = zc - r_f - CLEARANCE  # the points a finger descending to the level would meet: z >= low
+            los, his = _band_intervals(u_band, z_band, low, gap)
+            if len(los) == 0:
                 continue
-            u_all, z_all = u_band[keep], z_band[keep]  # u ascending
-            sections = _sorted_intervals(u_all, gap)
-            spans = [(sections[0][0], sections[-1][1], "enclose")]
-            if len(sections) > 1 or (sections[0][1] - sections[0][0]) > cap.max_opening:
-                spans += [(lo, hi, "edge") for lo, hi in sections]
+            spans = [(los[0], his[-1], "enclose")]
+            if len(los) > 1 or (his[0] - los[0]) > cap.max_opening:
+                spans += [(lo, hi, "edge") for lo, hi in zip(los, his, strict=True)]
             for lo, hi, kind in spans:
                 key = (round(lo / 0.005), round(hi / 0.005))
                 if key in seen:
                     continue
                 seen.add(key)
-                i0 = int(np.searchsorted(u_all, lo - 1e-9, side="left"))
-                i1 = int(np.searchsorted(u_all, hi + 1e-9, side="right"))
-                yield level, c, float(lo), float(hi), kind, u_all[i0:i1], z_all[i0:i1]
+                yield level, c, float(lo), float(hi), kind, (u_band, z_band, low)
+
+
+def _members(section: tuple, lo: float, hi: float) -> tuple[np.ndarray, np.ndarray]:
+    """``u`` and ``z`` of the points of a span ``lo`` to ``hi`` of the section ``(u, z of the band, low)``."""
+    u, z, low = section
+    m = (z >= low) & (u >= lo - 1e-9) & (u <= hi + 1e-9)
+    return u[m], z[m]
+
+
+@compiled
+def _band_intervals(u, z, low, gap):
+    """The occupied intervals ``(los, his)`` along ``u`` of the points with ``z >= low``, split where the free space
+    between two consecutive coordinates exceeds ``gap``: the coordinates' extremes per bin of ``gap`` / 2.5
+    (consecutive coordinates farther apart than ``gap`` have an empty bin between them; nearer ones never do and
+    are within 0.8 ``gap``), so the edges are the points' own coordinates, as when sorting them."""
+    lo_all, hi_all, n = np.inf, -np.inf, 0
+    for i in range(u.shape[0]):
+        if z[i] >= low:
+            lo_all = min(lo_all, u[i])
+            hi_all = max(hi_all, u[i])
+            n += 1
+    if n == 0:
+        return np.zeros(0), np.zeros(0)
+    width = gap / 2.5
+    n_bins = int((hi_all - lo_all) / width) + 1
+    bin_lo, bin_hi = np.full(n_bins, np.inf), np.full(n_bins, -np.inf)
+    for i in range(u.shape[0]):
+        if z[i] >= low:
+            b = min(int((u[i] - lo_all) / width), n_bins - 1)
+            bin_lo[b] = min(bin_lo[b], u[i])
+            bin_hi[b] = max(bin_hi[b], u[i])
+    los, his = np.empty(n_bins), np.empty(n_bins)
+    k, start, last, prev = 0, bin_lo[0], bin_hi[0], 0
+    for b in range(1, n_bins):
+        if bin_hi[b] < bin_lo[b]:
+            continue  # empty
+        if b - prev > 1 and bin_lo[b] - last > gap:
+            los[k], his[k] = start, last
+            k += 1
+            start = bin_lo[b]
+        last, prev = bin_hi[b], b
+    los[k], his[k] = start, last
+    return los[: k + 1].copy(), his[: k + 1].copy()
 
 
 def _candidates(
@@ -351,11 +376,12 @@ def _candidates(
     if max_sections is not None:
         spans = spans[:max_sections]
     report["sections_searched"] = len(spans)
-    for _, c, lo, hi, kind, us, zs in spans:
+    for _, c, lo, hi, kind, section in spans:
+        us, zs = _members(section, lo, hi)
         width = hi - lo
         # width of the section per height: the widest section and the target contact height
         levels = np.arange(z_bottom, z_top + 1e-9, 0.005)
-        w_lv = _level_widths(us, zs, levels, 0.004)
+        w_lv = _level_widths(us, zs, levels, 0.004, 0.005)
         wide = levels[w_lv >= 0.98 * w_lv.max()]
         z_wide = float(np.mean(wide))
         z_target = max(z_floor, min(z_wide - 0.01, 0.5 * (z_bottom + z_top)))
@@ -432,6 +458,16 @@ def _table_candidates(
             valid += 1
             out.append(grasp)
     return out
+
+
+def prepare(robot: Robot) -> None:
+    """Build ``robot``'s hand tables and their point groups now (both are kept per robot folder), so that the first
+    section search does not."""
+    for tripod in (False, True):
+        cap = hand_table(robot, tripod=tripod)
+        if cap is not None:
+            for j0 in sorted({0, *(_fitted_index(cap, w) for w in np.arange(0.0, cap.max_opening, 0.005))}):
+                _sweep_points(cap, j0)
 
 
 def section_grasps(

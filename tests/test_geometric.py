@@ -178,3 +178,17 @@ def test_denoised_points_are_tried_where_the_raw_ones_admit_no_section_grasp():
     assert on.diagnostics.get("denoised_retry") is True and "fallback" not in on.diagnostics
     assert len(on) > 0
     assert np.all(on.transform_hand_to_world[:, 2, 0] < -0.98)  # top-down (IK within 10 degrees of the rule)
+
+
+def test_the_compiled_completion_equals_extruding_every_copy_and_downsampling():
+    from grasp_opt.cloud import voxel_downsample
+
+    rng = np.random.default_rng(3)
+    for n, support in ((4000, 0.0), (500, 0.71), (12, -0.2)):
+        p = rng.uniform(-0.15, 0.15, (n, 3))
+        p[:, 2] = support + 2 * np.abs(p[:, 2])
+        p[:2, 2] = support - 0.01  # below the support: no copies
+        p = np.vstack([p, p[:50] + 1e-7])  # near duplicates: one point per voxel, the first
+        drops = np.arange(0.0, float(p[:, 2].max() - support) + 0.004, 0.004)
+        every = np.vstack([q[q[:, 2] > support] for q in (p - [0.0, 0.0, dz] for dz in drops)])
+        np.testing.assert_array_equal(complete_to_support(p, support, 0.004, 0.003), voxel_downsample(every, 0.003))

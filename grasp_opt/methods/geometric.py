@@ -79,6 +79,7 @@ from grasp_opt.candidates import Candidates
 from grasp_opt.cloud import voxel_downsample
 from grasp_opt.errors import PlannerInputError
 from grasp_opt.features import compute_features
+from grasp_opt.jit import compiled
 from grasp_opt.methods.base import GraspMethod, ScoredGrasps, Workspace
 from grasp_opt.section_rule import PointObject, section_grasps
 from kinematics import solve_ik
@@ -140,16 +141,64 @@ def largest_cluster(points: np.ndarray, radius: float, keep_fraction: float = 0.
     return points[keep[labels]]
 
 
+#: Voxels of the completion's bounding box at most for the compiled completion (one byte each); beyond, NumPy's.
+MAX_COMPLETION_VOXELS = 50_000_000
+
+
 def complete_to_support(points: np.ndarray, support_z: float, step: float, voxel: float) -> np.ndarray:
     """``points`` (world) and their copies straight below them down to ``support_z`` every ``step`` m, one
-    point per ``voxel``: the visible surface extruded to the support."""
-    points = np.asarray(points, dtype=np.float64)
+    point per ``voxel``: the visible surface extruded to the support. The copies are taken drop by drop (all the
+    points moved down by one step, then by two, ...) and each voxel keeps the first that lands in it, in that
+    order (:func:`grasp_opt.cloud.voxel_downsample` of them all; compiled, without making them all)."""
+    points = np.ascontiguousarray(points, dtype=np.float64).reshape(-1, 3)
     drops = np.arange(0.0, max(0.0, float(points[:, 2].max() - support_z)) + step, step)
+    lo, hi = _completion_box(points, drops, float(support_z), float(voxel))
+    if (hi >= lo).all() and float(np.prod((hi - lo + 1).astype(float))) <= MAX_COMPLETION_VOXELS:
+        return _complete(points, drops, float(support_z), float(voxel), lo, hi - lo + 1)
     out = []
     for dz in drops:
         q = points - [0.0, 0.0, dz]
         out.append(q[q[:, 2] > support_z])
     return voxel_downsample(np.vstack(out), voxel)
+
+
+@compiled
+def _completion_box(points, drops, support_z, voxel):
+    """The least and largest voxel index per axis of the completion's points (``hi < lo`` for none)."""
+    lo = np.full(3, np.iinfo(np.int64).max, dtype=np.int64)
+    hi = np.full(3, np.iinfo(np.int64).min, dtype=np.int64)
+    for d in range(drops.shape[0]):
+        for p in range(points.shape[0]):
+            z = points[p, 2] - drops[d]
+            if z > support_z:
+                k = (np.floor((points[p, 0] - 0.0) / voxel), np.floor((points[p, 1] - 0.0) / voxel),
+                     np.floor(z / voxel))  # fmt: skip
+                for a in range(3):
+                    lo[a] = min(lo[a], np.int64(k[a]))
+                    hi[a] = max(hi[a], np.int64(k[a]))
+    return lo, hi
+
+
+@compiled
+def _complete(points, drops, support_z, voxel, lo, span):
+    """The completion's points, the first per voxel in the order drop by drop, point by point."""
+    seen = np.zeros(span[0] * span[1] * span[2], dtype=np.bool_)
+    out = np.empty((seen.shape[0] if seen.shape[0] < points.shape[0] * drops.shape[0] else
+                    points.shape[0] * drops.shape[0], 3))  # fmt: skip
+    n = 0
+    for d in range(drops.shape[0]):
+        for p in range(points.shape[0]):
+            x, y, z = points[p, 0] - 0.0, points[p, 1] - 0.0, points[p, 2] - drops[d]
+            if z > support_z:
+                i = np.int64(np.floor(x / voxel)) - lo[0]
+                j = np.int64(np.floor(y / voxel)) - lo[1]
+                k = np.int64(np.floor(z / voxel)) - lo[2]
+                key = (i * span[1] + j) * span[2] + k
+                if not seen[key]:
+                    seen[key] = True
+                    out[n, 0], out[n, 1], out[n, 2] = x, y, z
+                    n += 1
+    return out[:n].copy()
 
 
 def mirror_about_top(
