@@ -106,8 +106,9 @@ def summarise(rows: list[dict]) -> dict:
 
 
 def compare(rows: list[dict], other: list[dict]) -> dict:
-    """Scene by scene against another run's rows (same robot, object and seed): the ratio of the median plan
-    times (other / these) and the scenes whose chosen ``theta`` differs (by more than 1e-9 rad)."""
+    """Scene by scene against another run's rows (same robot, object and seed): per robot and group the ratio of
+    the median and of the 90th percentile plan times (other / these), and the scenes whose chosen ``theta``,
+    status or fallback differs (``theta`` by more than 1e-9 rad)."""
     key = lambda r: (r["robot"], r["object"], r["seed"])  # noqa: E731
     theirs = {key(r): r for r in other}
     both = [(r, theirs[key(r)]) for r in rows if key(r) in theirs]
@@ -118,15 +119,19 @@ def compare(rows: list[dict], other: list[dict]) -> dict:
         )
         if not same or a["status"] != b["status"] or a["fallback"] != b["fallback"]:
             differ.append(list(key(a)))
-    out = {"scenes": len(both), "theta_differs": differ}
-    for group in ("scenes", "meshes", "all"):
-        sel = [(a, b) for a, b in both if group == "all" or a["group"] == group]
-        if sel:
-            mine, theirs_t = [a["plan_s"] for a, _ in sel], [b["plan_s"] for _, b in sel]
-            out[group] = {"median_s": float(np.median(mine)), "other_median_s": float(np.median(theirs_t)),
-                          "p90_s": float(np.percentile(mine, 90)),
-                          "other_p90_s": float(np.percentile(theirs_t, 90)),
-                          "median_ratio_other_over_this": float(np.median(theirs_t) / np.median(mine))}  # fmt: skip
+    out: dict = {"scenes": len(both), "theta_differs": differ}
+    for robot in sorted({a["robot"] for a, _ in both}):
+        out[robot] = {}
+        for group in ("scenes", "meshes", "all"):
+            sel = [(a, b) for a, b in both if a["robot"] == robot and (group == "all" or a["group"] == group)]
+            if sel:
+                mine, theirs_t = [a["plan_s"] for a, _ in sel], [b["plan_s"] for _, b in sel]
+                out[robot][group] = {"median_s": float(np.median(mine)), "other_median_s": float(np.median(theirs_t)),
+                                     "p90_s": float(np.percentile(mine, 90)),
+                                     "other_p90_s": float(np.percentile(theirs_t, 90)),
+                                     "median_ratio_other_over_this": float(np.median(theirs_t) / np.median(mine)),
+                                     "p90_ratio_other_over_this": float(np.percentile(theirs_t, 90)
+                                                                        / np.percentile(mine, 90))}  # fmt: skip
     return out
 
 
