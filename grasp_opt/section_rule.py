@@ -92,10 +92,12 @@ class PointObject:
 
     @cached_property
     def tree(self) -> cKDTree:
+        """The points' k-d tree (the surface normals at the contacts)."""
         return cKDTree(self.points_world)
 
     @cached_property
     def proximity(self) -> Proximity:
+        """The points' :class:`~grasp_opt.proximity.Proximity` grid (the approach sweep and the closure)."""
         return Proximity.build(self.points_world, max(CLEARANCE, CONTACT_TOL))
 
 
