@@ -13,6 +13,8 @@ from __future__ import annotations
 import numpy as np
 from scipy import ndimage
 
+from grasp_opt.jit import compiled
+
 __all__ = ["BASE_WIDTH", "IMAGE_FEATURE_VERSION", "image_feature_maps", "image_feature_names", "sample_maps"]
 
 IMAGE_FEATURE_VERSION = "filterbank-v1"
@@ -53,6 +55,41 @@ def _responses(img: np.ndarray) -> list[np.ndarray]:
     return [ndimage.uniform_filter(o, 3, mode="nearest") for o in out]
 
 
+def _zoom_linear(image: np.ndarray, zoom: tuple[float, float]) -> np.ndarray:
+    """``scipy.ndimage.zoom(image, zoom, order=1, mode="nearest")`` of a 2-D float64 image, the same values bit for
+    bit (its output shape, its coordinates ``k (n_in - 1) / (n_out - 1)``, its weights ``1 - t`` and ``1 - (1 - t)``
+    and its sum order), compiled."""
+    shape = tuple(int(round(n * z)) for n, z in zip(image.shape, zoom, strict=True))
+    return _zoom_linear_compiled(np.ascontiguousarray(image, dtype=np.float64), shape[0], shape[1])
+
+
+@compiled
+def _zoom_linear_compiled(image, out_h, out_w):
+    h, w = image.shape
+    zy = (h - 1) / (out_h - 1) if out_h > 1 else 1.0
+    zx = (w - 1) / (out_w - 1) if out_w > 1 else 1.0
+    out = np.empty((out_h, out_w))
+    for i in range(out_h):
+        cy = i * zy
+        y0 = int(np.floor(cy))
+        wy0 = 1.0 - (cy - y0)
+        wy1 = 1.0 - wy0
+        ya, yb = min(max(y0, 0), h - 1), min(max(y0 + 1, 0), h - 1)
+        for j in range(out_w):
+            cx = j * zx
+            x0 = int(np.floor(cx))
+            wx0 = 1.0 - (cx - x0)
+            wx1 = 1.0 - wx0
+            xa, xb = min(max(x0, 0), w - 1), min(max(x0 + 1, 0), w - 1)
+            t = 0.0
+            t += image[ya, xa] * wy0 * wx0
+            t += image[ya, xb] * wy0 * wx1
+            t += image[yb, xa] * wy1 * wx0
+            t += image[yb, xb] * wy1 * wx1
+            out[i, j] = t
+    return out
+
+
 def image_feature_maps(rgb: np.ndarray) -> np.ndarray:
     """Feature maps ``(51, h, w)`` on the base grid (``w`` = :data:`BASE_WIDTH`) of an ``(H, W, 3)`` uint8 image."""
     base = _base(rgb)
@@ -65,7 +102,7 @@ def image_feature_maps(rgb: np.ndarray) -> np.ndarray:
             img = np.stack([ndimage.uniform_filter(base[..., c], s, mode="nearest")[::s, ::s] for c in range(3)], -1)
         for resp in _responses(img):
             if s != 1:
-                resp = ndimage.zoom(resp, (h / resp.shape[0], w / resp.shape[1]), order=1, mode="nearest")[:h, :w]
+                resp = _zoom_linear(resp, (h / resp.shape[0], w / resp.shape[1]))[:h, :w]
             maps.append(resp)
     return np.stack(maps)
 

@@ -37,11 +37,15 @@ def warm_up() -> None:
     global _WARM
     if _WARM:
         return
+    from grasp_opt.cloud import median_depth
     from grasp_opt.features.tally import tally
     from grasp_opt.grid import Grid
+    from grasp_opt.image_features import _zoom_linear
+    from grasp_opt.methods.geometric import complete_to_support
     from grasp_opt.point_groups import PointGroups
     from grasp_opt.proximity import Proximity, any_below, any_within, first_touch, sweep_blocked
     from grasp_opt.section import opening_test, section_edges, section_profile
+    from grasp_opt.section_rule import _band_intervals, _least_width, _level_widths
 
     pts = np.array([[0.0, 0.0, 0.0], [0.01, 0.0, 0.0], [0.0, 0.01, 0.0], [0.0, 0.0, 0.01]])
     box = ((-0.01, -0.01, -0.01), (0.01, 0.01, 0.01))
@@ -58,14 +62,10 @@ def warm_up() -> None:
         first_touch(prox, table, T[:3, :3], T[:3, 3], 0, 0.002, groups)
         sweep_blocked(prox, pts, flat, T[:3, :3], T[:3, 3], np.linspace(0.1, 0.0, 6), 0.003, 0.003)
         any_below(table, groups, T[:3, :3], T[:3, 3], 0, 2, 0.0)
-    from grasp_opt.section_rule import _band_intervals, _least_width, _level_widths
-
     _least_width(pts[:, :2].copy(), np.eye(2))
     _band_intervals(pts[:, 0].copy(), pts[:, 2].copy(), 0.0, 0.03)
     _level_widths(pts[:, 0].copy(), pts[:, 2].copy(), np.array([0.0, 0.005]), 0.004, 0.005)
-    from grasp_opt.cloud import median_depth
-    from grasp_opt.methods.geometric import complete_to_support
-
     median_depth(np.ones((3, 4)))
+    _zoom_linear(np.ones((2, 3)), (2.0, 2.0))
     complete_to_support(pts, -0.01, 0.004, 0.003)
     _WARM = True
