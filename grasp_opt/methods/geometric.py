@@ -422,7 +422,9 @@ class GeometricGrasps(GraspMethod):
                 from grasp_opt.planner import clearance_checker
 
                 pts = ws.cloud.points
-                near, _ = cKDTree(completed[:, :2]).query(pts[:, :2], distance_upper_bound=cfg.target_gap)
+                columns = np.ascontiguousarray(completed[:, :2]).view(np.complex128).ravel()  # each (x, y) once:
+                footprint = np.unique(columns).view(np.float64).reshape(-1, 2)  # the completion repeats them
+                near, _ = cKDTree(footprint).query(pts[:, :2], distance_upper_bound=cfg.target_gap)
                 grasp_checker = clearance_checker(r, pts[~np.isfinite(near)], ws.config,
                                                   include_fingers=ws.config.fingers_clear_at_grasp)  # fmt: skip
         ws.timings["section_grasps"] = time.perf_counter() - t
