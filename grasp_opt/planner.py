@@ -33,6 +33,7 @@ from grasp_opt.errors import ModelFileError, PlannerInputError
 from grasp_opt.methods import GraspMethod, PlanContext, ScoredGrasps, get_method
 from grasp_opt.methods.candidates import select_candidates
 from grasp_opt.methods.clearance import clearance_checker
+from grasp_opt.methods.section_grasps import prepare as prepare_section_rule
 from grasp_opt.perception.cloud import SUPPORT_BAND_M, PreparedCloud, check_scene
 from grasp_opt.perception.observation import Observation
 from grasp_opt.plan import GraspPlan
@@ -72,6 +73,7 @@ class GraspPlanner:
         self.model = model
         get_approach_planner(self.config.approach_planner)  # an unknown name fails here, listing the known ones
         warm_up()  # the compiled loops' machine code, loaded here rather than in the first plan's timings
+        prepare_section_rule(robot)  # the hand tables of ``geometric``'s section rule, kept per robot folder
         self.hand = HandGeometry.from_robot(robot)
         names = feature_names(self.hand.n_directions)
         if model.grasp_score.feature_names != names:

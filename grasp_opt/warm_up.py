@@ -4,10 +4,15 @@ from __future__ import annotations
 
 import numpy as np
 
+from grasp_opt.methods.geometric import complete_to_support
+from grasp_opt.methods.section_grasps import _band_intervals, _least_width, _level_widths
 from grasp_opt.methods.section_profile import opening_test, section_edges, section_profile
+from grasp_opt.perception.cloud import median_depth
 from grasp_opt.perception.grid import Grid
-from grasp_opt.perception.proximity import Proximity, any_within, first_touch
+from grasp_opt.perception.point_groups import PointGroups
+from grasp_opt.perception.proximity import Proximity, any_below, any_within, first_touch, sweep_blocked
 from grasp_opt.score.features.tally import tally
+from grasp_opt.score.image_features import _zoom_linear
 
 __all__ = ["warm_up"]
 
@@ -28,7 +33,18 @@ def warm_up() -> None:
     u, v, _, contact = section_profile(pts, pts[0], T[:3, :3], 0.02, 0.01, 0.95, 0.75)
     section_edges(u, v, float(contact) + 0.01)
     opening_test(np.zeros((2, 2, 3)), -0.01, 0.01, 0.01, np.cos(np.radians(30.0)))
+    table = np.stack([pts, pts])
+    groups, flat = PointGroups.build(table), PointGroups.build(pts)
     for prox in (Proximity.build(pts, 0.003), Proximity.build(pts * 1e3, 0.003)):  # dense and sparse maps
         any_within(prox, pts, 0.003)
         first_touch(prox, pts[None], T[:3, :3], T[:3, 3], 0, 0.002)
+        first_touch(prox, table, T[:3, :3], T[:3, 3], 0, 0.002, groups)
+        sweep_blocked(prox, pts, flat, T[:3, :3], T[:3, 3], np.linspace(0.1, 0.0, 6), 0.003, 0.003)
+        any_below(table, groups, T[:3, :3], T[:3, 3], 0, 2, 0.0)
+    _least_width(pts[:, :2].copy(), np.eye(2))
+    _band_intervals(pts[:, 0].copy(), pts[:, 2].copy(), 0.0, 0.03)
+    _level_widths(pts[:, 0].copy(), pts[:, 2].copy(), np.array([0.0, 0.005]), 0.004, 0.005)
+    median_depth(np.ones((3, 4)))
+    _zoom_linear(np.ones((2, 3)), (2.0, 2.0))
+    complete_to_support(pts, -0.01, 0.004, 0.003)
     _WARM = True

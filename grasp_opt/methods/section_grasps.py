@@ -43,16 +43,19 @@ The arm is not checked here: inverse kinematics, the arm's collisions and the pa
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
+from functools import cached_property
 
 import numpy as np
 from scipy.spatial import cKDTree
 
-from grasp_opt.perception.proximity import Proximity, any_within, first_touch
+from grasp_opt.jit import compiled
+from grasp_opt.perception.point_groups import PointGroups, point_groups
+from grasp_opt.perception.proximity import Proximity, any_below, first_touch, sweep_blocked
 from kinematics import HandTable, Robot, hand_table
 from kinematics.closing_table import TIP_AHEAD
 
-__all__ = ["PointObject", "SectionGrasp", "least_width", "section_grasps"]
+__all__ = ["PointObject", "SectionGrasp", "least_width", "prepare", "section_grasps"]
 
 CONTACT_TOL = 0.002  # m: a finger point this close to an object point touches it
 CLEARANCE = 0.003  # m kept from object and table during the approach
@@ -73,20 +76,29 @@ OPEN_WEIGHT = 0.01  # score added to a fully open pre-shape where a fitted one e
 
 @dataclass(frozen=True)
 class PointObject:
-    """An object as surface points ``(N, 3)`` (world, m), their k-d tree, their grid of :data:`CLEARANCE` cells
-    (the checks' proximity tests, :mod:`grasp_opt.perception.proximity`) and its centre of mass (world)."""
+    """An object as surface points ``(N, 3)`` (world, m) and its centre of mass (world); their k-d tree and their
+    grid of :data:`CLEARANCE` cells (the checks' proximity tests, :mod:`grasp_opt.perception.proximity`) are made
+    on first use."""
 
     points_world: np.ndarray
-    tree: cKDTree
     com_world: np.ndarray
-    proximity: Proximity
 
     @classmethod
     def from_points(cls, points_world: np.ndarray, com_world: np.ndarray | None = None) -> PointObject:
         """``com_world`` defaults to the points' centroid."""
         p = np.asarray(points_world, dtype=np.float64).reshape(-1, 3)
         com = p.mean(0) if com_world is None else np.asarray(com_world, dtype=np.float64)
-        return cls(p, cKDTree(p), com, Proximity.build(p, max(CLEARANCE, CONTACT_TOL)))
+        return cls(p, com)
+
+    @cached_property
+    def tree(self) -> cKDTree:
+        """The points' k-d tree (the surface normals at the contacts)."""
+        return cKDTree(self.points_world)
+
+    @cached_property
+    def proximity(self) -> Proximity:
+        """The points' :class:`~grasp_opt.perception.proximity.Proximity` grid (the approach sweep and the closure)."""
+        return Proximity.build(self.points_world, max(CLEARANCE, CONTACT_TOL))
 
 
 @dataclass(frozen=True)
@@ -102,25 +114,24 @@ class SectionGrasp:
     contact_height: float
     torque_arm: float
     preshape: str
-    antipodal_excess: float
+    # what the antipodal excess is computed from, on first use: the object (in the rule's frame, support at z = 0),
+    # each finger's contact and the mean of its touching points there, the contacts' sides, the cone's half angle
+    excess_inputs: tuple = field(repr=False, compare=False)
+
+    @cached_property
+    def antipodal_excess(self) -> float:
+        """The antipodal excess (rad, see the module docstring): how far the squeeze leaves the friction cones."""
+        return _excess_of(*self.excess_inputs)
 
 
 def _hand_frame(approach: np.ndarray, closing: np.ndarray, centre: np.ndarray) -> np.ndarray:
+    a, c = approach, closing
     T = np.eye(4)
-    T[:3, :3] = np.c_[approach, closing, np.cross(approach, closing)]
+    T[:3, 0] = a
+    T[:3, 1] = c
+    T[:3, 2] = (a[1] * c[2] - a[2] * c[1], a[2] * c[0] - a[0] * c[2], a[0] * c[1] - a[1] * c[0])  # a x c
     T[:3, 3] = centre
     return T
-
-
-def _intervals(u: np.ndarray, gap: float) -> list[tuple[float, float]]:
-    """Occupied intervals of sorted coordinates ``u`` split where the free space exceeds ``gap``."""
-    if len(u) == 0:
-        return []
-    u = np.sort(u)
-    cuts = np.where(np.diff(u) > gap)[0]
-    starts = np.r_[u[0], u[cuts + 1]]
-    ends = np.r_[u[cuts], u[-1]]
-    return list(zip(starts, ends, strict=True))
 
 
 def _fitted_index(cap: HandTable, width: float) -> int:
@@ -138,30 +149,47 @@ def _fitted_index(cap: HandTable, width: float) -> int:
     return int(run_end) if ok[0] == 0 or run_end >= ok[0] else 0
 
 
+_SWEEP: dict[tuple[int, int], tuple[HandTable, np.ndarray, PointGroups]] = {}
+
+
+def _sweep_points(cap: HandTable, j0: int) -> tuple[np.ndarray, PointGroups]:
+    """The hand's points at pre-shape row ``j0`` (palm, then each finger; hand frame) and their groups, made once
+    per table and row."""
+    hit = _SWEEP.get((id(cap), j0))
+    if hit is not None and hit[0] is cap:
+        return hit[1], hit[2]
+    tables = [cap.static_points] + [cap.finger_points[k] for k in cap.finger_points]
+    hand0 = np.vstack([cap.static_points] + [table[j0] for table in tables[1:]])
+    parts = [point_groups(cap.static_points)] + [point_groups(table).row(j0) for table in tables[1:]]
+    groups = PointGroups.concatenate(parts, [len(cap.static_points)] + [table.shape[1] for table in tables[1:]])
+    if len(_SWEEP) > 1024:
+        _SWEEP.clear()
+    _SWEEP[(id(cap), j0)] = (cap, hand0, groups)
+    return hand0, groups
+
+
 def _evaluate(cap: HandTable, geo: PointObject, T: np.ndarray, j0: int, standoff: float):
     """Approach sweep and kinematic closure of a hand pose ``T`` with pre-shape row ``j0``.
 
-    Returns ``(contacts (n, 3), outward surface normals (n, 3))``, one per finger, or None when a check fails.
+    Returns ``(contacts (n, 3), touching (n, 3))``, one per finger (the mean of the object points each finger
+    first touches and of its touching points; world), or None when a check fails.
     """
     R, t = T[:3, :3], T[:3, 3]
-    hand0 = np.vstack([cap.static_points] + [cap.finger_points[k][j0] for k in cap.finger_points])
-    a = R[:, 0]
-    shifts = np.linspace(standoff, 0.0, 6)
-    W = (hand0 @ R.T + t)[None] - shifts[:, None, None] * a  # (6, M, 3): the hand along the approach
-    if W[..., 2].min() < CLEARANCE:
+    hand0, groups = _sweep_points(cap, j0)
+    shifts = np.linspace(standoff, 0.0, 6)  # the hand along the approach, from the pre-grasp to the grasp
+    if sweep_blocked(geo.proximity, hand0, groups, R, t, shifts, CLEARANCE, CLEARANCE):
         return None
-    if any_within(geo.proximity, W.reshape(-1, 3), CLEARANCE):
-        return None
-    contacts, normals = [], []
+    contacts, touching = [], []
     for table in cap.finger_points.values():
-        row, hit, finger = first_touch(geo.proximity, table, R, t, j0, CONTACT_TOL)
+        groups = point_groups(table)
+        row, hit, finger = first_touch(geo.proximity, table, R, t, j0, CONTACT_TOL, groups)
         if row < 0:
             return None
-        if row > j0 and (table[j0:row] @ R[2] + t[2]).min() < 0.0:
+        if row > j0 and any_below(table, groups, R, t, j0, row, 0.0):
             return None  # the finger reaches the table before the object
         contacts.append(hit)
-        normals.append(_surface_normal(geo, hit, finger))
-    return np.array(contacts), np.array(normals)
+        touching.append(finger)
+    return np.array(contacts), np.array(touching)
 
 
 def _surface_normal(geo: PointObject, p: np.ndarray, towards: np.ndarray) -> np.ndarray:
@@ -175,6 +203,13 @@ def _surface_normal(geo: PointObject, p: np.ndarray, towards: np.ndarray) -> np.
         n = v[:, 0]
     n = n / (np.linalg.norm(n) or 1.0)
     return n if n @ (towards - p) >= 0 else -n
+
+
+def _excess_of(geo: PointObject, contacts: np.ndarray, touching: np.ndarray, side: np.ndarray, cone: float) -> float:
+    """The antipodal excess of ``contacts`` (each with the mean of the finger points touching there, ``touching``)
+    on the sides ``side`` of the hand, with the surface normals of ``geo`` at them."""
+    normals = np.array([_surface_normal(geo, h, f) for h, f in zip(contacts, touching, strict=True)])
+    return _antipodal_excess(contacts, normals, side, cone)
 
 
 def _antipodal_excess(contacts: np.ndarray, normals: np.ndarray, side: np.ndarray, cone: float) -> float:
@@ -194,12 +229,50 @@ def _antipodal_excess(contacts: np.ndarray, normals: np.ndarray, side: np.ndarra
 
 def least_width(points: np.ndarray) -> float:
     """Least horizontal caliper width of world points (m), over directions 2 degrees apart."""
-    xy = points[:, :2]
-    return float(min(np.ptp(xy @ np.array([np.cos(t), np.sin(t)])) for t in np.radians(np.arange(0.0, 180.0, 2.0))))
+    angles = np.radians(np.arange(0.0, 180.0, 2.0))
+    directions = np.ascontiguousarray(np.stack([np.cos(angles), np.sin(angles)], axis=1))
+    return float(_least_width(np.ascontiguousarray(points[:, :2], dtype=np.float64), directions))
+
+
+@compiled
+def _least_width(xy, directions):
+    """The least over ``directions`` ``(D, 2)`` of the extent of ``xy`` ``(N, 2)`` along it (inf for no points)."""
+    best = np.inf
+    for d in range(directions.shape[0]):
+        cx, cy = directions[d, 0], directions[d, 1]
+        lo, hi = np.inf, -np.inf
+        for i in range(xy.shape[0]):
+            u = xy[i, 0] * cx + xy[i, 1] * cy
+            lo = min(lo, u)
+            hi = max(hi, u)
+        best = min(best, hi - lo)
+    return best
+
+
+@compiled
+def _level_widths(us, zs, levels, half, step):
+    """Per height of ``levels`` (``step`` m apart): the extent of ``us`` over the points with ``|zs - level| < half``
+    (0 for none)."""
+    n_levels = levels.shape[0]
+    lo, hi = np.full(n_levels, np.inf), np.full(n_levels, -np.inf)
+    for i in range(us.shape[0]):
+        z = zs[i]
+        k0 = max(int(np.floor((z - half - levels[0]) / step)) - 1, 0)  # the levels near z, and one more each side:
+        k1 = min(int(np.floor((z + half - levels[0]) / step)) + 2, n_levels)  # the test below decides
+        for k in range(k0, k1):
+            if abs(z - levels[k]) < half:
+                lo[k] = min(lo[k], us[i])
+                hi[k] = max(hi[k], us[i])
+    out = np.zeros(n_levels)
+    for k in range(n_levels):
+        if hi[k] >= lo[k]:
+            out[k] = hi[k] - lo[k]
+    return out
 
 
 def _spans(geo: PointObject, cap: HandTable, band: float, z_floor: float):
-    """Sections a top-down pinch can take: ``(closing axis, lo, hi, kind, u of its points, z of its points)``.
+    """Sections a top-down pinch can take: ``(level, closing axis, lo, hi, kind, section)`` (the section's points:
+    :func:`_members`).
 
     Per closing axis (15 degree steps about z) and per contact level (from the lowest the fingertips may go,
     in 1 cm steps up to mid-height; for an object whose least width exceeds the hand's opening, which only a
@@ -217,27 +290,70 @@ def _spans(geo: PointObject, cap: HandTable, band: float, z_floor: float):
     rel = P - geo.com_world
     if least_width(P) > cap.max_opening:  # nothing to enclose: rims and edges up to the top, in 5 mm steps
         contact_levels = np.arange(z_floor, max(z_floor, z_top - r_f) + 1e-9, RIM_LEVEL_STEP)[:RIM_LEVELS]
+    gap = 2 * r_f + 2 * CLEARANCE + 0.004
     for psi in np.radians(np.arange(0.0, 180.0, YAW_STEP_DEG)):
         c = np.array([np.cos(psi), np.sin(psi), 0.0])
         lat = np.cross(a, c)
-        in_band = np.abs(rel @ lat) <= band
+        band_idx = np.flatnonzero(np.abs(rel @ lat) <= band)
+        u_band, z_band = rel[band_idx] @ c, np.ascontiguousarray(P[band_idx, 2])
         seen = set()
         for level, zc in enumerate(contact_levels):
-            sel = in_band & (P[:, 2] >= zc - r_f - CLEARANCE)
-            if not sel.any():
+            low = zc - r_f - CLEARANCE  # the points a finger descending to the level would meet: z >= low
+            los, his = _band_intervals(u_band, z_band, low, gap)
+            if len(los) == 0:
                 continue
-            u_all, z_all = rel[sel] @ c, P[sel, 2]
-            sections = _intervals(u_all, 2 * r_f + 2 * CLEARANCE + 0.004)
-            spans = [(sections[0][0], sections[-1][1], "enclose")]
-            if len(sections) > 1 or (sections[0][1] - sections[0][0]) > cap.max_opening:
-                spans += [(lo, hi, "edge") for lo, hi in sections]
+            spans = [(los[0], his[-1], "enclose")]
+            if len(los) > 1 or (his[0] - los[0]) > cap.max_opening:
+                spans += [(lo, hi, "edge") for lo, hi in zip(los, his, strict=True)]
             for lo, hi, kind in spans:
                 key = (round(lo / 0.005), round(hi / 0.005))
                 if key in seen:
                     continue
                 seen.add(key)
-                m = (u_all >= lo - 1e-9) & (u_all <= hi + 1e-9)
-                yield level, c, float(lo), float(hi), kind, u_all[m], z_all[m]
+                yield level, c, float(lo), float(hi), kind, (u_band, z_band, low)
+
+
+def _members(section: tuple, lo: float, hi: float) -> tuple[np.ndarray, np.ndarray]:
+    """``u`` and ``z`` of the points of a span ``lo`` to ``hi`` of the section ``(u, z of the band, low)``."""
+    u, z, low = section
+    m = (z >= low) & (u >= lo - 1e-9) & (u <= hi + 1e-9)
+    return u[m], z[m]
+
+
+@compiled
+def _band_intervals(u, z, low, gap):
+    """The occupied intervals ``(los, his)`` along ``u`` of the points with ``z >= low``, split where the free space
+    between two consecutive coordinates exceeds ``gap``: the coordinates' extremes per bin of ``gap`` / 2.5
+    (consecutive coordinates farther apart than ``gap`` have an empty bin between them; nearer ones never do and
+    are within 0.8 ``gap``), so the edges are the points' own coordinates, as when sorting them."""
+    lo_all, hi_all, n = np.inf, -np.inf, 0
+    for i in range(u.shape[0]):
+        if z[i] >= low:
+            lo_all = min(lo_all, u[i])
+            hi_all = max(hi_all, u[i])
+            n += 1
+    if n == 0:
+        return np.zeros(0), np.zeros(0)
+    width = gap / 2.5
+    n_bins = int((hi_all - lo_all) / width) + 1
+    bin_lo, bin_hi = np.full(n_bins, np.inf), np.full(n_bins, -np.inf)
+    for i in range(u.shape[0]):
+        if z[i] >= low:
+            b = min(int((u[i] - lo_all) / width), n_bins - 1)
+            bin_lo[b] = min(bin_lo[b], u[i])
+            bin_hi[b] = max(bin_hi[b], u[i])
+    los, his = np.empty(n_bins), np.empty(n_bins)
+    k, start, last, prev = 0, bin_lo[0], bin_hi[0], 0
+    for b in range(1, n_bins):
+        if bin_hi[b] < bin_lo[b]:
+            continue  # empty
+        if b - prev > 1 and bin_lo[b] - last > gap:
+            los[k], his[k] = start, last
+            k += 1
+            start = bin_lo[b]
+        last, prev = bin_hi[b], b
+    los[k], his[k] = start, last
+    return los[: k + 1].copy(), his[: k + 1].copy()
 
 
 def _candidates(
@@ -262,12 +378,12 @@ def _candidates(
     if max_sections is not None:
         spans = spans[:max_sections]
     report["sections_searched"] = len(spans)
-    for _, c, lo, hi, kind, us, zs in spans:
+    for _, c, lo, hi, kind, section in spans:
+        us, zs = _members(section, lo, hi)
         width = hi - lo
         # width of the section per height: the widest section and the target contact height
         levels = np.arange(z_bottom, z_top + 1e-9, 0.005)
-        w_lv = np.array([np.ptp(us[np.abs(zs - z) < 0.004]) if np.any(np.abs(zs - z) < 0.004) else 0.0
-                         for z in levels])  # fmt: skip
+        w_lv = _level_widths(us, zs, levels, 0.004, 0.005)
         wide = levels[w_lv >= 0.98 * w_lv.max()]
         z_wide = float(np.mean(wide))
         z_target = max(z_floor, min(z_wide - 0.01, 0.5 * (z_bottom + z_top)))
@@ -322,7 +438,7 @@ def _table_candidates(
             found = _evaluate(cap, geo, T, j0, standoff)
             if found is None:
                 continue
-            contacts, normals = found
+            contacts, touching = found
             side = (contacts - T[:3, 3]) @ c
             if not (side.max() > 0 and side.min() < 0):
                 continue
@@ -334,16 +450,26 @@ def _table_candidates(
             zc = float(mid[2])
             palm_gap = max(0.0, float(zh - cap.palm_face) - z_top)  # palm face above the object's top
             score = arm + 0.5 * abs(zc - z_target) + WIDTH_WEIGHT * width + PALM_WEIGHT * palm_gap
-            excess = _antipodal_excess(contacts, normals, side, cone)
-            score += ANTIPODAL_WEIGHT * excess
+            excess_inputs = (geo, contacts, touching, side, cone)
+            if ANTIPODAL_WEIGHT != 0.0:  # weighted 0, the excess is computed only where it is asked for
+                score += ANTIPODAL_WEIGHT * _excess_of(*excess_inputs)
             if pre_name == "open" and fit > 0:
                 score += OPEN_WEIGHT
-            values = cap.values[j0].copy()
+            grasp = SectionGrasp(score, T, cap.values[j0].copy(), kind, float(width), zc - z_bottom, arm,
+                                 prefix + pre_name, excess_inputs)  # fmt: skip
             valid += 1
-            out.append(
-                SectionGrasp(score, T, values, kind, float(width), zc - z_bottom, arm, prefix + pre_name, excess)
-            )
+            out.append(grasp)
     return out
+
+
+def prepare(robot: Robot) -> None:
+    """Build ``robot``'s hand tables and their point groups now (both are kept per robot folder), so that the first
+    section search does not."""
+    for tripod in (False, True):
+        cap = hand_table(robot, tripod=tripod)
+        if cap is not None:
+            for j0 in sorted({0, *(_fitted_index(cap, w) for w in np.arange(0.0, cap.max_opening, 0.005))}):
+                _sweep_points(cap, j0)
 
 
 def section_grasps(
