@@ -334,10 +334,12 @@ def main(argv: list[str] | None = None) -> int:
     try:
         if args.command not in ("train", "robots"):  # those two need no simulator
             from sim.errors import SimError
-            from sim.render import import_mujoco
+            from sim.render import require_simulator
 
             errors += (SimError,)
-            import_mujoco()  # a missing OpenGL backend fails here, with the backends to try
+            # the sim extra's packages, else the install to run (pip install "grasp-opt[sim]"); a missing OpenGL
+            # backend fails here too, with the backends to try
+            require_simulator(f"grasp-opt {args.command}")
         return args.func(args)
     except errors as exc:
         print(f"grasp-opt {args.command}: error: {exc}", file=sys.stderr)

@@ -22,7 +22,7 @@ import xml.etree.ElementTree as ET
 import numpy as np
 
 from kinematics import Robot
-from sim.errors import SimError
+from sim.errors import SimError, import_sim_package
 from sim.mujoco_state import mat_to_quat
 
 __all__ = ["ArmDiffIK", "PoseLine", "arm_only_xml", "interpolate_pose"]
@@ -106,9 +106,7 @@ class ArmDiffIK:
     """
 
     def __init__(self, robot: Robot, transform_base_to_world: np.ndarray, max_joint_speed: float):
-        import mink
-
-        self.mink = mink
+        self.mink = mink = import_sim_package("mink", "the harness's Cartesian motion (sim.diffik)")
         self.robot = robot
         T = np.asarray(transform_base_to_world, dtype=float)
         self.model = _arm_model(arm_only_xml(robot, T))

@@ -26,7 +26,7 @@ from pathlib import Path
 
 import numpy as np
 
-from sim.errors import ObjectError
+from sim.errors import ObjectError, import_sim_package
 from sim.objects import ObjectSpec, Primitive, finish_object
 
 __all__ = ["MeshGeometry", "cache_dir", "load_mesh_geometry", "load_mesh_object"]
@@ -122,7 +122,7 @@ def _read_obj(path: Path) -> tuple[np.ndarray, np.ndarray]:
 def _read_any(path: Path) -> tuple[np.ndarray, np.ndarray]:
     if path.suffix.lower() == ".obj":
         return _read_obj(path)
-    import trimesh
+    trimesh = import_sim_package("trimesh", f"reading {path.name}")
 
     try:  # process=False: the file's own vertices; merging by position is done below
         mesh = trimesh.load(path, force="mesh", process=False)
@@ -409,7 +409,7 @@ def _decompose(path: Path, geo: MeshGeometry, scale, threshold, max_pieces, reme
             pieces = [z[k] for k in sorted(z.files, key=lambda s: int(s[1:]))]
         say(f"{path.name}: {len(pieces)} convex pieces from the cache {cache}")
         return pieces
-    import coacd
+    coacd = import_sim_package("coacd", f"the convex decomposition of {path.name}")
 
     n = len(geo.faces)
     say(

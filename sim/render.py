@@ -6,13 +6,21 @@ from pathlib import Path
 
 import numpy as np
 
-__all__ = ["GLBackendError", "OrbitCamera", "import_mujoco", "render_rgb", "save_png"]
+__all__ = [
+    "SIMULATOR_MODULES",
+    "GLBackendError",
+    "OrbitCamera",
+    "import_mujoco",
+    "render_rgb",
+    "require_simulator",
+    "save_png",
+]
 
 import os
 import warnings
 from dataclasses import dataclass
 
-from sim.errors import SimError
+from sim.errors import SimError, SimulatorNotInstalledError, import_sim_package
 
 
 class GLBackendError(SimError, RuntimeError):
@@ -39,11 +47,30 @@ def _gl_error(exc: BaseException, warned: list[str] | None = None) -> GLBackendE
     )
 
 
-def import_mujoco():
+#: The packages every simulated scene and harness run needs (the sim extra's; trimesh and coacd are needed only
+#: for user meshes, where :mod:`sim.mesh_objects` names the install).
+SIMULATOR_MODULES = ("mujoco", "mink", "daqp")
+
+
+def require_simulator(what: str = "the simulator") -> None:
+    """Raise :class:`~sim.errors.SimulatorNotInstalledError` (naming ``pip install "grasp-opt[sim]"``) where a
+    package of :data:`SIMULATOR_MODULES` is not installed. Imports each, so a failing GL backend of MuJoCo's
+    surfaces here too (as :class:`GLBackendError`)."""
+    import_mujoco(what)
+    for name in SIMULATOR_MODULES[1:]:
+        import_sim_package(name, what)
+
+
+def import_mujoco(what: str = "the simulator"):
     """``import mujoco``, whose import already opens the ``MUJOCO_GL`` backend; a failure there becomes a
-    :class:`GLBackendError` naming the backends to try."""
+    :class:`GLBackendError` naming the backends to try, and a missing package a
+    :class:`~sim.errors.SimulatorNotInstalledError` naming the install."""
     try:
         import mujoco
+    except ModuleNotFoundError as exc:
+        if exc.name != "mujoco":
+            raise _gl_error(exc) from exc
+        raise SimulatorNotInstalledError("mujoco", what) from exc
     except (ImportError, AttributeError, RuntimeError, OSError) as exc:  # what a missing GL library raises
         raise _gl_error(exc) from exc
     return mujoco

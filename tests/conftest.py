@@ -1,11 +1,15 @@
-"""Shared fixtures. Robots are loaded once per session (loading parses the model files)."""
+"""Shared fixtures. Robots are loaded once per session (loading parses the model files). ``recorded`` gives
+the recorded observations of tests/data/recorded/ (simulated scenes written to ``.npz``: no simulator needed)."""
 
 from __future__ import annotations
 
+import functools
+import json
 import os
 import sys
 from pathlib import Path
 
+import numpy as np
 import pytest
 
 from robots import robot_names
@@ -37,3 +41,56 @@ def katana():
     from kinematics import load_robot
 
     return load_robot("katana_gripper")
+
+
+RECORDED = Path(__file__).resolve().parent / "data" / "recorded"
+
+
+@functools.cache
+def _robot(name: str):
+    from kinematics import load_robot
+
+    return load_robot(name)
+
+
+def load_recorded(name: str):
+    """``(robot, observation, entry)`` of the recorded observation ``name`` (tests/data/recorded/README.md): the
+    robot placed at the scene's base pose, the observation as :meth:`Observation.load` reads it, and its entry
+    in recorded.json (robot, scene kind, seed, target class)."""
+    from grasp_opt import Observation
+
+    entry = json.loads((RECORDED / "recorded.json").read_text())[name]
+    robot = _robot(entry["robot"]).placed(np.array(entry["transform_base_to_world"]))
+    return robot, Observation.load(RECORDED / f"{name}.npz"), entry
+
+
+@pytest.fixture(scope="session")
+def recorded():
+    """:func:`load_recorded`, each observation read once per session."""
+    return functools.cache(load_recorded)
+
+
+#: Python code that makes the simulator's packages (the sim extra's) unimportable, as where the planner alone is
+#: installed: run it first in a subprocess (``python -c`` with it and then the code); ``BLOCKED`` may be extended.
+BLOCK_SIMULATOR = """
+import importlib.abc
+import sys
+
+BLOCKED = {"mujoco", "mink", "daqp", "trimesh", "coacd"}
+
+
+class _NotInstalled(importlib.abc.MetaPathFinder):
+    def find_spec(self, name, path=None, target=None):
+        if name.split(".")[0] in BLOCKED:
+            raise ModuleNotFoundError(f"No module named {name!r} (blocked by the test)", name=name)
+        return None
+
+
+sys.meta_path.insert(0, _NotInstalled())
+"""
+
+
+@pytest.fixture(scope="session")
+def block_simulator() -> str:
+    """:data:`BLOCK_SIMULATOR`."""
+    return BLOCK_SIMULATOR

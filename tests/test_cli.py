@@ -185,3 +185,38 @@ def test_render_robot_on_a_folder_with_a_missing_mesh_is_the_robot_folder_error(
                                                "<worldbody>", 1))  # fmt: skip
     _one_line_error(capsys, ["render-robot", str(folder), "--out", str(tmp_path / "k.png")],
                     "1 asset file(s) missing: palm.stl (<mesh name='m'>, looked for at")  # fmt: skip
+
+
+RUN_WITHOUT_SIMULATOR = """
+import contextlib
+import io
+import json
+
+from grasp_opt_cli.main import main
+
+results = {}
+for argv in (["robots"], ["demo", "--out", sys.argv[1] + "/d.png"], ["objects", "--out", sys.argv[1] + "/o.png"],
+             ["dataset", "--robot", "katana_gripper", "--out", sys.argv[1] + "/data", "--trials", "1"],
+             ["render-robot", "katana_gripper", "--out", sys.argv[1] + "/r.png"]):
+    err = io.StringIO()
+    with contextlib.redirect_stderr(err), contextlib.redirect_stdout(io.StringIO()):
+        rc = main(argv)
+    results[argv[0]] = [rc, err.getvalue()]
+print(json.dumps(results))
+"""
+
+
+def test_the_simulator_commands_name_the_install_where_mujoco_is_missing(tmp_path, block_simulator):
+    """Where only the planner is installed, the commands that run the simulator stop with one line naming
+    ``pip install "grasp-opt[sim]"``; ``robots`` (the planner's own) works."""
+    proc = subprocess.run([sys.executable, "-c", block_simulator + RUN_WITHOUT_SIMULATOR, str(tmp_path)],
+                          capture_output=True, text=True, timeout=120)  # fmt: skip
+    assert proc.returncode == 0, proc.stderr[-3000:]
+    results = __import__("json").loads(proc.stdout.strip().splitlines()[-1])
+    assert results.pop("robots") == [0, ""]
+    for command, (rc, err) in results.items():
+        assert rc == 2, (command, err)
+        assert err.count("\n") == 1 and "Traceback" not in err, err
+        assert err.startswith(f"grasp-opt {command}: error: grasp-opt {command} needs the Python package 'mujoco'")
+        assert 'pip install "grasp-opt[sim]"' in err
+    assert not list(tmp_path.rglob("*.*"))  # no picture, no shard

@@ -64,6 +64,20 @@ def test_mask_selects_target_points():
     assert obs.point_mask.sum() == 100 and len(obs.target_points()) == 100
 
 
+def test_a_depth_observation_round_trips_through_npz_without_its_points(tmp_path):
+    mask = np.zeros((144, 176), bool)
+    mask[50:60, 70:80] = True
+    rgb = np.random.default_rng(2).integers(0, 255, (144, 176, 3), dtype=np.uint8)
+    obs = Observation.from_depth(_depth(), K, CAM, rgb=rgb, mask=mask)
+    path = obs.save(tmp_path / "d.npz")
+    with np.load(path) as z:
+        assert "points" not in z.files and {"depth", "K", "rgb", "mask", "transform_camera_to_world"} <= set(z.files)
+    back = Observation.load(path)
+    np.testing.assert_array_equal(back.points, obs.points)
+    np.testing.assert_array_equal(back.point_mask, obs.point_mask)
+    np.testing.assert_array_equal(back.rgb, obs.rgb)
+
+
 def test_files_round_trip(tmp_path):
     rng = np.random.default_rng(1)
     pts = rng.uniform(-0.5, 0.5, (500, 3))

@@ -378,7 +378,7 @@ class Observation:
         )  # fmt: skip
 
     def save(self, path) -> Path:
-        """Write every field to an ``.npz`` that :meth:`load` reads back."""
+        """Write to an ``.npz`` that :meth:`load` reads back (:func:`save_observation`)."""
         return save_observation(self, Path(path))
 
     # ------------------------------------------------------------------ validation and helpers
@@ -516,9 +516,14 @@ def load_observation(
 
 
 def save_observation(obs: Observation, path) -> Path:
-    """Write every field of ``obs`` to an ``.npz`` that :func:`load_observation` reads back."""
+    """Write ``obs`` to an ``.npz`` that :func:`load_observation` reads back: the camera pose and every image
+    field (depth, K, rgb, rgb_K, transform_rgb_camera_to_world, mask) it holds, and the world-frame points only
+    where it holds no depth image with its K (the loader makes the points from depth, K and pose, so the file
+    holds them once)."""
     path = Path(path)
-    arrays = {"points": obs.points, "transform_camera_to_world": obs.transform_camera_to_world}
+    arrays = {"transform_camera_to_world": obs.transform_camera_to_world}
+    if obs.depth is None or obs.K is None:
+        arrays["points"] = obs.points
     for name in ("depth", "K", "rgb", "rgb_K", "transform_rgb_camera_to_world", "mask"):
         v = getattr(obs, name)
         if v is not None:
