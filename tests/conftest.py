@@ -70,6 +70,26 @@ def recorded():
     return functools.cache(load_recorded)
 
 
+@pytest.fixture(scope="session")
+def recorded_plan(recorded):
+    """``plan(name, method="paper", seed=5) -> (robot, observation, planner, result)`` on a recorded observation:
+    one :class:`~grasp_opt.GraspPlanner` (default model and configuration) per observation, each plan made once
+    per session and shared by the tests that read it."""
+    from grasp_opt import GraspPlanner
+
+    planners, plans = {}, {}
+
+    def plan(name: str, method: str = "paper", seed: int = 5):
+        robot, obs, _ = recorded(name)
+        if name not in planners:
+            planners[name] = GraspPlanner(robot)
+        if (name, method, seed) not in plans:
+            plans[name, method, seed] = planners[name].plan(obs, seed=seed, method=method)
+        return robot, obs, planners[name], plans[name, method, seed]
+
+    return plan
+
+
 #: Python code that makes the simulator's packages (the sim extra's) unimportable, as where the planner alone is
 #: installed: run it first in a subprocess (``python -c`` with it and then the code); ``BLOCKED`` may be extended.
 BLOCK_SIMULATOR = """

@@ -1,5 +1,5 @@
 """The approach-planner family: the straight segment, OMPL RRTConnect around a wall, determinism, timeouts as a
-status, the table box, and the planner's diagnostics on a simulated clutter scene."""
+status, the table box, and the planner's diagnostics on a recorded clutter scene; a detour executed in the harness."""
 
 from __future__ import annotations
 
@@ -165,34 +165,30 @@ def test_the_table_box_lies_under_the_perceived_support(wam):
     assert support_obstacle(PreparedCloud(Observation.from_points(flat), flat, None, None)) is None
 
 
-@pytest.fixture(scope="module")
-def clutter_plan(wam):
-    from sim.scene import make_scene
-
-    scene = make_scene("clutter_kitchen", wam, seed=2)
-    obs, _ = scene.observe()
-    planner = GraspPlanner(scene.robot)
-    return scene, obs, planner, planner.plan(obs, seed=5)
+@pytest.fixture
+def clutter_plan(recorded_plan):
+    """The WAM's plan on a recorded kitchen clutter (tests/data/recorded)."""
+    return recorded_plan("wam_clutter_kitchen_2", "paper", 5)
 
 
 def test_the_planner_reports_its_approach(clutter_plan):
-    scene, obs, planner, res = clutter_plan
+    robot, obs, planner, res = clutter_plan
     assert res.ok, res.reason
     a = res.approach
     assert a is not None and a.planner == "rrt_connect" and a.status == "ok" and a.time_s > 0
     assert a.used in ("straight", "rrt_connect") and np.isfinite(a.path_length_rad)
     assert res.approach_attempts[-1] == a
     assert res.plan.approach == a and res.plan.as_dict()["approach"]["status"] == "ok"
-    np.testing.assert_array_equal(res.path[0], scene.robot.theta_home[: scene.robot.n_arm])
-    np.testing.assert_allclose(res.path[-1], res.theta_pregrasp[: scene.robot.n_arm])
+    np.testing.assert_array_equal(res.path[0], robot.theta_home[: robot.n_arm])
+    np.testing.assert_allclose(res.path[-1], res.theta_pregrasp[: robot.n_arm])
 
 
 def test_the_path_checker_holds_the_table_box(clutter_plan):
-    scene, obs, planner, res = clutter_plan
+    robot, obs, planner, res = clutter_plan
     scored = planner.score(obs, seed=5)
     assert "table_below" in scored.context.path_checker.obstacle_names
     assert "table_below" not in scored.context.checker.obstacle_names  # the grasp checks are unchanged
-    off = GraspPlanner(scene.robot, config=PlannerConfig(table_obstacle=False)).score(obs, seed=5)
+    off = GraspPlanner(robot, config=PlannerConfig(table_obstacle=False)).score(obs, seed=5)
     assert "table_below" not in off.context.path_checker.obstacle_names
 
 

@@ -1,4 +1,5 @@
-"""The planner on simulated scenes, its determinism, its errors, and the model files."""
+"""The planner on recorded observations: its other methods, its errors and refusals, and the model files (the
+plans themselves are checked in tests/test_recorded.py)."""
 
 from __future__ import annotations
 
@@ -8,65 +9,34 @@ import numpy as np
 import pytest
 
 from grasp_opt import GraspPlanner, GraspResult, ModelFileError, Observation, PlannerInputError
-from grasp_opt.methods.clearance import clearance_checker
-from grasp_opt.perception.cloud import denoised_points
 from grasp_opt.score.features import FEATURE_VERSION, feature_names
 from grasp_opt.score.model import GraspModel, LogisticModel, default_model_path
 from robots import robot_names
-from sim.scene import make_scene
 
 
-@pytest.fixture(scope="module", params=robot_names())
-def planned(request):
-    from kinematics import load_robot
-
-    if request.param == "wam_barrett":
-        scene = make_scene("clutter_kitchen", load_robot(request.param), seed=2)
-    else:  # the Katana's workspace is small: one object inside it
-        scene = make_scene("single", load_robot(request.param), seed=2, object_class="block")
-    obs, truth = scene.observe()
-    planner = GraspPlanner(scene.robot)
-    return scene, obs, truth, planner, planner.plan(obs, seed=5)
-
-
-def test_the_plan_grasps_the_target_and_its_arm_is_clear(planned):
-    scene, obs, truth, planner, res = planned
-    assert res.ok, res.reason
-    centre = res.transform_hand_to_world[:3, 3]
-    target = obs.points[obs.point_mask]
-    assert np.min(np.linalg.norm(target - centre, axis=1)) < 0.04  # the hand centre lies on the target's points
-    assert scene.robot.limits.contains(res.theta)
-    assert not clearance_checker(scene.robot, denoised_points(obs)).check(res.theta).in_collision
-    assert res.path.ndim == 2 and len(res.path) >= 2 and res.path.shape[1] == scene.robot.n_arm
-    np.testing.assert_allclose(res.path[-1], res.theta_pregrasp[: scene.robot.n_arm])  # the path ends at the pre-grasp
-    assert set(res.features) == set(feature_names(len(scene.robot.metadata.closing_directions)))
-    assert res.score == pytest.approx(res.log_p_cloud + res.log_p_image)
-    assert {"candidates", "sampling", "features", "score"} <= set(res.timings)
-
-
-def test_same_seed_same_result(planned):
-    scene, obs, truth, planner, res = planned
-    again = planner.plan(obs, seed=5)
-    np.testing.assert_array_equal(again.theta, res.theta)
-    assert again.score == res.score
+@pytest.fixture(params=["wam_clutter_kitchen_2", "katana_single_block_2"])
+def planned(request, recorded_plan):
+    """A recorded observation of each robot (the WAM's clutter; the Katana's workspace is small: one object inside
+    it) and its planner's plan (tests/test_recorded.py checks the plan)."""
+    return recorded_plan(request.param, "paper", 5)
 
 
 def test_image_only_baseline_runs(planned):
-    scene, obs, truth, planner, res = planned
+    robot, obs, planner, res = planned
     base = planner.plan(obs, seed=5, method="image_only")
     assert isinstance(base, GraspResult) and base.method == "image_only"
     assert base.ok or base.reason
 
 
 def test_no_feasible_candidate_is_a_result_not_an_exception(planned):
-    scene, obs, truth, planner, res = planned
+    robot, obs, planner, res = planned
     far = Observation.from_points(obs.points + [4.0, 4.0, 0.0])  # the table and its objects, 5.7 m away
     out = planner.plan(far, seed=0, budget=30)
     assert out.status == "no_grasp" and "unreachable" in out.reason
 
 
 def test_bad_inputs(planned):
-    scene, obs, truth, planner, res = planned
+    robot, obs, planner, res = planned
     with pytest.raises(PlannerInputError, match="Observation"):
         planner.plan(obs.points)
     with pytest.raises(PlannerInputError, match="budget"):
@@ -119,7 +89,7 @@ def test_shipped_models_exist_and_were_trained_on_training_classes_only():
 
 
 def test_an_empty_target_mask_gives_no_grasp(planned):
-    scene, obs, truth, planner, res = planned
+    robot, obs, planner, res = planned
     import dataclasses
 
     blind = dataclasses.replace(obs, mask=np.zeros_like(obs.mask))

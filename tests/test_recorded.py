@@ -17,6 +17,7 @@ import pytest
 from grasp_opt import GraspPlanner
 from grasp_opt.methods.clearance import clearance_checker
 from grasp_opt.perception.cloud import denoised_points
+from grasp_opt.score.features import feature_names
 
 RECORDED = Path(__file__).resolve().parent / "data" / "recorded"
 INDEX = json.loads((RECORDED / "recorded.json").read_text())
@@ -46,23 +47,9 @@ def test_the_recorded_observations_are_what_the_index_says(recorded):
         assert len(obs.target_points()) > 50 and obs.n_points > 20_000
 
 
-@pytest.fixture(scope="module")
-def plans(recorded):
-    """``(name, method) -> (robot, observation, result)``, each planned once with :data:`SEED`."""
-    cache = {}
-
-    def plan(name: str, method: str):
-        if (name, method) not in cache:
-            robot, obs, _ = recorded(name)
-            cache[name, method] = robot, obs, GraspPlanner(robot).plan(obs, seed=SEED, method=method)
-        return cache[name, method]
-
-    return plan
-
-
 @pytest.mark.parametrize(("name", "method"), CASES)
-def test_the_plan_is_on_the_target_within_the_limits_and_clear(plans, name, method):
-    robot, obs, res = plans(name, method)
+def test_the_plan_is_on_the_target_within_the_limits_and_clear(recorded_plan, name, method):
+    robot, obs, _, res = recorded_plan(name, method, SEED)
     assert res.ok, res.reason
     assert res.method == method
     assert robot.limits.contains(res.theta)
@@ -73,11 +60,15 @@ def test_the_plan_is_on_the_target_within_the_limits_and_clear(plans, name, meth
     assert res.path.ndim == 2 and len(res.path) >= 2 and res.path.shape[1] == robot.n_arm
     np.testing.assert_allclose(res.path[0], robot.theta_home[: robot.n_arm], atol=1e-9)  # from home
     np.testing.assert_allclose(res.path[-1], res.theta_pregrasp[: robot.n_arm])  # to the pre-grasp
+    assert set(res.features) == set(feature_names(len(robot.metadata.closing_directions)))
+    assert res.score == pytest.approx(res.log_p_cloud + res.log_p_image)
+    stages = {"candidates", "sampling", "features", "score"} if method == "paper" else {"candidates", "features"}
+    assert stages <= set(res.timings)
 
 
 @pytest.mark.parametrize(("name", "method"), REPEATED)
-def test_the_same_seed_gives_the_same_plan(plans, name, method):
-    robot, obs, res = plans(name, method)
+def test_the_same_seed_gives_the_same_plan(recorded_plan, name, method):
+    robot, obs, _, res = recorded_plan(name, method, SEED)
     again = GraspPlanner(robot).plan(obs, seed=SEED, method=method)  # a new planner: nothing carried over
     np.testing.assert_array_equal(again.theta, res.theta)
     np.testing.assert_array_equal(again.path, res.path)
@@ -96,7 +87,7 @@ from kinematics import load_robot
 entry = json.loads(open(sys.argv[1] + "/recorded.json").read())[sys.argv[2]]
 robot = load_robot(entry["robot"]).placed(np.array(entry["transform_base_to_world"]))
 obs = Observation.load(sys.argv[1] + "/" + sys.argv[2] + ".npz")
-res = GraspPlanner(robot).plan(obs, seed=5, method="paper")
+res = GraspPlanner(robot).plan(obs, seed=5, method="paper")  # the plan test_recorded.py makes here too
 loaded = sorted(m for m in sys.modules if m.split(".")[0] in BLOCKED)
 try:
     import mujoco  # noqa: F401
@@ -108,7 +99,7 @@ print(json.dumps({"status": res.status, "reason": res.reason, "theta": res.theta
 """
 
 
-def test_the_planner_plans_on_a_recording_where_no_simulator_can_be_imported(plans, block_simulator):
+def test_the_planner_plans_on_a_recording_where_no_simulator_can_be_imported(recorded_plan, block_simulator):
     env = dict(os.environ)
     env.pop("MUJOCO_GL", None)
     run = subprocess.run([sys.executable, "-c", block_simulator + PLAN_WITHOUT_SIMULATOR, str(RECORDED),
@@ -117,4 +108,4 @@ def test_the_planner_plans_on_a_recording_where_no_simulator_can_be_imported(pla
     out = json.loads(run.stdout.strip().splitlines()[-1])
     assert out["status"] == "ok", out["reason"]
     assert out["loaded"] == [] and out["blocked"]  # nothing of the simulator, which could not be imported
-    np.testing.assert_array_equal(out["theta"], plans("katana_single_block_2", "paper")[2].theta)  # as in here
+    np.testing.assert_array_equal(out["theta"], recorded_plan("katana_single_block_2", "paper", 5)[3].theta)

@@ -1,4 +1,5 @@
-"""No result depends on wall clock: the same observation gives the same grasp on an idle and on a loaded machine."""
+"""No result depends on wall clock: the same (recorded) observation gives the same grasp on an idle and on a loaded
+machine."""
 
 from __future__ import annotations
 
@@ -10,7 +11,6 @@ import numpy as np
 import pytest
 
 from grasp_opt import GraspPlanner
-from sim.episode import Episode
 
 
 class Hogs:
@@ -28,12 +28,12 @@ class Hogs:
 
 
 @pytest.mark.parametrize("method", ["geometric", "paper"])
-def test_a_loaded_machine_plans_the_same_grasp(method):
-    ep = Episode.start("wam_barrett", "single", seed=3, object_class="block")
-    planner = GraspPlanner(ep.scene.robot)
-    idle = planner.plan(ep.observation, seed=3, method=method)
+def test_a_loaded_machine_plans_the_same_grasp(method, recorded):
+    robot, obs, _ = recorded("wam_single_block_3")
+    planner = GraspPlanner(robot)
+    idle = planner.plan(obs, seed=3, method=method)
     with Hogs():
-        loaded = planner.plan(ep.observation, seed=3, method=method)
+        loaded = planner.plan(obs, seed=3, method=method)
     assert idle.ok and loaded.ok
     assert sum(loaded.timings.values()) > 1.3 * sum(idle.timings.values())  # the load did slow the planner
     np.testing.assert_array_equal(idle.theta, loaded.theta)
