@@ -70,3 +70,28 @@ def test_every_subpackage_ships_in_the_wheel():
         for init in (repo / top).rglob("__init__.py"):
             name = ".".join(init.parent.relative_to(repo).parts)
             assert any(fnmatch.fnmatchcase(name, p) for p in include), f"package {name} is not in {include}"
+
+
+def test_the_simulator_is_an_extra_the_planner_does_not_import():
+    """The planner's install pulls no simulator: mujoco, mink, daqp, trimesh and coacd are the ``sim`` extra (which
+    the ``dev`` extra includes), and neither grasp_opt nor kinematics imports them at module level (kinematics asks
+    MuJoCo's parser for a second opinion only where it is installed)."""
+    tomllib = pytest.importorskip("tomllib")  # Python 3.11+
+    import re
+
+    from sim.render import SIMULATOR_MODULES
+
+    repo = Path(__file__).resolve().parent.parent
+    project = tomllib.loads((repo / "pyproject.toml").read_text())["project"]
+    name = lambda requirement: re.split(r"[<>=\[ ;]", requirement, maxsplit=1)[0]  # noqa: E731
+    sim_extra = {name(r) for r in project["optional-dependencies"]["sim"]}
+    assert set(SIMULATOR_MODULES) | {"trimesh", "coacd"} == sim_extra
+    assert not sim_extra & {name(r) for r in project["dependencies"]}
+    assert "grasp-opt[sim]" in project["optional-dependencies"]["dev"]
+    for package in ("grasp_opt", "kinematics"):
+        for path in Path(__import__(package).__file__).parent.rglob("*.py"):
+            for node in ast.parse(path.read_text()).body:  # module level, where an import runs on import
+                names = [a.name for a in node.names] if isinstance(node, ast.Import) else []
+                if isinstance(node, ast.ImportFrom) and node.module and node.level == 0:
+                    names = [node.module]
+                assert not {n.split(".")[0] for n in names} & sim_extra, f"{path} imports {names}"

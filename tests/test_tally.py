@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from pathlib import Path
+
 import numpy as np
 import pytest
 
@@ -9,7 +11,6 @@ from grasp_opt.perception.cloud import CloudIndex, prepare_cloud
 from grasp_opt.perception.grid import Grid
 from grasp_opt.score.features import HandGeometry
 from grasp_opt.score.features.tally import tally
-from sim.episode import Episode
 
 BOX = ((-0.02, -0.06, -0.015), (0.07, 0.06, 0.015))
 
@@ -38,9 +39,9 @@ def _random_rotations(rng, M):
     return R
 
 
-@pytest.mark.parametrize(("robot_name", "object_class"), [("wam_barrett", "mug"), ("katana_gripper", "box")])
-def test_tally_equals_brute_force_on_real_observations(robot_name, object_class):
-    index = prepare_cloud(Episode.start(robot_name, "single", 4242, object_class=object_class).observation).index
+@pytest.mark.parametrize("name", ["wam_clutter_kitchen_2", "katana_single_box_80001"])
+def test_tally_equals_brute_force_on_real_observations(name, recorded):
+    index = prepare_cloud(recorded(name)[1]).index  # a simulated scene's recorded observation
     rng = np.random.default_rng(1)
     pts = index.coarse_points
     M = 60
@@ -139,16 +140,22 @@ def test_warm_up_covers_the_planners_calls():
 from grasp_opt.score.features import tally as t
 from grasp_opt.warm_up import warm_up
 from grasp_opt.methods.section_profile import opening_test, section_edges, section_profile
-from sim.episode import Episode
+import json, sys
+import numpy as np
+from grasp_opt import GraspPlanner, Observation
+from kinematics import load_robot
 warm_up()
 kernels = (t._tally_kernel, section_profile, section_edges, opening_test)
 before = [list(k.signatures) for k in kernels]
 assert all(before), before
-ep = Episode.start("katana_gripper", "single", 80001, object_class="box")
-assert len(ep.score(method="paper")) > 0
+entry = json.loads(open(sys.argv[1] + "/recorded.json").read())["katana_single_box_80001"]
+robot = load_robot("katana_gripper").placed(np.array(entry["transform_base_to_world"]))
+obs = Observation.load(sys.argv[1] + "/katana_single_box_80001.npz")
+assert len(GraspPlanner(robot).score(obs, seed=80001, method="paper")) > 0
 after = [list(k.signatures) for k in kernels]
 assert after == before, (before, after)
 print("ok")
 """
-    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=300)
+    recorded = Path(__file__).resolve().parent / "data" / "recorded"  # a simulated scene's observation
+    out = subprocess.run([sys.executable, "-c", code, str(recorded)], capture_output=True, text=True, timeout=300)
     assert out.returncode == 0 and out.stdout.strip() == "ok", out.stderr[-2000:]
