@@ -72,14 +72,12 @@ def user_robot(tmp_path_factory):
     return load_robot(folder)
 
 
-def test_a_robot_without_a_model_plans_with_the_prior_and_warns(user_robot):
-    from sim.scene import make_scene
-
+def test_a_robot_without_a_model_plans_with_the_prior_and_warns(user_robot, recorded):
     assert user_robot.name == "my_gripper"
-    scene = make_scene("single", user_robot, seed=2, object_class="block")
-    obs, _ = scene.observe()
+    katana, obs, _ = recorded("katana_single_block_2")  # the Katana's block: the copy stands where the Katana did
+    robot = user_robot.placed(katana.transform_base_to_world)
     with pytest.warns(NoTrainedModelWarning, match=r"'my_gripper'.*heuristic score.*grasp-opt train"):
-        planner = GraspPlanner(scene.robot)
+        planner = GraspPlanner(robot)
     assert planner.model.is_heuristic
     res = planner.plan(obs, seed=5)
     assert res.ok, res.reason
@@ -87,7 +85,7 @@ def test_a_robot_without_a_model_plans_with_the_prior_and_warns(user_robot):
     assert np.min(np.linalg.norm(target - res.transform_hand_to_world[:3, 3], axis=1)) < 0.04
     with warnings.catch_warnings():  # asked for by name: no warning
         warnings.simplefilter("error")
-        assert GraspPlanner(scene.robot, model="heuristic").model.is_heuristic
+        assert GraspPlanner(robot, model="heuristic").model.is_heuristic
 
 
 def test_a_built_in_robot_keeps_its_shipped_model_without_warning(katana):

@@ -69,19 +69,17 @@ def test_bad_input_is_refused(katana, point, approach, match):
         reach_check(katana, point, approach)
 
 
-def test_the_planner_says_how_far_the_target_is_beyond_reach(katana):
+def test_the_planner_says_how_far_the_target_is_beyond_reach(recorded):
     import warnings
 
     from grasp_opt import GraspPlanner
-    from sim.scene import make_scene
 
-    scene = make_scene("single", katana, seed=2, object_class="block")
-    obs, _ = scene.observe()
-    T = scene.robot.transform_base_to_world.copy()
+    robot, obs, _ = recorded("katana_single_block_2")  # a block in front of the Katana
+    T = robot.transform_base_to_world.copy()
     T[0, 3] -= 0.8  # the robot stepped 0.8 m back from the table
     with warnings.catch_warnings():
         warnings.simplefilter("error")
-        planner = GraspPlanner(scene.robot.placed(T))
+        planner = GraspPlanner(robot.placed(T))
     res = planner.plan(obs, seed=0, budget=200)
     assert res.status == "no_grasp"
     assert "unreachable (IK)" in res.reason and "beyond the arm's reach from its base at (" in res.reason, res.reason

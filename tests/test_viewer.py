@@ -9,7 +9,7 @@ import urllib.request
 
 import pytest
 
-from grasp_opt import GraspPlanner, GraspResult
+from grasp_opt import GraspResult
 
 viser = pytest.importorskip("viser", reason="viser is not installed (pip install grasp-opt[view])")
 
@@ -48,13 +48,11 @@ def _served(port: int, seconds: float = 5.0) -> tuple[bytes, list[dict]]:
     return page, messages
 
 
-@pytest.fixture(scope="module")
-def planned(katana):
-    from sim.scene import make_scene
-
-    scene = make_scene("single", katana, seed=2, object_class="block")
-    obs, _ = scene.observe()
-    return obs, GraspPlanner(scene.robot).plan(obs, seed=5), scene.robot
+@pytest.fixture
+def planned(recorded_plan):
+    """The Katana's plan on a recorded block (tests/data/recorded)."""
+    robot, obs, _, res = recorded_plan("katana_single_block_2", "paper", 5)
+    return obs, res, robot
 
 
 def test_the_view_serves_the_cloud_candidates_and_the_hand(planned):

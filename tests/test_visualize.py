@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 from PIL import Image
 
-from grasp_opt import GraspPlanner, GraspResult
+from grasp_opt import GraspResult
 from grasp_opt.pictures.visualize import draw_image_and_candidates, primitive_mesh, robot_meshes, save_grasp_figure
 
 
@@ -46,13 +46,11 @@ def test_robot_meshes_follow_the_geometry_poses(robot):
     assert parts.count("finger") == int(robot.finger_geometry.sum()) and "hand" in parts and "arm" in parts
 
 
-@pytest.fixture(scope="module")
-def planned(katana):
-    from sim.scene import make_scene
-
-    scene = make_scene("single", katana, seed=2, object_class="block")
-    obs, _ = scene.observe()
-    return obs, GraspPlanner(scene.robot).plan(obs, seed=5), scene.robot
+@pytest.fixture
+def planned(recorded_plan):
+    """The Katana's plan on a recorded block (tests/data/recorded)."""
+    robot, obs, _, res = recorded_plan("katana_single_block_2", "paper", 5)
+    return obs, res, robot
 
 
 def test_the_figure_holds_the_strip_uncropped_at_its_pixel_size(planned, tmp_path):
