@@ -1,7 +1,8 @@
 """The planner on recorded observations (tests/data/recorded/: simulated scenes of both robots written to
 ``.npz``), without the simulator: plans of the ``geometric`` and ``paper`` methods are feasible, within the
-limits, on the target, reach their pre-grasp, and are the same for the same seed; and a process where MuJoCo,
-mink and ``sim`` cannot be imported plans on one."""
+limits, on the target, reach their pre-grasp, and are the same for the same seed; a process where MuJoCo,
+mink and ``sim`` cannot be imported plans on one; and (the one test here that builds a scene) a recording is
+still what the simulator gives."""
 
 from __future__ import annotations
 
@@ -109,3 +110,20 @@ def test_the_planner_plans_on_a_recording_where_no_simulator_can_be_imported(rec
     assert out["status"] == "ok", out["reason"]
     assert out["loaded"] == [] and out["blocked"]  # nothing of the simulator, which could not be imported
     np.testing.assert_array_equal(out["theta"], recorded_plan("katana_single_block_2", "paper", 5)[3].theta)
+
+
+def test_a_recording_is_what_the_simulator_gives_today():
+    """The simulator's side (the one test here that builds a scene): make_fixtures.py records the Katana's block
+    again, and it equals the committed file; where a change to the scenes or sensors makes it differ, rerun
+    ``python tests/data/recorded/make_fixtures.py``."""
+    import importlib.util
+
+    spec = importlib.util.spec_from_file_location("make_fixtures", RECORDED / "make_fixtures.py")
+    make_fixtures = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(make_fixtures)
+    name = "katana_single_block_2"
+    obs, entry = make_fixtures.record(*make_fixtures.FIXTURES[name])
+    assert entry == INDEX[name]
+    with np.load(RECORDED / f"{name}.npz") as committed:
+        for key in committed.files:
+            np.testing.assert_array_equal(getattr(obs, key), committed[key], err_msg=f"{name}: {key}")
