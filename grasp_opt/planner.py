@@ -45,7 +45,11 @@ from grasp_opt.score.model import GraspModel, default_model_path
 from grasp_opt.warm_up import warm_up
 from kinematics import PREGRASP_TOLERANCE, CollisionChecker, Robot, placement_problem, reach_check, solve_ik
 
-__all__ = ["GraspPlanner", "PlannerConfig"]
+__all__ = ["DEFAULT_METHOD", "GraspPlanner", "PlannerConfig"]
+
+#: The method of :meth:`GraspPlanner.plan` and ``grasp-opt demo`` when none is named: the best on the validation
+#: split (docs/decisions.md, "the default method").
+DEFAULT_METHOD = "geometric_refined"
 
 
 class GraspPlanner:
@@ -84,7 +88,11 @@ class GraspPlanner:
 
     # ------------------------------------------------------------------ API
     def score(
-        self, observation: Observation, seed: int = 0, budget: int | None = None, method: str | GraspMethod = "paper"
+        self,
+        observation: Observation,
+        seed: int = 0,
+        budget: int | None = None,
+        method: str | GraspMethod = DEFAULT_METHOD,
     ) -> ScoredGrasps:
         """The method's scored, checked configurations for ``observation`` (unordered; see
         :meth:`ScoredGrasps.order`), before any path is planned. Timings go to ``scored.context.timings``.
@@ -160,7 +168,11 @@ class GraspPlanner:
         return GraspPlan(theta, pre, approach.path, T, approach.diagnostics)
 
     def plan(
-        self, observation: Observation, seed: int = 0, budget: int | None = None, method: str | GraspMethod = "paper"
+        self,
+        observation: Observation,
+        seed: int = 0,
+        budget: int | None = None,
+        method: str | GraspMethod = DEFAULT_METHOD,
     ) -> GraspResult:
         """Plan a grasp; never raises for "no grasp found" (``status == "no_grasp"`` with a ``reason`` and its
         ``cause``)."""

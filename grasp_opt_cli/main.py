@@ -298,7 +298,8 @@ def build_parser() -> argparse.ArgumentParser:
     s.add_argument("--seed", type=int, default=0, help="seed of the scene, the sensors and the planner (non-negative)")
     s.add_argument("--mode", default="arm", choices=["arm", "floating"],
                    help="execution: the whole arm, or the hand alone (floating)")  # fmt: skip
-    s.add_argument("--method", default="paper", help="grasp method (see docs/method.md)")
+    s.add_argument("--method", default="geometric_refined",
+                   help="grasp method (default %(default)s, the best on validation; see docs/method.md)")  # fmt: skip
     s.add_argument("--model", default=None, help=MODEL_HELP)
     s.add_argument("--out", default="demo.png", help="output PNG: the image, the cloud with the hand, the close-up "
                    "and the execution strip")  # fmt: skip
@@ -307,7 +308,7 @@ def build_parser() -> argparse.ArgumentParser:
     s.add_argument("--robot", default="katana_gripper", help="built-in robot name or a robot folder")
     s.add_argument("--scene", default="single", help=SCENES_HELP)
     s.add_argument("--seed", type=int, default=0, help="seed of the scene, the sensors and the planner (non-negative)")
-    s.add_argument("--method", default="paper", help="grasp method")
+    s.add_argument("--method", default="geometric_refined", help="grasp method (default %(default)s)")
     s.add_argument("--model", default=None, help=MODEL_HELP)
     s.add_argument("--host", default="127.0.0.1", help="address to serve on (0.0.0.0: every interface)")
     s.add_argument("--port", type=int, default=8080, help="port to serve on (0: a free one)")

@@ -140,7 +140,7 @@ def test_a_fallback_is_named_by_the_result_and_its_summary(planner):
     obs = Observation.from_depth(depth_frame(), K, TRANSFORM_CAMERA_TO_WORLD)
     res = planner.plan(obs, seed=0, budget=40, method=GeometricGrasps(GeometricConfig(max_ik=0)))  # no rule grasp
     assert res.ok and res.method == "geometric" and res.fallback == "paper" and res.method_used == "geometric -> paper"
-    assert res.summary().startswith("grasp (geometric -> paper: none of the 0 best section grasps is reachable")
+    assert res.summary().startswith("grasp (geometric -> paper: none of the 0 best section grasps can be reached")
     assert res.diagnostics["fallback"]["method"] == "paper"
     own = planner.plan(obs, seed=0, method="geometric")
     assert own.ok and own.fallback is None and own.summary().startswith("grasp (geometric) at")

@@ -472,7 +472,7 @@ class GeometricGrasps(GraspMethod):
                 if rejected["no_target"]
                 else "no top-down section of the observed target fits the hand"
                 if rejected["no_section_grasp"]
-                else f"none of the {len(seen)} best section grasps is reachable clear of the cloud "
+                else f"none of the {len(seen)} best section grasps can be reached clear of the cloud "
                 f"({rejected['ik']} unreachable (IK), {rejected['collision']} in collision)"
             )
         if not n and cfg.fallback:

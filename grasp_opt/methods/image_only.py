@@ -66,5 +66,5 @@ class ImageOnly(GraspMethod):
             self.name, np.array(thetas).reshape(n, r.dof), np.array(poses).reshape(n, 4, 4), np.zeros(n),
             np.array(lps, dtype=float), None, [], candidates, ctx, tries, rejected,
             path_seeds=np.array(seeds, dtype=int), max_plan_attempts=None,
-            reason=None if n else "no image candidate is reachable clear of the cloud",
+            reason=None if n else "no image candidate can be reached clear of the cloud",
         )  # fmt: skip
