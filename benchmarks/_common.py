@@ -88,11 +88,16 @@ def provenance(split: str, seed_offset: int, seeds, robot: str, model=None, targ
 def add_judge_arguments(parser, grip_force: bool = True) -> None:
     """``--target`` (the planner's segmenter or the ground-truth mask) and, with ``grip_force``, ``--grip-force``
     (the hand's stall force in the judge), as every table takes them."""
-    parser.add_argument("--target", choices=("segmented", "oracle"), default="segmented",
-                        help="the planner's segmenter or the ground-truth mask (default %(default)s)")  # fmt: skip
+    parser.add_argument(
+        "--target",
+        choices=("segmented", "oracle"),
+        default="segmented",
+        help="the planner's segmenter or the ground-truth mask (default %(default)s)",
+    )
     if grip_force:
-        parser.add_argument("--grip-force", type=float, default=None,
-                            help="the hand's stall force in N (default: hand.json)")  # fmt: skip
+        parser.add_argument(
+            "--grip-force", type=float, default=None, help="the hand's stall force in N (default: hand.json)"
+        )
 
 
 def check_judge_arguments(parser, args) -> None:

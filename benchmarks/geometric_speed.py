@@ -150,16 +150,27 @@ def main(argv: list[str] | None = None) -> int:
 
     robots = args.robots.split(",")
     plan = scenes(args.per_class, args.poses, args.meshes)
-    prov = provenance("validation", 0, [s for *_, s in plan], robots[0], None, "segmented", robots=robots,
-                      run=f"geometric_speed/{args.robots}")  # fmt: skip
+    prov = provenance(
+        "validation",
+        0,
+        [s for *_, s in plan],
+        robots[0],
+        None,
+        "segmented",
+        robots=robots,
+        run=f"geometric_speed/{args.robots}",
+    )
     rows = []
     for robot in robots:
         for k, (group, cls, mesh, seed) in enumerate(plan):
             row = plan_row(robot, group, cls, mesh, seed)
             rows.append(row)
-            print(f"[geometric_speed] {robot} {k + 1}/{len(plan)} {row['object']} seed {seed}: {row['plan_s']:.2f} s "
-                  f"({row['status']}{', fallback ' + row['fallback'] if row['fallback'] else ''})", file=sys.stderr,
-                  flush=True)  # fmt: skip
+            print(
+                f"[geometric_speed] {robot} {k + 1}/{len(plan)} {row['object']} seed {seed}: {row['plan_s']:.2f} s "
+                f"({row['status']}{', fallback ' + row['fallback'] if row['fallback'] else ''})",
+                file=sys.stderr,
+                flush=True,
+            )
     payload = {
         "benchmark": "geometric_speed",
         "config": vars(args),

@@ -149,19 +149,23 @@ def sampled_scene_rows(robot, cls: str, seed: int, modes, candidates: int, sampl
             if best is not None:
                 row.update(_outcome_fields(best))
             else:
-                row.update(success=False, robust_success=False, strict_success=False,
-                           failure_reason=res.floating_failure())  # fmt: skip
+                row.update(
+                    success=False, robust_success=False, strict_success=False, failure_reason=res.floating_failure()
+                )
             row["strict_success"] = any(o.strict_success for o in res.floating)
             row["trial_s"] = res.floating_s
         else:
             if res.arm is not None:
                 row.update(_outcome_fields(res.arm))
             else:
-                row.update(success=False, robust_success=False, strict_success=False,
-                           failure_reason=res.arm_failure())  # fmt: skip
-            row.update(arm_grasp=res.arm_grasp, arm_tried=res.arm_tried, trial_s=res.arm_s,
-                       reaimed_deg=None if res.arm_used is None else res.arm_used.params.get("reaimed_deg"),
-                       grasp=None if res.arm_used is None else res.arm_used.as_dict())  # fmt: skip
+                row.update(success=False, robust_success=False, strict_success=False, failure_reason=res.arm_failure())
+            row.update(
+                arm_grasp=res.arm_grasp,
+                arm_tried=res.arm_tried,
+                trial_s=res.arm_s,
+                reaimed_deg=None if res.arm_used is None else res.arm_used.params.get("reaimed_deg"),
+                grasp=None if res.arm_used is None else res.arm_used.as_dict(),
+            )
         row["scene_s"] = time.perf_counter() - t0
         rows.append(row)
     for row in rows[1:]:  # the candidates' list once per scene
@@ -187,8 +191,13 @@ def scene_rows(robot, cls: str, seed: int, modes, strips: Path | None) -> list[d
         t = time.perf_counter()
         row = {**base, "mode": mode, "grasp_s": grasp_s}
         if grasp is None:
-            row.update(success=False, robust_success=False, strict_success=False, failure_reason="no_ideal_grasp",
-                       detail=grasp_err)  # fmt: skip
+            row.update(
+                success=False,
+                robust_success=False,
+                strict_success=False,
+                failure_reason="no_ideal_grasp",
+                detail=grasp_err,
+            )
         else:
             strip = strips / f"{robot.name}_{cls}_{seed}_{mode}.png" if strips else None
             out = execute(scene, grasp, mode, strip)
@@ -207,10 +216,15 @@ def _mode_entry(m: list[dict]) -> dict:
     for r in m:
         if not r["success"]:
             reasons[str(r["failure_reason"])] = reasons.get(str(r["failure_reason"]), 0) + 1
-    return {"trials": len(m), "successes": int(sum(r["success"] for r in m)),
-            "robust_successes": int(sum(bool(r.get("robust_success", False)) for r in m)),
-            "success_rate": _rate(m), "robust_success_rate": _rate(m, "robust_success"),
-            "strict_success_rate": _rate(m, "strict_success"), "failure_reasons": reasons}  # fmt: skip
+    return {
+        "trials": len(m),
+        "successes": int(sum(r["success"] for r in m)),
+        "robust_successes": int(sum(bool(r.get("robust_success", False)) for r in m)),
+        "success_rate": _rate(m),
+        "robust_success_rate": _rate(m, "robust_success"),
+        "strict_success_rate": _rate(m, "strict_success"),
+        "failure_reasons": reasons,
+    }
 
 
 def aggregate(rows: list[dict], classes: list[str], modes, source: str = "rule") -> dict:
@@ -239,7 +253,7 @@ def aggregate(rows: list[dict], classes: list[str], modes, source: str = "rule")
             "friction_grip_n": [
                 float(min(r["friction_grip"] for r in scenes)),
                 float(max(r["friction_grip"] for r in scenes)),
-            ],  # fmt: skip
+            ],
             "too_wide": wide,
             "no_part_fits": unfit,
             "too_heavy": heavy,
@@ -282,8 +296,13 @@ def aggregate(rows: list[dict], classes: list[str], modes, source: str = "rule")
         "excluded_at_most_2": len(excluded) <= MAX_EXCLUDED,
         **{f"{mode}_at_least_90": bool(overall[mode]["success_rate"] >= TARGET_SUCCESS) for mode in modes},
     }
-    return {"per_class": per_class, "excluded": excluded, "graspable": graspable, "overall": overall,
-            "targets": {"success": TARGET_SUCCESS, "max_excluded": MAX_EXCLUDED, "met": met}}  # fmt: skip
+    return {
+        "per_class": per_class,
+        "excluded": excluded,
+        "graspable": graspable,
+        "overall": overall,
+        "targets": {"success": TARGET_SUCCESS, "max_excluded": MAX_EXCLUDED, "met": met},
+    }
 
 
 def rule_beside(rule_rows: list[dict], rows: list[dict], modes, graspable) -> dict:
@@ -404,8 +423,9 @@ class HarnessCalibration:
             other = {(r.get("candidates"), r.get("sample_seed")) for r in log.rows}
             other -= {(o["candidates"], o["sample_seed"])}
             if other:
-                raise SpecError(f"{log.path} holds rows of other candidates/sample_seed {sorted(other)}: pass another "
-                                "--out")  # fmt: skip
+                raise SpecError(
+                    f"{log.path} holds rows of other candidates/sample_seed {sorted(other)}: pass another --out"
+                )
         strips = Path(o["strips"]) if o["strips"] else None
         if strips:
             strips.mkdir(parents=True, exist_ok=True)
@@ -419,8 +439,18 @@ class HarnessCalibration:
         extra = {"source": o["source"], "candidates": o["candidates"] if sampled else None,
                  "sample_seed": o["sample_seed"] if sampled else None}  # fmt: skip
         state = {"plan": plan, "classes": classes, "modes": modes, "strips": strips, "options": o}
-        return Prepared(robot, (), f"{robot.name}/calibration/{o['source']}", [s for _, s in plan], len(plan), None,
-                        "oracle", extra, config, state)  # fmt: skip
+        return Prepared(
+            robot,
+            (),
+            f"{robot.name}/calibration/{o['source']}",
+            [s for _, s in plan],
+            len(plan),
+            None,
+            "oracle",
+            extra,
+            config,
+            state,
+        )
 
     def units(self, run, log):
         return run.state["plan"]
@@ -473,7 +503,7 @@ class HarnessCalibration:
                 "fingertip_radius_m": cap.fingertip_radius,
                 "grip_force_per_dof_n": cap.grip_force_per_dof,
                 "total_grip_force_n": cap.total_grip_force,
-            },  # fmt: skip
+            },
             **aggregate(rows, classes, modes, o["source"]),
             "seeds": seeds,
         }
@@ -512,9 +542,13 @@ def main(argv: list[str] | None = None) -> int:
 
     p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("--robot", default="wam_barrett")
-    p.add_argument("--source", choices=SOURCES, default="sampled",
-                   help="best-case grasps: sampled around the true object, best of --candidates (default), or the "
-                        "section rule of sim.ideal_grasps")  # fmt: skip
+    p.add_argument(
+        "--source",
+        choices=SOURCES,
+        default="sampled",
+        help="best-case grasps: sampled around the true object, best of --candidates (default), or the "
+        "section rule of sim.ideal_grasps",
+    )
     p.add_argument(
         "--candidates",
         type=int,
@@ -529,9 +563,12 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument(
         "--out", default=None, help="results JSON (default results/harness_calibration_[sampled_]<robot>.json)"
     )
-    p.add_argument("--rule-out", default=None,
-                   help="sampled: the rule's results JSON whose trial log is shown beside (default "
-                        "results/harness_calibration_<robot>.json)")  # fmt: skip
+    p.add_argument(
+        "--rule-out",
+        default=None,
+        help="sampled: the rule's results JSON whose trial log is shown beside (default "
+        "results/harness_calibration_<robot>.json)",
+    )
     p.add_argument("--report-only", action="store_true", help="aggregate the trial log without running trials")
     args = p.parse_args(argv)
     if args.candidates < 1:
@@ -547,8 +584,18 @@ def main(argv: list[str] | None = None) -> int:
                "rule_out": args.rule_out}  # fmt: skip
     try:
         split = "test" if any(c in NOVEL_CLASSES for c in classes or all_classes()) else "validation"
-        spec = Spec("harness_calibration", "harness_calibration", split,
-                    (args.robot,), (), args.poses, 0, Judge("oracle"), out, options=options)  # fmt: skip
+        spec = Spec(
+            "harness_calibration",
+            "harness_calibration",
+            split,
+            (args.robot,),
+            (),
+            args.poses,
+            0,
+            Judge("oracle"),
+            out,
+            options=options,
+        )
         run_spec(spec, limit=0 if args.report_only else None)
     except (SpecError, SplitProtocolError) as e:
         p.error(str(e))

@@ -83,8 +83,9 @@ def main(argv: list[str] | None = None) -> int:
         for label, contact in settings().items():
             if log.done(seed=seed, object=name, setting=label):
                 continue
-            ep = Episode.start(args.robot, "single", seed=seed, object_class=cls, mesh_object=mesh,
-                               physics=PhysicsConfig(**contact))  # fmt: skip
+            ep = Episode.start(
+                args.robot, "single", seed=seed, object_class=cls, mesh_object=mesh, physics=PhysicsConfig(**contact)
+            )
             ep.plan(method="geometric")
             out_ = ep.execute(mode="arm") if ep.result.ok else None
             row = {"seed": seed, "object": name, "setting": label, "success": bool(out_ and out_.success),

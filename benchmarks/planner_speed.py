@@ -55,8 +55,12 @@ def features_speed(repeats: int) -> dict:
         compute_features(index, c, R, dirs, hand)
         times.append(time.perf_counter() - t0)
         cpu.append(time.process_time() - c0)
-    return {"features_1000_ms": float(np.median(times) * 1e3), "features_1000_cpu_ms": float(np.median(cpu) * 1e3),
-            "cloud_index_ms": index_ms, "cloud_points": 25000}  # fmt: skip
+    return {
+        "features_1000_ms": float(np.median(times) * 1e3),
+        "features_1000_cpu_ms": float(np.median(cpu) * 1e3),
+        "cloud_index_ms": index_ms,
+        "cloud_points": 25000,
+    }
 
 
 def _timed(fn, repeats: int) -> tuple[float, float]:
@@ -91,10 +95,20 @@ def scaling_speed(repeats: int, sizes=(5000, 10000, 25000, 50000), counts=(100, 
             R = Rotation.random(M, random_state=1).as_matrix()
             dirs = np.stack([R[:, :, 1], R[:, :, 2]], 1)
             ms, cpu = _timed(lambda c=c, R=R, d=dirs, ix=index: compute_features(ix, c, R, d, hand), repeats)
-            rows.append({"cloud_points": N, "configurations": M, "features_ms": ms, "features_cpu_ms": cpu,
-                         "cloud_index_ms": index_ms, "cloud_index_cpu_ms": index_cpu})  # fmt: skip
-            print(f"[planner_speed] N={N} M={M}: features {ms:.1f} ms (cpu {cpu:.1f}), index {index_ms:.1f} ms",
-                  flush=True)  # fmt: skip
+            rows.append(
+                {
+                    "cloud_points": N,
+                    "configurations": M,
+                    "features_ms": ms,
+                    "features_cpu_ms": cpu,
+                    "cloud_index_ms": index_ms,
+                    "cloud_index_cpu_ms": index_cpu,
+                }
+            )
+            print(
+                f"[planner_speed] N={N} M={M}: features {ms:.1f} ms (cpu {cpu:.1f}), index {index_ms:.1f} ms",
+                flush=True,
+            )
     return rows
 
 
@@ -173,15 +187,25 @@ def scaling_chart(res: dict, out) -> None:
     for N in sorted({r["cloud_points"] for r in rows}):
         rs = [r for r in rows if r["cloud_points"] == N]
         ax.plot([r["configurations"] for r in rs], [r["features_cpu_ms"] for r in rs], "o-", label=f"N = {N}")
-    ax.set(xscale="log", yscale="log", xlabel="configurations M", ylabel="features CPU time (ms)",
-           title="features against M and the cloud size N")  # fmt: skip
+    ax.set(
+        xscale="log",
+        yscale="log",
+        xlabel="configurations M",
+        ylabel="features CPU time (ms)",
+        title="features against M and the cloud size N",
+    )
     ax.legend(fontsize=8)
     crow = res["candidates_scaling"]
     for stage in ("preprocess", "candidates", "sampling", "features", "score", "planning"):
         ys = [r.get(f"{stage}_s", np.nan) for r in crow]
         bx.plot([r["candidates"] for r in crow], np.maximum(ys, 1e-5), "o-", label=stage)
-    bx.set(xscale="log", yscale="log", xlabel="candidate hand centres", ylabel="stage time (s, median)",
-           title="plan stages against the candidates (wam_barrett)")  # fmt: skip
+    bx.set(
+        xscale="log",
+        yscale="log",
+        xlabel="candidate hand centres",
+        ylabel="stage time (s, median)",
+        title="plan stages against the candidates (wam_barrett)",
+    )
     bx.legend(fontsize=8)
     fig.tight_layout()
     fig.savefig(out, dpi=100)
@@ -191,13 +215,18 @@ def scaling_chart(res: dict, out) -> None:
 def print_tables(res: dict) -> None:
     print("| N points | M configs | features ms (cpu) | index ms (cpu) |\n|---|---|---|---|")
     for r in res["features_scaling"]:
-        print(f"| {r['cloud_points']} | {r['configurations']} | {r['features_ms']:.1f} ({r['features_cpu_ms']:.1f}) "
-              f"| {r['cloud_index_ms']:.1f} ({r['cloud_index_cpu_ms']:.1f}) |")  # fmt: skip
+        print(
+            f"| {r['cloud_points']} | {r['configurations']} | {r['features_ms']:.1f} ({r['features_cpu_ms']:.1f}) "
+            f"| {r['cloud_index_ms']:.1f} ({r['cloud_index_cpu_ms']:.1f}) |"
+        )
     stages = [k for k in res["candidates_scaling"][0] if k.endswith("_s")]
     print("\n| candidates | plan s | " + " | ".join(stages) + " |\n|" + "---|" * (len(stages) + 2))
     for r in res["candidates_scaling"]:
-        print(f"| {r['candidates']} | {r['plan_s_median']:.3f} | " + " | ".join(f"{r.get(k, 0):.4f}" for k in stages)
-              + " |")  # fmt: skip
+        print(
+            f"| {r['candidates']} | {r['plan_s_median']:.3f} | "
+            + " | ".join(f"{r.get(k, 0):.4f}" for k in stages)
+            + " |"
+        )
 
 
 def plan_speed(robot_name: str, scenes: int, model=None) -> dict:
@@ -232,8 +261,12 @@ def _approach_stats(diags) -> dict:
         "status": {s: sum(d.status == s for d in diags) for s in sorted({d.status for d in diags})},
     }
     if len(t):
-        out.update(time_s_median=float(np.median(t)), time_s_p90=float(np.percentile(t, 90)),
-                   time_s_max=float(t.max()), path_found_rate=float(np.mean([d.ok for d in diags])))  # fmt: skip
+        out.update(
+            time_s_median=float(np.median(t)),
+            time_s_p90=float(np.percentile(t, 90)),
+            time_s_max=float(t.max()),
+            path_found_rate=float(np.mean([d.ok for d in diags])),
+        )
     if len(lengths):
         out["path_length_rad_median"] = float(np.median(lengths))
     return out
@@ -272,23 +305,40 @@ def approach_speed(robot_name: str, scenes: int, kinds=("clutter_terrain", "clut
                 goal = pres[k % len(pres)]
                 v = JointSpaceValidity(scored.context.path_checker, goal[n:])
                 start = next(q for q in rng.uniform(r.limits.lower[:n], r.limits.upper[:n], (1000, n)) if v(q))
-                problem = ApproachProblem(start, goal[:n], r.limits.lower[:n], r.limits.upper[:n], v,
-                                          cfg.approach_resolution, cfg.approach_max_checks, 1000 * seed + k,
-                                          cfg.path_checks)  # fmt: skip
+                problem = ApproachProblem(
+                    start,
+                    goal[:n],
+                    r.limits.lower[:n],
+                    r.limits.upper[:n],
+                    v,
+                    cfg.approach_resolution,
+                    cfg.approach_max_checks,
+                    1000 * seed + k,
+                    cfg.path_checks,
+                )
                 random_starts.append(impl.solve(problem).diagnostics)
             print(f"[planner_speed] approach {robot_name} {kind} seed {300 + seed}: {len(diags)} queries", flush=True)
         every += diags
         per_kind[kind] = _approach_report(diags)
-    return {"planner": planner.config.approach_planner, "scenes_per_kind": scenes, "from_home": _approach_report(every),
-            "by_kind": per_kind, "random_starts": _approach_report(random_starts)}  # fmt: skip
+    return {
+        "planner": planner.config.approach_planner,
+        "scenes_per_kind": scenes,
+        "from_home": _approach_report(every),
+        "by_kind": per_kind,
+        "random_starts": _approach_report(random_starts),
+    }
 
 
 def _approach_report(diags) -> dict:
     tested = [d for d in diags if d.straight_blocked is not None]
     blocked = [d for d in tested if d.straight_blocked]
     fraction = float(np.mean([d.straight_blocked for d in tested])) if tested else float("nan")
-    return {"all": _approach_stats(diags), "valid_endpoints": _approach_stats(tested),
-            "straight_blocked_fraction": fraction, "where_blocked": _approach_stats(blocked)}  # fmt: skip
+    return {
+        "all": _approach_stats(diags),
+        "valid_endpoints": _approach_stats(tested),
+        "straight_blocked_fraction": fraction,
+        "where_blocked": _approach_stats(blocked),
+    }
 
 
 def _models(specs: list[str], parser: argparse.ArgumentParser) -> dict:
@@ -310,8 +360,13 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--out", default="results/planner_speed.json")
     p.add_argument("--scenes", type=int, default=8)
     p.add_argument("--repeats", type=int, default=10)
-    p.add_argument("--model", default=None, help="'heuristic' (the heuristic score for both robots) or ROBOT=PATH to a "
-                   "model JSON, repeatable (default: the shipped models)", action="append")  # fmt: skip
+    p.add_argument(
+        "--model",
+        default=None,
+        help="'heuristic' (the heuristic score for both robots) or ROBOT=PATH to a "
+        "model JSON, repeatable (default: the shipped models)",
+        action="append",
+    )
     p.add_argument("--approach", action="store_true", help="approach planning in clutter only (approach_speed)")
     p.add_argument("--scaling", action="store_true", help="stage growth with N, M, candidates; refinement solves")
     args = p.parse_args(argv)
@@ -320,8 +375,9 @@ def main(argv: list[str] | None = None) -> int:
 
         res = {"features_scaling": scaling_speed(args.repeats), "candidates_scaling": candidates_speed(args.scenes),
                "refinement": refinement_speed(args.scenes)}  # fmt: skip
-        write_json({"benchmark": "planner_speed.scaling", "config": vars(args), "results": res, **environment()},
-                   args.out)  # fmt: skip
+        write_json(
+            {"benchmark": "planner_speed.scaling", "config": vars(args), "results": res, **environment()}, args.out
+        )
         scaling_chart(res, Path(args.out).with_suffix(".png"))
         print_tables(res)
         print(json.dumps(res["refinement"], indent=2))
@@ -329,8 +385,16 @@ def main(argv: list[str] | None = None) -> int:
     if args.approach:
         res = {name: approach_speed(name, args.scenes) for name in robot_names()}
         targets = {"wam_barrett.from_home.where_blocked.time_s_median": 0.1}
-        write_json({"benchmark": "planner_speed.approach", "config": vars(args), "targets": targets, "results": res,
-                    **environment()}, args.out)  # fmt: skip
+        write_json(
+            {
+                "benchmark": "planner_speed.approach",
+                "config": vars(args),
+                "targets": targets,
+                "results": res,
+                **environment(),
+            },
+            args.out,
+        )
         print(json.dumps(res, indent=2))
         return 0
     print("[planner_speed] features ...", flush=True)
@@ -340,8 +404,10 @@ def main(argv: list[str] | None = None) -> int:
         print(f"[planner_speed] plans with {name} ...", flush=True)
         res[name] = plan_speed(name, args.scenes, models.get(name, models.get("*")))
     targets = {"features_1000_ms": 20.0, "wam_barrett.plan_s_median": 1.0, "katana_gripper.plan_s_median": 0.5}
-    write_json({"benchmark": "planner_speed", "config": vars(args), "targets": targets, "results": res,
-                **environment()}, args.out)  # fmt: skip
+    write_json(
+        {"benchmark": "planner_speed", "config": vars(args), "targets": targets, "results": res, **environment()},
+        args.out,
+    )
     print(json.dumps(res, indent=2))
     return 0
 

@@ -68,11 +68,26 @@ def solve_row(e: dict, tol_m: float) -> dict:
     """One solve's report, reduced to what the summary needs."""
     contact = [abs(d) <= tol_m + 1e-4 for d in e["contact_m"] if d is not None]
     opposed = [o >= -1e-3 for o in e["opposition"] if o is not None]
-    return {k: e[k] for k in ("status", "converged", "iterations", "time_s", "decision", "constraint_violation",
-                              "objective_seed", "objective", "score_seed", "score_refined")} | {
-        "contacts_met": bool(all(contact)), "opposition_met": bool(all(opposed)),
-        "contact_m": e["contact_m"], "opposition": e["opposition"],
-    }  # fmt: skip
+    return {
+        k: e[k]
+        for k in (
+            "status",
+            "converged",
+            "iterations",
+            "time_s",
+            "decision",
+            "constraint_violation",
+            "objective_seed",
+            "objective",
+            "score_seed",
+            "score_refined",
+        )
+    } | {
+        "contacts_met": bool(all(contact)),
+        "opposition_met": bool(all(opposed)),
+        "contact_m": e["contact_m"],
+        "opposition": e["opposition"],
+    }
 
 
 def scene_rows(robot_name: str, cls, vm, seed: int, n_seeds: int, options) -> list[dict]:
@@ -91,9 +106,19 @@ def scene_rows(robot_name: str, cls, vm, seed: int, n_seeds: int, options) -> li
         res = planner.plan(ep.observation, seed, None, method_for(arm, n_seeds, options))
         plan_s = time.perf_counter() - t
         solves = [solve_row(e, options.contact_tolerance_m) for e in res.diagnostics.get("refinement", [])]
-        rows.append({"seed": seed, "object": name, "arm": arm, "ok": bool(res.ok), "plan_s": plan_s,
-                     "score": float(res.score) if res.ok else None, "fallback": res.fallback,
-                     "timings": dict(res.timings), "solves": solves})  # fmt: skip
+        rows.append(
+            {
+                "seed": seed,
+                "object": name,
+                "arm": arm,
+                "ok": bool(res.ok),
+                "plan_s": plan_s,
+                "score": float(res.score) if res.ok else None,
+                "fallback": res.fallback,
+                "timings": dict(res.timings),
+                "solves": solves,
+            }
+        )
     return rows
 
 
@@ -173,8 +198,11 @@ def main(argv: list[str] | None = None) -> int:
         for row in scene_rows(args.robot, cls, vm, seed, args.n_seeds, options):
             if not log.done(seed=seed, object=name, arm=row["arm"]):
                 log.append(row)
-        print(f"[refinement] {k + 1}/{len(plan)} {name} seed {seed}: {time.time() - t0:.0f} s", file=sys.stderr,
-              flush=True)  # fmt: skip
+        print(
+            f"[refinement] {k + 1}/{len(plan)} {name} seed {seed}: {time.time() - t0:.0f} s",
+            file=sys.stderr,
+            flush=True,
+        )
     keys = {(s, c if v is None else v.name) for c, v, s in plan}
     rows = [r for r in log.rows if (r["seed"], r["object"]) in keys]
     payload = {

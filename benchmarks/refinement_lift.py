@@ -95,10 +95,20 @@ def trial_rows(robot_name: str, cls: str, seed: int, draws: int) -> list[dict]:
         plan_s = time.perf_counter() - t
         out = ep.execute(res.plan, mode="arm") if res.ok else None
         info = res.diagnostics.get("lift", {})
-        rows.append({"seed": seed, "object": cls, "arm": arm, "ok": bool(res.ok), "plan_s": plan_s,
-                     "success": bool(out and out.success), "robust_success": bool(out and out.robust_success),
-                     "failure_reason": "no_grasp" if out is None else out.failure_reason,
-                     "score": float(res.score) if res.ok else None, **info})  # fmt: skip
+        rows.append(
+            {
+                "seed": seed,
+                "object": cls,
+                "arm": arm,
+                "ok": bool(res.ok),
+                "plan_s": plan_s,
+                "success": bool(out and out.success),
+                "robust_success": bool(out and out.robust_success),
+                "failure_reason": "no_grasp" if out is None else out.failure_reason,
+                "score": float(res.score) if res.ok else None,
+                **info,
+            }
+        )
     return rows
 
 
@@ -108,8 +118,11 @@ def summarise(rows: list[dict]) -> dict:
     by_seed: dict[int, dict[str, dict]] = {}
     for r in rows:
         by_seed.setdefault(r["seed"], {})[r["arm"]] = r
-    compared = [s for s, a in by_seed.items() if len(a) == len(ARMS) and a["refined"].get("refined")
-                and a["perturbed"].get("perturbed")]  # fmt: skip
+    compared = [
+        s
+        for s, a in by_seed.items()
+        if len(a) == len(ARMS) and a["refined"].get("refined") and a["perturbed"].get("perturbed")
+    ]
     out = {"scenes": len(by_seed), "compared_scenes": len(compared)}
     for arm in ARMS:
         rs = [by_seed[s][arm] for s in compared]
@@ -146,8 +159,11 @@ def main(argv: list[str] | None = None) -> int:
         for row in trial_rows(args.robot, cls, seed, args.draws):
             if not log.done(seed=seed, arm=row["arm"]):
                 log.append(row)
-        print(f"[refinement_lift] {k + 1}/{len(plan)} {cls} seed {seed}: {time.time() - t0:.0f} s", file=sys.stderr,
-              flush=True)  # fmt: skip
+        print(
+            f"[refinement_lift] {k + 1}/{len(plan)} {cls} seed {seed}: {time.time() - t0:.0f} s",
+            file=sys.stderr,
+            flush=True,
+        )
     seeds = {s for _, s in plan}
     rows = [r for r in log.rows if r["seed"] in seeds]
     payload = {

@@ -54,10 +54,22 @@ def trial_row(robot, cls: str, seed: int, arm: str, options=None) -> dict:
     res = ep.result
     report = [e for e in res.diagnostics.get("refinement", []) if "iterations" in e]
     top = report[0] if report else {}
-    row["refinement"] = {k: top.get(k) for k in ("status", "iterations", "time_s", "decision", "score_seed",
-                                                  "score_refined", "theta_shift_max", "centre_shift_m")}  # fmt: skip
-    row["executed_refined"] = bool(top.get("decision") == "accepted" and res.ok
-                                   and abs(top["score_refined"] - float(res.score)) < 1e-9)  # fmt: skip
+    row["refinement"] = {
+        k: top.get(k)
+        for k in (
+            "status",
+            "iterations",
+            "time_s",
+            "decision",
+            "score_seed",
+            "score_refined",
+            "theta_shift_max",
+            "centre_shift_m",
+        )
+    }
+    row["executed_refined"] = bool(
+        top.get("decision") == "accepted" and res.ok and abs(top["score_refined"] - float(res.score)) < 1e-9
+    )
     return row
 
 
@@ -142,8 +154,12 @@ def main(argv: list[str] | None = None) -> int:
     classes = novel_classes(p, args.classes)
     robot = load_robot(args.robot)
     refinement_problem(robot, options=options)  # built once, as a long-running planner would
-    plan = [(c, 10_000 * (NOVEL_CLASSES.index(c) + 1) + args.seed + k, arm)
-            for k in range(args.trials_per_class) for c in classes for arm in ARMS]  # fmt: skip
+    plan = [
+        (c, 10_000 * (NOVEL_CLASSES.index(c) + 1) + args.seed + k, arm)
+        for k in range(args.trials_per_class)
+        for c in classes
+        for arm in ARMS
+    ]
     log = TrialLog(out.with_suffix(".trials.jsonl"), ("seed", "arm"))
     t0 = time.time()
     for k, (cls, seed, arm) in enumerate(plan):
@@ -151,9 +167,13 @@ def main(argv: list[str] | None = None) -> int:
             continue
         row = trial_row(robot, cls, seed, arm, options)
         log.append(row)
-        print(f"[refinement_same_samples] {k + 1}/{len(plan)} {cls} seed {seed} {arm}: success {row['success']} "
-              f"({row['failure_reason']}), score {row['score']}, executed refined {row['executed_refined']}; "
-              f"{time.time() - t0:.0f} s", file=sys.stderr, flush=True)  # fmt: skip
+        print(
+            f"[refinement_same_samples] {k + 1}/{len(plan)} {cls} seed {seed} {arm}: success {row['success']} "
+            f"({row['failure_reason']}), score {row['score']}, executed refined {row['executed_refined']}; "
+            f"{time.time() - t0:.0f} s",
+            file=sys.stderr,
+            flush=True,
+        )
     keys = {(s, a) for _, s, a in plan}
     rows = [r for r in log.rows if (r["seed"], r["arm"]) in keys]
     payload = {
@@ -165,8 +185,10 @@ def main(argv: list[str] | None = None) -> int:
     }
     write_json(payload, out)
     s = payload["summary"]
-    print(f"all scenes: {s['all_scenes']}\nwhere the refined grasp was executed: "
-          f"{s['scenes_where_the_refined_grasp_was_executed']}")  # fmt: skip
+    print(
+        f"all scenes: {s['all_scenes']}\nwhere the refined grasp was executed: "
+        f"{s['scenes_where_the_refined_grasp_was_executed']}"
+    )
     return 0
 
 

@@ -674,13 +674,33 @@ def score_ranking(results: list[Result]) -> list[str]:
     for r in sorted(results, key=lambda r: (r.robot, r.name)):
         ci = r.get("top1_gain_over_random_ci") or [None, None]
         vs = r.get("top1_vs_rank2") or {}
-        rows.append([r.robot, r.get("scenes", default="-"), pct(r.get("top1_rate")), pct(r.get("rank2_rate")),
-                     pct(r.get("rank3_rate")), pct(r.get("random_rate")),
-                     f"{pct(r.get('top1_gain_over_random'))} ({pct(ci[0])} to {pct(ci[1])})",
-                     f"{vs.get('wins', '-')}:{vs.get('losses', '-')}, p = {fixed(vs.get('sign_test_p'), 3)}",
-                     code(r.name)])  # fmt: skip
-    return table(["robot", "scenes", "top-1", "rank 2", "rank 3", "random", "top-1 - random (95% CI)",
-                  "top-1 vs rank 2 (sign test)", "file"], rows)  # fmt: skip
+        rows.append(
+            [
+                r.robot,
+                r.get("scenes", default="-"),
+                pct(r.get("top1_rate")),
+                pct(r.get("rank2_rate")),
+                pct(r.get("rank3_rate")),
+                pct(r.get("random_rate")),
+                f"{pct(r.get('top1_gain_over_random'))} ({pct(ci[0])} to {pct(ci[1])})",
+                f"{vs.get('wins', '-')}:{vs.get('losses', '-')}, p = {fixed(vs.get('sign_test_p'), 3)}",
+                code(r.name),
+            ]
+        )
+    return table(
+        [
+            "robot",
+            "scenes",
+            "top-1",
+            "rank 2",
+            "rank 3",
+            "random",
+            "top-1 - random (95% CI)",
+            "top-1 vs rank 2 (sign test)",
+            "file",
+        ],
+        rows,
+    )
 
 
 def refinement_convergence(results: list[Result]) -> list[str]:
@@ -689,13 +709,35 @@ def refinement_convergence(results: list[Result]) -> list[str]:
         for arm, s in _sorted_items(r.get("summary") or {}):
             if not isinstance(s, dict) or "solves" not in s:
                 continue
-            rows.append([r.robot, code(arm), s.get("solves", "-"), pct(s.get("converged_fraction")),
-                         fixed(s.get("iterations_median"), 1), pct(s.get("contacts_met_fraction")),
-                         pct(s.get("opposition_met_fraction")), s.get("accepted", "-"),
-                         f"{fixed(s.get('plan_time_ratio_median'))} ({fixed(s.get('plan_time_ratio_p95'))})",
-                         code(r.name)])  # fmt: skip
-    return table(["robot", "arm", "solves", "converged", "iterations (median)", "contacts met", "opposition met",
-                  "accepted", "plan time ratio to unrefined, median (p95)", "file"], rows)  # fmt: skip
+            rows.append(
+                [
+                    r.robot,
+                    code(arm),
+                    s.get("solves", "-"),
+                    pct(s.get("converged_fraction")),
+                    fixed(s.get("iterations_median"), 1),
+                    pct(s.get("contacts_met_fraction")),
+                    pct(s.get("opposition_met_fraction")),
+                    s.get("accepted", "-"),
+                    f"{fixed(s.get('plan_time_ratio_median'))} ({fixed(s.get('plan_time_ratio_p95'))})",
+                    code(r.name),
+                ]
+            )
+    return table(
+        [
+            "robot",
+            "arm",
+            "solves",
+            "converged",
+            "iterations (median)",
+            "contacts met",
+            "opposition met",
+            "accepted",
+            "plan time ratio to unrefined, median (p95)",
+            "file",
+        ],
+        rows,
+    )
 
 
 def refinement_lift(results: list[Result]) -> list[str]:
@@ -703,11 +745,15 @@ def refinement_lift(results: list[Result]) -> list[str]:
     for r in sorted(results, key=lambda r: (r.robot, r.name)):
         s = r.get("summary") or {}
         n = s.get("compared_scenes", "-")
-        arms = [f"{(s.get(a) or {}).get('lifts', '-')} / {(s.get(a) or {}).get('robust', '-')}"
-                for a in ("sampled", "refined", "perturbed")]  # fmt: skip
+        arms = [
+            f"{(s.get(a) or {}).get('lifts', '-')} / {(s.get(a) or {}).get('robust', '-')}"
+            for a in ("sampled", "refined", "perturbed")
+        ]
         rows.append([r.robot, s.get("scenes", "-"), n, *arms, code(r.name)])
-    return table(["robot", "scenes", "compared", "unrefined: lifts / robust", "refined", "random move of the same size",
-                  "file"], rows)  # fmt: skip
+    return table(
+        ["robot", "scenes", "compared", "unrefined: lifts / robust", "refined", "random move of the same size", "file"],
+        rows,
+    )
 
 
 #: benchmark name -> (title, renderer of that benchmark's results), in the report's order.
@@ -884,8 +930,17 @@ def _fits(m: ShippedModel) -> list[str]:
             why = s.get("skipped") if isinstance(s, dict) else "not recorded"
             rows.append([label, width, version, "-", "-", "-", f"- ({why})" if f is None else "-"])
             continue
-        rows.append([label, width, version, s.get("n", "-"), _count_share(s.get("n"), s.get("positives")),
-                     _sig(s.get("C")), fixed(s.get("cv_roc_auc"), 3)])  # fmt: skip
+        rows.append(
+            [
+                label,
+                width,
+                version,
+                s.get("n", "-"),
+                _count_share(s.get("n"), s.get("positives")),
+                _sig(s.get("C")),
+                fixed(s.get("cv_roc_auc"), 3),
+            ]
+        )
     return table(["part", "features", "version", "training grasps", "positives", "C", "5-fold CV ROC AUC"], rows)
 
 
@@ -895,8 +950,12 @@ def _validation(m: ShippedModel) -> list[str]:
     if not isinstance(ranking, dict):
         return ["No validation recorded.", ""]
     rows = []
-    for key, label in (("grasp_score", "grasp score"), ("image_term", "image term"), ("product", "product (chosen w)"),
-                       ("product_w1", "product, w = 1 (the paper's)")):  # fmt: skip
+    for key, label in (
+        ("grasp_score", "grasp score"),
+        ("image_term", "image term"),
+        ("product", "product (chosen w)"),
+        ("product_w1", "product, w = 1 (the paper's)"),
+    ):
         e = ranking.get(key)
         if isinstance(e, dict):
             rows.append([label, e.get("n", "-"), fixed(e.get("pooled"), 3), _auc_band(e), _scenes(e)])
@@ -955,10 +1014,20 @@ def shipped_models(models: list[ShippedModel]) -> list[str]:
         "label source are shown where the file records them.",
         "",
     ] + table(
-        ["model", "robot", "training grasps", "positives", "C", "CV AUC", "validation data (classes)",
-         "pooled AUC", "within-scene AUC (95% CI)", "image weight (how chosen)"],
+        [
+            "model",
+            "robot",
+            "training grasps",
+            "positives",
+            "C",
+            "CV AUC",
+            "validation data (classes)",
+            "pooled AUC",
+            "within-scene AUC (95% CI)",
+            "image weight (how chosen)",
+        ],
         rows,
-    )  # fmt: skip
+    )
 
 
 def model_card(m: ShippedModel) -> str:
@@ -1213,8 +1282,10 @@ def _run(args) -> int:
         for msg in problems:
             print(msg, file=sys.stderr)
         if problems:
-            print("run `python -m benchmarks.report` and commit README.md, docs/results.md and the model cards",
-                  file=sys.stderr)  # fmt: skip
+            print(
+                "run `python -m benchmarks.report` and commit README.md, docs/results.md and the model cards",
+                file=sys.stderr,
+            )
             return 1
         print(f"{args.readme.name}, {args.docs.name} and the model cards match {args.results} and {args.models}")
         return 0

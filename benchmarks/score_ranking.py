@@ -102,7 +102,7 @@ def main(argv: list[str] | None = None) -> int:
             "models": model_hashes(robot, args.model),
             "dataset": {"folder": str(args.data), "config": info.get("config", {})},
             "label": "floating-hand lift, as labelled",
-        },  # fmt: skip
+        },
         "robot": robot,
         "per_scene": args.per_scene,
         "classes": sorted(set(np.asarray(data["object_class"]).tolist())),

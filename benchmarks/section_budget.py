@@ -110,8 +110,11 @@ def main(argv: list[str] | None = None) -> int:
                    **done[effective]}  # fmt: skip
             if not log.done(seed=seed, object=name, budget=b):
                 log.append(row)
-        print(f"[section_budget] {k + 1}/{len(plan_list)} {name}: {total} sections, {time.time() - t0:.0f} s",
-              file=sys.stderr, flush=True)  # fmt: skip
+        print(
+            f"[section_budget] {k + 1}/{len(plan_list)} {name}: {total} sections, {time.time() - t0:.0f} s",
+            file=sys.stderr,
+            flush=True,
+        )
     seeds = sorted({s for _, _, s in plan_list})
     per = {str(b): summarise(log.select(budget=b)) for b in budgets}
     payload = {

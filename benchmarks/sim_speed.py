@@ -80,8 +80,9 @@ def main(argv: list[str] | None = None) -> int:
     for name in robot_names():
         print(f"[sim_speed] {name} ...", flush=True)
         res[name] = bench(name, args.repeats, args.trials)
-    write_json({"benchmark": "sim_speed", "config": vars(args), "targets": targets, "robots": res, **environment()},
-               args.out)  # fmt: skip
+    write_json(
+        {"benchmark": "sim_speed", "config": vars(args), "targets": targets, "robots": res, **environment()}, args.out
+    )
     print(json.dumps(res, indent=2))
     return 0
 

@@ -59,8 +59,19 @@ def trial_row(
     from sim.episode import run_episode
 
     t0 = time.perf_counter()
-    ep = run_episode(robot, "single", seed, method=method, mode="arm", model=model, budget=budget,
-                     object_class=cls, mesh_object=mesh, target=target, trial_config=trial_config)  # fmt: skip
+    ep = run_episode(
+        robot,
+        "single",
+        seed,
+        method=method,
+        mode="arm",
+        model=model,
+        budget=budget,
+        object_class=cls,
+        mesh_object=mesh,
+        target=target,
+        trial_config=trial_config,
+    )
     row = ep.record()
     if oracle > 0:
         row["oracle_k"] = oracle
@@ -239,8 +250,10 @@ class Table1:
             try:
                 mesh = load_mesh_object(o["mesh"], scale=o["mesh_scale"], mass=o["mass"], allow_open=o["allow_open"])
             except ObjectError as e:
-                raise SpecError(f"--mesh {o['mesh']}: {e} (flags: --mesh-scale to rescale, --allow-open with --mass "
-                                "for an open mesh)") from None  # fmt: skip
+                raise SpecError(
+                    f"--mesh {o['mesh']}: {e} (flags: --mesh-scale to rescale, --allow-open with --mass "
+                    "for an open mesh)"
+                ) from None
         trials, names = trial_plan(spec.split, spec.trials_per_unit, spec.seed_offset, mesh, o["meshes"])
         grip = spec.judge.grip_force
         run_id = f"{robot.name}/{method}/{spec.judge.target}/model={o['model']}/budget={o['budget']}/grip={grip}"
@@ -251,8 +264,18 @@ class Table1:
                   "meshes": o["meshes"]}  # fmt: skip
         state = {"trials": trials, "names": names, "model": model, "budget": o["budget"], "oracle": o["oracle"],
                  "trial_config": TrialConfig(grip_force=grip)}  # fmt: skip
-        return Prepared(robot, tuple(methods), run_id, [s for _, _, s in trials], len(trials), o["model"],
-                        spec.judge.target, {"grip_force": grip}, config, state)  # fmt: skip
+        return Prepared(
+            robot,
+            tuple(methods),
+            run_id,
+            [s for _, _, s in trials],
+            len(trials),
+            o["model"],
+            spec.judge.target,
+            {"grip_force": grip},
+            config,
+            state,
+        )
 
     def units(self, run, log):
         return run.state["trials"]
@@ -266,14 +289,28 @@ class Table1:
         st = run.state
         if isinstance(mesh, MeshFile):
             mesh = mesh.load()
-        log.append(trial_row(run.robot, cls, mesh, seed, method, st["model"], st["budget"], st["oracle"],
-                             run.target, st["trial_config"]))  # fmt: skip
+        log.append(
+            trial_row(
+                run.robot,
+                cls,
+                mesh,
+                seed,
+                method,
+                st["model"],
+                st["budget"],
+                st["oracle"],
+                run.target,
+                st["trial_config"],
+            )
+        )
 
     def describe(self, run, row: dict, log) -> str:
         rows = log.select(method=run.methods[0])
         ok = sum(r["success"] for r in rows)
-        return (f"{row['class']}: prediction {row['prediction']}, success {row['success']} ({row['failure_reason']}); "
-                f"{ok}/{len(rows)} successes")  # fmt: skip
+        return (
+            f"{row['class']}: prediction {row['prediction']}, success {row['success']} ({row['failure_reason']}); "
+            f"{ok}/{len(rows)} successes"
+        )
 
     def payload(self, run, log, prov: dict) -> dict:
         from sim.trial_log import aggregate, aggregate_by
@@ -293,7 +330,7 @@ class Table1:
             "failure_reasons": {
                 f: sum(str(r["failure_reason"]) == f for r in rows)
                 for f in sorted({str(r["failure_reason"]) for r in rows})
-            },  # fmt: skip
+            },
             "oracle": oracle_summary(rows),
             "seeds": [r["seed"] for r in rows],
             "paper": {"prediction_rate": 0.813, "success_rate": 0.76},
@@ -316,12 +353,20 @@ def main(argv: list[str] | None = None) -> int:
 
     p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("--robot", default="wam_barrett", help="built-in robot name or robot folder (default %(default)s)")
-    p.add_argument("--split", choices=("test", "validation"), default="test",
-                   help="the novel classes (test) or the validation split (default %(default)s)")  # fmt: skip
+    p.add_argument(
+        "--split",
+        choices=("test", "validation"),
+        default="test",
+        help="the novel classes (test) or the validation split (default %(default)s)",
+    )
     p.add_argument("--trials-per-class", type=int, default=10, help="trials per class (default %(default)s)")
     p.add_argument("--method", default="paper", help="grasp method name (default %(default)s)")
-    p.add_argument("--model", default=None, help="model JSON, or 'heuristic' for the heuristic score (default: "
-                   "the shipped one; a robot without one uses the heuristic score, with a warning)")  # fmt: skip
+    p.add_argument(
+        "--model",
+        default=None,
+        help="model JSON, or 'heuristic' for the heuristic score (default: "
+        "the shipped one; a robot without one uses the heuristic score, with a warning)",
+    )
     p.add_argument("--budget", type=int, default=None, help="sampling attempts per plan (default: planner's)")
     add_judge_arguments(p, grip_force=True)
     p.add_argument("--mesh", default=None, help="run on this user mesh (OBJ/STL/PLY, metres) instead of the classes")
@@ -330,8 +375,13 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--allow-open", action="store_true", help="use an open --mesh as it is (needs --mass)")
     p.add_argument("--seed", type=int, default=0, help="offset of every trial's scene seed (default %(default)s)")
     p.add_argument("--out", default=None, help="output JSON (default results/table1_<method>.json)")
-    p.add_argument("--oracle", type=int, default=0, help="also execute the next K ranked plannable grasps of each "
-                   "scene and report the per-scene oracle (default %(default)s: off)")  # fmt: skip
+    p.add_argument(
+        "--oracle",
+        type=int,
+        default=0,
+        help="also execute the next K ranked plannable grasps of each "
+        "scene and report the per-scene oracle (default %(default)s: off)",
+    )
     args = p.parse_args(argv)
     if args.seed < 0 or args.trials_per_class < 1 or args.oracle < 0:
         p.error("--seed and --oracle must be >= 0 and --trials-per-class >= 1")
@@ -339,9 +389,18 @@ def main(argv: list[str] | None = None) -> int:
     options = {"model": args.model, "budget": args.budget, "oracle": args.oracle, "mesh": args.mesh,
                "mesh_scale": args.mesh_scale, "mass": args.mass, "allow_open": args.allow_open}  # fmt: skip
     try:
-        spec = Spec("table1", "table1", "user" if args.mesh else args.split, (args.robot,), (args.method,),
-                    args.trials_per_class, args.seed, Judge(args.target, args.grip_force),
-                    args.out or f"results/table1_{args.method}.json", options=options)  # fmt: skip
+        spec = Spec(
+            "table1",
+            "table1",
+            "user" if args.mesh else args.split,
+            (args.robot,),
+            (args.method,),
+            args.trials_per_class,
+            args.seed,
+            Judge(args.target, args.grip_force),
+            args.out or f"results/table1_{args.method}.json",
+            options=options,
+        )
         run_spec(spec)
     except (SpecError, SplitProtocolError) as e:
         p.error(str(e))

@@ -40,9 +40,14 @@ def approach_fields(result) -> dict:
     a = None if result is None else result.approach
     if a is None:
         return {"approach_used": None}
-    return {"approach_used": a.used, "approach_status": a.status, "approach_s": a.time_s,
-            "approach_length_rad": a.path_length_rad, "approach_straight_blocked": a.straight_blocked,
-            "approach_waypoints": a.n_waypoints}  # fmt: skip
+    return {
+        "approach_used": a.used,
+        "approach_status": a.status,
+        "approach_s": a.time_s,
+        "approach_length_rad": a.path_length_rad,
+        "approach_straight_blocked": a.straight_blocked,
+        "approach_waypoints": a.n_waypoints,
+    }
 
 
 def scene_rows(robot, kind: str, seed: int, methods, log, model=None, target: str = "segmented") -> list[dict]:
@@ -59,8 +64,15 @@ def scene_rows(robot, kind: str, seed: int, methods, log, model=None, target: st
     planner = None
     for method in todo:
         t = time.perf_counter()
-        ep = Episode(first.scene, first.observation, first.truth, timings=dict(first.timings), _planner=planner,
-                     target_source=first.target_source, segmentation=first.segmentation)  # fmt: skip
+        ep = Episode(
+            first.scene,
+            first.observation,
+            first.truth,
+            timings=dict(first.timings),
+            _planner=planner,
+            target_source=first.target_source,
+            segmentation=first.segmentation,
+        )
         ep.plan(seed=seed, method=method, model=model)
         planner = ep.planner()
         if ep.result.ok:
@@ -89,10 +101,19 @@ def chart(payload: dict, out: Path) -> Path:
     w = 0.8 / (2 * len(methods))
     fig, ax = plt.subplots(figsize=(9, 4.5))
     for k, m in enumerate(methods):
-        ax.bar(x + (2 * k) * w - 0.4 + w / 2, [g.get(m, {}).get("prediction_rate", np.nan) * 100 for g in groups], w,
-               label=f"{m}: prediction", alpha=0.5)  # fmt: skip
-        ax.bar(x + (2 * k + 1) * w - 0.4 + w / 2, [g.get(m, {}).get("success_rate", np.nan) * 100 for g in groups], w,
-               label=f"{m}: success")  # fmt: skip
+        ax.bar(
+            x + (2 * k) * w - 0.4 + w / 2,
+            [g.get(m, {}).get("prediction_rate", np.nan) * 100 for g in groups],
+            w,
+            label=f"{m}: prediction",
+            alpha=0.5,
+        )
+        ax.bar(
+            x + (2 * k + 1) * w - 0.4 + w / 2,
+            [g.get(m, {}).get("success_rate", np.nan) * 100 for g in groups],
+            w,
+            label=f"{m}: success",
+        )
     ax.axhline(75, color="k", ls="--", lw=0.8, label="paper: 75% (its method)")
     ax.set_xticks(x, labels, fontsize=8)
     ax.set_ylabel("%")
@@ -109,8 +130,12 @@ def summarise(rows: list[dict], methods) -> dict:
     per_kind: dict = {}
     for kind, classes in KINDS.items():
         per_kind_class[kind] = {
-            c: {m: aggregate(r for r in rows if r["kind"] == kind and r["class"] == c and r["method"] == m)
-                for m in methods} for c in classes}  # fmt: skip
+            c: {
+                m: aggregate(r for r in rows if r["kind"] == kind and r["class"] == c and r["method"] == m)
+                for m in methods
+            }
+            for c in classes
+        }
         per_kind[kind] = {m: aggregate(r for r in rows if r["kind"] == kind and r["method"] == m) for m in methods}
     overall = {m: aggregate(r for r in rows if r["method"] == m) for m in methods}
     blocked = [r for r in rows if r.get("approach_straight_blocked")]
@@ -190,8 +215,10 @@ class Table2:
         scene_rows(run.robot, kind, seed, run.methods, log, run.state["model"], run.target)
 
     def describe(self, run, row: dict, log) -> str:
-        return (f"{row['kind']} seed {row['seed']} {row['class']} {row['method']}: prediction {row['prediction']}, "
-                f"success {row['success']} ({row['failure_reason']}), approach {row.get('approach_used')}")  # fmt: skip
+        return (
+            f"{row['kind']} seed {row['seed']} {row['class']} {row['method']}: prediction {row['prediction']}, "
+            f"success {row['success']} ({row['failure_reason']}), approach {row.get('approach_used')}"
+        )
 
     def payload(self, run, log, prov: dict) -> dict:
         methods = list(run.methods)
@@ -240,8 +267,18 @@ def main(argv: list[str] | None = None) -> int:
     options = {"model": args.model, "kinds": tuple(k for k in args.kinds.split(",") if k),
                "max_scenes": args.max_scenes}  # fmt: skip
     try:
-        spec = Spec("table2", "table2", "test", (args.robot,), methods, args.trials_per_class, args.seed,
-                    Judge(args.target), args.out, options=options)  # fmt: skip
+        spec = Spec(
+            "table2",
+            "table2",
+            "test",
+            (args.robot,),
+            methods,
+            args.trials_per_class,
+            args.seed,
+            Judge(args.target),
+            args.out,
+            options=options,
+        )
         run_spec(spec)
     except (SpecError, SplitProtocolError) as e:
         p.error(str(e))

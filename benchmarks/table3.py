@@ -87,9 +87,14 @@ def unload_rack(
                 ep.execute(mode="arm", config=TrialConfig(grip_force=grip_force))
                 row = ep.record()
                 row.update(**approach_fields(ep.result))
-                row.update(rack_seed=seed, round=rnd, item=item, items_in_rack=len(remaining),
-                           unplanned_before=[i for i in order[: order.index(item)]],
-                           trial_s=time.perf_counter() - t)  # fmt: skip
+                row.update(
+                    rack_seed=seed,
+                    round=rnd,
+                    item=item,
+                    items_in_rack=len(remaining),
+                    unplanned_before=[i for i in order[: order.index(item)]],
+                    trial_s=time.perf_counter() - t,
+                )
                 log.append(row)
                 break
             if row is None:
@@ -103,9 +108,15 @@ def unload_rack(
     else:
         stop = "max rounds"
     classes = [o.spec.object_class for o in base.objects]
-    return {"rack_seed": seed, "items": n, "classes": classes, "unloaded": n - len(remaining),
-            "left": [classes[i] for i in remaining], "stop": stop,
-            "unplannable_tries": {classes[i] + f"_{i}": unplannable_tries[i] for i in range(n)}}  # fmt: skip
+    return {
+        "rack_seed": seed,
+        "items": n,
+        "classes": classes,
+        "unloaded": n - len(remaining),
+        "left": [classes[i] for i in remaining],
+        "stop": stop,
+        "unplannable_tries": {classes[i] + f"_{i}": unplannable_tries[i] for i in range(n)},
+    }
 
 
 def summarise(rows: list[dict], racks: list[dict]) -> dict:
@@ -146,8 +157,11 @@ def chart(payload: dict, out: Path) -> Path:
     ax.set_xticks(x, [f"{c}\n({per[c]['attempts']} attempts)" for c in CLASSES])
     ax.set_ylim(0, 100)
     ax.set_ylabel("%")
-    ax.set_title(f"Table 3 (dishwasher, katana_gripper): {payload['items_unloaded_per_rack']:.2f} of "
-                 f"{payload['items_per_rack']:.2f} items unloaded per rack", fontsize=9)  # fmt: skip
+    ax.set_title(
+        f"Table 3 (dishwasher, katana_gripper): {payload['items_unloaded_per_rack']:.2f} of "
+        f"{payload['items_per_rack']:.2f} items unloaded per rack",
+        fontsize=9,
+    )
     ax.legend(fontsize=8)
     return save_figure(fig, out)
 
@@ -190,20 +204,33 @@ class Table3:
                   "seed": spec.seed_offset, "out": str(out)}  # fmt: skip
         state = {"model": model, "max_rounds": o["max_rounds"], "grip_force": grip, "rack_seeds": rack_seeds,
                  "racks": {}}  # fmt: skip
-        return Prepared(robot, (method,), run_id, rack_seeds, len(rack_seeds), o["model"], spec.judge.target,
-                        {"grip_force": grip}, config, state)  # fmt: skip
+        return Prepared(
+            robot,
+            (method,),
+            run_id,
+            rack_seeds,
+            len(rack_seeds),
+            o["model"],
+            spec.judge.target,
+            {"grip_force": grip},
+            config,
+            state,
+        )
 
     def units(self, run, log):
         return run.state["rack_seeds"]
 
     def run_unit(self, run, unit, log) -> None:
         st = run.state
-        st["racks"][unit] = unload_rack(run.robot, unit, run.methods[0], log, st["max_rounds"], st["model"],
-                                        run.target, st["grip_force"])  # fmt: skip
+        st["racks"][unit] = unload_rack(
+            run.robot, unit, run.methods[0], log, st["max_rounds"], st["model"], run.target, st["grip_force"]
+        )
 
     def describe(self, run, row: dict, log) -> str:
-        return (f"rack {row['rack_seed']} round {row['round']}: {row['class']} (item {row['item']} of "
-                f"{row['items_in_rack']}) success {row['success']} ({row['failure_reason']})")  # fmt: skip
+        return (
+            f"rack {row['rack_seed']} round {row['round']}: {row['class']} (item {row['item']} of "
+            f"{row['items_in_rack']}) success {row['success']} ({row['failure_reason']})"
+        )
 
     def payload(self, run, log, prov: dict) -> dict:
         racks = [run.state["racks"][s] for s in run.state["rack_seeds"] if s in run.state["racks"]]
@@ -247,9 +274,18 @@ def main(argv: list[str] | None = None) -> int:
         p.error("--racks and --max-rounds must be >= 1, --seed >= 0")
     check_judge_arguments(p, args)
     try:
-        spec = Spec("table3", "table3", "test", (args.robot,), (args.method,), args.racks, args.seed,
-                    Judge(args.target, args.grip_force), args.out,
-                    options={"model": args.model, "max_rounds": args.max_rounds})  # fmt: skip
+        spec = Spec(
+            "table3",
+            "table3",
+            "test",
+            (args.robot,),
+            (args.method,),
+            args.racks,
+            args.seed,
+            Judge(args.target, args.grip_force),
+            args.out,
+            options={"model": args.model, "max_rounds": args.max_rounds},
+        )
         run_spec(spec)
     except (SpecError, SplitProtocolError) as e:
         p.error(str(e))

@@ -65,9 +65,13 @@ def quality_fields(scene, outcome) -> dict:
     p, n, force = oriented_contacts(outcome.contacts, com)
     L = 0.5 * float(np.linalg.norm(spec.extents))
     q = grasp_wrench_quality(p, n, spec.friction, reference_point=com, torque_length=L)
-    return dict(mu=spec.friction, n_contact_records=len(outcome.contacts), total_normal_force=force,
-                contact_geoms=sorted({c.hand_geom for c in outcome.contacts}),
-                **{f"wq_{k}": v for k, v in q.as_dict().items()})  # fmt: skip
+    return dict(
+        mu=spec.friction,
+        n_contact_records=len(outcome.contacts),
+        total_normal_force=force,
+        contact_geoms=sorted({c.hand_geom for c in outcome.contacts}),
+        **{f"wq_{k}": v for k, v in q.as_dict().items()},
+    )
 
 
 def scene_rows(robot, cls: str, seed: int, method: str, grasps: int) -> list[dict]:
@@ -99,8 +103,17 @@ def scene_rows(robot, cls: str, seed: int, method: str, grasps: int) -> list[dic
                **quality_fields(ep.scene, out), "trial_s": time.perf_counter() - t0}  # fmt: skip
         rows.append(row)
     if not rows:
-        rows.append({"seed": seed, "method": method, "grasp": 0, "class": target.object_class, "success": False,
-                     "failure_reason": "no_grasp", "score": None})  # fmt: skip
+        rows.append(
+            {
+                "seed": seed,
+                "method": method,
+                "grasp": 0,
+                "class": target.object_class,
+                "success": False,
+                "failure_reason": "no_grasp",
+                "score": None,
+            }
+        )
     return rows
 
 
@@ -165,8 +178,12 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--robot", default="wam_barrett")
     p.add_argument("--trials-per-class", type=int, default=4)
     p.add_argument("--method", default="paper")
-    p.add_argument("--grasps-per-scene", type=int, default=1,
-                   help="scored grasps executed per scene, best first (1: the planner's choice)")  # fmt: skip
+    p.add_argument(
+        "--grasps-per-scene",
+        type=int,
+        default=1,
+        help="scored grasps executed per scene, best first (1: the planner's choice)",
+    )
     p.add_argument("--seed", type=int, default=0, help="offset of every trial's scene seed")
     p.add_argument("--out", default="results/wrench_quality.json")
     args = p.parse_args(argv)
@@ -176,8 +193,9 @@ def main(argv: list[str] | None = None) -> int:
     from sim.trial_log import TrialLog
 
     robot = load_robot(args.robot)
-    plan = [(c, 20_000 * (i + 1) + args.seed + t) for i, c in enumerate(NOVEL_CLASSES)
-            for t in range(args.trials_per_class)]  # fmt: skip
+    plan = [
+        (c, 20_000 * (i + 1) + args.seed + t) for i, c in enumerate(NOVEL_CLASSES) for t in range(args.trials_per_class)
+    ]
     log = TrialLog(out.with_suffix(".trials.jsonl"), ("seed", "method", "grasp"))
     t0 = time.time()
     for k, (cls, seed) in enumerate(plan):
@@ -185,10 +203,14 @@ def main(argv: list[str] | None = None) -> int:
             continue
         for row in scene_rows(robot, cls, seed, args.method, args.grasps_per_scene):
             log.append(row)
-            print(f"[wrench_quality] scene {k + 1}/{len(plan)} {cls} grasp {row['grasp']}: success {row['success']} "
-                  f"({row['failure_reason']}), contacts {row.get('wq_n_contacts')}, closure "
-                  f"{row.get('wq_force_closure')}, eps {row.get('wq_epsilon', float('nan')):.3g}; "
-                  f"{time.time() - t0:.0f} s", file=sys.stderr, flush=True)  # fmt: skip
+            print(
+                f"[wrench_quality] scene {k + 1}/{len(plan)} {cls} grasp {row['grasp']}: success {row['success']} "
+                f"({row['failure_reason']}), contacts {row.get('wq_n_contacts')}, closure "
+                f"{row.get('wq_force_closure')}, eps {row.get('wq_epsilon', float('nan')):.3g}; "
+                f"{time.time() - t0:.0f} s",
+                file=sys.stderr,
+                flush=True,
+            )
     seeds = {s for _, s in plan}
     rows = [r for r in log.select(method=args.method) if r["seed"] in seeds and r["grasp"] < args.grasps_per_scene]
     payload = {
@@ -198,12 +220,12 @@ def main(argv: list[str] | None = None) -> int:
             "classes": list(NOVEL_CLASSES),
             "n_edges": 8,
             "min_normal_force_n": MIN_NORMAL_FORCE_N,
-        },  # fmt: skip
+        },
         "summary": summarise(rows),
         "failure_reasons": {
             f: sum(str(r["failure_reason"]) == f for r in rows)
             for f in sorted({str(r["failure_reason"]) for r in rows})
-        },  # fmt: skip
+        },
         "trials": rows,
         **environment(),
     }

@@ -22,6 +22,9 @@ def compiled(fn):
     try:
         return numba.njit(cache=True, nogil=True)(fn)
     except RuntimeError as err:  # numba: "cannot cache function ...: no locator available for file ..."
-        warnings.warn(f"grasp_opt: no writable Numba cache ({err}); {fn.__name__} compiles in each process",
-                      RuntimeWarning, stacklevel=2)  # fmt: skip
+        warnings.warn(
+            f"grasp_opt: no writable Numba cache ({err}); {fn.__name__} compiles in each process",
+            RuntimeWarning,
+            stacklevel=2,
+        )
         return numba.njit(cache=False, nogil=True)(fn)

@@ -122,8 +122,20 @@ class GraspPlanner:
         classifier = self.model.image_classifier if self.config.image_candidates else None
         image = ImageTerm(observation, classifier)
         timings["preprocess"] = time.perf_counter() - t
-        ctx = PlanContext(self.robot, self.model, self.hand, self.config, cloud, image, checker, path_checker,
-                       np.random.default_rng(int(seed)), int(n), int(seed), timings)  # fmt: skip
+        ctx = PlanContext(
+            self.robot,
+            self.model,
+            self.hand,
+            self.config,
+            cloud,
+            image,
+            checker,
+            path_checker,
+            np.random.default_rng(int(seed)),
+            int(n),
+            int(seed),
+            timings,
+        )
         problem = check_scene(cloud)
         if problem is not None:
             return ScoredGrasps.empty(impl.name, ctx, problem.reason, problem.cause)
@@ -145,8 +157,15 @@ class GraspPlanner:
         theta = r.check_theta(theta, "theta")
         T = r.hand_pose(theta)
         T_pre = r.metadata.transform_pregrasp_to_world(T)
-        ik = solve_ik(r, T_pre, hand=theta[r.n_arm :], theta_init=theta, seed=int(seed), max_restarts=2,
-                      **PREGRASP_TOLERANCE.kwargs())  # fmt: skip
+        ik = solve_ik(
+            r,
+            T_pre,
+            hand=theta[r.n_arm :],
+            theta_init=theta,
+            seed=int(seed),
+            max_restarts=2,
+            **PREGRASP_TOLERANCE.kwargs(),
+        )
         if not ik.success:
             return None
         pre = ik.theta
@@ -154,9 +173,17 @@ class GraspPlanner:
         home[r.n_arm :] = theta[r.n_arm :]
         n = r.n_arm
         cfg = self.config
-        problem = ApproachProblem(home[:n], pre[:n], r.limits.lower[:n], r.limits.upper[:n],
-                                  JointSpaceValidity(ctx.path_checker, theta[n:]), cfg.approach_resolution,
-                                  cfg.approach_max_checks, int(seed), cfg.path_checks)  # fmt: skip
+        problem = ApproachProblem(
+            home[:n],
+            pre[:n],
+            r.limits.lower[:n],
+            r.limits.upper[:n],
+            JointSpaceValidity(ctx.path_checker, theta[n:]),
+            cfg.approach_resolution,
+            cfg.approach_max_checks,
+            int(seed),
+            cfg.path_checks,
+        )
         approach = get_approach_planner(cfg.approach_planner).solve(problem)
         if attempts is not None:
             attempts.append(approach.diagnostics)
@@ -179,9 +206,17 @@ class GraspPlanner:
         scored = self.score(observation, seed, budget, method)
         timings = scored.context.timings
         cands = scored.candidates
-        base = dict(method=scored.method, candidates=cands.points, candidate_source=cands.source,
-                    n_samples=scored.n_samples, n_feasible=len(scored), rejected=dict(scored.rejected),
-                    timings=timings, diagnostics=scored.diagnostics, fallback=scored.fallback)  # fmt: skip
+        base = dict(
+            method=scored.method,
+            candidates=cands.points,
+            candidate_source=cands.source,
+            n_samples=scored.n_samples,
+            n_feasible=len(scored),
+            rejected=dict(scored.rejected),
+            timings=timings,
+            diagnostics=scored.diagnostics,
+            fallback=scored.fallback,
+        )
         if len(scored) == 0:
             cause = scored.cause or "no_feasible_grasp"
             reason = scored.reason if cause != "no_feasible_grasp" else _with_placement(scored.reason, scored.context)
@@ -197,19 +232,29 @@ class GraspPlanner:
             if plan is not None:
                 timings["planning"] = time.perf_counter() - t
                 return GraspResult(
-                    "ok", theta=plan.theta, transform_hand_to_world=plan.transform_hand_to_world,
-                    theta_pregrasp=plan.theta_pregrasp, path=plan.path, score=float(scored.score[s]),
-                    log_p_cloud=float(scored.log_p_cloud[s]), log_p_image=float(scored.log_p_image[s]),
-                    features=scored.features_dict(s), approach=plan.approach, approach_attempts=attempts, **base,
-                )  # fmt: skip
+                    "ok",
+                    theta=plan.theta,
+                    transform_hand_to_world=plan.transform_hand_to_world,
+                    theta_pregrasp=plan.theta_pregrasp,
+                    path=plan.path,
+                    score=float(scored.score[s]),
+                    log_p_cloud=float(scored.log_p_cloud[s]),
+                    log_p_image=float(scored.log_p_image[s]),
+                    features=scored.features_dict(s),
+                    approach=plan.approach,
+                    approach_attempts=attempts,
+                    **base,
+                )
         timings["planning"] = time.perf_counter() - t
         reason = f"none of the {len(order)} best grasps has a collision-free pre-grasp and path from home"
         if not attempts:  # the pre-grasp IK failed for every one: say where the best one's pre-grasp lies
             T_best = scored.transform_hand_to_world[order[0]]
             standoff = self.robot.metadata.pregrasp_standoff
             pre = self.robot.metadata.transform_pregrasp_to_world(T_best)[:3, 3]
-            reason += (f": no pre-grasp ({standoff:.2f} m back along the approach) is reachable by IK; the best "
-                       f"one: {reach_check(self.robot, pre, T_best[:3, 0]).message}")  # fmt: skip
+            reason += (
+                f": no pre-grasp ({standoff:.2f} m back along the approach) is reachable by IK; the best "
+                f"one: {reach_check(self.robot, pre, T_best[:3, 0]).message}"
+            )
         return GraspResult(
             "no_grasp",
             reason=_with_placement(reason, scored.context),

@@ -52,9 +52,16 @@ def cmd_dataset(args: argparse.Namespace) -> int:
 
     classes = tuple(args.classes.split(",")) if args.classes else TRAINING_CLASSES
     scenes = max(1, -(-args.trials // args.per_scene))
-    cfg = DatasetConfig(robot=args.robot, scenes=scenes, per_scene=args.per_scene, classes=classes,
-                        validation=args.validation, seed=args.seed, workers=args.workers,
-                        arm_check_every=args.arm_check_every)  # fmt: skip
+    cfg = DatasetConfig(
+        robot=args.robot,
+        scenes=scenes,
+        per_scene=args.per_scene,
+        classes=classes,
+        validation=args.validation,
+        seed=args.seed,
+        workers=args.workers,
+        arm_check_every=args.arm_check_every,
+    )
     summary = generate_dataset(cfg, args.out, engine=args.engine, address=args.address or None)
     print(f"{args.out}: {summary['trials']} trials in {summary['scenes']} scenes, {summary['successes']} successes")
     return 0
@@ -83,10 +90,13 @@ def cmd_train(args: argparse.Namespace) -> int:
     names = feature_names(len(robot.metadata.closing_directions))
     model = fit_model(robot_name, train, names, validation, seed=args.seed)
     model.training.update(
-        {"data": str(args.data), "validation_data": str(args.validation) if args.validation else None,
-         "classes": sorted(set(train["object_class"].tolist())),
-         "validation_classes": sorted(set(validation["object_class"].tolist())) if validation else []}
-    )  # fmt: skip
+        {
+            "data": str(args.data),
+            "validation_data": str(args.validation) if args.validation else None,
+            "classes": sorted(set(train["object_class"].tolist())),
+            "validation_classes": sorted(set(validation["object_class"].tolist())) if validation else [],
+        }
+    )
     model.save(args.out)
     print(json.dumps(model.training, indent=1))
     if "ranking" in model.training.get("validation", {}):  # the within-scene AUC, the image weight chosen
@@ -104,9 +114,11 @@ def _holds_test_classes(command: str, validation: dict, path) -> bool:
 
     test = sorted(set(validation["object_class"].tolist()) & set(NOVEL_CLASSES))
     if test:
-        print(f"grasp-opt {command}: error: {path} holds test classes {test}: the validation data that chooses "
-              "the image weight must be held-out training-class scenes (grasp-opt dataset --validation)",
-              file=sys.stderr)  # fmt: skip
+        print(
+            f"grasp-opt {command}: error: {path} holds test classes {test}: the validation data that chooses "
+            "the image weight must be held-out training-class scenes (grasp-opt dataset --validation)",
+            file=sys.stderr,
+        )
     return bool(test)
 
 
@@ -123,19 +135,29 @@ def cmd_reweigh(args: argparse.Namespace) -> int:
     model = GraspModel.load(args.model)
     validation = load_dataset(args.validation)
     if validation["split"] != "validation":
-        print(f"grasp-opt reweigh: error: {args.validation} is a {validation['split']} dataset; label held-out "
-              "scenes with grasp-opt dataset --validation", file=sys.stderr)  # fmt: skip
+        print(
+            f"grasp-opt reweigh: error: {args.validation} is a {validation['split']} dataset; label held-out "
+            "scenes with grasp-opt dataset --validation",
+            file=sys.stderr,
+        )
         return 2
     if str(validation["robot"]) != model.robot:
-        print(f"grasp-opt reweigh: error: {args.validation} is labelled for {validation['robot']}, the model is "
-              f"{model.robot}'s", file=sys.stderr)  # fmt: skip
+        print(
+            f"grasp-opt reweigh: error: {args.validation} is labelled for {validation['robot']}, the model is "
+            f"{model.robot}'s",
+            file=sys.stderr,
+        )
         return 2
     if _holds_test_classes("reweigh", validation, args.validation):
         return 2
     choose_image_weight(model, validation, seed=args.seed)
-    model.training.update({"validation_data": str(args.validation),
-                           "validation_classes": sorted(set(validation["object_class"].tolist())),
-                           "validation_scenes": int(len(set(validation["scene_seed"].tolist())))})  # fmt: skip
+    model.training.update(
+        {
+            "validation_data": str(args.validation),
+            "validation_classes": sorted(set(validation["object_class"].tolist())),
+            "validation_scenes": int(len(set(validation["scene_seed"].tolist()))),
+        }
+    )
     model.save(args.out)
     print(json.dumps(model.training["image_weight"]))
     print(format_ranking(model.training["validation"]["ranking"]))
@@ -159,8 +181,10 @@ def cmd_demo(args: argparse.Namespace) -> int:
     _check_model(args.model)
     ep = Episode.start(args.robot, args.scene, seed=args.seed)
     obs, target = ep.observation, ep.target
-    print(f"scene {args.scene} (seed {args.seed}): {len(ep.scene.objects)} objects; target {target.object_class} "
-          f"({target.size_class}, {target.mass:.2f} kg); cloud {obs.n_points} points")  # fmt: skip
+    print(
+        f"scene {args.scene} (seed {args.seed}): {len(ep.scene.objects)} objects; target {target.object_class} "
+        f"({target.size_class}, {target.mass:.2f} kg); cloud {obs.n_points} points"
+    )
     result = ep.plan(method=args.method, model=args.model)
     print(result.summary())
     strip = Path(args.out).with_suffix(".strip.png")
@@ -168,9 +192,11 @@ def cmd_demo(args: argparse.Namespace) -> int:
     if result.ok:
         outcome = ep.execute(mode=args.mode, strip_path=strip)
         verdict = "SUCCESS" if outcome.success else f"FAILED ({outcome.failure_reason})"
-        print(f"execution ({args.mode} mode): {verdict}; lifted {outcome.lift_height * 100:.1f} cm, slip "
-              f"{outcome.slip_translation * 100:.1f} cm / {outcome.slip_rotation_deg:.1f} deg, strict "
-              f"{'yes' if outcome.strict_success else 'no'}, {len(outcome.contacts)} contacts")  # fmt: skip
+        print(
+            f"execution ({args.mode} mode): {verdict}; lifted {outcome.lift_height * 100:.1f} cm, slip "
+            f"{outcome.slip_translation * 100:.1f} cm / {outcome.slip_rotation_deg:.1f} deg, strict "
+            f"{'yes' if outcome.strict_success else 'no'}, {len(outcome.contacts)} contacts"
+        )
     timings = {k: v for k, v in ep.timings.items() if k != "plan"}
     timings.update({f"plan.{k}": v for k, v in result.timings.items()})
     print("timings [s]: " + ", ".join(f"{k} {v:.3f}" for k, v in timings.items()))
@@ -227,9 +253,11 @@ Start with:
 """
 
 SCENES_HELP = "scene kind: single, clutter_terrain, clutter_kitchen, dishwasher"
-MODEL_HELP = ("grasp model JSON from `grasp-opt train`, or 'heuristic' for the heuristic score "
-              "(default: the robot's shipped model; a robot without one uses the heuristic score, "
-              "with a warning)")  # fmt: skip
+MODEL_HELP = (
+    "grasp model JSON from `grasp-opt train`, or 'heuristic' for the heuristic score "
+    "(default: the robot's shipped model; a robot without one uses the heuristic score, "
+    "with a warning)"
+)
 
 
 class _HelpFormatter(argparse.RawDescriptionHelpFormatter):
@@ -246,8 +274,9 @@ class _HelpFormatter(argparse.RawDescriptionHelpFormatter):
 
 
 def _sub(sub, name: str, help_text: str, func) -> argparse.ArgumentParser:
-    s = sub.add_parser(name, help=help_text, description=help_text[0].upper() + help_text[1:] + ".",
-                       formatter_class=_HelpFormatter)  # fmt: skip
+    s = sub.add_parser(
+        name, help=help_text, description=help_text[0].upper() + help_text[1:] + ".", formatter_class=_HelpFormatter
+    )
     s.set_defaults(func=func)
     return s
 
@@ -264,27 +293,49 @@ def build_parser() -> argparse.ArgumentParser:
     s = _sub(sub, "objects", "draw a gallery of every object class to a PNG", cmd_objects)
     s.add_argument("--out", default="objects.png", help="output PNG path")
     s.add_argument("--seed", type=int, default=0, help="random seed of the objects' sizes (non-negative)")
-    s = _sub(sub, "dataset", "label grasps in the simulated harness (training-class scenes; held-out ones with "
-             "--validation)", cmd_dataset)  # fmt: skip
+    s = _sub(
+        sub,
+        "dataset",
+        "label grasps in the simulated harness (training-class scenes; held-out ones with --validation)",
+        cmd_dataset,
+    )
     s.add_argument("--robot", required=True, help="built-in robot name or a robot folder")
     s.add_argument("--out", required=True, help="output folder (resumable: rerun to continue)")
     s.add_argument("--trials", type=int, required=True, help="number of grasps to execute")
     s.add_argument("--per-scene", type=int, default=6, help="random grasps executed per scene")
     s.add_argument("--classes", default="", help="comma-separated training classes (empty: plate,bowl,block)")
-    s.add_argument("--validation", action="store_true", help="held-out training-class scenes (the validation split: "
-                   "they choose the image weight, never fit the score)")  # fmt: skip
+    s.add_argument(
+        "--validation",
+        action="store_true",
+        help="held-out training-class scenes (the validation split: they choose the image weight, never fit the score)",
+    )
     s.add_argument("--workers", type=int, default=2, help="processes (local) or CPUs of a local Ray instance")
     s.add_argument("--seed", type=int, default=0, help="random seed of the scenes and grasps (non-negative)")
-    s.add_argument("--arm-check-every", type=int, default=3, help="every N-th scene also runs its first grasp in "
-                   "arm mode: the floating/arm label agreement (default %(default)s)")  # fmt: skip
-    s.add_argument("--engine", default="local", choices=["local", "ray"],
-                   help="where scenes run: local processes or Ray (docs/training.md)")  # fmt: skip
-    s.add_argument("--address", default="", help="with --engine ray: join this Ray cluster (HOST:PORT or 'auto'; "
-                   "empty: start a local instance)")  # fmt: skip
+    s.add_argument(
+        "--arm-check-every",
+        type=int,
+        default=3,
+        help="every N-th scene also runs its first grasp in "
+        "arm mode: the floating/arm label agreement (default %(default)s)",
+    )
+    s.add_argument(
+        "--engine",
+        default="local",
+        choices=["local", "ray"],
+        help="where scenes run: local processes or Ray (docs/training.md)",
+    )
+    s.add_argument(
+        "--address",
+        default="",
+        help="with --engine ray: join this Ray cluster (HOST:PORT or 'auto'; empty: start a local instance)",
+    )
     s = _sub(sub, "train", "fit the grasp score and the image classifier from a labelled dataset", cmd_train)
     s.add_argument("--data", required=True, help="training dataset folder (from grasp-opt dataset)")
-    s.add_argument("--validation", default="", help="held-out validation dataset folder (grasp-opt dataset "
-                   "--validation; empty: none)")  # fmt: skip
+    s.add_argument(
+        "--validation",
+        default="",
+        help="held-out validation dataset folder (grasp-opt dataset --validation; empty: none)",
+    )
     s.add_argument("--out", required=True, help="output model JSON")
     s.add_argument("--seed", type=int, default=0, help="seed of the cross-validation folds (non-negative)")
     s = _sub(sub, "reweigh", "choose a trained model's image weight again on held-out validation data", cmd_reweigh)
@@ -296,15 +347,26 @@ def build_parser() -> argparse.ArgumentParser:
     s.add_argument("--robot", default="wam_barrett", help="built-in robot name or a robot folder")
     s.add_argument("--scene", default="clutter_kitchen", help=SCENES_HELP)
     s.add_argument("--seed", type=int, default=0, help="seed of the scene, the sensors and the planner (non-negative)")
-    s.add_argument("--mode", default="arm", choices=["arm", "floating"],
-                   help="execution: the whole arm, or the hand alone (floating)")  # fmt: skip
-    s.add_argument("--method", default="geometric_refined",
-                   help="grasp method (default %(default)s, the best on validation; see docs/method.md)")  # fmt: skip
+    s.add_argument(
+        "--mode",
+        default="arm",
+        choices=["arm", "floating"],
+        help="execution: the whole arm, or the hand alone (floating)",
+    )
+    s.add_argument(
+        "--method",
+        default="geometric_refined",
+        help="grasp method (default %(default)s, the best on validation; see docs/method.md)",
+    )
     s.add_argument("--model", default=None, help=MODEL_HELP)
-    s.add_argument("--out", default="demo.png", help="output PNG: the image, the cloud with the hand, the close-up "
-                   "and the execution strip")  # fmt: skip
-    s = _sub(sub, "view", "serve an interactive 3-D view of a scene's cloud, candidates and chosen hand (viser)",
-             cmd_view)  # fmt: skip
+    s.add_argument(
+        "--out",
+        default="demo.png",
+        help="output PNG: the image, the cloud with the hand, the close-up and the execution strip",
+    )
+    s = _sub(
+        sub, "view", "serve an interactive 3-D view of a scene's cloud, candidates and chosen hand (viser)", cmd_view
+    )
     s.add_argument("--robot", default="katana_gripper", help="built-in robot name or a robot folder")
     s.add_argument("--scene", default="single", help=SCENES_HELP)
     s.add_argument("--seed", type=int, default=0, help="seed of the scene, the sensors and the planner (non-negative)")
@@ -368,8 +430,10 @@ def _check_out(command: str, out: str | None) -> str | None:
         with tempfile.NamedTemporaryFile(dir=folder, prefix=".grasp-opt-write-test"):
             pass
     except OSError as exc:
-        return (f"cannot write --out {out}: no file can be made in {folder} ({exc.strerror or exc}); choose a "
-                "folder you can write to")  # fmt: skip
+        return (
+            f"cannot write --out {out}: no file can be made in {folder} ({exc.strerror or exc}); choose a "
+            "folder you can write to"
+        )
     return None
 
 

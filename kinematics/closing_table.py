@@ -178,9 +178,11 @@ def _build_hand_table(robot: Robot, tripod: bool = False) -> HandTable | None:
         if tripod:  # fingers around the axis: twice the pads' least distance from the approach axis
             gap[j] = 2 * min(
                 float(np.hypot(p[:, 1], p[:, 2]).min())
-                for p in (fp[np.linalg.norm(fp - tips[tip_of[f]], axis=1) < 0.02]
-                          for f, fp in ((f, finger_points[f][j]) for f in fingers))
-            )  # fmt: skip
+                for p in (
+                    fp[np.linalg.norm(fp - tips[tip_of[f]], axis=1) < 0.02]
+                    for f, fp in ((f, finger_points[f][j]) for f in fingers)
+                )
+            )
         elif inner_plus and inner_minus:
             gap[j] = min(inner_plus) - max(inner_minus)
         else:  # all fingers on one side: against the hand's axis
@@ -188,5 +190,16 @@ def _build_hand_table(robot: Robot, tripod: bool = False) -> HandTable | None:
     palm_face = float(static[:, 0].max())
     ok = depth >= palm_face + TIP_AHEAD
     max_opening = float(gap[ok].max()) if ok.any() else 0.0
-    return HandTable(robot.name, max_opening, float(np.median(radius)), u, values, static, finger_points, gap,
-                     depth, palm_face, tripod)  # fmt: skip
+    return HandTable(
+        robot.name,
+        max_opening,
+        float(np.median(radius)),
+        u,
+        values,
+        static,
+        finger_points,
+        gap,
+        depth,
+        palm_face,
+        tripod,
+    )

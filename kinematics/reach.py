@@ -196,8 +196,15 @@ def reach_check(robot: Robot, point_world, approach=None, seed: int = 0) -> Reac
         if pos_ok and a is not None:
             for k, R in enumerate(_frames_along(a)):
                 target[:3, :3] = R
-                res = solve_ik(robot, target, seed=seed + k, max_restarts=2, position_tolerance=2e-3,
-                               rotation_tolerance=2e-2, theta_init=pos.theta)  # fmt: skip
+                res = solve_ik(
+                    robot,
+                    target,
+                    seed=seed + k,
+                    max_restarts=2,
+                    position_tolerance=2e-3,
+                    rotation_tolerance=2e-2,
+                    theta_init=pos.theta,
+                )
                 if (
                     best is None
                     or best is pos
@@ -209,8 +216,9 @@ def reach_check(robot: Robot, point_world, approach=None, seed: int = 0) -> Reac
                     break
     if pos_ok:  # the IK's verdict overrides the sampled estimate
         beyond, to_ws = 0.0, 0.0
-    return ReachResult(ok, pos_ok, p, a, T[:3, 3].copy(), dist, radius, beyond, to_ws, best,
-                       placement_problem(robot, p))  # fmt: skip
+    return ReachResult(
+        ok, pos_ok, p, a, T[:3, 3].copy(), dist, radius, beyond, to_ws, best, placement_problem(robot, p)
+    )
 
 
 def placement_problem(robot: Robot, point_world) -> str | None:

@@ -90,5 +90,7 @@ def geometry_surface_points(geometry, step: float) -> np.ndarray:
         return sphere_points(400) * np.asarray(geometry.radii)
     if isinstance(geometry, coal.ConvexBase):
         return np.array(geometry.points())
-    raise InputError(f"collision geometry {type(geometry).__name__} cannot be sampled; use capsules, boxes, "
-                   "cylinders, spheres, ellipsoids or convex meshes")  # fmt: skip
+    raise InputError(
+        f"collision geometry {type(geometry).__name__} cannot be sampled; use capsules, boxes, "
+        "cylinders, spheres, ellipsoids or convex meshes"
+    )

@@ -193,8 +193,11 @@ def generate_dataset(
     workers = max(1, min(cfg.workers, os.cpu_count() or 1, len(todo) or 1)) if engine == "local" else cfg.workers
     try:
         with make_engine(engine, workers, address) as runner:
-            print(f"[dataset] {len(todo)} of {len(seeds)} scenes to label on the {runner.describe()}",
-                  file=progress, flush=True)  # fmt: skip
+            print(
+                f"[dataset] {len(todo)} of {len(seeds)} scenes to label on the {runner.describe()}",
+                file=progress,
+                flush=True,
+            )
             for k, r in enumerate(runner.map_unordered(_label_scene_job, args), start=1):
                 if not shard_path(out, r["seed"]).is_file():
                     raise SimError(
@@ -214,8 +217,12 @@ def generate_dataset(
                 )
     except KeyboardInterrupt:  # the engine has stopped its workers (abort) on the way out of the with block
         _remove_partial_shards(out)
-        print(f"[dataset] interrupted: {done} of {len(seeds)} scenes are labelled in {out} (the scenes in flight "
-              "were discarded); run the same command again to resume", file=progress, flush=True)  # fmt: skip
+        print(
+            f"[dataset] interrupted: {done} of {len(seeds)} scenes are labelled in {out} (the scenes in flight "
+            "were discarded); run the same command again to resume",
+            file=progress,
+            flush=True,
+        )
         raise
     rows = {r["seed"]: r for r in log.rows}
     return {

@@ -151,9 +151,13 @@ class ArmDiffIK:
         self.frame_task.set_target(mink.SE3.from_matrix(np.asarray(transform_hand_to_world_target, dtype=float)))
         try:
             v = mink.solve_ik(
-                self.configuration, [self.frame_task, self.posture_task], dt, QP_SOLVER, damping=1e-6,
+                self.configuration,
+                [self.frame_task, self.posture_task],
+                dt,
+                QP_SOLVER,
+                damping=1e-6,
                 limits=self.limits,
-            )  # fmt: skip
+            )
         except mink.NoSolutionFound:
             return self.q_arm
         self.configuration.integrate_inplace(v, dt)

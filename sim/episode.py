@@ -192,10 +192,13 @@ class Episode:
         if res is not None:
             row["plan_timings"] = dict(res.timings)
         if out is not None:
-            row.update(lift_height=out.lift_height, slip_translation=out.slip_translation,
-                       slip_rotation_deg=out.slip_rotation_deg, hold_penetration=out.hold_penetration,
-                       disturbance={k: [float(x) if np.isfinite(x) else None for x in v]
-                                    for k, v in out.disturbance.items()})  # fmt: skip
+            row.update(
+                lift_height=out.lift_height,
+                slip_translation=out.slip_translation,
+                slip_rotation_deg=out.slip_rotation_deg,
+                hold_penetration=out.hold_penetration,
+                disturbance={k: [float(x) if np.isfinite(x) else None for x in v] for k, v in out.disturbance.items()},
+            )
             for k in ("hand_position_error", "hand_rotation_error_deg", "approach_fraction", "guard_stopped"):
                 if hasattr(out, k):
                     row[k] = getattr(out, k)

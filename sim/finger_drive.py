@@ -167,7 +167,7 @@ class HandDrive:
                         eqs,
                         act,
                         float(model.actuator_ctrlrange[act][1]),
-                    )  # fmt: skip
+                    )
                 )
             self.fingers.append(
                 _Finger(
@@ -178,7 +178,7 @@ class HandDrive:
                     float(dof.closed),
                     coupled,
                     self._target_max(model.actuator(dof.actuator).id, float(dof.closed)),
-                )  # fmt: skip
+                )
             )
 
     def _target_max(self, a: int, closed: float) -> float:

@@ -65,8 +65,9 @@ def primitive_points(p: Primitive, step: float = OBJECT_SPACING) -> np.ndarray:
     elif p.kind == "mesh":
         return hull_surface_points(np.asarray(p.vertices, float), step) @ _rot(p.quat).T + np.asarray(p.pos)
     else:
-        raise SimError(f"primitive kind {p.kind!r} cannot be sampled (known: box, sphere, ellipsoid, capsule, "
-                       "cylinder, mesh)")  # fmt: skip
+        raise SimError(
+            f"primitive kind {p.kind!r} cannot be sampled (known: box, sphere, ellipsoid, capsule, cylinder, mesh)"
+        )
     return local @ _rot(p.quat).T + np.asarray(p.pos)
 
 
@@ -323,8 +324,20 @@ def ideal_grasp(scene: Scene, index: int | None = None, max_ik: int = 12) -> Ide
         if path is None:
             reasons.append("no collision-free path from home")
             continue
-        return IdealGrasp(ik.theta, ik_pre.theta, path, cand.T, cand.kind, cand.width, cand.contact_height,
-                          cand.torque_arm, cand.preshape, cand.antipodal_excess, len(cands), "")  # fmt: skip
+        return IdealGrasp(
+            ik.theta,
+            ik_pre.theta,
+            path,
+            cand.T,
+            cand.kind,
+            cand.width,
+            cand.contact_height,
+            cand.torque_arm,
+            cand.preshape,
+            cand.antipodal_excess,
+            len(cands),
+            "",
+        )
     raise SimError(
         f"no ideal grasp of {obj.spec.name} ({obj.spec.object_class}): {len(cands)} candidates passed the hand "
         f"checks; the best {tried} failed: {', '.join(sorted(set(reasons)))}"

@@ -324,9 +324,15 @@ def load_mesh_geometry(path, scale: float = 1.0) -> MeshGeometry:
             pts = V[ids[labels == h]]
             largest = max(largest, float(np.linalg.norm(pts.max(0) - pts.min(0)) / extent))
     return MeshGeometry(
-        vertices=V, faces=F, repairs=repairs, boundary_edges=len(bnd), holes=int(holes),
-        largest_hole_fraction=largest, non_manifold_edges=int((counts > 2).sum()), orientable=orientable,
-    )  # fmt: skip
+        vertices=V,
+        faces=F,
+        repairs=repairs,
+        boundary_edges=len(bnd),
+        holes=int(holes),
+        largest_hole_fraction=largest,
+        non_manifold_edges=int((counts > 2).sum()),
+        orientable=orientable,
+    )
 
 
 # ---------------------------------------------------------------------------------------------- objects
@@ -418,10 +424,16 @@ def _decompose(path: Path, geo: MeshGeometry, scale, threshold, max_pieces, reme
     coacd.set_log_level(log_level)
     t0 = time.perf_counter()
     parts = coacd.run_coacd(
-        coacd.Mesh(geo.vertices, geo.faces), threshold=threshold, max_convex_hull=max_pieces,
-        preprocess_mode="on" if remesh else "auto", resolution=1000, mcts_nodes=10, mcts_iterations=60,
-        mcts_max_depth=2, seed=0,
-    )  # fmt: skip
+        coacd.Mesh(geo.vertices, geo.faces),
+        threshold=threshold,
+        max_convex_hull=max_pieces,
+        preprocess_mode="on" if remesh else "auto",
+        resolution=1000,
+        mcts_nodes=10,
+        mcts_iterations=60,
+        mcts_max_depth=2,
+        seed=0,
+    )
     pieces = [np.asarray(v, dtype=np.float64) for v, _ in parts if len(v) >= 4]
     if not pieces:
         raise ObjectError(f"{path}: convex decomposition returned no usable piece")

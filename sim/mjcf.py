@@ -50,8 +50,11 @@ class MjcfBuilder:
             base.append(copy.deepcopy(child))
         self.worldbody.append(base)
         for tag, dest in (
-            ("tendon", self.tendon), ("equality", self.equality), ("contact", self.contact), ("actuator", self.actuator)
-        ):  # fmt: skip
+            ("tendon", self.tendon),
+            ("equality", self.equality),
+            ("contact", self.contact),
+            ("actuator", self.actuator),
+        ):
             sec = root.find(tag)
             if sec is not None:
                 dest.extend(copy.deepcopy(e) for e in sec)
@@ -79,10 +82,14 @@ class MjcfBuilder:
         self.worldbody.append(hand)
         self.equality.append(
             ET.Element(
-                "weld", name=f"{FLOATING_MOCAP}/weld", body1=FLOATING_MOCAP, body2=hand.get("name"),
-                relpose="0 0 0 1 0 0 0", solref="0.02 1",
+                "weld",
+                name=f"{FLOATING_MOCAP}/weld",
+                body1=FLOATING_MOCAP,
+                body2=hand.get("name"),
+                relpose="0 0 0 1 0 0 0",
+                solref="0.02 1",
             )
-        )  # fmt: skip
+        )
         joints = {j.get("name") for j in hand.iter("joint")}
         bodies = {b.get("name") for b in hand.iter("body")}
         tendons = set()  # fixed tendons of hand joints only (e.g. a finger's coupling residual)
@@ -163,8 +170,11 @@ class MjcfBuilder:
         wb = ET.SubElement(root, "worldbody")
         wb.extend(self.worldbody)
         for tag, items in (
-            ("tendon", self.tendon), ("equality", self.equality), ("contact", self.contact), ("actuator", self.actuator)
-        ):  # fmt: skip
+            ("tendon", self.tendon),
+            ("equality", self.equality),
+            ("contact", self.contact),
+            ("actuator", self.actuator),
+        ):
             if items:
                 sec = ET.SubElement(root, tag)
                 sec.extend(items)

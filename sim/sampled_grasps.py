@@ -635,8 +635,9 @@ def _floating_pair(folder: str) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     theta_a = robot.theta_home.copy()
     H = robot.hand_pose(theta_a)
     H_pre = robot.metadata.transform_pregrasp_to_world(H)
-    ik = solve_ik(robot, H_pre, hand=theta_a[robot.n_arm :], theta_init=theta_a, position_tolerance=1e-6,
-                  rotation_tolerance=1e-6)  # fmt: skip
+    ik = solve_ik(
+        robot, H_pre, hand=theta_a[robot.n_arm :], theta_init=theta_a, position_tolerance=1e-6, rotation_tolerance=1e-6
+    )
     if not ik.success:
         raise SimError(f"{robot.name}: no arm configuration backs the hand off its home pose along its approach axis")
     return theta_a, ik.theta, H
@@ -756,8 +757,9 @@ def _finish(robot: Robot, ctx: _ArmContext, grasp: SampledGrasp, theta: np.ndarr
     return GraspPlan(theta, ik_pre.theta, path, robot.hand_pose(theta))
 
 
-def arm_plan(scene: Scene, grasp: SampledGrasp, seed: int = 0, context: _ArmContext | None = None,
-             reaim_deg: float = 60.0) -> tuple[GraspPlan, SampledGrasp]:  # fmt: skip
+def arm_plan(
+    scene: Scene, grasp: SampledGrasp, seed: int = 0, context: _ArmContext | None = None, reaim_deg: float = 60.0
+) -> tuple[GraspPlan, SampledGrasp]:
     """The candidate as an arm-mode :class:`GraspPlan` at the scene's base, and the candidate it plans (itself,
     or re-aimed): IK for the grasp (:func:`kinematics.solve_ik`) and the pre-grasp, the arm (fingers excluded,
     1 mm margin) free at the grasp, the whole robot free at the pre-grasp, and a collision-checked joint path
@@ -843,8 +845,15 @@ class BestOfN:
         return max(sorted(set(reasons)), key=reasons.count)
 
 
-def best_of_n(scene: Scene, n: int = 16, seed: int = 0, arm: bool = True, config: SamplingConfig | None = None,
-              trial_config=None, reaim_deg: float = 60.0) -> BestOfN:  # fmt: skip
+def best_of_n(
+    scene: Scene,
+    n: int = 16,
+    seed: int = 0,
+    arm: bool = True,
+    config: SamplingConfig | None = None,
+    trial_config=None,
+    reaim_deg: float = 60.0,
+) -> BestOfN:
     """Sample ``n`` candidates (:func:`sample_grasps`), execute each in floating mode, then (``arm``) the
     floating successes in turn, robust ones first, until one has an arm plan (:func:`arm_plan`), executed in
     arm mode."""

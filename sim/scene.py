@@ -145,8 +145,9 @@ class Scene:
         obj_index = np.array([lookup.get(int(body_of_geom[g]), -1) if g >= 0 else -1 for g in gid]).reshape(
             frame.depth.shape
         )
-        truth = GroundTruth(obj_index, [o.transform_object_to_world for o in self.objects],
-                            [o.spec for o in self.objects], self.target)  # fmt: skip
+        truth = GroundTruth(
+            obj_index, [o.transform_object_to_world for o in self.objects], [o.spec for o in self.objects], self.target
+        )
         rgb = None
         if with_rgb:
             from sim.render import render_rgb
@@ -154,10 +155,14 @@ class Scene:
             rgb = render_rgb(model, data, "rgb_camera", self.rgb_config.width, self.rgb_config.height)
         mask = truth.target_mask() if target_mask else None
         obs = Observation.from_depth(
-            frame.depth, self.depth_config.K, self.transform_camera_to_world, rgb=rgb, mask=mask,
+            frame.depth,
+            self.depth_config.K,
+            self.transform_camera_to_world,
+            rgb=rgb,
+            mask=mask,
             rgb_K=self.rgb_config.K if with_rgb else None,
             transform_rgb_camera_to_world=self.transform_rgb_camera_to_world if with_rgb else None,
-        )  # fmt: skip
+        )
         obs.metadata.update(
             {"dropped_dark": frame.dropped_dark, "dropped_grazing": frame.dropped_grazing, "scene": self.kind}
         )
@@ -200,8 +205,19 @@ def make_scene(
     ]
     physics = (physics or PhysicsConfig()).validate()
     depth_config, rgb_config = depth_config or DepthCameraConfig(), rgb_config or RgbCameraConfig()
-    scene = Scene(kind, int(seed), robot, layout, objects, contents.target, physics, contents.static_xml,
-                  depth_config, rgb_config, layout.camera_pose())  # fmt: skip
+    scene = Scene(
+        kind,
+        int(seed),
+        robot,
+        layout,
+        objects,
+        contents.target,
+        physics,
+        contents.static_xml,
+        depth_config,
+        rgb_config,
+        layout.camera_pose(),
+    )
     _settle(scene)
     return scene
 

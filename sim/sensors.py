@@ -104,9 +104,19 @@ def capture_depth(
     groups = np.ones(6, dtype=np.uint8)
     groups[ROBOT_GROUP] = 0
     mujoco.mj_multiRay(
-        model, data, origin.astype(np.float64), d_world.reshape(-1).copy(), groups, 1, -1, geomid, dist,
-        normal.reshape(-1), n, cfg.max_range,
-    )  # fmt: skip
+        model,
+        data,
+        origin.astype(np.float64),
+        d_world.reshape(-1).copy(),
+        groups,
+        1,
+        -1,
+        geomid,
+        dist,
+        normal.reshape(-1),
+        n,
+        cfg.max_range,
+    )
     hit = (geomid >= 0) & (dist > 0) & (dist <= cfg.max_range)
     dropped_range = int((~hit).sum())
     rgba = model.geom_rgba[np.maximum(geomid, 0)]

@@ -519,8 +519,16 @@ def disturb(run: TrialRun) -> tuple[bool, dict[str, tuple[float, float]]]:
 
 def save_state(d):
     """Everything a restore needs of an ``MjData`` (positions, velocities, actuation, mocap, equalities, time)."""
-    return (d.qpos.copy(), d.qvel.copy(), d.act.copy(), d.ctrl.copy(), d.mocap_pos.copy(), d.mocap_quat.copy(),
-            d.eq_active.copy(), d.time)  # fmt: skip
+    return (
+        d.qpos.copy(),
+        d.qvel.copy(),
+        d.act.copy(),
+        d.ctrl.copy(),
+        d.mocap_pos.copy(),
+        d.mocap_quat.copy(),
+        d.eq_active.copy(),
+        d.time,
+    )
 
 
 def restore_state(run: TrialRun, state) -> None:

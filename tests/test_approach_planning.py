@@ -87,8 +87,16 @@ def test_a_free_straight_segment_is_used_as_is(wam):
     far[:3, 3] = 5.0
     checker.add_sphere("far", 0.05, far)
     goal = wam.theta_home[:n] + 0.3
-    problem = ApproachProblem(wam.theta_home[:n], goal, wam.limits.lower[:n], wam.limits.upper[:n],
-                              JointSpaceValidity(checker, wam.theta_home[n:]), 0.05, 20_000, 0)  # fmt: skip
+    problem = ApproachProblem(
+        wam.theta_home[:n],
+        goal,
+        wam.limits.lower[:n],
+        wam.limits.upper[:n],
+        JointSpaceValidity(checker, wam.theta_home[n:]),
+        0.05,
+        20_000,
+        0,
+    )
     out = get_approach_planner("rrt_connect").solve(problem)
     assert out.ok and out.diagnostics.used == "straight" and out.diagnostics.straight_blocked is False
     assert out.path.shape == (2, n)
@@ -139,8 +147,16 @@ def test_a_goal_in_collision_is_reported_without_planning(wam, wall):
     T[:3, :3] = wam.hand_pose(theta)[:3, :3]
     T[:3, 3] = wam.geometry_poses(theta)[wam.geometry_names.index("bh_palm_body")][:3, 3]
     checker.add_sphere("in_palm", 0.03, T)
-    inside = ApproachProblem(problem.start, goal, problem.lower, problem.upper,
-                             JointSpaceValidity(checker, wam.theta_home[wam.n_arm :]), 0.05, 20_000, 0)  # fmt: skip
+    inside = ApproachProblem(
+        problem.start,
+        goal,
+        problem.lower,
+        problem.upper,
+        JointSpaceValidity(checker, wam.theta_home[wam.n_arm :]),
+        0.05,
+        20_000,
+        0,
+    )
     out = get_approach_planner("rrt_connect").solve(inside)
     assert out.diagnostics.status == "invalid_goal" and "bh_palm_body" in out.diagnostics.detail
     assert out.diagnostics.time_s < 0.05
@@ -218,8 +234,9 @@ def test_an_rrt_connect_detour_executes_in_the_harness_without_collision(wam):
     plan, n = res.plan, wam.n_arm
     start, goal = plan.path[0], plan.path[-1]
     scored = ep.score(seed=404)
-    v = _ForbidMidpoint(scored.context.path_checker, plan.theta[n:], (start + goal) / 2,
-                        0.25 * np.linalg.norm(goal - start))  # fmt: skip
+    v = _ForbidMidpoint(
+        scored.context.path_checker, plan.theta[n:], (start + goal) / 2, 0.25 * np.linalg.norm(goal - start)
+    )
     out = get_approach_planner("rrt_connect").solve(
         ApproachProblem(start, goal, wam.limits.lower[:n], wam.limits.upper[:n], v, 0.05, 20_000, 404)
     )

@@ -251,8 +251,13 @@ def test_a_base_among_the_objects_is_named(planner):
     hint = placement_hint(planner.robot, cloud)  # the identity base, in a frame whose origin is on the table
     assert hint.startswith("the base at (0.000, 0.000, 0.000) stands on the support plane among the objects")
     assert "transform_base_to_world is the identity" in hint
-    assert placement_hint(planner.robot, PreparedCloud.from_observation(
-        Observation.from_depth(depth_frame(), K, TRANSFORM_CAMERA_TO_WORLD))) is None  # fmt: skip
+    assert (
+        placement_hint(
+            planner.robot,
+            PreparedCloud.from_observation(Observation.from_depth(depth_frame(), K, TRANSFORM_CAMERA_TO_WORLD)),
+        )
+        is None
+    )
 
 
 def test_the_docs_table_names_tests_that_exist():

@@ -94,8 +94,11 @@ def test_holes_are_skipped_and_a_straight_down_camera_gets_a_frame():
 def test_no_plane_and_bad_input_are_refused():
     rng = np.random.default_rng(0)
     blob = rng.normal(size=(3000, 3)) * 0.1 + [0.0, 0.0, 1.0]  # a ball of points: no plane holds 20 %
-    with pytest.raises(ObservationError, match=r"no support plane: the best plane holds \d+ of 3000 points \(\d+%\) "
-                       r"within 10 mm, fewer than min_inlier_fraction = 20%\. Keep some of the table"):  # fmt: skip
+    with pytest.raises(
+        ObservationError,
+        match=r"no support plane: the best plane holds \d+ of 3000 points \(\d+%\) "
+        r"within 10 mm, fewer than min_inlier_fraction = 20%\. Keep some of the table",
+    ):
         pose_from_support(blob)
     plane = np.c_[rng.uniform(-1, 1, (500, 2)), np.ones(500)]
     cases = [
@@ -124,8 +127,11 @@ def test_a_face_with_the_object_behind_it_is_no_support():
         faces.append(face)
     T = _look_at(np.array([0.6, 0.6, 0.6]), [0.0, 0.0, 0.0])
     cloud = (np.vstack(faces) - T[:3, 3]) @ T[:3, :3]
-    with pytest.raises(ObservationError, match=r"no support plane: the best plane holds \d+ of 4500 points but has "
-                       r"\d+ \(5\d%\) more than 20 mm behind it, more than max_behind_fraction = 25%"):  # fmt: skip
+    with pytest.raises(
+        ObservationError,
+        match=r"no support plane: the best plane holds \d+ of 4500 points but has "
+        r"\d+ \(5\d%\) more than 20 mm behind it, more than max_behind_fraction = 25%",
+    ):
         pose_from_support(cloud)
     face = pose_from_support(cloud, max_behind_fraction=1.0)  # without the test, a face is taken for the table
     assert 0.33 <= face.inlier_fraction < 0.45 and face.n_behind > 0.5 * face.n_points  # a face and its rims

@@ -113,8 +113,9 @@ def test_dark_box_synthetic_mask_rays_inside_the_box():
     # with an image classifier the pool is ranked by it
     obs_rgb = _box_scene(BOX_LO, BOX_HI, dark=True, rgb=True)
     classifier = GraspModel.load(default_model_path("wam_barrett")).image_classifier
-    ci = select_candidates(PreparedCloud.from_observation(obs_rgb), ImageTerm(obs_rgb, classifier), 8,
-                           np.random.default_rng(0))  # fmt: skip
+    ci = select_candidates(
+        PreparedCloud.from_observation(obs_rgb), ImageTerm(obs_rgb, classifier), 8, np.random.default_rng(0)
+    )
     assert ci.source == "mask_rays+image" and len(ci.points) == 8
     assert np.all(np.diff(ci.log_p_image) <= 0)  # best first
 

@@ -23,8 +23,10 @@ def test_robots_lists_names_dimensions_and_joints(capsys):
 
 
 def test_render_robot_and_objects_write_pngs(tmp_path):
-    assert main(["render-robot", "katana_gripper", "--out", str(tmp_path / "k.png"), "--width", "160", "--height",
-                 "120"]) == 0  # fmt: skip
+    assert (
+        main(["render-robot", "katana_gripper", "--out", str(tmp_path / "k.png"), "--width", "160", "--height", "120"])
+        == 0
+    )
     img = Image.open(tmp_path / "k.png")
     colours = np.unique(np.asarray(img).reshape(-1, 3), axis=0)
     assert img.size == (160, 120) and len(colours) > 20  # a picture, not a blank
@@ -83,10 +85,14 @@ def test_every_option_has_help_and_shows_its_default():
 
 @pytest.mark.parametrize(
     "argv",
-    [["demo", "--seed", "-1"], ["objects", "--seed", "-3"], ["view", "--seed", "-1"],
-     ["train", "--data", "x", "--out", "y", "--seed", "-1"],
-     ["dataset", "--robot", "katana_gripper", "--out", "x", "--trials", "5", "--seed", "-2"]],
-)  # fmt: skip
+    [
+        ["demo", "--seed", "-1"],
+        ["objects", "--seed", "-3"],
+        ["view", "--seed", "-1"],
+        ["train", "--data", "x", "--out", "y", "--seed", "-1"],
+        ["dataset", "--robot", "katana_gripper", "--out", "x", "--trials", "5", "--seed", "-2"],
+    ],
+)
 def test_a_negative_seed_is_one_line_and_exit_2(argv, capsys):
     assert main(argv) == 2
     err = capsys.readouterr().err
@@ -147,30 +153,45 @@ def test_out_is_checked_before_any_work(tmp_path, capsys):
     (tmp_path / "adir").mkdir()
     (tmp_path / "afile").write_text("")
     # a folder: was "wrote adir" with adir.png written beside it (demo) or a PIL traceback (render-robot)
-    _one_line_error(capsys, ["render-robot", "katana_gripper", "--out", str(tmp_path / "adir")],
-                    f"--out {tmp_path / 'adir'} is a folder; name the .png file to write")  # fmt: skip
+    _one_line_error(
+        capsys,
+        ["render-robot", "katana_gripper", "--out", str(tmp_path / "adir")],
+        f"--out {tmp_path / 'adir'} is a folder; name the .png file to write",
+    )
     _one_line_error(capsys, ["demo", "--out", str(tmp_path / "adir")], "is a folder")
     _one_line_error(capsys, ["objects", "--out", str(tmp_path / "gallery")], "must name a .png file")
     _one_line_error(capsys, ["train", "--data", "d", "--out", str(tmp_path / "adir")], "name the .json file")
     # under a file, or where no file can be made: refused before the episode runs (no scene is built)
-    _one_line_error(capsys, ["demo", "--out", str(tmp_path / "afile" / "d.png")],
-                    f"cannot write --out {tmp_path / 'afile' / 'd.png'}: {tmp_path / 'afile'} is a file")  # fmt: skip
+    _one_line_error(
+        capsys,
+        ["demo", "--out", str(tmp_path / "afile" / "d.png")],
+        f"cannot write --out {tmp_path / 'afile' / 'd.png'}: {tmp_path / 'afile'} is a file",
+    )
     if Path("/proc/self").is_dir():  # not writable, even for root
         _one_line_error(capsys, ["demo", "--out", "/proc/grasp-opt/d.png"], "cannot write --out /proc/grasp-opt/d.png")
-    _one_line_error(capsys, ["dataset", "--robot", "katana_gripper", "--out", str(tmp_path / "afile"), "--trials", "2"],
-                    "is a file; the dataset is a folder")  # fmt: skip
+    _one_line_error(
+        capsys,
+        ["dataset", "--robot", "katana_gripper", "--out", str(tmp_path / "afile"), "--trials", "2"],
+        "is a file; the dataset is a folder",
+    )
     assert sorted(p.name for p in tmp_path.iterdir()) == ["adir", "afile"]  # nothing written
 
 
 def test_zero_workers_is_refused(capsys):
-    _one_line_error(capsys, ["dataset", "--robot", "katana_gripper", "--out", "x", "--trials", "2", "--workers", "0"],
-                    "--workers must be a positive number; got 0")  # fmt: skip
+    _one_line_error(
+        capsys,
+        ["dataset", "--robot", "katana_gripper", "--out", "x", "--trials", "2", "--workers", "0"],
+        "--workers must be a positive number; got 0",
+    )
 
 
 def test_a_binary_model_file_is_a_clear_error(tmp_path, capsys):
     (tmp_path / "model.json").write_bytes(bytes(range(256)) * 4)  # was UnicodeDecodeError's traceback
-    _one_line_error(capsys, ["demo", "--model", str(tmp_path / "model.json"), "--out", str(tmp_path / "d.png")],
-                    "model.json: not a model file (binary data, not JSON text, at byte 128)")  # fmt: skip
+    _one_line_error(
+        capsys,
+        ["demo", "--model", str(tmp_path / "model.json"), "--out", str(tmp_path / "d.png")],
+        "model.json: not a model file (binary data, not JSON text, at byte 128)",
+    )
 
 
 def test_render_robot_on_a_folder_with_a_missing_mesh_is_the_robot_folder_error(tmp_path, capsys):
@@ -181,10 +202,14 @@ def test_render_robot_on_a_folder_with_a_missing_mesh_is_the_robot_folder_error(
     folder = tmp_path / "katana"
     shutil.copytree(robots.robot_folder("katana_gripper"), folder)
     model = folder / "katana_gripper.xml"
-    model.write_text(model.read_text().replace("<worldbody>", '<asset><mesh name="m" file="palm.stl"/></asset>'
-                                               "<worldbody>", 1))  # fmt: skip
-    _one_line_error(capsys, ["render-robot", str(folder), "--out", str(tmp_path / "k.png")],
-                    "1 asset file(s) missing: palm.stl (<mesh name='m'>, looked for at")  # fmt: skip
+    model.write_text(
+        model.read_text().replace("<worldbody>", '<asset><mesh name="m" file="palm.stl"/></asset><worldbody>', 1)
+    )
+    _one_line_error(
+        capsys,
+        ["render-robot", str(folder), "--out", str(tmp_path / "k.png")],
+        "1 asset file(s) missing: palm.stl (<mesh name='m'>, looked for at",
+    )
 
 
 RUN_WITHOUT_SIMULATOR = """
@@ -209,8 +234,12 @@ print(json.dumps(results))
 def test_the_simulator_commands_name_the_install_where_mujoco_is_missing(tmp_path, block_simulator):
     """Where only the planner is installed, the commands that run the simulator stop with one line naming
     ``pip install "grasp-opt[sim]"``; ``robots`` (the planner's own) works."""
-    proc = subprocess.run([sys.executable, "-c", block_simulator + RUN_WITHOUT_SIMULATOR, str(tmp_path)],
-                          capture_output=True, text=True, timeout=120)  # fmt: skip
+    proc = subprocess.run(
+        [sys.executable, "-c", block_simulator + RUN_WITHOUT_SIMULATOR, str(tmp_path)],
+        capture_output=True,
+        text=True,
+        timeout=120,
+    )
     assert proc.returncode == 0, proc.stderr[-3000:]
     results = __import__("json").loads(proc.stdout.strip().splitlines()[-1])
     assert results.pop("robots") == [0, ""]

@@ -22,8 +22,9 @@ def _run_until(out: Path, marker: str, timeout: float = 180.0) -> tuple[int, str
     env = dict(os.environ, PYTHONPATH=str(ROOT), MUJOCO_GL=os.environ.get("MUJOCO_GL", "egl"))
     cmd = [sys.executable, "-m", "grasp_opt_cli.main", "dataset", "--robot", "katana_gripper", "--out", str(out),
            "--trials", "3", "--per-scene", "1", "--workers", "2"]  # fmt: skip
-    proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, env=env,
-                            start_new_session=True)  # fmt: skip
+    proc = subprocess.Popen(
+        cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, env=env, start_new_session=True
+    )
     timer = threading.Timer(timeout, lambda: os.killpg(proc.pid, signal.SIGKILL))
     timer.start()
     lines, sent = [], False
@@ -46,8 +47,10 @@ def test_ctrl_c_ends_a_dataset_run_cleanly_and_the_rerun_resumes(tmp_path):
     assert sent and code == 130, err
     assert "Traceback" not in err and "KeyboardInterrupt" not in err  # no worker's (nor the parent's) traceback
     last = err.strip().splitlines()[-1]
-    assert last == (f"[dataset] interrupted: 1 of 3 scenes are labelled in {out} (the scenes in flight were "
-                    "discarded); run the same command again to resume")  # fmt: skip
+    assert last == (
+        f"[dataset] interrupted: 1 of 3 scenes are labelled in {out} (the scenes in flight were "
+        "discarded); run the same command again to resume"
+    )
     assert "[dataset] 2/3" not in err  # the workers were stopped, not waited for
     assert not list(out.glob("*.tmp.npz"))  # no half-written shard
     shards = sorted(out.glob("shard_*.npz"))

@@ -31,8 +31,9 @@ def test_engines_registry_and_refusals(monkeypatch):
 
 def test_ray_engine_gives_the_local_labels_and_resumes(tmp_path, capsys):
     ray = pytest.importorskip("ray", reason='Ray is not installed (pip install "grasp-opt[ray]")')
-    cfg = DatasetConfig(robot="katana_gripper", scenes=2, per_scene=3, workers=1, sample_attempts=30,
-                        explore_per_success=1)  # fmt: skip
+    cfg = DatasetConfig(
+        robot="katana_gripper", scenes=2, per_scene=3, workers=1, sample_attempts=30, explore_per_success=1
+    )
     local = generate_dataset(cfg, tmp_path / "local")
     assert local["trials"] >= 1  # grasps to compare
     capsys.readouterr()
@@ -80,8 +81,9 @@ def test_ctrl_c_ends_a_ray_run_cleanly(tmp_path):
     env = dict(os.environ, PYTHONPATH=str(Path(__file__).resolve().parents[1]))
     cmd = [sys.executable, "-m", "grasp_opt_cli.main", "dataset", "--robot", "katana_gripper", "--out", str(out),
            "--trials", "3", "--per-scene", "1", "--workers", "2", "--engine", "ray"]  # fmt: skip
-    proc = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True, env=env,
-                            start_new_session=True)  # fmt: skip
+    proc = subprocess.Popen(
+        cmd, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True, env=env, start_new_session=True
+    )
     timer = threading.Timer(240, lambda: os.killpg(proc.pid, signal.SIGKILL))
     timer.start()
     err = ""

@@ -130,9 +130,10 @@ def test_any_camera_pose_loads_or_is_an_error_naming_it(tmp_path_factory, T, tra
 
 
 @FUZZ
-@given(text=st.text(alphabet="0123456789.-e ,[]{}:\n\"Kabcnaifx", max_size=120), suffix=st.sampled_from(
-    [".txt", ".json", ".yaml", ".intr", ".tf"]
-))  # fmt: skip
+@given(
+    text=st.text(alphabet='0123456789.-e ,[]{}:\n"Kabcnaifx', max_size=120),
+    suffix=st.sampled_from([".txt", ".json", ".yaml", ".intr", ".tf"]),
+)
 def test_garbled_calibration_files_are_an_error_naming_them(tmp_path_factory, text, suffix):
     path = tmp_path_factory.mktemp("calib") / f"calib{suffix}"
     path.write_text(text)
@@ -201,13 +202,18 @@ def test_valid_small_clouds_round_trip(tmp_path_factory, pts, writer):
 # ---------------------------------------------------------------------------------------------- meshes
 def _write_mesh(path: Path, V: np.ndarray, F: np.ndarray) -> None:
     if path.suffix == ".obj":  # by hand: out-of-range and negative indices as written
-        path.write_text("".join(f"v {x!r} {y!r} {z!r}\n" for x, y, z in V.tolist())
-                        + "".join(f"f {a} {b} {c}\n" for a, b, c in (F + 1).tolist()))  # fmt: skip
+        path.write_text(
+            "".join(f"v {x!r} {y!r} {z!r}\n" for x, y, z in V.tolist())
+            + "".join(f"f {a} {b} {c}\n" for a, b, c in (F + 1).tolist())
+        )
     elif path.suffix == ".ply":  # by hand, so that bad indices reach the reader
         head = f"ply\nformat ascii 1.0\nelement vertex {len(V)}\nproperty float x\nproperty float y\nproperty float z\n"
         head += f"element face {len(F)}\nproperty list uchar int vertex_indices\nend_header\n"
-        path.write_text(head + "".join(f"{x!r} {y!r} {z!r}\n" for x, y, z in V.tolist())
-                        + "".join(f"3 {a} {b} {c}\n" for a, b, c in F.tolist()))  # fmt: skip
+        path.write_text(
+            head
+            + "".join(f"{x!r} {y!r} {z!r}\n" for x, y, z in V.tolist())
+            + "".join(f"3 {a} {b} {c}\n" for a, b, c in F.tolist())
+        )
     else:  # binary STL: triangles by position, so the indices are always in range
         ok = F[(F >= 0).all(1) & (F < len(V)).all(1)] if len(V) else F[:0]
         with np.errstate(over="ignore"):  # 1e300 becomes inf in float32: a mesh with infinite vertices
@@ -291,10 +297,14 @@ def test_no_half_written_cache_file_is_left(tmp_path_factory, monkeypatch, fake_
 # ---------------------------------------------------------------------------------------------- hand.json
 HAND = json.loads((ROOT / "robots" / "wam_barrett" / "hand.json").read_text())
 junk = st.one_of(
-    st.none(), st.booleans(), st.integers(-5, 5), st.floats(allow_nan=True), st.text(max_size=4),
+    st.none(),
+    st.booleans(),
+    st.integers(-5, 5),
+    st.floats(allow_nan=True),
+    st.text(max_size=4),
     st.lists(st.one_of(st.integers(-2, 2), st.text(max_size=2), st.lists(st.integers(), max_size=2)), max_size=4),
     st.dictionaries(st.text(max_size=3), st.integers(), max_size=2),
-)  # fmt: skip
+)
 
 
 def _paths(value, prefix=()):

@@ -81,8 +81,9 @@ def test_run_trial_refuses_anything_but_a_plan(katana_block):
         run_trial(katana_block, wrong_pose)
     with pytest.raises(SimError, match="mode"):
         run_trial(katana_block, plan, mode="teleport")
-    elsewhere = GraspPlan(plan.theta, plan.theta_pregrasp, np.vstack([plan.path[0] + 0.3, plan.path]),
-                          plan.transform_hand_to_world)  # fmt: skip
+    elsewhere = GraspPlan(
+        plan.theta, plan.theta_pregrasp, np.vstack([plan.path[0] + 0.3, plan.path]), plan.transform_hand_to_world
+    )
     with pytest.raises(SimError, match="home"):
         run_trial(katana_block, elsewhere, mode="arm")
 
@@ -93,8 +94,9 @@ def test_the_harness_executes_the_plans_pre_grasp_and_path(katana_block):
     plan = top_down_plan(katana_block, HEIGHT["katana_gripper"])
     detour = plan.path[0] + 0.5 * (plan.path[1] - plan.path[0])
     detour[0] += 0.6  # swing the base joint out and back
-    via = GraspPlan(plan.theta, plan.theta_pregrasp, np.vstack([plan.path[0], detour, plan.path[1]]),
-                    plan.transform_hand_to_world)  # fmt: skip
+    via = GraspPlan(
+        plan.theta, plan.theta_pregrasp, np.vstack([plan.path[0], detour, plan.path[1]]), plan.transform_hand_to_world
+    )
     run = TrialRun(katana_block, "arm", TrialConfig(), None)
     ex = ArmExecutor()
     seen = []

@@ -21,7 +21,7 @@ from sim.scene import make_scene
 @pytest.mark.parametrize(
     ("robot_name", "cls", "seed"),
     [("katana_gripper", "foam", 14000), ("wam_barrett", "block", 3000)],
-)  # fmt: skip
+)
 def test_ideal_grasps_lift_in_floating_mode(robot_name, cls, seed, request):
     robot = request.getfixturevalue("wam" if robot_name == "wam_barrett" else "katana")
     scene = make_scene("single", robot, seed=seed, object_class=cls)

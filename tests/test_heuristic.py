@@ -104,10 +104,12 @@ def _data(n, positives, dim=31, seed=0):
 
 @pytest.mark.parametrize(
     ("n", "pos", "match"),
-    [(30, 15, r"too little data.*30 grasps, 15 successes and 15 failures.*at least 50"),
-     (200, 6, r"200 grasps, 6 successes and 194 failures.*10 of each class.*few successes"),
-     (200, 0, r"one class only.*0 successes")],
-)  # fmt: skip
+    [
+        (30, 15, r"too little data.*30 grasps, 15 successes and 15 failures.*at least 50"),
+        (200, 6, r"200 grasps, 6 successes and 194 failures.*10 of each class.*few successes"),
+        (200, 0, r"one class only.*0 successes"),
+    ],
+)
 def test_training_refuses_too_little_or_unbalanced_data(n, pos, match):
     X, y = _data(n, pos)
     with pytest.raises(TrainingDataError, match=match):

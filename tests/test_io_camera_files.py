@@ -170,8 +170,11 @@ def test_autolab_files_are_read_by_content_not_extension(tmp_path):
     tf = shutil.copy(GQCNN / "primesense.tf", tmp_path / "camera_pose")
     assert read_intrinsics(intr).format == "autolab_core .intr"
     assert read_camera_pose(tf).format == "autolab_core .tf"
-    with pytest.raises(ObservationError, match=r"camera_pose: this is an autolab_core rigid transform .* pass it as "
-                       "transform_camera_to_world"):  # fmt: skip
+    with pytest.raises(
+        ObservationError,
+        match=r"camera_pose: this is an autolab_core rigid transform .* pass it as "
+        "transform_camera_to_world",
+    ):
         read_intrinsics(tf)
     with pytest.raises(ObservationError, match=r"camera\.json: this is an intrinsics file .*pass it as K"):
         read_camera_pose(intr)
@@ -240,12 +243,12 @@ def test_bad_intr_files_name_the_field(tmp_path):
             {"_fx": 525.0, "_fy": 525.0, "_frame": "cam"},
             r"partial\.intr: an autolab_core \.intr file "
             r"needs _fx, _fy, _cx, _cy; missing \['_cx', '_cy'\]",
-        ),  # fmt: skip
+        ),
         "text.intr": ({"_fx": "wide", "_fy": 1, "_cx": 1, "_cy": 1}, r"text\.intr: field _fx must be a number"),
         "size.intr": (
             {"_fx": 5, "_fy": 5, "_cx": 3, "_cy": 2, "_width": 6.5, "_height": 4},
             r"size\.intr: field _width must be the image size in whole pixels",
-        ),  # fmt: skip
+        ),
     }
     for name, (content, pattern) in cases.items():
         with pytest.raises(ObservationError, match=pattern):
@@ -273,12 +276,14 @@ def test_yaml_calibration_files(tmp_path, text, fmt, frame):
         got = read_intrinsics(_write(tmp_path, name, text))
         np.testing.assert_allclose(got.K, K640)
         assert (got.width_px, got.height_px, got.format, got.frame) == (640, 480, fmt, frame)
-    obs = Observation.load(_save(tmp_path, np.full((480, 640), 1.0)), K=tmp_path / "camera.yaml",
-                           transform_camera_to_world=np.eye(4))  # fmt: skip
+    obs = Observation.load(
+        _save(tmp_path, np.full((480, 640), 1.0)), K=tmp_path / "camera.yaml", transform_camera_to_world=np.eye(4)
+    )
     assert obs.metadata["intrinsics_format"] == fmt
     with pytest.raises(ObservationError, match=r"was calibrated for 640 x 480"):
-        Observation.load(_save(tmp_path, np.full((240, 320), 1.0)), K=tmp_path / "camera.yaml",
-                         transform_camera_to_world=np.eye(4))  # fmt: skip
+        Observation.load(
+            _save(tmp_path, np.full((240, 320), 1.0)), K=tmp_path / "camera.yaml", transform_camera_to_world=np.eye(4)
+        )
 
 
 def test_the_yaml_subset_reads_what_pyyaml_reads():
@@ -331,8 +336,11 @@ def test_bad_ros_files_name_the_field_and_the_fix(tmp_path):
             read_intrinsics(_write(tmp_path, name, text))
     with pytest.raises(ObservationError, match=r"camera_info\.yaml: this is an intrinsics file .*pass it as K"):
         read_camera_pose(_write(tmp_path, "camera_info.yaml", ROS1_CAMERA_INFO_YAML))
-    with pytest.raises(ObservationError, match=r"pose\.yaml: camera pose files must be numbers .* YAML is read for "
-                       "intrinsics only"):  # fmt: skip
+    with pytest.raises(
+        ObservationError,
+        match=r"pose\.yaml: camera pose files must be numbers .* YAML is read for "
+        "intrinsics only",
+    ):
         read_camera_pose(_write(tmp_path, "pose.yaml", "pose: [1, 0, 0, 0]\n"))
 
 

@@ -102,8 +102,10 @@ def test_wilson_interval_against_known_values():
 
 
 def test_aggregate_reports_lift_and_robust_success_with_intervals():
-    rows = [{"prediction": True, "success": s, "strict_success": s, "robust_success": r} for s, r in
-            [(True, True), (True, False), (False, False), (True, True)]]  # fmt: skip
+    rows = [
+        {"prediction": True, "success": s, "strict_success": s, "robust_success": r}
+        for s, r in [(True, True), (True, False), (False, False), (True, True)]
+    ]
     agg = aggregate(rows)
     assert agg["success_rate"] == 0.75 and agg["robust_success_rate"] == 0.5
     assert agg["success_count"] == 3 and agg["robust_success_count"] == 2

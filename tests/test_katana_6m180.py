@@ -172,8 +172,9 @@ def test_the_fingers_follow_the_mesh(katana):
     P = katana.all_frame_poses(theta)
     tip = np.linalg.inv(P["katana_r_finger"]) @ np.r_[P["katana_fingertip_1"][:3, 3], 1.0]
     assert tip[:3] == pytest.approx([0.0867, 0.0410, 0.0], abs=5e-4)
-    widths = [2 * g.geometry.halfSide[2] for i, g in enumerate(katana.geom_model.geometryObjects)
-              if katana.finger_geometry[i]]  # fmt: skip
+    widths = [
+        2 * g.geometry.halfSide[2] for i, g in enumerate(katana.geom_model.geometryObjects) if katana.finger_geometry[i]
+    ]
     assert widths == pytest.approx([0.020] * 6)
     for value in np.linspace(-0.30, 0.44, 9):
         assert np.linalg.norm(_corners_in_hand(katana, value), axis=1).max() < katana.metadata.hand_radius

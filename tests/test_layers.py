@@ -4,6 +4,8 @@ hidden inside a function except of an optional dependency (docs/architecture.md,
 from __future__ import annotations
 
 import ast
+import io
+import tokenize
 from pathlib import Path
 
 import pytest
@@ -174,3 +176,36 @@ def test_function_local_imports_only_for_optional_dependencies():
 def test_each_stage_states_its_contract(package):
     doc = ast.get_docstring(ast.parse((ROOT / package / "__init__.py").read_text())) or ""
     assert "Contract" in doc, f"grasp_opt/{package}/__init__.py: its docstring states no contract"
+
+
+def test_fmt_skip_only_on_tables():
+    """``# fmt: skip`` keeps a hand-aligned table (a literal of three or more entries over several lines)
+    as written; everything else is ruff-formatted."""
+    repo = ROOT.parent
+    bad = []
+    for top in ("grasp_opt", "kinematics", "sim", "benchmarks", "grasp_opt_cli", "tests", "tools"):
+        for path in (repo / top).rglob("*.py"):
+            text = path.read_text()
+            if "# fmt: skip" not in text:
+                continue
+            ends: dict[int, list[ast.stmt]] = {}
+            for node in ast.walk(ast.parse(text)):
+                if isinstance(node, ast.stmt):
+                    ends.setdefault(node.end_lineno, []).append(node)
+            comments = [
+                tok.start[0]
+                for tok in tokenize.generate_tokens(io.StringIO(text).readline)
+                if tok.type == tokenize.COMMENT and "fmt: skip" in tok.string
+            ]
+            for no in comments:
+                tables = [
+                    s
+                    for s in ends.get(no, [])
+                    if isinstance(s, ast.Assign | ast.AnnAssign)
+                    and isinstance(s.value, ast.Dict | ast.List | ast.Tuple | ast.Set)
+                    and len(getattr(s.value, "keys", None) or getattr(s.value, "elts", [])) >= 3
+                    and s.end_lineno > s.lineno
+                ]
+                if not tables:
+                    bad.append(f"{path.relative_to(repo)}:{no}")
+    assert not bad, f"# fmt: skip on a statement that is not a table: {bad}"

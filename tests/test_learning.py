@@ -72,17 +72,33 @@ def test_train_needs_no_simulator(tmp_path):
     for seed in (0, 1):
         theta = robot.random_theta(rng, 40)
         n = len(theta)
-        write_shard(tmp_path / "ds", seed, {
-            "features": np.zeros((n, 1)), "image_features": np.full((n, 51), np.nan), "theta": theta,
-            "transform_hand_to_world": np.array([robot.hand_pose(t) for t in theta]),
-            "success": theta[:, 0] > np.median(theta[:, 0]), "strict": np.zeros(n, bool), "lift": np.zeros(n),
-            "reason": np.array([""] * n), "arm_success": np.full(n, np.nan), "object_class": np.array(["block"] * n),
-            "size_class": np.array(["small"] * n), "scene_seed": np.full(n, seed), "feasible": np.array(n),
-            "depth": depth, "K": K, "transform_camera_to_world": T_cam, "transform_base_to_world": np.eye(4),
-        })  # fmt: skip
+        write_shard(
+            tmp_path / "ds",
+            seed,
+            {
+                "features": np.zeros((n, 1)),
+                "image_features": np.full((n, 51), np.nan),
+                "theta": theta,
+                "transform_hand_to_world": np.array([robot.hand_pose(t) for t in theta]),
+                "success": theta[:, 0] > np.median(theta[:, 0]),
+                "strict": np.zeros(n, bool),
+                "lift": np.zeros(n),
+                "reason": np.array([""] * n),
+                "arm_success": np.full(n, np.nan),
+                "object_class": np.array(["block"] * n),
+                "size_class": np.array(["small"] * n),
+                "scene_seed": np.full(n, seed),
+                "feasible": np.array(n),
+                "depth": depth,
+                "K": K,
+                "transform_camera_to_world": T_cam,
+                "transform_base_to_world": np.eye(4),
+            },
+        )
     out = tmp_path / "model.json"
-    done = subprocess.run([sys.executable, "-c", TRAIN_WITHOUT_MUJOCO, str(tmp_path / "ds"), str(out)],
-                          capture_output=True, text=True)  # fmt: skip
+    done = subprocess.run(
+        [sys.executable, "-c", TRAIN_WITHOUT_MUJOCO, str(tmp_path / "ds"), str(out)], capture_output=True, text=True
+    )
     assert done.returncode == 0, done.stderr
     assert json.loads(out.read_text())["training"]["grasp_score"]["n"] == 80
 
@@ -123,15 +139,29 @@ def _write_box_dataset(folder, split: str, object_class: str = "block", robot_na
     for seed in (0, 1):
         theta = robot.random_theta(rng, 40)
         n = len(theta)
-        write_shard(folder, seed, {
-            "features": np.zeros((n, 1)), "image_features": rng.normal(size=(n, 51)), "theta": theta,
-            "transform_hand_to_world": np.array([robot.hand_pose(t) for t in theta]),
-            "success": theta[:, 0] > np.median(theta[:, 0]), "strict": np.zeros(n, bool), "lift": np.zeros(n),
-            "reason": np.array([""] * n), "arm_success": np.full(n, np.nan),
-            "object_class": np.array([object_class] * n), "size_class": np.array(["small"] * n),
-            "scene_seed": np.full(n, seed), "feasible": np.array(n),
-            "depth": depth, "K": K, "transform_camera_to_world": T_cam, "transform_base_to_world": np.eye(4),
-        })  # fmt: skip
+        write_shard(
+            folder,
+            seed,
+            {
+                "features": np.zeros((n, 1)),
+                "image_features": rng.normal(size=(n, 51)),
+                "theta": theta,
+                "transform_hand_to_world": np.array([robot.hand_pose(t) for t in theta]),
+                "success": theta[:, 0] > np.median(theta[:, 0]),
+                "strict": np.zeros(n, bool),
+                "lift": np.zeros(n),
+                "reason": np.array([""] * n),
+                "arm_success": np.full(n, np.nan),
+                "object_class": np.array([object_class] * n),
+                "size_class": np.array(["small"] * n),
+                "scene_seed": np.full(n, seed),
+                "feasible": np.array(n),
+                "depth": depth,
+                "K": K,
+                "transform_camera_to_world": T_cam,
+                "transform_base_to_world": np.eye(4),
+            },
+        )
 
 
 def test_reweigh_chooses_the_image_weight_on_held_out_scenes_only(tmp_path):

@@ -75,10 +75,16 @@ def _edit_model(folder, old: str, new: str) -> None:
 
 
 def test_a_missing_mesh_file_is_named_with_where_it_was_looked_for(folder):
-    _edit_model(folder, "<worldbody>", '<asset><mesh name="palm" file="palm.stl"/><mesh name="f" file="f.obj"/>'
-                '</asset>\n  <worldbody>')  # fmt: skip
-    with pytest.raises(RobotModelError, match=r"2 asset file\(s\) missing: palm\.stl \(<mesh name='palm'>, looked "
-                       rf"for at {folder}/palm\.stl\); f\.obj"):  # fmt: skip
+    _edit_model(
+        folder,
+        "<worldbody>",
+        '<asset><mesh name="palm" file="palm.stl"/><mesh name="f" file="f.obj"/></asset>\n  <worldbody>',
+    )
+    with pytest.raises(
+        RobotModelError,
+        match=r"2 asset file\(s\) missing: palm\.stl \(<mesh name='palm'>, looked "
+        rf"for at {folder}/palm\.stl\); f\.obj",
+    ):
         load_robot(folder)
 
 
@@ -88,15 +94,21 @@ def test_an_inverted_joint_range_is_named(folder):
     text = (folder / "wam_barrett.xml").read_text()
     lo, hi = re.search(r'name="wam_j2"[^>]*range="(\S+) (\S+)"', text).groups()
     _edit_model(folder, f'range="{lo} {hi}"', f'range="{hi} {lo}"')
-    with pytest.raises(RobotModelError, match=rf"<joint name='wam_j2'> has range=\"{hi} {lo}\": the lower bound "
-                       "exceeds the upper one; swap them"):  # fmt: skip
+    with pytest.raises(
+        RobotModelError,
+        match=rf"<joint name='wam_j2'> has range=\"{hi} {lo}\": the lower bound "
+        "exceeds the upper one; swap them",
+    ):
         load_robot(folder)
 
 
 def test_a_misspelt_element_is_named_not_a_keyframe_size(folder):
     _edit_model(folder, '<joint name="wam_j3"', '<jiont name="wam_j3"')  # was "Keyframe size does not match"
-    with pytest.raises(RobotModelError, match=r"<jiont name='wam_j3'> in <body name='\w+'> is not an MJCF body "
-                       r"element \(misspelt\?"):  # fmt: skip
+    with pytest.raises(
+        RobotModelError,
+        match=r"<jiont name='wam_j3'> in <body name='\w+'> is not an MJCF body "
+        r"element \(misspelt\?",
+    ):
         load_robot(folder)
     from kinematics._checks import mujoco_complaint
 

@@ -61,9 +61,12 @@ def test_an_impossible_approach_is_named(katana):
 
 @pytest.mark.parametrize(
     ("point", "approach", "match"),
-    [((0, 0), None, "point_world must have shape"), ((0, 0, np.nan), None, "NaN"),
-     ((0, 0, 0), (0, 0, 0), "non-zero direction")],
-)  # fmt: skip
+    [
+        ((0, 0), None, "point_world must have shape"),
+        ((0, 0, np.nan), None, "NaN"),
+        ((0, 0, 0), (0, 0, 0), "non-zero direction"),
+    ],
+)
 def test_bad_input_is_refused(katana, point, approach, match):
     with pytest.raises(InputError, match=match):
         reach_check(katana, point, approach)

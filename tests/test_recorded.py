@@ -103,8 +103,13 @@ print(json.dumps({"status": res.status, "reason": res.reason, "theta": res.theta
 def test_the_planner_plans_on_a_recording_where_no_simulator_can_be_imported(recorded_plan, block_simulator):
     env = dict(os.environ)
     env.pop("MUJOCO_GL", None)
-    run = subprocess.run([sys.executable, "-c", block_simulator + PLAN_WITHOUT_SIMULATOR, str(RECORDED),
-                          "katana_single_block_2"], capture_output=True, text=True, env=env, timeout=300)  # fmt: skip
+    run = subprocess.run(
+        [sys.executable, "-c", block_simulator + PLAN_WITHOUT_SIMULATOR, str(RECORDED), "katana_single_block_2"],
+        capture_output=True,
+        text=True,
+        env=env,
+        timeout=300,
+    )
     assert run.returncode == 0, run.stderr[-3000:]
     out = json.loads(run.stdout.strip().splitlines()[-1])
     assert out["status"] == "ok", out["reason"]

@@ -54,8 +54,20 @@ def test_solves_are_data_and_refined_rows_are_valid_and_better(refined):
     ctx = scored.context
     max_iter = RefineConfig().options.max_iter
     for e in report:
-        assert {"status", "converged", "iterations", "time_s", "decision", "score_seed", "objective_seed",
-                "objective", "constraint_violation", "contact_m", "opposition", "closure"} <= set(e)  # fmt: skip
+        assert {
+            "status",
+            "converged",
+            "iterations",
+            "time_s",
+            "decision",
+            "score_seed",
+            "objective_seed",
+            "objective",
+            "constraint_violation",
+            "contact_m",
+            "opposition",
+            "closure",
+        } <= set(e)
         assert 0 <= e["iterations"] <= max_iter and e["time_s"] > 0
         assert e["converged"] == (e["status"] in CONVERGED_STATUSES)
         assert len(e["contact_m"]) == len(robot.metadata.fingertip_frames)
@@ -67,8 +79,14 @@ def test_solves_are_data_and_refined_rows_are_valid_and_better(refined):
             assert robot.limits.contains(th, tol=1e-6)
             assert not ctx.checker.check(th).in_collision and not ctx.checker.check_self(th).in_collision
             T = robot.hand_pose(th)
-            F = compute_features(ctx.cloud.index, T[None, :3, 3], T[None, :3, :3], robot.closing_directions(th)[None],
-                                 ctx.hand, robot.fingertip_positions(th)[None])  # fmt: skip
+            F = compute_features(
+                ctx.cloud.index,
+                T[None, :3, 3],
+                T[None, :3, :3],
+                robot.closing_directions(th)[None],
+                ctx.hand,
+                robot.fingertip_positions(th)[None],
+            )
             np.testing.assert_allclose(scored.features[i], F[0])  # the exact features, not the smooth ones
         else:  # the seed is kept, unchanged
             np.testing.assert_array_equal(scored.theta[i], seeds.theta[i])

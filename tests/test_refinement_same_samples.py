@@ -19,8 +19,11 @@ def test_sign_test_matches_the_binomial_tail():
 
 def test_paired_counts_scene_by_scene_and_skips_unpaired_scenes():
     outcomes = {1: (True, True), 2: (False, True), 3: (False, True), 4: (True, False), 5: (False, False)}
-    rows = [{"seed": s, "arm": a, "success": v} for s, (x, y) in outcomes.items()
-            for a, v in (("sampled", x), ("refined", y))]  # fmt: skip
+    rows = [
+        {"seed": s, "arm": a, "success": v}
+        for s, (x, y) in outcomes.items()
+        for a, v in (("sampled", x), ("refined", y))
+    ]
     rows.append({"seed": 6, "arm": "sampled", "success": True})  # its refined trial has not run yet
     out = paired(rows)
     assert (out["scenes"], out["both"], out["only_refined"], out["only_sampled"], out["neither"]) == (5, 1, 2, 1, 1)

@@ -16,9 +16,16 @@ pytestmark = pytest.mark.skipif(not validation_dir().is_dir(), reason="no valida
 
 
 def tiny(tmp_path, **kw) -> Spec:
-    args = dict(name="tiny", benchmark="table1", split="validation", robots=("wam_barrett",),
-                methods=("geometric", "paper"), trials_per_unit=1, out=str(tmp_path / "t1_{robot}_{method}.json"),
-                comparison=Comparison("Does geometric lift more than paper here?", ("geometric", "paper")))  # fmt: skip
+    args = dict(
+        name="tiny",
+        benchmark="table1",
+        split="validation",
+        robots=("wam_barrett",),
+        methods=("geometric", "paper"),
+        trials_per_unit=1,
+        out=str(tmp_path / "t1_{robot}_{method}.json"),
+        comparison=Comparison("Does geometric lift more than paper here?", ("geometric", "paper")),
+    )
     return Spec(**{**args, **kw})
 
 

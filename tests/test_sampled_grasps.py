@@ -125,11 +125,23 @@ def test_the_benchmark_excludes_by_part_for_the_sampled_source():
     from benchmarks.harness_calibration import aggregate
 
     def row(cls, seed, mode, success, part_width, min_width):
-        return {"class": cls, "seed": seed, "mode": mode, "success": success, "robust_success": success,
-                "strict_success": success, "failure_reason": None if success else "not_lifted",
-                "min_width": min_width, "min_part_width": part_width, "max_opening": 0.1, "weight": 1.0,
-                "friction_grip": 10.0, "too_wide": min_width > 0.1, "no_part_fits": part_width > 0.1,
-                "too_heavy": False}  # fmt: skip
+        return {
+            "class": cls,
+            "seed": seed,
+            "mode": mode,
+            "success": success,
+            "robust_success": success,
+            "strict_success": success,
+            "failure_reason": None if success else "not_lifted",
+            "min_width": min_width,
+            "min_part_width": part_width,
+            "max_opening": 0.1,
+            "weight": 1.0,
+            "friction_grip": 10.0,
+            "too_wide": min_width > 0.1,
+            "no_part_fits": part_width > 0.1,
+            "too_heavy": False,
+        }
 
     rows = []
     for seed in range(3):
@@ -205,7 +217,10 @@ def test_the_family_mix_splits_the_candidates_and_a_missing_family_leaves_its_sh
     from sim.sampled_grasps import family_shares
 
     assert family_shares(16, (("enclose", 0.5), ("rim_pinch", 0.25), ("side", 0.25))) == [
-        ("enclose", 8), ("rim_pinch", 4), ("side", 4)]  # fmt: skip
+        ("enclose", 8),
+        ("rim_pinch", 4),
+        ("side", 4),
+    ]
     assert family_shares(5, (("enclose", 1.0), ("rim_pinch", 0.0), ("side", 1.0))) == [("enclose", 3), ("side", 2)]
     # a block has no wall thin enough for a rim pinch: its share goes to the families that find candidates
     got = sample_grasps(block_scene, 8, seed=0, config=SamplingConfig(families=(("rim_pinch", 0.5), ("side", 0.5))))

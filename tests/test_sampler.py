@@ -65,13 +65,15 @@ def test_fit_rejects_a_section_wider_than_the_opening(katana):
     pool = box_points(0.15, 0.06, 0.05)
     R = hand_rotation(np.array([0.0, 0.0, -1.0]), 0.0)
     tips = closing_tips_in_hand(katana, np.array([katana.metadata.hand_dofs[0].open]))
-    centre, why = fit_grasp_to_section(pool, np.array([0.0, 0.0, 0.05]), R, tips, 0.01, SamplerConfig(),
-                                       np.random.default_rng(0))  # fmt: skip
+    centre, why = fit_grasp_to_section(
+        pool, np.array([0.0, 0.0, 0.05]), R, tips, 0.01, SamplerConfig(), np.random.default_rng(0)
+    )
     assert centre is None and why == "narrow"
     # turned by 90 degrees the same box is 6 cm across the closing axis: it fits
     R90 = hand_rotation(np.array([0.0, 0.0, -1.0]), np.pi / 2)
-    _, why = fit_grasp_to_section(pool, np.array([0.0, 0.0, 0.05]), R90, tips, 0.01, SamplerConfig(),
-                                  np.random.default_rng(0))  # fmt: skip
+    _, why = fit_grasp_to_section(
+        pool, np.array([0.0, 0.0, 0.05]), R90, tips, 0.01, SamplerConfig(), np.random.default_rng(0)
+    )
     assert why == "ok"
 
 
@@ -140,10 +142,18 @@ def test_lazy_closing_path_gives_the_full_paths_values(name):
         full = closing_tips_in_hand(robot, hand, steps=9)
         np.testing.assert_array_equal(path.ends, full[[0, -1]])
         np.testing.assert_array_equal(path.rows, full)
-        a = fit_grasp_to_section(pool, np.array([0.0, 0.0, 0.08]), R, ClosingPath(robot, hand, 9), 0.03,
-                                 SamplerConfig(), np.random.default_rng(1))  # fmt: skip
-        b = fit_grasp_to_section(pool, np.array([0.0, 0.0, 0.08]), R, full, 0.03, SamplerConfig(),
-                                 np.random.default_rng(1))  # fmt: skip
+        a = fit_grasp_to_section(
+            pool,
+            np.array([0.0, 0.0, 0.08]),
+            R,
+            ClosingPath(robot, hand, 9),
+            0.03,
+            SamplerConfig(),
+            np.random.default_rng(1),
+        )
+        b = fit_grasp_to_section(
+            pool, np.array([0.0, 0.0, 0.08]), R, full, 0.03, SamplerConfig(), np.random.default_rng(1)
+        )
         assert a[1] == b[1]
         if a[0] is not None:
             np.testing.assert_array_equal(a[0], b[0])
@@ -178,8 +188,9 @@ def test_compiled_section_equals_the_numpy_reference():
         for _ in range(20):
             R = hand_rotation(_unit(rng.normal(size=3)), rng.uniform(0, 2 * np.pi))
             p = rng.normal(0, 0.02, 3)
-            u, v, top, contact = section_profile(pool, p, R, 0.03, cfg.depth_bin, cfg.widest_fraction,
-                                                 cfg.max_contact_fraction)  # fmt: skip
+            u, v, top, contact = section_profile(
+                pool, p, R, 0.03, cfg.depth_bin, cfg.widest_fraction, cfg.max_contact_fraction
+            )
             u_ref, v_ref, contact_ref = _section_reference(pool, p, R, 0.03, cfg)
             np.testing.assert_allclose(u, u_ref, rtol=0, atol=1e-15)
             np.testing.assert_allclose(v, v_ref, rtol=0, atol=1e-15)

@@ -87,8 +87,10 @@ def test_neighbourhood_has_a_fixed_size_whatever_the_cloud(observations):
         assert nb.fine.shape == (SIZES.n_fine, 3) and nb.fine_mask.shape == (SIZES.n_fine,)
         assert nb.coarse.shape == (SIZES.n_coarse, 3) and nb.clear.shape == (SIZES.n_clear, 3)
         assert np.all(np.linalg.norm(nb.fine[nb.fine_mask == 0] - c, axis=1) > 5.0)  # padding is far away
-    assert (Neighbourhood.around(small, c, 0.11, c[None], SIZES).fine_mask.sum()
-            < Neighbourhood.around(pc.index, c, 0.11, c[None], SIZES).fine_mask.sum() + 1)  # fmt: skip
+    assert (
+        Neighbourhood.around(small, c, 0.11, c[None], SIZES).fine_mask.sum()
+        < Neighbourhood.around(pc.index, c, 0.11, c[None], SIZES).fine_mask.sum() + 1
+    )
 
 
 def test_objective_and_constraint_gradients_equal_central_differences(robot, observations):

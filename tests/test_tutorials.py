@@ -56,7 +56,13 @@ def test_tutorial_runs(page, tmp_path, monkeypatch):
         if lang == "python":
             exec(compile(code, where, "exec"), namespace)
         else:
-            run = subprocess.run(["bash", "-euo", "pipefail", "-c", code], cwd=tmp_path, env=env,
-                                 capture_output=True, text=True, timeout=600)  # fmt: skip
+            run = subprocess.run(
+                ["bash", "-euo", "pipefail", "-c", code],
+                cwd=tmp_path,
+                env=env,
+                capture_output=True,
+                text=True,
+                timeout=600,
+            )
             assert run.returncode == 0, f"{where}: exit {run.returncode}\n{run.stdout[-3000:]}\n{run.stderr[-3000:]}"
     print(f"\n{page.name}: {len(blocks)} blocks in {time.perf_counter() - t0:.1f} s")

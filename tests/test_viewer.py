@@ -80,8 +80,9 @@ def test_without_a_grasp_the_panel_gives_the_reason(planned):
     from grasp_opt.pictures.viewer import show_grasp
 
     obs, res, robot = planned
-    none = GraspResult("no_grasp", method="paper", reason="none of 7 sampled configurations is feasible",
-                       candidates=res.candidates)  # fmt: skip
+    none = GraspResult(
+        "no_grasp", method="paper", reason="none of 7 sampled configurations is feasible", candidates=res.candidates
+    )
     port = _free_port()
     server = show_grasp(obs, none, robot, port=port)
     try:

@@ -22,10 +22,12 @@ def _closed(faces: np.ndarray) -> bool:
 def test_primitive_meshes_are_closed_and_of_the_right_size():
     import coal
 
-    for shape, extent in [(coal.Box(0.02, 0.04, 0.06), (0.01, 0.02, 0.03)),
-                          (coal.Capsule(0.01, 0.08), (0.01, 0.01, 0.05)),
-                          (coal.Cylinder(0.02, 0.1), (0.02, 0.02, 0.05)),
-                          (coal.Sphere(0.03), (0.03, 0.03, 0.03))]:  # fmt: skip
+    for shape, extent in [
+        (coal.Box(0.02, 0.04, 0.06), (0.01, 0.02, 0.03)),
+        (coal.Capsule(0.01, 0.08), (0.01, 0.01, 0.05)),
+        (coal.Cylinder(0.02, 0.1), (0.02, 0.02, 0.05)),
+        (coal.Sphere(0.03), (0.03, 0.03, 0.03)),
+    ]:
         V, F = primitive_mesh(shape, n=16)
         assert _closed(F), type(shape).__name__
         np.testing.assert_allclose(np.abs(V).max(axis=0), extent, atol=1e-9)
@@ -84,8 +86,9 @@ def test_titles_say_what_is_shown(planned, tmp_path):
     depth_only = dataclasses.replace(obs, rgb=None)
     assert draw_image_and_candidates(ax, depth_only, res) == "depth"
     plt.close(fig)
-    none = GraspResult("no_grasp", method="paper", reason="none of 3 sampled configurations is feasible",
-                       candidates=res.candidates)  # fmt: skip
+    none = GraspResult(
+        "no_grasp", method="paper", reason="none of 3 sampled configurations is feasible", candidates=res.candidates
+    )
     captured = {}
     real_savefig = plt.Figure.savefig
 

@@ -77,8 +77,16 @@ def main(out: Path = REPO / "docs" / "layers.png") -> Path:
             side = -1.0 if xa < 0.45 else 1.0
             start, end = (xa + side * w / 2, ya - 0.08), (xb + side * w / 2, yb + 0.08)
             rad = -0.12 * side * min(abs(ya - yb), 4) / 4 - 0.05 * side
-        arrow = FancyArrowPatch(start, end, arrowstyle="-|>", mutation_scale=10, color="#555", lw=0.8,
-                                connectionstyle=f"arc3,rad={rad}", alpha=0.6)  # fmt: skip
+        arrow = FancyArrowPatch(
+            start,
+            end,
+            arrowstyle="-|>",
+            mutation_scale=10,
+            color="#555",
+            lw=0.8,
+            connectionstyle=f"arc3,rad={rad}",
+            alpha=0.6,
+        )
         ax.add_patch(arrow)
     ax.set_xlim(0, 1)
     ax.set_ylim(-0.5, len(test_layers.LAYERS) - 0.5)

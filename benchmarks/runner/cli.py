@@ -12,16 +12,25 @@ from pathlib import Path
 
 
 def _parser() -> argparse.ArgumentParser:
-    p = argparse.ArgumentParser(prog="python -m benchmarks", description=__doc__,
-                                formatter_class=argparse.RawDescriptionHelpFormatter)  # fmt: skip
+    p = argparse.ArgumentParser(
+        prog="python -m benchmarks", description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter
+    )
     sub = p.add_subparsers(dest="command", required=True)
     r = sub.add_parser("run", help="run a spec (resuming from its trial logs)")
     r.add_argument("spec", help="a spec name under benchmarks/specs/ or a path to a spec .py file")
-    r.add_argument("--out", default=None, help="result JSON, or a template of {robot} and {method} for several "
-                   "runs (default: the spec's)")  # fmt: skip
+    r.add_argument(
+        "--out",
+        default=None,
+        help="result JSON, or a template of {robot} and {method} for several runs (default: the spec's)",
+    )
     r.add_argument("--seed-offset", type=int, default=None, help="offset of every scene seed (default: the spec's)")
-    r.add_argument("--limit", type=int, default=None, help="run at most K units not yet in the log, per run, "
-                   "then write what is done (the result says complete: false)")  # fmt: skip
+    r.add_argument(
+        "--limit",
+        type=int,
+        default=None,
+        help="run at most K units not yet in the log, per run, "
+        "then write what is done (the result says complete: false)",
+    )
     r.add_argument("--robot", action="append", default=None, help="only this robot of the spec (repeatable)")
     r.add_argument("--method", action="append", default=None, help="only this method of the spec (repeatable)")
     sub.add_parser("list", help="name the specs under benchmarks/specs/")
@@ -47,8 +56,15 @@ def main(argv: list[str] | None = None) -> int:
         p.error("--limit must be >= 0")
     try:
         spec, path = load_spec(args.spec)
-        run_spec(spec, out=args.out, seed_offset=args.seed_offset, limit=args.limit, robots=args.robot,
-                 methods=args.method, spec_file=path)  # fmt: skip
+        run_spec(
+            spec,
+            out=args.out,
+            seed_offset=args.seed_offset,
+            limit=args.limit,
+            robots=args.robot,
+            methods=args.method,
+            spec_file=path,
+        )
     except (SpecError, SplitProtocolError) as e:
         p.error(str(e))
     return 0

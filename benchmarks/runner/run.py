@@ -177,8 +177,18 @@ def run_spec(
     prepared = []  # all refusals before the first trial
     for (robot, ms), path in zip(runs, paths, strict=True):
         run = bench.prepare(spec, robot, ms, path)
-        prov = provenance(spec.split, spec.seed_offset, run.seeds, run.robot.name, run.model, run.target,
-                          **run.extra, run=run.run_id, spec=spec.name, spec_sha256=spec_hash)  # fmt: skip
+        prov = provenance(
+            spec.split,
+            spec.seed_offset,
+            run.seeds,
+            run.robot.name,
+            run.model,
+            run.target,
+            **run.extra,
+            run=run.run_id,
+            spec=spec.name,
+            spec_sha256=spec_hash,
+        )
         if bench.guarded:
             check_test_run(prov, path, bench.name)
         prepared.append((path, run, prov))
@@ -199,8 +209,11 @@ def run_spec(
             new += len(log.rows) > before
             for row in log.rows[before:]:
                 count = f"{len(log.rows)}" + (f"/{run.total}" if run.total is not None else "")
-                print(f"[{bench.name}] {count} {bench.describe(run, row, log)}; {time.time() - t0:.0f} s",
-                      file=stream, flush=True)  # fmt: skip
+                print(
+                    f"[{bench.name}] {count} {bench.describe(run, row, log)}; {time.time() - t0:.0f} s",
+                    file=stream,
+                    flush=True,
+                )
         prov["seeds"] = [int(s) for s in run.seeds]
         payload = bench.payload(run, log, prov)
         payload.update(spec=spec.as_dict(), complete=complete, **environment())
@@ -236,13 +249,21 @@ def _compare(spec: Spec, bench: Benchmark, results: list[RunResult], template: s
         rows = [r for pl in payloads.values() for r in pl.get("trials", [])]
         if not {arm_a, arm_b} <= {r.get("method") for r in rows}:
             continue
-        record = compare(spec.comparison, [r for r in rows if r.get("method") == arm_a],
-                         [r for r in rows if r.get("method") == arm_b], bench.pair_fields)  # fmt: skip
+        record = compare(
+            spec.comparison,
+            [r for r in rows if r.get("method") == arm_a],
+            [r for r in rows if r.get("method") == arm_b],
+            bench.pair_fields,
+        )
         record["complete"] = all(pl.get("complete", True) for pl in payloads.values())
         record["results"] = sorted(p.name for p in payloads)
         for p, pl in payloads.items():
             pl["comparison"] = record
             _write(pl, p)
-        print(f"[{bench.name}] {mine[0].robot}: {spec.comparison.question} {arm_a} vs {arm_b}: {record['a_only']} vs "
-              f"{record['b_only']} discordant of {record['pairs']} pairs, p = {record['p_value']:.3g}: "
-              f"{record['answer']}", file=sys.stderr, flush=True)  # fmt: skip
+        print(
+            f"[{bench.name}] {mine[0].robot}: {spec.comparison.question} {arm_a} vs {arm_b}: {record['a_only']} vs "
+            f"{record['b_only']} discordant of {record['pairs']} pairs, p = {record['p_value']:.3g}: "
+            f"{record['answer']}",
+            file=sys.stderr,
+            flush=True,
+        )

@@ -106,11 +106,11 @@ class RRTConnect(ApproachPlanner):
             why = f"past the safety limit of {problem.safety_time_s:g} s" if timed_out[0] else f"budget {budget} checks"
             detail = f"RRTConnect: {status.asString()} after {checks} state checks ({why})"
             status_name = "safety_time_limit" if timed_out[0] else "no_path"
-            d = ApproachDiagnostics(self.name, "", status_name, elapsed, float("nan"), blocked, 0, checks,
-                                    detail)  # fmt: skip
+            d = ApproachDiagnostics(self.name, "", status_name, elapsed, float("nan"), blocked, 0, checks, detail)
             return ApproachOutcome(None, d)
         Q = np.array([[path.getState(k)[i] for i in range(n)] for k in range(path.getStateCount())])
         Q[0], Q[-1] = problem.start, problem.goal  # exactly (OMPL copies them; this removes float noise)
-        d = ApproachDiagnostics(self.name, self.name, "ok", elapsed, path_length(Q), blocked, len(Q),
-                                v.n_checks - checks0)  # fmt: skip
+        d = ApproachDiagnostics(
+            self.name, self.name, "ok", elapsed, path_length(Q), blocked, len(Q), v.n_checks - checks0
+        )
         return ApproachOutcome(Q, d)

@@ -40,15 +40,17 @@ class StraightLine:
         checks0 = v.n_checks
         bad = check_endpoints(problem)
         if bad is not None:
-            d = ApproachDiagnostics(name, "", bad[0], time.perf_counter() - t0, float("nan"), None, 0,
-                                    v.n_checks - checks0, bad[1])  # fmt: skip
+            d = ApproachDiagnostics(
+                name, "", bad[0], time.perf_counter() - t0, float("nan"), None, 0, v.n_checks - checks0, bad[1]
+            )
             return ApproachOutcome(None, d), None
         length = float(np.linalg.norm(problem.goal - problem.start))
         resolution = min(problem.resolution_rad, length / max(problem.straight_min_states - 1, 1) + 1e-12)
         if v.segment_clear(problem.start, problem.goal, resolution):
             path = np.stack([problem.start, problem.goal])
-            d = ApproachDiagnostics(name, "straight", "ok", time.perf_counter() - t0, path_length(path), False, 2,
-                                    v.n_checks - checks0)  # fmt: skip
+            d = ApproachDiagnostics(
+                name, "straight", "ok", time.perf_counter() - t0, path_length(path), False, 2, v.n_checks - checks0
+            )
             return ApproachOutcome(path, d), False
         return None, True
 
@@ -64,6 +66,15 @@ class Straight(ApproachPlanner):
         if outcome is not None:
             return outcome
         checks = problem.validity.n_checks - checks0
-        d = ApproachDiagnostics(self.name, "", "no_path", time.perf_counter() - t0, float("nan"), True, 0, checks,
-                                "the straight joint segment is in collision")  # fmt: skip
+        d = ApproachDiagnostics(
+            self.name,
+            "",
+            "no_path",
+            time.perf_counter() - t0,
+            float("nan"),
+            True,
+            0,
+            checks,
+            "the straight joint segment is in collision",
+        )
         return ApproachOutcome(None, d)

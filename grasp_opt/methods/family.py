@@ -90,8 +90,19 @@ class ScoredGrasps:
         """No row, and why: what the planner returns for a cloud no method can grasp in."""
         names = ctx.model.grasp_score.feature_names
         none = Candidates(np.zeros((0, 3)), np.zeros((0, 3)), np.zeros(0), "none")
-        return cls(method, np.zeros((0, ctx.robot.dof)), np.zeros((0, 4, 4)), np.zeros(0), np.zeros(0),
-                   np.zeros((0, len(names))), names, none, ctx, reason=reason, cause=cause)  # fmt: skip
+        return cls(
+            method,
+            np.zeros((0, ctx.robot.dof)),
+            np.zeros((0, 4, 4)),
+            np.zeros(0),
+            np.zeros(0),
+            np.zeros((0, len(names))),
+            names,
+            none,
+            ctx,
+            reason=reason,
+            cause=cause,
+        )
 
     def __len__(self) -> int:
         return len(self.theta)

@@ -186,8 +186,9 @@ def _completion_box(points, drops, support_z, voxel):
 def _complete(points, drops, support_z, voxel, lo, span):
     """The completion's points, the first per voxel in the order drop by drop, point by point."""
     seen = np.zeros(span[0] * span[1] * span[2], dtype=np.bool_)
-    out = np.empty((seen.shape[0] if seen.shape[0] < points.shape[0] * drops.shape[0] else
-                    points.shape[0] * drops.shape[0], 3))  # fmt: skip
+    out = np.empty(
+        (seen.shape[0] if seen.shape[0] < points.shape[0] * drops.shape[0] else points.shape[0] * drops.shape[0], 3)
+    )
     n = 0
     for d in range(drops.shape[0]):
         for p in range(points.shape[0]):
@@ -391,9 +392,17 @@ class GeometricGrasps(GraspMethod):
             vmirror = vmirror and obs.depth is not None and obs.K is not None
 
             def mirrored(points):
-                return visibility_mirror(points, obs.depth, obs.K, obs.transform_camera_to_world, probe,
-                                         cfg.mirror_tolerance, cfg.mirror_max_violation, plane=cfg.mirror_plane,
-                                         depth_median=ctx.cloud.depth_median)  # fmt: skip
+                return visibility_mirror(
+                    points,
+                    obs.depth,
+                    obs.K,
+                    obs.transform_camera_to_world,
+                    probe,
+                    cfg.mirror_tolerance,
+                    cfg.mirror_max_violation,
+                    plane=cfg.mirror_plane,
+                    depth_median=ctx.cloud.depth_median,
+                )
 
             if cfg.mirror and silhouette is None:
                 obj = mirror_about_top(obj, ctx.cloud.camera_position, cfg.top_quantile, denoised)
@@ -402,8 +411,9 @@ class GeometricGrasps(GraspMethod):
                 obj, mirror_choice = mirrored(obj)
             base = floor - cfg.above_support
             completed = complete_to_support(obj, base, cfg.extrude_step, cfg.voxel)
-            grasps = section_grasps(r, PointObject.from_points(completed), cfg.friction, base, cfg.max_sections,
-                                    sections)  # fmt: skip
+            grasps = section_grasps(
+                r, PointObject.from_points(completed), cfg.friction, base, cfg.max_sections, sections
+            )
             if not grasps and cfg.denoised_retry and cfg.raw_points and silhouette is None and len(denoised) >= 10:
                 # the raw range noise spreads a target along the view; its denoised points are thinner
                 if probe is None:
@@ -411,8 +421,9 @@ class GeometricGrasps(GraspMethod):
                 den = mirrored(probe)[0] if vmirror else probe
                 retry = complete_to_support(den, base, cfg.extrude_step, cfg.voxel)
                 retry_sections: dict = {}
-                grasps = section_grasps(r, PointObject.from_points(retry), cfg.friction, base, cfg.max_sections,
-                                        retry_sections)  # fmt: skip
+                grasps = section_grasps(
+                    r, PointObject.from_points(retry), cfg.friction, base, cfg.max_sections, retry_sections
+                )
                 sections["retry"] = retry_sections
                 if grasps:
                     completed, denoised_retry = retry, True
@@ -423,8 +434,9 @@ class GeometricGrasps(GraspMethod):
                 columns = np.ascontiguousarray(completed[:, :2]).view(np.complex128).ravel()  # each (x, y) once:
                 footprint = np.unique(columns).view(np.float64).reshape(-1, 2)  # the completion repeats them
                 near, _ = cKDTree(footprint).query(pts[:, :2], distance_upper_bound=cfg.target_gap)
-                grasp_checker = clearance_checker(r, pts[~np.isfinite(near)], ctx.config,
-                                                  include_fingers=ctx.config.fingers_clear_at_grasp)  # fmt: skip
+                grasp_checker = clearance_checker(
+                    r, pts[~np.isfinite(near)], ctx.config, include_fingers=ctx.config.fingers_clear_at_grasp
+                )
         ctx.timings["section_grasps"] = time.perf_counter() - t
         t = time.perf_counter()
         tol = np.radians(cfg.rotation_tolerance_deg)
@@ -495,8 +507,21 @@ class GeometricGrasps(GraspMethod):
             diagnostics["mirror"] = {"offset_m": mirror_choice.offset, "violation": v if np.isfinite(v) else None,
                                      "planes_scanned": mirror_choice.scanned}  # fmt: skip
         return ScoredGrasps(
-            self.name, theta, T, lp_cloud, lp_image, F, names, candidates, ctx, len(seen), rejected,
-            path_seeds=np.array(seeds, dtype=int), max_plan_attempts=None, reason=reason,
+            self.name,
+            theta,
+            T,
+            lp_cloud,
+            lp_image,
+            F,
+            names,
+            candidates,
+            ctx,
+            len(seen),
+            rejected,
+            path_seeds=np.array(seeds, dtype=int),
+            max_plan_attempts=None,
+            reason=reason,
             priority=np.array(priority, dtype=float),
-            diagnostics=diagnostics, cause="no_target" if rejected["no_target"] and not n else None,
-        )  # fmt: skip
+            diagnostics=diagnostics,
+            cause="no_target" if rejected["no_target"] and not n else None,
+        )

@@ -47,8 +47,16 @@ class ImageOnly(GraspMethod):
                 T[:3, :3] = hand_rotation(a, roll)
                 T[:3, 3] = p
                 weight = 1.0 if r.metadata.orients_freely else 0.3
-                ik = solve_ik(r, T, hand=hand, seed=tries, max_restarts=2, position_tolerance=1e-3,
-                              rotation_tolerance=2e-2, rotation_weight=weight)  # fmt: skip
+                ik = solve_ik(
+                    r,
+                    T,
+                    hand=hand,
+                    seed=tries,
+                    max_restarts=2,
+                    position_tolerance=1e-3,
+                    rotation_tolerance=2e-2,
+                    rotation_weight=weight,
+                )
                 T_hand = r.hand_pose(ik.theta)
                 if np.linalg.norm(T_hand[:3, 3] - p) > POSITION_TOLERANCE_M:
                     rejected["ik"] += 1
@@ -63,8 +71,18 @@ class ImageOnly(GraspMethod):
         ctx.timings["sampling"] = time.perf_counter() - t
         n = len(thetas)
         return ScoredGrasps(
-            self.name, np.array(thetas).reshape(n, r.dof), np.array(poses).reshape(n, 4, 4), np.zeros(n),
-            np.array(lps, dtype=float), None, [], candidates, ctx, tries, rejected,
-            path_seeds=np.array(seeds, dtype=int), max_plan_attempts=None,
+            self.name,
+            np.array(thetas).reshape(n, r.dof),
+            np.array(poses).reshape(n, 4, 4),
+            np.zeros(n),
+            np.array(lps, dtype=float),
+            None,
+            [],
+            candidates,
+            ctx,
+            tries,
+            rejected,
+            path_seeds=np.array(seeds, dtype=int),
+            max_plan_attempts=None,
             reason=None if n else "no image candidate can be reached clear of the cloud",
-        )  # fmt: skip
+        )

@@ -39,9 +39,11 @@ def _no_sample_reason(samples, robot=None, candidates: Candidates | None = None)
         nearest = candidates.points[np.argmin(np.linalg.norm(candidates.points - base, axis=1))]
         reach = reach_check(robot, nearest)
         if reach.reachable:  # the hand centre gets there in some orientation, the sampled ones did not
-            text += (f"; the hand centre reaches the candidate nearest the base (at {_fmt(nearest)}, "
-                     f"{reach.distance_from_base_m:.2f} m from it), but in none of the sampled "
-                     "orientations")  # fmt: skip
+            text += (
+                f"; the hand centre reaches the candidate nearest the base (at {_fmt(nearest)}, "
+                f"{reach.distance_from_base_m:.2f} m from it), but in none of the sampled "
+                "orientations"
+            )
         else:  # the planner leads the reason with the placement problem (planner.placement_hint)
             text += f"; {reach.verdict}"
     return text
@@ -72,10 +74,21 @@ class PaperSampling(GraspMethod):
         T = samples.transform_hand_to_world
         if len(samples) == 0:
             empty = np.zeros(0)
-            return ScoredGrasps(self.name, samples.theta, T, empty, empty, np.zeros((0, len(names))), names,
-                                candidates, ctx, samples.attempted, dict(samples.rejected),
-                                reason=_no_sample_reason(samples, ctx.robot, candidates),
-                                cause="no_target" if samples.attempted == 0 else None)  # fmt: skip
+            return ScoredGrasps(
+                self.name,
+                samples.theta,
+                T,
+                empty,
+                empty,
+                np.zeros((0, len(names))),
+                names,
+                candidates,
+                ctx,
+                samples.attempted,
+                dict(samples.rejected),
+                reason=_no_sample_reason(samples, ctx.robot, candidates),
+                cause="no_target" if samples.attempted == 0 else None,
+            )
         t = time.perf_counter()
         F = compute_features(
             ctx.cloud.index, T[:, :3, 3], T[:, :3, :3], samples.directions, ctx.hand, samples.fingertips
@@ -85,6 +98,17 @@ class PaperSampling(GraspMethod):
         lp_cloud = ctx.model.grasp_score.log_prob(F)
         lp_image = ctx.model.image_weight * ctx.image.log_prob(T[:, :3, 3])  # w log P(y=1 | I), w from validation
         ctx.timings["score"] = time.perf_counter() - t
-        return ScoredGrasps(self.name, samples.theta, T, lp_cloud, lp_image, F, names, candidates, ctx,
-                            samples.attempted, dict(samples.rejected),
-                            max_plan_attempts=ctx.config.max_plan_attempts)  # fmt: skip
+        return ScoredGrasps(
+            self.name,
+            samples.theta,
+            T,
+            lp_cloud,
+            lp_image,
+            F,
+            names,
+            candidates,
+            ctx,
+            samples.attempted,
+            dict(samples.rejected),
+            max_plan_attempts=ctx.config.max_plan_attempts,
+        )

@@ -310,11 +310,17 @@ def sample_configurations(
             continue
         T[:3, 3] = p + rng.uniform(*cfg.depth_range) * a if centre is None else centre
         res = solve_ik(
-            robot, T, hand=hand, theta_init=warm.get(i), seed=int(rng.integers(1 << 31)),
-            max_restarts=cfg.ik_restarts, max_iterations=cfg.ik_iterations,
-            position_tolerance=cfg.position_tolerance / 5, rotation_tolerance=0.02,
+            robot,
+            T,
+            hand=hand,
+            theta_init=warm.get(i),
+            seed=int(rng.integers(1 << 31)),
+            max_restarts=cfg.ik_restarts,
+            max_iterations=cfg.ik_iterations,
+            position_tolerance=cfg.position_tolerance / 5,
+            rotation_tolerance=0.02,
             rotation_weight=1.0 if full_rotation else 0.3,
-        )  # fmt: skip
+        )
         T_hand = robot.hand_pose(res.theta)
         ok = np.linalg.norm(T_hand[:3, 3] - T[:3, 3]) < cfg.position_tolerance and T_hand[:3, 0] @ a > cos_tol
         if full_rotation:

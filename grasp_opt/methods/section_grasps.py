@@ -395,8 +395,9 @@ def _candidates(
                 continue
             if width > tab.max_opening:
                 continue
-            found = _table_candidates(tab, geo, c, kind, width, centre_xy, z_floor, z_top, z_bottom, z_target, cone,
-                                      meta.pregrasp_standoff)  # fmt: skip
+            found = _table_candidates(
+                tab, geo, c, kind, width, centre_xy, z_floor, z_top, z_bottom, z_target, cone, meta.pregrasp_standoff
+            )
             out += found
             if found:
                 break
@@ -455,8 +456,17 @@ def _table_candidates(
                 score += ANTIPODAL_WEIGHT * _excess_of(*excess_inputs)
             if pre_name == "open" and fit > 0:
                 score += OPEN_WEIGHT
-            grasp = SectionGrasp(score, T, cap.values[j0].copy(), kind, float(width), zc - z_bottom, arm,
-                                 prefix + pre_name, excess_inputs)  # fmt: skip
+            grasp = SectionGrasp(
+                score,
+                T,
+                cap.values[j0].copy(),
+                kind,
+                float(width),
+                zc - z_bottom,
+                arm,
+                prefix + pre_name,
+                excess_inputs,
+            )
             valid += 1
             out.append(grasp)
     return out

@@ -180,9 +180,15 @@ def pose_from_support(
     mask = np.zeros(len(pts), dtype=bool)
     mask[rows[inliers]] = True
     return SupportPose(
-        transform_camera_to_world=T, normal_camera=normal, offset_m=float(offset), inlier_mask=mask,
-        n_inliers=n_in, n_points=len(p), n_behind=n_behind, residual_m=residual,
-    )  # fmt: skip
+        transform_camera_to_world=T,
+        normal_camera=normal,
+        offset_m=float(offset),
+        inlier_mask=mask,
+        n_inliers=n_in,
+        n_points=len(p),
+        n_behind=n_behind,
+        residual_m=residual,
+    )
 
 
 def _along_plane(v: np.ndarray, normal: np.ndarray) -> np.ndarray:

@@ -356,8 +356,10 @@ def check_scene(cloud: PreparedCloud) -> SceneProblem | None:
     if z is None:
         plane = dominant_plane(pts)
         if plane is not None and plane[1] >= 0.15 and _tilt_deg(plane[0]) > MAX_SUPPORT_TILT_DEG:
-            return tilted(f"no horizontal plane holds 15% of the points, and the dominant plane ({plane[1]:.0%} of "
-                          "the points)", _tilt_deg(plane[0]))  # fmt: skip
+            return tilted(
+                f"no horizontal plane holds 15% of the points, and the dominant plane ({plane[1]:.0%} of the points)",
+                _tilt_deg(plane[0]),
+            )
         if size.max() < 2 * MIN_SUPPORT_EXTENT_M:
             return SceneProblem("no_support_plane", cropped)
         return SceneProblem(
@@ -369,8 +371,11 @@ def check_scene(cloud: PreparedCloud) -> SceneProblem | None:
     band = pts[np.abs(pts[:, 2] - z) <= 1.5 * 0.02]
     tilt = _tilt_deg(_plane_normal(band))
     if tilt > MAX_SUPPORT_TILT_DEG:
-        return tilted(f"the densest height band (z = {z:.3f} m, {len(band) / len(pts):.0%} of the points) is a "
-                      "slice of a plane that", tilt)  # fmt: skip
+        return tilted(
+            f"the densest height band (z = {z:.3f} m, {len(band) / len(pts):.0%} of the points) is a "
+            "slice of a plane that",
+            tilt,
+        )
     below = int((pts[:, 2] < z - SUPPORT_BAND_M).sum())
     extent = np.percentile(band[:, :2], 98, axis=0) - np.percentile(band[:, :2], 2, axis=0)
     if below > len(band) or extent.min() < MIN_SUPPORT_EXTENT_M:

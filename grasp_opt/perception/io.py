@@ -329,9 +329,11 @@ def _read_pcd(path: Path) -> np.ndarray:
     field_dtypes = [np.dtype(f"<{_PCD_KINDS[t.upper()]}{s}") for t, s in zip(types, sizes, strict=True)]
     if mode == "binary":
         dtype = np.dtype(
-            [(f"f{i}", dt, (c,)) if c > 1 else (f"f{i}", dt)
-             for i, (dt, c) in enumerate(zip(field_dtypes, counts, strict=True))]
-        )  # fmt: skip
+            [
+                (f"f{i}", dt, (c,)) if c > 1 else (f"f{i}", dt)
+                for i, (dt, c) in enumerate(zip(field_dtypes, counts, strict=True))
+            ]
+        )
         if len(body) < dtype.itemsize * n:
             raise ObservationError(
                 f"{path}: truncated: the header says {n} points ({dtype.itemsize * n} bytes), the file holds "

@@ -357,9 +357,14 @@ class Observation:
 
     @classmethod
     def load(
-        cls, path, K=None, transform_camera_to_world=None, frame: str | None = None, depth_unit: str | None = None,
+        cls,
+        path,
+        K=None,
+        transform_camera_to_world=None,
+        frame: str | None = None,
+        depth_unit: str | None = None,
         **kwargs,
-    ) -> Observation:  # fmt: skip
+    ) -> Observation:
         """From a file (see :mod:`grasp_opt.perception.io` for every form):
 
         * ``.ply`` / ``.pcd`` (metres): in the camera frame with ``transform_camera_to_world=T`` (moved to
@@ -373,9 +378,13 @@ class Observation:
         :func:`grasp_opt.perception.io.load_transform_camera_to_world`).
         """
         return load_observation(
-            Path(path), K=K, transform_camera_to_world=transform_camera_to_world, frame=frame,
-            depth_unit=depth_unit, **kwargs,
-        )  # fmt: skip
+            Path(path),
+            K=K,
+            transform_camera_to_world=transform_camera_to_world,
+            frame=frame,
+            depth_unit=depth_unit,
+            **kwargs,
+        )
 
     def save(self, path) -> Path:
         """Write to an ``.npz`` that :meth:`load` reads back (:func:`save_observation`)."""
@@ -460,9 +469,14 @@ def load_observation(
             raise ObservationError(f"{path}: could not read the .npz ({type(exc).__name__}: {exc})") from exc
         if "depth" in d and "K" in d:
             return Observation.from_depth(
-                d["depth"], d["K"], d["transform_camera_to_world"], rgb=d.get("rgb"), mask=d.get("mask"),
-                rgb_K=d.get("rgb_K"), transform_rgb_camera_to_world=d.get("transform_rgb_camera_to_world"),
-            )  # fmt: skip
+                d["depth"],
+                d["K"],
+                d["transform_camera_to_world"],
+                rgb=d.get("rgb"),
+                mask=d.get("mask"),
+                rgb_K=d.get("rgb_K"),
+                transform_rgb_camera_to_world=d.get("transform_rgb_camera_to_world"),
+            )
         if "points" not in d:
             raise ObservationError(f"{path}: .npz needs a 'points' array (N, 3) or 'depth' + 'K' arrays")
         # an .npz written by Observation.save holds world-frame points and the camera pose

@@ -42,8 +42,9 @@ class PointGroups:
         rows, P = table.shape[:2]
         if P == 0:
             empty = np.zeros(0, dtype=np.int64)
-            return cls(empty, np.zeros(1, dtype=np.int64), np.zeros((rows, 0, 3)), np.zeros((rows, 0)),
-                       np.zeros((rows, 0)))  # fmt: skip
+            return cls(
+                empty, np.zeros(1, dtype=np.int64), np.zeros((rows, 0, 3)), np.zeros((rows, 0)), np.zeros((rows, 0))
+            )
         ij = np.hstack([np.floor(table[0] / cell), np.floor(table[-1] / cell)]).astype(np.int64)
         ij -= ij.min(axis=0)
         span = ij.max(axis=0) + 1
@@ -66,8 +67,9 @@ class PointGroups:
 
     def row(self, j: int) -> PointGroups:
         """The groups of row ``j`` alone (one row)."""
-        return PointGroups(self.order, self.starts, self.centres[j : j + 1], self.radii[j : j + 1],
-                           np.zeros((1, len(self.starts) - 1)))  # fmt: skip
+        return PointGroups(
+            self.order, self.starts, self.centres[j : j + 1], self.radii[j : j + 1], np.zeros((1, len(self.starts) - 1))
+        )
 
     @staticmethod
     def concatenate(parts: list[PointGroups], sizes: list[int]) -> PointGroups:

@@ -73,8 +73,20 @@ class Proximity:
 
     def _args(self) -> tuple:
         g = self.grid
-        return (g.points, g.keys, g.origin, g.dims, g.cell, self.near, self.starts, self.dense, self.bound,
-                self.bound_origin, self.box, self.has_bound)  # fmt: skip
+        return (
+            g.points,
+            g.keys,
+            g.origin,
+            g.dims,
+            g.cell,
+            self.near,
+            self.starts,
+            self.dense,
+            self.bound,
+            self.bound_origin,
+            self.box,
+            self.has_bound,
+        )
 
 
 def _bound_map(points: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray, bool]:
@@ -150,8 +162,11 @@ def any_within(prox: Proximity, queries: np.ndarray, r: float) -> bool:
     if len(grid.points) == 0:
         return False
     q = np.ascontiguousarray(queries, dtype=np.float64).reshape(-1, 3)
-    return bool(_any_within(grid.points, grid.keys, grid.origin, grid.dims, grid.cell, prox.near, prox.starts,
-                            prox.dense, q, r * r))  # fmt: skip
+    return bool(
+        _any_within(
+            grid.points, grid.keys, grid.origin, grid.dims, grid.cell, prox.near, prox.starts, prox.dense, q, r * r
+        )
+    )
 
 
 def first_touch(
@@ -177,11 +192,39 @@ def first_touch(
     R = np.ascontiguousarray(R, dtype=np.float64)
     t = np.ascontiguousarray(t, dtype=np.float64)
     if groups is None:
-        row = _first_touch(grid.points, grid.keys, grid.origin, grid.dims, grid.cell, prox.near, prox.starts,
-                           prox.dense, table, R, t, int(j0), r * r, hit, finger)  # fmt: skip
+        row = _first_touch(
+            grid.points,
+            grid.keys,
+            grid.origin,
+            grid.dims,
+            grid.cell,
+            prox.near,
+            prox.starts,
+            prox.dense,
+            table,
+            R,
+            t,
+            int(j0),
+            r * r,
+            hit,
+            finger,
+        )
     else:
-        row = _first_touch_grouped(*prox._args(), table, groups.order, groups.starts, groups.centres, groups.radii,
-                                   groups.travel, R, t, int(j0), r, hit, finger)  # fmt: skip
+        row = _first_touch_grouped(
+            *prox._args(),
+            table,
+            groups.order,
+            groups.starts,
+            groups.centres,
+            groups.radii,
+            groups.travel,
+            R,
+            t,
+            int(j0),
+            r,
+            hit,
+            finger,
+        )
     return int(row), hit, finger
 
 
@@ -206,8 +249,21 @@ def sweep_blocked(
     R = np.ascontiguousarray(R, dtype=np.float64)
     t = np.ascontiguousarray(t, dtype=np.float64)
     shifts = np.ascontiguousarray(shifts, dtype=np.float64)
-    return bool(_sweep_blocked(*prox._args(), points, groups.order, groups.starts, groups.centres[0],
-                               groups.radii[0], R, t, shifts, r, float(z_min)))  # fmt: skip
+    return bool(
+        _sweep_blocked(
+            *prox._args(),
+            points,
+            groups.order,
+            groups.starts,
+            groups.centres[0],
+            groups.radii[0],
+            R,
+            t,
+            shifts,
+            r,
+            float(z_min),
+        )
+    )
 
 
 def any_below(table: np.ndarray, groups: PointGroups, R: np.ndarray, t: np.ndarray, j0: int, j1: int, z: float) -> bool:
@@ -216,8 +272,9 @@ def any_below(table: np.ndarray, groups: PointGroups, R: np.ndarray, t: np.ndarr
     table = np.ascontiguousarray(table, dtype=np.float64)
     R = np.ascontiguousarray(R, dtype=np.float64)
     t = np.ascontiguousarray(t, dtype=np.float64)
-    return bool(_any_below(table, groups.order, groups.starts, groups.centres, groups.radii, R, t, int(j0), int(j1),
-                           float(z)))  # fmt: skip
+    return bool(
+        _any_below(table, groups.order, groups.starts, groups.centres, groups.radii, R, t, int(j0), int(j1), float(z))
+    )
 
 
 @compiled
@@ -311,8 +368,32 @@ def _lower_bound(bound, bound_origin, box, has_bound, x, y, z):
 
 
 @compiled
-def _first_touch_grouped(points, keys, origin, dims, cell, near, starts, dense, bound, bound_origin, box, has_bound,
-                         table, order, gstarts, centres, radii, travel, R, t, j0, r, hit, finger):  # fmt: skip
+def _first_touch_grouped(
+    points,
+    keys,
+    origin,
+    dims,
+    cell,
+    near,
+    starts,
+    dense,
+    bound,
+    bound_origin,
+    box,
+    has_bound,
+    table,
+    order,
+    gstarts,
+    centres,
+    radii,
+    travel,
+    R,
+    t,
+    j0,
+    r,
+    hit,
+    finger,
+):
     r2 = r * r
     rows, n_points, n_groups = table.shape[0], table.shape[1], gstarts.shape[0] - 1
     touch = np.full(n_points, -1, dtype=np.int64)
@@ -364,8 +445,30 @@ def _first_touch_grouped(points, keys, origin, dims, cell, near, starts, dense, 
 
 
 @compiled
-def _sweep_blocked(points, keys, origin, dims, cell, near, starts, dense, bound, bound_origin, box, has_bound, hand,
-                   order, gstarts, centres, radii, R, t, shifts, r, z_min):  # fmt: skip
+def _sweep_blocked(
+    points,
+    keys,
+    origin,
+    dims,
+    cell,
+    near,
+    starts,
+    dense,
+    bound,
+    bound_origin,
+    box,
+    has_bound,
+    hand,
+    order,
+    gstarts,
+    centres,
+    radii,
+    R,
+    t,
+    shifts,
+    r,
+    z_min,
+):
     r2 = r * r
     n_groups = gstarts.shape[0] - 1
     next_shift = np.zeros(n_groups, dtype=np.int64)  # a group cannot be in the way before this shift

@@ -184,10 +184,20 @@ def segment(
             grid = np.zeros(obs.depth.shape, dtype=bool) if has_grid else None
         timings["total"] = sum(timings.values())
         return Segmentation(
-            status=status, reason=reason, mask=grid, point_mask=point_mask, labels=labels, cluster_sizes=sizes,
-            support_z=support_z, support_plane=plane, n_clusters=len(sizes),
-            target_label=int(label), target_distance_m=float(distance), timings=timings, dark=dark,
-        )  # fmt: skip
+            status=status,
+            reason=reason,
+            mask=grid,
+            point_mask=point_mask,
+            labels=labels,
+            cluster_sizes=sizes,
+            support_z=support_z,
+            support_plane=plane,
+            n_clusters=len(sizes),
+            target_label=int(label),
+            target_distance_m=float(distance),
+            timings=timings,
+            dark=dark,
+        )
 
     t = _lap(timings, "denoise", t)
     plane, why = _support_plane(points, cfg)

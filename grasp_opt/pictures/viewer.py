@@ -40,8 +40,15 @@ def _rgb255(colour) -> tuple[int, int, int]:
     return tuple(int(round(255 * c)) for c in colour)
 
 
-def show_grasp(obs: Observation, result: GraspResult, robot=None, host: str = "127.0.0.1", port: int = 8080,
-               title: str = "", seed: int = 0):  # fmt: skip
+def show_grasp(
+    obs: Observation,
+    result: GraspResult,
+    robot=None,
+    host: str = "127.0.0.1",
+    port: int = 8080,
+    title: str = "",
+    seed: int = 0,
+):
     """Start a viser server on ``host:port`` showing the cloud (grey by height, the target red), the candidates
     (blue), the robot's geometry at the chosen configuration (arm grey, hand yellow, fingers orange, the hand
     frame's axes: approach red, closing green, lateral blue) and a panel with the result; returns the server
@@ -62,14 +69,23 @@ def show_grasp(obs: Observation, result: GraspResult, robot=None, host: str = "1
     colours[mask] = (220, 40, 40)
     scene.add_point_cloud("/cloud", pts.astype(np.float32), colours, point_size=0.004, point_shape="circle")
     if len(result.candidates):
-        scene.add_point_cloud("/candidates", result.candidates.astype(np.float32), (30, 100, 230),
-                              point_size=0.015, point_shape="circle")  # fmt: skip
-    focus = result.transform_hand_to_world[:3, 3] if result.ok else (
-        obs.target_points().mean(axis=0) if mask.any() else pts.mean(axis=0))  # fmt: skip
+        scene.add_point_cloud(
+            "/candidates", result.candidates.astype(np.float32), (30, 100, 230), point_size=0.015, point_shape="circle"
+        )
+    focus = (
+        result.transform_hand_to_world[:3, 3]
+        if result.ok
+        else (obs.target_points().mean(axis=0) if mask.any() else pts.mean(axis=0))
+    )
     if result.ok and robot is not None:
         for m in robot_meshes(robot, result.theta, n=24):
-            scene.add_mesh_simple(f"/robot/{m.part}/{m.name}", m.vertices.astype(np.float32), m.faces.astype(np.uint32),
-                                  color=_rgb255(m.colour), opacity=0.55 if m.part == "arm" else None)  # fmt: skip
+            scene.add_mesh_simple(
+                f"/robot/{m.part}/{m.name}",
+                m.vertices.astype(np.float32),
+                m.faces.astype(np.uint32),
+                color=_rgb255(m.colour),
+                opacity=0.55 if m.part == "arm" else None,
+            )
         T = result.transform_hand_to_world
 
         x, y, zq, w = Rotation.from_matrix(T[:3, :3]).as_quat()

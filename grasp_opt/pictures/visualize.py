@@ -75,8 +75,22 @@ def primitive_mesh(geometry, n: int = 16) -> tuple[np.ndarray, np.ndarray] | Non
     if kind == "Box":
         h = np.asarray(geometry.halfSide, float)
         V = np.array([[x, y, z] for x in (-1, 1) for y in (-1, 1) for z in (-1, 1)], float) * h
-        F = np.array([(0, 1, 3), (0, 3, 2), (4, 6, 7), (4, 7, 5), (0, 4, 5), (0, 5, 1),
-                      (2, 3, 7), (2, 7, 6), (0, 2, 6), (0, 6, 4), (1, 5, 7), (1, 7, 3)])  # fmt: skip
+        F = np.array(
+            [
+                (0, 1, 3),
+                (0, 3, 2),
+                (4, 6, 7),
+                (4, 7, 5),
+                (0, 4, 5),
+                (0, 5, 1),
+                (2, 3, 7),
+                (2, 7, 6),
+                (0, 2, 6),
+                (0, 6, 4),
+                (1, 5, 7),
+                (1, 7, 3),
+            ]
+        )
         return V, F
     if kind == "Cylinder":
         r, h = float(geometry.radius), float(geometry.halfLength)
@@ -99,8 +113,9 @@ def robot_meshes(robot, theta, n: int = 16) -> list[GeometryMesh]:
     poses = robot.geometry_poses(theta)
     hand_bodies = _hand_bodies(robot)
     out = []
-    for g, T, body, finger in zip(robot.geom_model.geometryObjects, poses, robot.geometry_bodies,
-                                  robot.finger_geometry, strict=True):  # fmt: skip
+    for g, T, body, finger in zip(
+        robot.geom_model.geometryObjects, poses, robot.geometry_bodies, robot.finger_geometry, strict=True
+    ):
         mesh = primitive_mesh(g.geometry, n)
         if mesh is None:
             continue
@@ -131,8 +146,14 @@ def _draw_meshes(ax, meshes: list[GeometryMesh], alpha: float = 0.9, edges: bool
     ax.computed_zorder = False
     for m in meshes:
         tris = m.vertices[m.faces]
-        col = Poly3DCollection(tris, facecolor=m.colour, alpha=alpha, linewidths=0.2 if edges else 0.0,
-                               edgecolor=(0.2, 0.2, 0.2, 0.5) if edges else None, zorder=3)  # fmt: skip
+        col = Poly3DCollection(
+            tris,
+            facecolor=m.colour,
+            alpha=alpha,
+            linewidths=0.2 if edges else 0.0,
+            edgecolor=(0.2, 0.2, 0.2, 0.5) if edges else None,
+            zorder=3,
+        )
         shade = _shading(tris)
         col.set_facecolor([(*(np.array(m.colour) * s), alpha) for s in shade])
         ax.add_collection3d(col)
@@ -160,8 +181,16 @@ def _scatter_cloud(ax, obs: Observation, centre, half, max_points, rng, size=0.6
         return
     sel = rng.choice(len(pts), min(max_points, len(pts)), replace=False)
     z = pts[sel, 2]
-    ax.scatter(*pts[sel].T, s=size, c=z, cmap="Greys_r", vmin=z.min() - 0.3, vmax=z.max() + 0.05,
-               depthshade=False, linewidths=0)  # fmt: skip
+    ax.scatter(
+        *pts[sel].T,
+        s=size,
+        c=z,
+        cmap="Greys_r",
+        vmin=z.min() - 0.3,
+        vmax=z.max() + 0.05,
+        depthshade=False,
+        linewidths=0,
+    )
     if obs.point_mask is not None and obs.point_mask.any():
         t = obs.points[obs.point_mask & near]
         if len(t):
@@ -170,8 +199,11 @@ def _scatter_cloud(ax, obs: Observation, centre, half, max_points, rng, size=0.6
 
 
 def _cube_limits(ax, centre, half: float) -> None:
-    ax.set(xlim=(centre[0] - half, centre[0] + half), ylim=(centre[1] - half, centre[1] + half),
-           zlim=(centre[2] - half, centre[2] + half))  # fmt: skip
+    ax.set(
+        xlim=(centre[0] - half, centre[0] + half),
+        ylim=(centre[1] - half, centre[1] + half),
+        zlim=(centre[2] - half, centre[2] + half),
+    )
     ax.set_box_aspect((1, 1, 1), zoom=1.0)
 
 
@@ -204,8 +236,11 @@ def draw_cloud_and_grasp(ax, obs: Observation, result: GraspResult, robot=None, 
         from matplotlib.patches import Patch
 
         handles, _ = ax.get_legend_handles_labels()
-        handles += [Patch(color=FINGER_COLOUR, label="fingers"), Patch(color=HAND_COLOUR, label="hand"),
-                    Patch(color=ARM_COLOUR, label="arm")]  # fmt: skip
+        handles += [
+            Patch(color=FINGER_COLOUR, label="fingers"),
+            Patch(color=HAND_COLOUR, label="hand"),
+            Patch(color=ARM_COLOUR, label="arm"),
+        ]
         ax.legend(handles=handles, loc="upper left", fontsize=7, framealpha=0.8)
     else:
         ax.legend(loc="upper left", fontsize=7, framealpha=0.8)
@@ -286,8 +321,9 @@ def draw_image_and_candidates(ax, obs: Observation, result: GraspResult) -> str:
     return shown
 
 
-def save_grasp_figure(obs: Observation, result: GraspResult, robot, out, extra_image=None, title: str = "",
-                      dpi: int = 100) -> Path:  # fmt: skip
+def save_grasp_figure(
+    obs: Observation, result: GraspResult, robot, out, extra_image=None, title: str = "", dpi: int = 100
+) -> Path:
     """A PNG: the image with the candidates, the 3-D overview with the robot, the close-up of the grasp (only
     when there is one), and ``extra_image`` (the execution strip) below at its own pixel size."""
     import matplotlib

@@ -75,8 +75,9 @@ class RefinedGeometric(RefinedMethod):
     name = "geometric_refined"
     summary = "the geometric rule's grasps, the best refined by a constrained IPOPT optimisation of the learned score"
 
-    def __init__(self, n_seeds: int = 3, refine: bool = True, sizes=None, options=None,
-                 geometric: GeometricConfig | None = None):  # fmt: skip
+    def __init__(
+        self, n_seeds: int = 3, refine: bool = True, sizes=None, options=None, geometric: GeometricConfig | None = None
+    ):
         super().__init__(n_seeds, refine, sizes, options)
         self.geometric = geometric
 

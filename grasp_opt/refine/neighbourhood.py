@@ -101,5 +101,14 @@ class Neighbourhood:
             chosen = np.zeros(0, dtype=int)
         clear, clear_mask = _padded(index.points, chosen, sizes.n_clear, far)
         base = index.support_z if index.support_z is not None else float(index.points[:, 2].min())
-        return cls(fine, fine_mask, coarse, coarse_mask, clear, clear_mask, float(base), index.support_z,
-                   {"fine": full_fine, "coarse": full_coarse, "clear": len(chosen) > sizes.n_clear})  # fmt: skip
+        return cls(
+            fine,
+            fine_mask,
+            coarse,
+            coarse_mask,
+            clear,
+            clear_mask,
+            float(base),
+            index.support_z,
+            {"fine": full_fine, "coarse": full_coarse, "clear": len(chosen) > sizes.n_clear},
+        )

@@ -264,14 +264,19 @@ class RefinementProblem:
 
         sph = [on_geometry(sp) for sp in self.spheres]
         fk = ca.Function(
-            "refine_fk", [ths],
-            [ck.frame_positions[meta.hand_frame], ck.frame_rotations[meta.hand_frame],
-             ca.horzcat(*[ca.mtimes(ck.frame_rotations[d.frame], ca.DM(d.axis)) for d in meta.closing_directions]),
-             ca.horzcat(*[ck.frame_positions[f] for f in meta.fingertip_frames]),
-             ca.horzcat(*sph) if sph else ca.SX.zeros(3, 0)],
-        )  # fmt: skip
-        fk_contact = ca.Function("refine_fk_contact", [ths],
-                                 [ca.horzcat(*[on_geometry(sp) for sp in self.contact_spheres])])  # fmt: skip
+            "refine_fk",
+            [ths],
+            [
+                ck.frame_positions[meta.hand_frame],
+                ck.frame_rotations[meta.hand_frame],
+                ca.horzcat(*[ca.mtimes(ck.frame_rotations[d.frame], ca.DM(d.axis)) for d in meta.closing_directions]),
+                ca.horzcat(*[ck.frame_positions[f] for f in meta.fingertip_frames]),
+                ca.horzcat(*sph) if sph else ca.SX.zeros(3, 0),
+            ],
+        )
+        fk_contact = ca.Function(
+            "refine_fk_contact", [ths], [ca.horzcat(*[on_geometry(sp) for sp in self.contact_spheres])]
+        )
         M = ca.MX
         P = {
             "theta_seed": M.sym("theta_seed", dof),
@@ -320,8 +325,19 @@ class RefinementProblem:
         c = world(p_hand)
         dirs = ca.mtimes(Rb, dirs_base)
         tips = world(tips_base)
-        sctx = SmoothContext(self.hand, c, R_hand, dirs, tips, P["fine"], P["fine_mask"], P["coarse"],
-                             P["coarse_mask"], P["base_z"], P["t"])  # fmt: skip
+        sctx = SmoothContext(
+            self.hand,
+            c,
+            R_hand,
+            dirs,
+            tips,
+            P["fine"],
+            P["fine_mask"],
+            P["coarse"],
+            P["coarse_mask"],
+            P["base_z"],
+            P["t"],
+        )
         psi = ca.vertcat(*[col for fam in FAMILIES for col in fam.smooth(sctx)])
         logit = ca.dot(P["beta"], psi) + P["beta0"]
         neg_log_sigma = ca.fmax(-logit, 0) + ca.log1p(ca.exp(-ca.fabs(logit)))
@@ -354,8 +370,12 @@ class RefinementProblem:
         cos_cone = float(np.cos(np.radians(o.friction_cone_deg)))
         opposition = -ca.sum1(Nc * U).T - cos_cone  # (K,) >= 0: the inward normal within the cone
         d_theta = x
-        f = (neg_log_sigma + P["w_reg"] * ca.dot(d_theta, d_theta) + o.penalty_contact * ca.sum1(slack_c)
-             + o.penalty_opposition * ca.sum1(slack_o))  # fmt: skip
+        f = (
+            neg_log_sigma
+            + P["w_reg"] * ca.dot(d_theta, d_theta)
+            + o.penalty_contact * ca.sum1(slack_c)
+            + o.penalty_opposition * ca.sum1(slack_o)
+        )
         # constraints g (lbg <= g <= ubg); rows in ``relaxed`` have their lower bound lowered to the seed's value
         g, lbg, ubg, relaxed = [], [], [], []
 
@@ -384,9 +404,9 @@ class RefinementProblem:
             shift = P["clear_shift"]  # each sphere's nearest distance at the seed: exp() stays in range
             soft = shift - TAU_CLEAR_M * ca.log(ca.sum2(ca.exp(-(dl - ca.repmat(shift, 1, nk)) / TAU_CLEAR_M)))
             self._clear_rows = rows(CM * (soft - radii), CM * o.clearance_margin_m, ca.inf, relax=True)
-            self._plane_rows = rows(CM * hs * (spheres_w[2, :].T - radii - P["support_z"]), CM * o.clearance_margin_m,
-                                    ca.inf,
-                                    relax=True)  # fmt: skip
+            self._plane_rows = rows(
+                CM * hs * (spheres_w[2, :].T - radii - P["support_z"]), CM * o.clearance_margin_m, ca.inf, relax=True
+            )
             self.sphere_centres = ca.Function("sphere_centres", [z, P["theta_seed"], P["scale"], Rb, pb], [spheres_w])
         else:
             self.sphere_centres = None
@@ -446,8 +466,9 @@ class RefinementProblem:
         standardised features folded in)."""
         theta_seed = np.asarray(theta_seed, dtype=np.float64)
         c_seed = robot.hand_pose(theta_seed)[:3, 3]
-        nb = Neighbourhood.around(index, c_seed, self.hand.hand_radius, self.sphere_centres_world(robot, theta_seed),
-                                  self.sizes)  # fmt: skip
+        nb = Neighbourhood.around(
+            index, c_seed, self.hand.hand_radius, self.sphere_centres_world(robot, theta_seed), self.sizes
+        )
         closure = seed_closure(robot, self.contact_spheres, surface, theta_seed)
         centres = sphere_centres_numeric(robot, self.contact_spheres, closing_rows(robot, theta_seed, closure))
         pts, nrm, mask = contact_set(surface, centres, self.sizes.n_contact, self.sizes.contact_per_sphere)
@@ -576,9 +597,21 @@ class RefinementProblem:
             z, status = z0.copy(), f"{status} (non-finite end point)"
         elapsed = time.perf_counter() - t0
         d1, o1 = (np.array(v).ravel() for v in self.contact_terms(z, params)[:2])
-        return RefineOutcome(self.theta_of(z, theta_seed), status, status in CONVERGED_STATUSES, iters, elapsed,
-                             f0, f, viol, d0, d1, np.where(opposed > 0, o0, np.nan), np.where(opposed > 0, o1, np.nan),
-                             z[self.dof : self.dof + self.n_closing].copy())  # fmt: skip
+        return RefineOutcome(
+            self.theta_of(z, theta_seed),
+            status,
+            status in CONVERGED_STATUSES,
+            iters,
+            elapsed,
+            f0,
+            f,
+            viol,
+            d0,
+            d1,
+            np.where(opposed > 0, o0, np.nan),
+            np.where(opposed > 0, o1, np.nan),
+            z[self.dof : self.dof + self.n_closing].copy(),
+        )
 
     def _param(self, params: np.ndarray, name: str) -> np.ndarray:
         start = 0

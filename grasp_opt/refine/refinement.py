@@ -163,15 +163,33 @@ def _refine_rows(ctx: PlanContext, scored: ScoredGrasps, config: RefineConfig) -
             reasons.append(why)
             if why == "accepted":
                 break
-        reports.append(SolveReport(
-            rank, int(i), out.status, out.converged, out.iterations, out.time_s, out.objective_seed, out.objective,
-            out.constraint_violation, _floats(out.contact_seed_m), _floats(out.contact_m),
-            _floats(out.opposition_seed), _floats(out.opposition), _floats(out.closure), score0,
-            "accepted" if accepted else reasons[0], reasons, float(np.max(np.abs(out.theta - theta0))),
-            float(np.linalg.norm(robot.hand_pose(out.theta)[:3, 3] - c0)), setup.contact_points,
-            [k for k, v in setup.neighbourhood.truncated.items() if v],
-            None if accepted is None else accepted[0], None if accepted is None else accepted[1],
-        ))  # fmt: skip
+        reports.append(
+            SolveReport(
+                rank,
+                int(i),
+                out.status,
+                out.converged,
+                out.iterations,
+                out.time_s,
+                out.objective_seed,
+                out.objective,
+                out.constraint_violation,
+                _floats(out.contact_seed_m),
+                _floats(out.contact_m),
+                _floats(out.opposition_seed),
+                _floats(out.opposition),
+                _floats(out.closure),
+                score0,
+                "accepted" if accepted else reasons[0],
+                reasons,
+                float(np.max(np.abs(out.theta - theta0))),
+                float(np.linalg.norm(robot.hand_pose(out.theta)[:3, 3] - c0)),
+                setup.contact_points,
+                [k for k, v in setup.neighbourhood.truncated.items() if v],
+                None if accepted is None else accepted[0],
+                None if accepted is None else accepted[1],
+            )
+        )
     return reports
 
 
@@ -198,9 +216,19 @@ def _invalid(ctx: PlanContext, theta: np.ndarray, c_seed: np.ndarray, reach_m: f
 def _rescore(ctx: PlanContext, theta: np.ndarray) -> dict:
     robot = ctx.robot
     T = robot.hand_pose(theta)
-    F = compute_features(ctx.cloud.index, T[None, :3, 3], T[None, :3, :3], robot.closing_directions(theta)[None],
-                         ctx.hand, robot.fingertip_positions(theta)[None])[0]  # fmt: skip
+    F = compute_features(
+        ctx.cloud.index,
+        T[None, :3, 3],
+        T[None, :3, :3],
+        robot.closing_directions(theta)[None],
+        ctx.hand,
+        robot.fingertip_positions(theta)[None],
+    )[0]
     w_image = getattr(ctx.model, "image_weight", 1.0)  # the weight the paper method's score gives the image term
-    return {"theta": theta, "transform_hand_to_world": T, "features": F,
-            "log_p_cloud": float(ctx.model.grasp_score.log_prob(F[None])[0]),
-            "log_p_image": float(w_image * ctx.image.log_prob(T[None, :3, 3])[0])}  # fmt: skip
+    return {
+        "theta": theta,
+        "transform_hand_to_world": T,
+        "features": F,
+        "log_p_cloud": float(ctx.model.grasp_score.log_prob(F[None])[0]),
+        "log_p_image": float(w_image * ctx.image.log_prob(T[None, :3, 3])[0]),
+    }

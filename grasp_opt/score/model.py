@@ -65,9 +65,13 @@ class LogisticModel:
     def from_json(cls, d: dict, where: str) -> LogisticModel:
         try:
             m = cls(
-                np.asarray(d["weights"], float), float(d["bias"]), np.asarray(d["mean"], float),
-                np.asarray(d["scale"], float), list(d["feature_names"]), str(d["feature_version"]),
-            )  # fmt: skip
+                np.asarray(d["weights"], float),
+                float(d["bias"]),
+                np.asarray(d["mean"], float),
+                np.asarray(d["scale"], float),
+                list(d["feature_names"]),
+                str(d["feature_version"]),
+            )
         except (KeyError, TypeError, ValueError) as exc:
             raise ModelFileError(f"{where}: malformed logistic model ({exc!r})") from exc
         n = len(m.feature_names)

@@ -131,8 +131,14 @@ def fit_model(robot: str, train: dict, names: list[str], validation: dict | None
     except TrainingDataError as exc:  # the grasp score alone is still a model; say why the image part is missing
         i_sum = {"skipped": str(exc)}
     else:
-        image, i_sum = fit_logistic(train["image_features"][ok], train["success"][ok], image_feature_names(),
-                                    IMAGE_FEATURE_VERSION, seed, "the image classifier")  # fmt: skip
+        image, i_sum = fit_logistic(
+            train["image_features"][ok],
+            train["success"][ok],
+            image_feature_names(),
+            IMAGE_FEATURE_VERSION,
+            seed,
+            "the image classifier",
+        )
     summary = {"grasp_score": s_sum, "image_classifier": i_sum}
     model = GraspModel(robot, score, image, summary)
     summary["image_weight"] = {"weight": 1.0, "source": "default: no validation data (the paper's product)"}

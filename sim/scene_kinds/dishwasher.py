@@ -46,8 +46,9 @@ class Dishwasher(SceneKind):
         free_slots.append(middle + int(rng.integers(2)))
         specs, poses = [], []
         for i, c in enumerate(kinds):
-            spec = make_object(c, int(rng.integers(1 << 30)), size="small" if c != "plate" else "medium",
-                               name=f"object_{i}")  # fmt: skip
+            spec = make_object(
+                c, int(rng.integers(1 << 30)), size="small" if c != "plate" else "medium", name=f"object_{i}"
+            )
             slot = int(free_slots.pop())
             y = (slots_y[slot] + slots_y[slot + 1]) / 2
             tilt = rng.uniform(-0.15, 0.15)

@@ -89,8 +89,11 @@ def _planarity(moments: np.ndarray, directions: np.ndarray) -> list[np.ndarray]:
 
 def _det3(A):
     """The determinant of a 3x3 symbolic matrix by cofactors (SX or MX alike)."""
-    return (A[0, 0] * (A[1, 1] * A[2, 2] - A[1, 2] * A[2, 1]) - A[0, 1] * (A[1, 0] * A[2, 2] - A[1, 2] * A[2, 0])
-            + A[0, 2] * (A[1, 0] * A[2, 1] - A[1, 1] * A[2, 0]))  # fmt: skip
+    return (
+        A[0, 0] * (A[1, 1] * A[2, 2] - A[1, 2] * A[2, 1])
+        - A[0, 1] * (A[1, 0] * A[2, 2] - A[1, 2] * A[2, 0])
+        + A[0, 2] * (A[1, 0] * A[2, 1] - A[1, 1] * A[2, 0])
+    )
 
 
 def _smooth_planarity(X: ca.SX, w: ca.SX, directions: ca.SX, tau_count) -> list[ca.SX]:

@@ -65,16 +65,29 @@ def tally(
     moments = np.zeros((M, N_MOMENTS), np.float64)
     if M and len(grid.points):
         _tally_kernel(
-            grid.points, grid.keys, grid.origin, grid.dims, grid.cell, centres, rotations, float(radius),
-            np.asarray(radii, np.float64), float(moment_radius), np.asarray(box_lo, np.float64),
-            np.asarray(box_hi, np.float64), within, codes, moments,
-        )  # fmt: skip
+            grid.points,
+            grid.keys,
+            grid.origin,
+            grid.dims,
+            grid.cell,
+            centres,
+            rotations,
+            float(radius),
+            np.asarray(radii, np.float64),
+            float(moment_radius),
+            np.asarray(box_lo, np.float64),
+            np.asarray(box_hi, np.float64),
+            within,
+            codes,
+            moments,
+        )
     return Tallies(within, codes, moments)
 
 
 @compiled
-def _tally_kernel(points, keys, origin, dims, cell, centres, rotations, radius, radii, moment_radius, lo, hi,
-                  within, codes, moments):  # fmt: skip
+def _tally_kernel(
+    points, keys, origin, dims, cell, centres, rotations, radius, radii, moment_radius, lo, hi, within, codes, moments
+):
     r2 = radius * radius
     n_radii = radii.shape[0]
     radii2 = radii * radii

@@ -35,9 +35,14 @@ def record(robot: str, kind: str, seed: int, object_class: str | None) -> tuple[
     scene = make_scene(kind, robot, seed=seed, **options)
     obs, truth = scene.observe()
     rounded = Observation.from_depth(
-        np.round(obs.depth, 3), obs.K, obs.transform_camera_to_world, rgb=obs.rgb, mask=obs.mask, rgb_K=obs.rgb_K,
+        np.round(obs.depth, 3),
+        obs.K,
+        obs.transform_camera_to_world,
+        rgb=obs.rgb,
+        mask=obs.mask,
+        rgb_K=obs.rgb_K,
         transform_rgb_camera_to_world=obs.transform_rgb_camera_to_world,
-    )  # fmt: skip
+    )
     target = truth.objects[truth.target]
     entry = {
         "robot": robot,
