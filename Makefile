@@ -42,7 +42,7 @@ lint: $(BIN)/.dev-installed
 	$(BIN)/ruff format --check .
 
 test: install lint
-	cd tests && $(abspath $(BIN))/pytest -q --durations=15
+	cd tests && $(abspath $(BIN))/pytest -q -n auto --dist worksteal --durations=15
 
 # The site: docs/ -> site/ (open site/index.html). --strict fails on any warning (broken links, docstrings).
 # The docs extra's packages only (pyproject.toml, checked equal by tests/test_docs.py): mkdocstrings reads the
