@@ -1,0 +1,24 @@
+"""Table 1 on the test split (the 13 novel classes, 20 poses each, both robots): `geometric` and
+`geometric_refined`, the default method, on the same scenes, at a seed offset no earlier test result used (102).
+Pre-registered before the run: does refining geometric's grasps hold more often under the disturbance than the
+same grasps unrefined (robust success, exact sign test on the scenes where the two differ)? Also the test-split
+figures of the default method and `geometric`'s plan times on the novel classes."""
+
+from benchmarks.runner import Comparison, Spec
+
+SPEC = Spec(
+    name="refinement_test",
+    benchmark="table1",
+    split="test",
+    robots=("wam_barrett", "katana_gripper"),
+    methods=("geometric", "geometric_refined"),
+    trials_per_unit=20,
+    seed_offset=102,
+    out="results/table1_{robot}_{method}_offset102.json",
+    comparison=Comparison(
+        question="On the novel classes, does refining geometric's grasps (geometric_refined) hold more often under "
+        "the disturbance than geometric's grasps unrefined?",
+        arms=("geometric", "geometric_refined"),
+        outcome="robust_success",
+    ),
+)
