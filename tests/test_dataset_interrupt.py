@@ -22,8 +22,16 @@ def _run_until(out: Path, marker: str, timeout: float = 180.0) -> tuple[int, str
     env = dict(os.environ, PYTHONPATH=str(ROOT), MUJOCO_GL=os.environ.get("MUJOCO_GL", "egl"))
     cmd = [sys.executable, "-m", "grasp_opt_cli.main", "dataset", "--robot", "katana_gripper", "--out", str(out),
            "--trials", "3", "--per-scene", "1", "--workers", "2"]  # fmt: skip
+    # a terminal's Ctrl-C: SIGINT at its default, whatever this process inherited (a parallel test runner's
+    # workers ignore it, and an ignored signal stays ignored across exec)
     proc = subprocess.Popen(
-        cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, env=env, start_new_session=True
+        cmd,
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+        env=env,
+        start_new_session=True,
+        preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL),
     )
     timer = threading.Timer(timeout, lambda: os.killpg(proc.pid, signal.SIGKILL))
     timer.start()

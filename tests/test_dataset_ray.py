@@ -81,8 +81,16 @@ def test_ctrl_c_ends_a_ray_run_cleanly(tmp_path):
     env = dict(os.environ, PYTHONPATH=str(Path(__file__).resolve().parents[1]))
     cmd = [sys.executable, "-m", "grasp_opt_cli.main", "dataset", "--robot", "katana_gripper", "--out", str(out),
            "--trials", "3", "--per-scene", "1", "--workers", "2", "--engine", "ray"]  # fmt: skip
+    # a terminal's Ctrl-C: SIGINT at its default, whatever this process inherited (a parallel test runner's
+    # workers ignore it, and an ignored signal stays ignored across exec)
     proc = subprocess.Popen(
-        cmd, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True, env=env, start_new_session=True
+        cmd,
+        stdout=subprocess.DEVNULL,
+        stderr=subprocess.PIPE,
+        text=True,
+        env=env,
+        start_new_session=True,
+        preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL),
     )
     timer = threading.Timer(240, lambda: os.killpg(proc.pid, signal.SIGKILL))
     timer.start()
