@@ -756,6 +756,17 @@ def refinement_lift(results: list[Result]) -> list[str]:
     )
 
 
+def geometric_speed(results: list[Result]) -> list[str]:
+    rows = []
+    for r in sorted(results, key=lambda r: r.name):
+        for robot, sets in _sorted_items(r.get("summary") or {}):
+            for name, s in _sorted_items(sets or {}):
+                plan = (s or {}).get("plan_s") or {}
+                rows.append([robot, name, plan.get("n", "-"), fixed(plan.get("median"), 2, " s"),
+                             fixed(plan.get("p90"), 2, " s"), (s or {}).get("fallbacks", "-"), code(r.name)])  # fmt: skip
+    return table(["robot", "inputs", "plans", "plan time, median", "p90", "fallbacks to paper", "file"], rows)
+
+
 #: benchmark name -> (title, renderer of that benchmark's results), in the report's order.
 SECTIONS: dict[str, tuple[str, Callable[[list[Result]], list[str]]]] = {
     "table1": ("Table 1: single novel objects", table1),
@@ -766,6 +777,7 @@ SECTIONS: dict[str, tuple[str, Callable[[list[Result]], list[str]]]] = {
     "section_budget": ("`geometric`'s section budget", section_budget),
     "refinement": ("Sampling against refinement, equal budgets", refinement),
     "refinement_same_samples": ("Refinement on the same samples", refinement_same_samples),
+    "geometric_speed": ("`geometric`'s plan time (validation; wall clock, shared machine)", geometric_speed),
     "planner_speed": ("Planner speed", planner_speed),
     "planner_speed.scaling": ("Planner scaling", planner_scaling),
     "planner_speed.approach": ("Approach planning", approach_speed),
