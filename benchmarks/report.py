@@ -762,8 +762,17 @@ def geometric_speed(results: list[Result]) -> list[str]:
         for robot, sets in _sorted_items(r.get("summary") or {}):
             for name, s in _sorted_items(sets or {}):
                 plan = (s or {}).get("plan_s") or {}
-                rows.append([robot, name, plan.get("n", "-"), fixed(plan.get("median"), 2, " s"),
-                             fixed(plan.get("p90"), 2, " s"), (s or {}).get("fallbacks", "-"), code(r.name)])  # fmt: skip
+                rows.append(
+                    [
+                        robot,
+                        name,
+                        plan.get("n", "-"),
+                        fixed(plan.get("median"), 2, " s"),
+                        fixed(plan.get("p90"), 2, " s"),
+                        (s or {}).get("fallbacks", "-"),
+                        code(r.name),
+                    ]
+                )
     return table(["robot", "inputs", "plans", "plan time, median", "p90", "fallbacks to paper", "file"], rows)
 
 
