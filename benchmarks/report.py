@@ -1151,10 +1151,19 @@ def render_docs(results: list[Result], models: list[ShippedModel] | None = None)
 
 
 def render_readme(results: list[Result]) -> str:
-    """The README's results block, markers included: Tables 1-3 on the current yardstick."""
+    """The README's results block, markers included: Tables 1-3 on the current yardstick (for Table 1 the newest
+    run of each robot, method, split and target; docs/results.md lists every run)."""
     rows = []
     current = [r for r in results if r.current]
-    for r in sorted((r for r in current if r.benchmark == "table1"), key=lambda r: (r.robot, r.name)):
+    newest: dict[tuple, Result] = {}  # one Table 1 row per robot, method, split and target: the newest run's
+    for r in (r for r in current if r.benchmark == "table1"):
+        key = (r.robot, method_label(r), *_split_target(r))
+        if key not in newest or (str(r.get("date", default="")), r.name) > (
+            str(newest[key].get("date", default="")),
+            newest[key].name,
+        ):
+            newest[key] = r
+    for r in sorted(newest.values(), key=lambda r: (r.robot, r.name)):
         o = r.get("overall") or {}
         rows.append(
             [
