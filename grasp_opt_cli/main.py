@@ -4,6 +4,7 @@ text is :data:`DESCRIPTION` and each option's help)."""
 from __future__ import annotations
 
 import argparse
+import os
 import sys
 from pathlib import Path
 
@@ -464,6 +465,10 @@ def main(argv: list[str] | None = None) -> int:
         if args.command != "dataset":  # generate_dataset has said what is labelled and how to resume
             print(f"grasp-opt {args.command}: interrupted", file=sys.stderr)
         return 130
+    except BrokenPipeError:  # the reader of stdout went away (`grasp-opt robots | head`): stop quietly
+        devnull = os.open(os.devnull, os.O_WRONLY)
+        os.dup2(devnull, sys.stdout.fileno())  # so that the interpreter's final flush does not fail again
+        return 141  # the shell's code for SIGPIPE
 
 
 if __name__ == "__main__":

@@ -249,3 +249,17 @@ def test_the_simulator_commands_name_the_install_where_mujoco_is_missing(tmp_pat
         assert err.startswith(f"grasp-opt {command}: error: grasp-opt {command} needs the Python package 'mujoco'")
         assert 'pip install "grasp-opt[sim]"' in err
     assert not list(tmp_path.rglob("*.*"))  # no picture, no shard
+
+
+def test_a_closed_pipe_ends_quietly():
+    """`grasp-opt robots | head`: the reader goes away; the command stops with the shell's SIGPIPE code, no
+    traceback."""
+    proc = subprocess.Popen(
+        [sys.executable, "-m", "grasp_opt_cli.main", "robots"],
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+    )
+    proc.stdout.close()  # before the command writes its first line
+    err = proc.stderr.read()
+    assert proc.wait() == 141 and "Traceback" not in err, err
