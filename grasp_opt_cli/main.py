@@ -426,13 +426,13 @@ def _check_out(command: str, out: str | None) -> str | None:
     blocker = next((p for p in [folder, *folder.parents] if p.exists() and not p.is_dir()), None)
     if blocker is not None:
         return f"cannot write --out {out}: {blocker} is a file, not a folder"
+    existing = next(p for p in [folder, *folder.parents] if p.exists())  # made later, by the command itself
     try:
-        folder.mkdir(parents=True, exist_ok=True)
-        with tempfile.NamedTemporaryFile(dir=folder, prefix=".grasp-opt-write-test"):
+        with tempfile.NamedTemporaryFile(dir=existing, prefix=".grasp-opt-write-test"):
             pass
     except OSError as exc:
         return (
-            f"cannot write --out {out}: no file can be made in {folder} ({exc.strerror or exc}); choose a "
+            f"cannot write --out {out}: no file can be made in {existing} ({exc.strerror or exc}); choose a "
             "folder you can write to"
         )
     return None

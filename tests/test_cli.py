@@ -263,3 +263,12 @@ def test_a_closed_pipe_ends_quietly():
     proc.stdout.close()  # before the command writes its first line
     err = proc.stderr.read()
     assert proc.wait() == 141 and "Traceback" not in err, err
+
+
+def test_checking_out_creates_nothing(tmp_path):
+    """The --out check runs before the simulator is looked for: a refused command leaves no empty folder."""
+    from grasp_opt_cli.main import _check_out
+
+    assert _check_out("dataset", str(tmp_path / "new" / "data")) is None
+    assert _check_out("demo", str(tmp_path / "other" / "demo.png")) is None
+    assert not (tmp_path / "new").exists() and not (tmp_path / "other").exists()
