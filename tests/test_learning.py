@@ -52,49 +52,8 @@ sys.exit(code)
 def test_train_needs_no_simulator(tmp_path):
     import json
 
-    import numpy as np
-
-    from grasp_opt.score.datasets import write_shard
-
     # a dataset of two scenes with a depth image of a box on a table, labels from a known rule
-    (tmp_path / "ds").mkdir()
-    (tmp_path / "ds" / "dataset.json").write_text(
-        json.dumps({"config": {"robot": "katana_gripper"}, "split": "training"})
-    )
-    from kinematics import load_robot
-
-    robot = load_robot("katana_gripper")
-    rng = np.random.default_rng(0)
-    K = np.array([[150.0, 0, 88], [0, 150.0, 72], [0, 0, 1]])
-    T_cam = np.array([[0, -1, 0, 0.1], [-1, 0, 0, 0], [0, 0, -1, 0.8], [0, 0, 0, 1.0]])
-    depth = np.full((144, 176), 0.8)
-    depth[50:90, 70:110] = 0.75
-    for seed in (0, 1):
-        theta = robot.random_theta(rng, 40)
-        n = len(theta)
-        write_shard(
-            tmp_path / "ds",
-            seed,
-            {
-                "features": np.zeros((n, 1)),
-                "image_features": np.full((n, 51), np.nan),
-                "theta": theta,
-                "transform_hand_to_world": np.array([robot.hand_pose(t) for t in theta]),
-                "success": theta[:, 0] > np.median(theta[:, 0]),
-                "strict": np.zeros(n, bool),
-                "lift": np.zeros(n),
-                "reason": np.array([""] * n),
-                "arm_success": np.full(n, np.nan),
-                "object_class": np.array(["block"] * n),
-                "size_class": np.array(["small"] * n),
-                "scene_seed": np.full(n, seed),
-                "feasible": np.array(n),
-                "depth": depth,
-                "K": K,
-                "transform_camera_to_world": T_cam,
-                "transform_base_to_world": np.eye(4),
-            },
-        )
+    _write_box_dataset(tmp_path / "ds", "training", image_features="nan")
     out = tmp_path / "model.json"
     done = subprocess.run(
         [sys.executable, "-c", TRAIN_WITHOUT_MUJOCO, str(tmp_path / "ds"), str(out)], capture_output=True, text=True
@@ -119,8 +78,11 @@ def test_fit_recovers_a_known_logistic_rule():
         fit_logistic(X, np.zeros(2000), [f"f{i}" for i in range(5)], FEATURE_VERSION)
 
 
-def _write_box_dataset(folder, split: str, object_class: str = "block", robot_name: str = "katana_gripper"):
-    """Two scenes of a box on a table (a depth image), 40 random configurations each, labelled by a known rule."""
+def _write_box_dataset(
+    folder, split: str, object_class: str = "block", robot_name: str = "katana_gripper", image_features: str = "random"
+):
+    """Two scenes of a box on a table (a depth image), 40 random configurations each, labelled by a known rule;
+    ``image_features`` ``"random"`` (normal draws) or ``"nan"`` (no image)."""
     import json
 
     import numpy as np
