@@ -17,25 +17,16 @@ are the dataset's (floating-hand lift, as labelled), not a new execution.
 from __future__ import annotations
 
 import argparse
-from math import comb
 from pathlib import Path
 
 import numpy as np
 
 from benchmarks._common import environment, git_state, model_hashes, write_json
+from benchmarks.runner.compare import sign_test_p
 
 __all__ = ["ranking_figures", "main"]
 
 MIN_CANDIDATES = 3  # a scene needs ranks 1-3 among its candidates
-
-
-def _sign_test(wins: int, losses: int) -> float:
-    """Exact two-sided sign-test p-value of ``wins`` against ``losses`` (ties left out)."""
-    n = wins + losses
-    if n == 0:
-        return 1.0
-    k = min(wins, losses)
-    return min(1.0, 2.0 * sum(comb(n, i) for i in range(k + 1)) / 2.0**n)
 
 
 def ranking_figures(score: np.ndarray, label: np.ndarray, scene: np.ndarray, per_scene: int, seed: int = 0) -> dict:
@@ -66,7 +57,7 @@ def ranking_figures(score: np.ndarray, label: np.ndarray, scene: np.ndarray, per
         "random_rate": float(rand.mean()) if n else None,
         "top1_gain_over_random": float(gains.mean()) if n else None,
         "top1_gain_over_random_ci": [float(np.percentile(boot, 2.5)), float(np.percentile(boot, 97.5))],
-        "top1_vs_rank2": {"wins": wins, "losses": losses, "sign_test_p": _sign_test(wins, losses)},
+        "top1_vs_rank2": {"wins": wins, "losses": losses, "sign_test_p": sign_test_p(wins, losses)},
     }
 
 
