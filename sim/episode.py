@@ -197,6 +197,7 @@ class Episode:
                 slip_translation=out.slip_translation,
                 slip_rotation_deg=out.slip_rotation_deg,
                 hold_penetration=out.hold_penetration,
+                grasp_family=out.grasp_family,
                 disturbance={k: [float(x) if np.isfinite(x) else None for x in v] for k, v in out.disturbance.items()},
             )
             for k in ("hand_position_error", "hand_rotation_error_deg", "approach_fraction", "guard_stopped"):

@@ -18,7 +18,8 @@ hold (the DexGraspBench thresholds). Failure reasons (:data:`sim.trial.FAILURE_R
 itself collides: any robot contact on the reach, an arm link's on the approach), ``pushed_away`` (the target
 moved more than 2 cm before the fingers closed, or fell below the table top, and was not lifted),
 ``not_lifted``, ``dropped``, ``slipped``, ``sim_unstable``. Divergence is never an exception. The outcome
-also reports the hand's pose error at the end of the approach (both modes).
+also reports the hand's pose error at the end of the approach (both modes) and the executed grasp's family at
+the end of closing (:mod:`sim.grasp_family`, from the hand pose, the contacts and the target's true surface).
 
 A scripted grasp (a theta without a plan) becomes a plan with :func:`sim.scripted.plan_from_theta`.
 """
@@ -34,6 +35,7 @@ from grasp_opt import GraspPlan, GraspResult
 from sim.errors import SimError
 from sim.execute_arm import ArmExecutor
 from sim.execute_floating import FloatingExecutor
+from sim.grasp_family import executed_family
 from sim.scene import Scene
 from sim.trial import (
     FAILURE_REASONS,
@@ -143,6 +145,7 @@ def _execute(run: TrialRun, executor: Executor, plan: GraspPlan) -> TrialOutcome
     approach = None
     pose_err = (float("nan"), float("nan"))
     displacement = float("nan")
+    family = ""
     try:
         end = executor.reach(run, plan)
         if end is None:
@@ -161,6 +164,7 @@ def _execute(run: TrialRun, executor: Executor, plan: GraspPlan) -> TrialOutcome
             run.close_hand()
             run.capture()
             contacts = run.hand_object_contacts()
+            family = executed_family(run, contacts)
             T_close = run.object_in_hand()
             max_rise = executor.lift(run)
             run.capture()
@@ -184,6 +188,7 @@ def _execute(run: TrialRun, executor: Executor, plan: GraspPlan) -> TrialOutcome
     except SimUnstable as exc:
         outcome = TrialOutcome(False, False, "sim_unstable", 0.0, 0.0, 0.0, mode=run.mode, detail=str(exc))
     outcome.arm_contacts = list(run.failing_contacts)
+    outcome.grasp_family = family
     outcome.hand_position_error, outcome.hand_rotation_error_deg = pose_err
     outcome.object_displacement_before_close = displacement
     if approach is not None:

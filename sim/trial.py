@@ -145,7 +145,9 @@ class TrialOutcome:
     the hand was commanded when it stopped (1.0: the whole line; less: the guard stopped it).
     ``object_displacement_before_close``: how far the target's origin moved from the start of the trial to the
     start of closing. ``slip_*``: the object's motion relative to the hand from the end of closing to the end
-    of the hold.
+    of the hold. ``grasp_family``: how the closed hand held the target (:func:`sim.grasp_family.classify_grasp`:
+    ``enclose``, ``rim_pinch``, ``side``, or ``none`` where nothing is held between opposing contacts); empty
+    when the trial ended before the end of closing.
     """
 
     success: bool
@@ -168,6 +170,7 @@ class TrialOutcome:
     hold_penetration: float = float("nan")  # m: median over the hold of the deepest hand-object penetration
     robust_success: bool = False  # lifted, held, and held through every direction of the disturbance
     disturbance: dict[str, tuple[float, float]] = field(default_factory=dict)  # direction -> (slip m, slip deg)
+    grasp_family: str = ""  # the executed grasp's family at the end of closing (sim.grasp_family); "": not closed
 
     def __post_init__(self) -> None:
         if self.failure_reason is not None and self.failure_reason not in FAILURE_REASONS:

@@ -10,8 +10,10 @@ from grasp_opt import GraspPlan
 from kinematics import load_robot, solve_ik
 from robots import robot_names
 from sim.diffik import ArmDiffIK, PoseLine, arm_only_xml, interpolate_pose
+from sim.episode import run_episode
 from sim.errors import SimError
 from sim.execute_arm import ArmExecutor
+from sim.grasp_family import GRASP_FAMILIES
 from sim.harness import FAILURE_REASONS, TrialConfig, TrialOutcome, run_disturbance_trial, run_trial
 from sim.objects import Primitive, finish_object
 from sim.scene import make_scene
@@ -39,6 +41,7 @@ def test_a_scripted_good_grasp_of_a_block_lifts_it(robot, mode, tmp_path):
     assert out.success and out.strict_success, out
     assert out.lift_height > 0.08 and out.failure_reason is None
     assert len(out.contacts) >= 2 and all(c.normal_force > 0 for c in out.contacts)
+    assert out.grasp_family == out.as_dict()["grasp_family"] == "enclose"  # from above, across the block's width
     assert (tmp_path / "strip.png").stat().st_size > 1000
     # nothing in the way: the whole approach ran and the hand ended where the plan put it
     assert out.approach_fraction == 1.0 and not out.guard_stopped
@@ -48,6 +51,7 @@ def test_a_scripted_good_grasp_of_a_block_lifts_it(robot, mode, tmp_path):
 def test_closing_on_air_is_not_lifted(katana_block):
     out = run_trial(katana_block, top_down_plan(katana_block, 0.10), mode="floating")  # 10 cm above the block
     assert not out.success and out.failure_reason == "not_lifted" and out.contacts == []
+    assert out.grasp_family == "none"  # closed, touching nothing
     assert out.object_displacement_before_close < 1e-3
 
 
@@ -66,6 +70,15 @@ def test_same_seed_same_outcome(katana_block):
         a, b = run_trial(katana_block, plan, mode=mode), run_trial(katana_block, plan, mode=mode)
         assert a.lift_height == b.lift_height and a.slip_rotation_deg == b.slip_rotation_deg
         assert a.hand_position_error == b.hand_position_error
+
+
+def test_an_episode_records_the_executed_grasps_family():
+    """A planned grasp (any method) executed in arm mode: its record names the family the harness saw."""
+    ep = run_episode("katana_gripper", "single", 3, method="geometric", object_class="block")
+    assert ep.outcome is not None, ep.result.reason
+    row = ep.record()
+    assert row["grasp_family"] == ep.outcome.grasp_family
+    assert row["grasp_family"] in GRASP_FAMILIES
 
 
 # ---------------------------------------------------------------------------- the plan, as given
@@ -120,6 +133,7 @@ def test_arm_mode_reports_unreachable(wam_block):
     plan = GraspPlan(theta, theta, np.stack([robot.theta_home[: robot.n_arm], theta[: robot.n_arm]]), T)
     out = run_trial(wam_block, plan, mode="arm")
     assert out.failure_reason == "unreachable" and np.isnan(out.hand_position_error)
+    assert out.grasp_family == ""  # the hand never closed
 
 
 def test_a_reach_through_the_table_is_an_approach_collision(katana_block):
