@@ -161,6 +161,15 @@ def agg_ci(entry: dict | None, field: str) -> str:
     return rate_ci(entry.get(f"{field}_rate"), count, entry.get("trials"), entry.get(f"{field}_rate_ci"))
 
 
+def family_cell(entry) -> str:
+    """``"enclose 12, rim_pinch 3"``: an aggregate's grasp-family counts (``families``, most first, then by name);
+    ``"-"`` where the result has none (an older result, or no grasp executed)."""
+    counts = entry.get("families") if isinstance(entry, dict) else None
+    if not isinstance(counts, dict) or not counts:
+        return "-"
+    return ", ".join(f"{f} {n}" for f, n in sorted(counts.items(), key=lambda kv: (-kv[1], str(kv[0]))))
+
+
 def table(header: list[str], rows: list[list[str]]) -> list[str]:
     def cell(x) -> str:
         return str(x).replace("|", "\\|").replace("\n", " ")
@@ -189,7 +198,7 @@ def _sorted_items(d) -> list:
 
 
 def table1(results: list[Result]) -> list[str]:
-    """The summary per robot and method, then each file's per-class table."""
+    """The summary per robot and method, then each file's per-class table (with the grasp families)."""
     rs = sorted(results, key=lambda r: (r.robot, str(r.get("config", "method", default="")), r.name))
     rows = [
         [
@@ -223,10 +232,20 @@ def table1(results: list[Result]) -> list[str]:
     for r in rs:
         lines += [f"#### {code(r.name)}: {r.robot}, {r.get('config', 'method', default='-')}", ""]
         per = [
-            [c, e.get("trials", "-"), pct(e.get("prediction_rate")), agg_ci(e, "success"), agg_ci(e, "robust_success")]
+            [
+                c,
+                e.get("trials", "-"),
+                pct(e.get("prediction_rate")),
+                agg_ci(e, "success"),
+                agg_ci(e, "robust_success"),
+                family_cell(e),
+            ]
             for c, e in _sorted_items(r.get("per_class"))
         ]
-        lines += table(["class", "trials", "prediction", "lift success (95% CI)", "robust success (95% CI)"], per)
+        lines += table(
+            ["class", "trials", "prediction", "lift success (95% CI)", "robust success (95% CI)", "grasp families"],
+            per,
+        )
         o = r.get("oracle")
         if isinstance(o, dict) and _num(o.get("scenes")):
             k, n = o.get("k"), o.get("scenes")
@@ -284,7 +303,7 @@ def table2(results: list[Result]) -> list[str]:
 
 
 def table3(results: list[Result]) -> list[str]:
-    """Per file: per class the attempts and items unloaded; the items unloaded per rack."""
+    """Per file: per class the attempts, items unloaded and grasp families; the items unloaded per rack."""
     lines = []
     for r in sorted(results, key=lambda r: (r.robot, r.name)):
         lines += [f"#### {code(r.name)}: {r.robot}, {r.get('config', 'method', default='-')}", ""]
@@ -303,15 +322,14 @@ def table3(results: list[Result]) -> list[str]:
                 rate_ci(e.get("success_rate"), e.get("success_count"), e.get("attempts"), e.get("success_rate_ci")),
                 agg_ci({**e, "trials": e.get("attempts")}, "robust_success"),
                 f"{e.get('unloaded', '-')} of {e.get('items', '-')}",
+                family_cell(e),
             ]
             for c, e in _sorted_items(r.get("per_class"))
         ]
-        rows.append(
-            ["all", r.get("attempts", default="-"), rate_ci(r.get("success_rate"), None, r.get("attempts")), "-", ""]
-        )
-        lines += table(
-            ["class", "attempts", "lift success (95% CI)", "robust success (95% CI)", "items unloaded"], rows
-        )
+        all_attempts = rate_ci(r.get("success_rate"), None, r.get("attempts"))
+        rows.append(["all", r.get("attempts", default="-"), all_attempts, "-", "", family_cell(r.data)])
+        header = ["class", "attempts", "lift success (95% CI)", "robust success (95% CI)", "items unloaded"]
+        lines += table([*header, "grasp families"], rows)
     return lines
 
 

@@ -16,7 +16,8 @@ Per trial: a ``single`` scene of the class (seed = trial index + class offset), 
 planner (shipped model unless ``--model``), and, when it returns a grasp and a plan, the arm-mode harness
 following the planned path. "Prediction" = the planner returned a grasp and a plan; "success" = the object
 was lifted and held (docs/harness.md); "strict" adds the slip thresholds. Aggregated per class, per size
-(small / medium / large) and overall; ``--mesh PATH`` runs the trials on a user mesh instead of the classes.
+(small / medium / large) and overall, each with the executed grasps' families (``families``,
+:mod:`sim.grasp_family`); ``--mesh PATH`` runs the trials on a user mesh instead of the classes.
 Each trial is one :class:`sim.episode.Episode`; rows are appended to ``<out>.trials.jsonl`` as they finish
 (:class:`sim.trial_log.TrialLog`): a rerun continues where it stopped. Writes the JSON and a bar chart
 ``<out>.png``. ``--seed`` shifts every scene seed (another sample of poses); ``--mass`` sets a mesh's mass.

@@ -17,7 +17,8 @@ method slightly where an attempt disturbs its neighbours). Each executed attempt
 :class:`sim.episode.Episode` (built on the round's scene) and one row in ``<out>.trials.jsonl``
 (:class:`sim.trial_log.TrialLog`, key rack seed + round); a rerun replays the logged rounds and continues.
 Reported: success per class (attempts executed; the paper: 85% plates, 75% bowls, 60% mugs), prediction per
-class (an item got a plan when it was tried), items unloaded per rack.
+class (an item got a plan when it was tried), the executed grasps' families per class (:mod:`sim.grasp_family`),
+items unloaded per rack.
 """
 
 from __future__ import annotations
@@ -120,6 +121,11 @@ def unload_rack(
 
 
 def summarise(rows: list[dict], racks: list[dict]) -> dict:
+    """Per class (:data:`CLASSES`) the attempts executed, their success rates and grasp families (``families``,
+    :func:`sim.trial_log.family_counts`, where the rows name them) and the items unloaded; over the racks the items
+    unloaded per rack and the racks emptied; over all attempts the success rate and the families."""
+    from sim.trial_log import family_counts
+
     per_class = {}
     for c in CLASSES:
         att = [r for r in rows if r["class"] == c]
@@ -133,6 +139,10 @@ def summarise(rows: list[dict], racks: list[dict]) -> dict:
         }
         items = per_class[c]["items"]
         per_class[c]["unloaded_fraction"] = per_class[c]["unloaded"] / items if items else float("nan")
+        families = family_counts(att)
+        if families:
+            per_class[c]["families"] = families
+    families = family_counts(rows)
     return {
         "per_class": per_class,
         "items_unloaded_per_rack": float(np.mean([rk["unloaded"] for rk in racks])) if racks else float("nan"),
@@ -140,6 +150,7 @@ def summarise(rows: list[dict], racks: list[dict]) -> dict:
         "racks_emptied": sum(rk["unloaded"] == rk["items"] for rk in racks),
         "attempts": len(rows),
         "success_rate": float(np.mean([r["success"] for r in rows])) if rows else float("nan"),
+        **({"families": families} if families else {}),
     }
 
 

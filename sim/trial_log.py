@@ -4,7 +4,8 @@ A row is a flat dict written as one line the moment its trial ends, so an interr
 trial in flight; a rerun reads the log and skips the keys already there (:meth:`TrialLog.done`). A last line
 cut short by a kill is ignored on reading (and overwritten by the next append). :func:`aggregate` and
 :func:`aggregate_by` give the rates that the tables report (the paper's "prediction", "grasp success" and the
-strict success; lift success and robust success with Wilson 95% intervals) overall, by object class and by size.
+strict success; lift success and robust success with Wilson 95% intervals) overall, by object class and by size,
+and :func:`family_counts` how many executed grasps were of each grasp family (:mod:`sim.grasp_family`).
 """
 
 from __future__ import annotations
@@ -16,7 +17,7 @@ from pathlib import Path
 
 import numpy as np
 
-__all__ = ["INTERVAL_KEYS", "RATE_KEYS", "TrialLog", "aggregate", "aggregate_by", "wilson"]
+__all__ = ["INTERVAL_KEYS", "RATE_KEYS", "TrialLog", "aggregate", "aggregate_by", "family_counts", "wilson"]
 
 RATE_KEYS = {
     "prediction": "prediction_rate",
@@ -90,9 +91,22 @@ def _json_default(x):
     raise TypeError(f"not JSON serialisable: {type(x).__name__}")
 
 
+def family_counts(rows: Iterable[dict]) -> dict[str, int]:
+    """How many rows executed a grasp of each family: the count per non-empty ``grasp_family``
+    (:attr:`sim.trial.TrialOutcome.grasp_family`), by name. Rows without one (nothing executed, an older log, or
+    a trial that ended before closing) are not counted; no such row: an empty dict."""
+    out: dict[str, int] = {}
+    for r in rows:
+        f = r.get("grasp_family")
+        if f:
+            out[str(f)] = out.get(str(f), 0) + 1
+    return dict(sorted(out.items()))
+
+
 def aggregate(rows: Iterable[dict]) -> dict:
-    """``trials``, the mean of each boolean of :data:`RATE_KEYS` present in the rows (NaN without rows), and for
-    :data:`INTERVAL_KEYS` the count (``<field>_count``) and the Wilson interval (``<rate>_ci``)."""
+    """``trials``, the mean of each boolean of :data:`RATE_KEYS` present in the rows (NaN without rows), for
+    :data:`INTERVAL_KEYS` the count (``<field>_count``) and the Wilson interval (``<rate>_ci``), and where the
+    rows name grasp families ``families`` (:func:`family_counts`)."""
     rows = list(rows)
     out: dict = {"trials": len(rows)}
     for field, name in RATE_KEYS.items():
@@ -101,6 +115,9 @@ def aggregate(rows: Iterable[dict]) -> dict:
         if field in INTERVAL_KEYS and vals:
             out[f"{field}_count"] = int(sum(vals))
             out[f"{name}_ci"] = list(wilson(int(sum(vals)), len(vals)))
+    families = family_counts(rows)
+    if families:
+        out["families"] = families
     return out
 
 

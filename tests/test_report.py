@@ -13,7 +13,8 @@ from pathlib import Path
 import pytest
 
 from benchmarks import report
-from sim.trial_log import aggregate, aggregate_by, wilson
+from benchmarks.table3 import summarise
+from sim.trial_log import aggregate, aggregate_by, family_counts, wilson
 
 ROOT = Path(__file__).resolve().parent.parent
 README = "# grasp-opt\n\nBefore.\n\n<!-- results:start -->\nstale\n<!-- results:end -->\n\nAfter.\n"
@@ -271,6 +272,43 @@ def test_every_known_benchmark_renders(tmp_path):
     assert text.index("| wam_barrett | 24 |") < text.index("| wam_barrett | unlimited |")
     block = report.render_readme(report.load_results(res))
     assert "Table 2 (clutter)" in block and "Table 3 (dishwasher)" in block
+
+
+def test_grasp_families_per_class_in_tables_1_and_3(repo):
+    """The executed attempts' families per class (rows without one, or with an empty one, not counted), shown in
+    the per-class tables of Tables 1 and 3; a result without families shows "-" there."""
+    families = {"ball": ["enclose", "enclose", "rim_pinch", ""], "apple": ["side", None, "none", "enclose"]}
+    rows = _rows({"ball": 3, "apple": 1})
+    for r, f in zip(rows, families["ball"] + families["apple"], strict=True):
+        if f is not None:
+            r["grasp_family"] = f
+    assert family_counts(rows[:4]) == {"enclose": 2, "rim_pinch": 1}
+    assert family_counts(_rows({"ball": 1})) == {}  # an older log: no families
+    per_class = aggregate_by(rows, "class")
+    assert per_class["apple"]["families"] == {"enclose": 1, "none": 1, "side": 1}
+    assert "families" not in aggregate(_rows({"ball": 1}))
+    payload = _table1("geometric", {"ball": 3, "apple": 1}, _provenance())
+    payload["per_class"] = per_class
+    _write(repo / "results", "table1_families.json", payload)
+    for r in rows:
+        r["class"] = "plate" if r["class"] == "ball" else "mug"
+    racks = [{"classes": ["plate", "mug"], "left": ["mug"], "items": 2, "unloaded": 1}]
+    t3 = summarise(rows, racks)
+    assert t3["per_class"]["plate"]["families"] == {"enclose": 2, "rim_pinch": 1}
+    assert "families" not in t3["per_class"]["bowl"] and t3["families"]["enclose"] == 3
+    assert "families" not in summarise(_rows({"plate": 1}), racks)["per_class"]["plate"]
+    _write(
+        repo / "results",
+        "table3_families.json",
+        {"benchmark": "table3", "provenance": _provenance(), "config": {"robot": "katana_gripper"}, **t3},
+    )
+    text = report.render_docs(report.load_results(repo / "results"))
+    assert "| ball | 4 | 100.0% | 75.0% (30.1-95.4) | 50.0% (15.0-85.0) | enclose 2, rim_pinch 1 |" in text
+    assert "| apple | 4 | 100.0% | 25.0% (4.6-69.9) | 0.0% (0.0-49.0) | enclose 1, none 1, side 1 |" in text
+    assert "| apple | 4 | 100.0% | 50.0% (15.0-85.0) | 25.0% (4.6-69.9) | - |" in text  # table1_geometric: none
+    assert "| plate | 4 | 75.0% (30.1-95.4) | - | 1 of 1 | enclose 2, rim_pinch 1 |" in text
+    assert "| bowl | 0 | - | - | 0 of 0 | - |" in text
+    assert "| all | 8 | 50.0% (21.5-78.5) | - |  | enclose 3, none 1, rim_pinch 1, side 1 |" in text
 
 
 def _model(**training) -> dict:
