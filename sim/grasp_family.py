@@ -11,16 +11,16 @@ then. It reads no plan and no method, so every planning method is classified ali
 origin (the hand centre, between the fingers),
 
 1. ``none``: no hand-object contact, or no opposition along the closing axis: every contact on one side of the
-   plane through ``o`` normal to ``y`` (one finger, or one finger and the palm, resting on the object);
+   plane through ``o`` normal to ``y`` (a single finger resting on the object, nothing pressing against it);
 2. ``side``: the approach is more than :data:`SIDE_TILT_DEG` (60) from straight down (world -z);
-3. ``rim_pinch``, where the fingers hold part of the object's section, not all of it: either the contacts'
-   spread along ``y`` is less than :data:`PART_FRACTION` (half) of the object's extent along ``y`` (a lying
+3. ``rim_pinch``, where the fingers pinch a thin part: either they hold part of the object's section, the
+   contacts' spread along ``y`` less than :data:`PART_FRACTION` (half) of the object's extent along ``y`` (a lying
    plate's rim or a bowl's lip across its wall, a wire, a box edge), or the object is a thin wall taken at its
    top: the spread is at most :data:`RIM_MAX_WIDTH` (4 cm, ``SamplingConfig.rim_max_width``) while the object
    extends at least :data:`WALL_RATIO` (3) times the spread beyond the deepest contact along ``a`` *and* at
    least that much along ``l`` (a plate standing in a rack pinched across its thickness at its top; a tall,
    narrow box held across its whole width from above is long along ``a`` only, and is enclosed);
-4. ``enclose`` otherwise (the fingers close across the whole section, from above).
+4. ``enclose`` otherwise (the fingers close across the whole section, from within 60 degrees of straight down).
 
 Extents are the spans (max - min) of the target's surface samples (:func:`sim.sampled_grasps.surface_samples`,
 :data:`SURFACE_STEP` apart) projected on the axis; the spread is the span of the contact points on ``y``.
