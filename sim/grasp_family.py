@@ -13,14 +13,16 @@ origin (the hand centre, between the fingers),
 1. ``none``: no hand-object contact, or no opposition along the closing axis: every contact on one side of the
    plane through ``o`` normal to ``y`` (a single finger resting on the object, nothing pressing against it);
 2. ``side``: the approach is more than :data:`SIDE_TILT_DEG` (60) from straight down (world -z);
-3. ``rim_pinch``, where the fingers pinch a thin part: either they hold part of the object's section, the
-   contacts' spread along ``y`` less than :data:`PART_FRACTION` (half) of the object's extent along ``y`` (a lying
-   plate's rim or a bowl's lip across its wall, a wire, a box edge), or the object is a thin wall taken at its
-   top: the spread is at most :data:`RIM_MAX_WIDTH` (4 cm, ``SamplingConfig.rim_max_width``) while the object
-   extends at least :data:`WALL_RATIO` (3) times the spread beyond the deepest contact along ``a`` *and* at
-   least that much along ``l`` (a plate standing in a rack pinched across its thickness at its top; a tall,
-   narrow box held across its whole width from above is long along ``a`` only, and is enclosed);
-4. ``enclose`` otherwise (the fingers close across the whole section, from within 60 degrees of straight down).
+3. ``rim_pinch``, where the fingers pinch a thin part: the contacts' spread along ``y`` is at most
+   :data:`RIM_MAX_WIDTH` (4 cm, the sampler's ``SamplingConfig.rim_max_width``) and either they hold part of
+   the object's section, the spread less than :data:`PART_FRACTION` (half) of the object's extent along ``y`` (a
+   lying plate's rim or a bowl's lip across its wall, a wire, a box edge), or the object is a thin wall taken at
+   its top: it extends at least :data:`WALL_RATIO` (3) times the spread beyond the deepest contact along ``a``
+   *and* at least that much along ``l`` (a plate standing in a rack pinched across its thickness at its top; a
+   tall, narrow box held across its whole width from above is long along ``a`` only, and is enclosed);
+4. ``enclose`` otherwise: the fingers close across the whole section, or squeeze a wide object from outside
+   across a chord of it (three fingers on a bowl's rim, 8 cm apart along ``y`` on a 20 cm bowl), from within 60
+   degrees of straight down.
 
 Extents are the spans (max - min) of the target's surface samples (:func:`sim.sampled_grasps.surface_samples`,
 :data:`SURFACE_STEP` apart) projected on the axis; the spread is the span of the contact points on ``y``.
@@ -47,7 +49,7 @@ __all__ = [
 GRASP_FAMILIES = (*FAMILIES, "none")
 SIDE_TILT_DEG = 60.0  # degrees: an approach farther than this from straight down is a side grasp
 PART_FRACTION = 0.5  # contacts spread along the closing axis less than this share of the object's extent: a part
-RIM_MAX_WIDTH = SamplingConfig.rim_max_width  # m: at most this spread for a thin wall taken at its top (4 cm)
+RIM_MAX_WIDTH = SamplingConfig.rim_max_width  # m: a rim pinch's contacts spread at most this along the closing axis
 WALL_RATIO = 3.0  # a wall: the object extends this many spreads beyond the contacts along the approach and laterally
 SURFACE_STEP = 0.005  # m between the target's surface samples (extents to within this)
 
@@ -74,13 +76,13 @@ def classify_grasp(transform_hand_to_world, contact_points, object_points) -> st
         return "side"
     P = np.asarray(object_points, float).reshape(-1, 3)
     spread = _span(C, y)
+    if spread > RIM_MAX_WIDTH:
+        return "enclose"
     if spread < PART_FRACTION * _span(P, y):
         return "rim_pinch"
     beyond = float((P @ a).max() - (C @ a).max())  # how far the object goes on past the deepest contact
     wall = beyond >= WALL_RATIO * spread and _span(P, lateral) >= WALL_RATIO * spread
-    if spread <= RIM_MAX_WIDTH and wall:
-        return "rim_pinch"
-    return "enclose"
+    return "rim_pinch" if wall else "enclose"
 
 
 def executed_family(run, contacts) -> str:

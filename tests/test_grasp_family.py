@@ -88,6 +88,18 @@ def test_a_tall_narrow_box_held_across_its_whole_width_from_above_is_enclose():
     assert classify_grasp(_hand(DOWN, (0, 1, 0), (0, 0, 0.29)), C, P) == "enclose"
 
 
+def test_three_fingers_squeezing_a_wide_bowls_rim_across_a_chord_is_enclose():
+    """The thumb on one side of the rim, two fingers spread on the other, 8 cm apart along the closing axis of a
+    20 cm bowl: less than half its extent, but no thin part is pinched (wider than the rim pinch's 4 cm)."""
+    bowl = make_object("bowl", 0, size="medium")
+    P = _surface(bowl, _pose(bowl.extents[2] / 2))
+    R, top = bowl.extents[0] / 2, P[:, 2].max()
+    rim = [(R * np.cos(t), R * np.sin(t), top) for t in np.radians([180.0, 100.0, -100.0])]
+    C = _touch(P, *rim)
+    assert np.ptp(C[:, 0]) > 0.04 and np.ptp(C[:, 0]) < 0.5 * np.ptp(P[:, 0])
+    assert classify_grasp(_hand(DOWN, (1, 0, 0), (C[:, 0].mean(), 0, top)), C, P) == "enclose"
+
+
 @pytest.mark.parametrize(("tilt", "family"), [(0.0, "enclose"), (SIDE_TILT_DEG - 5, "enclose"), (90.0, "side")])
 def test_an_approach_far_from_straight_down_is_a_side_grasp(tilt, family):
     P = _surface(_box((0.05, 0.03, 0.025)), _pose(0.025))
