@@ -959,7 +959,7 @@ def _fits(m: ShippedModel) -> list[str]:
                 s.get("n", "-"),
                 _count_share(s.get("n"), s.get("positives")),
                 _sig(s.get("C")),
-                fixed(s.get("cv_roc_auc"), 3),
+                fixed(s.get("cv_roc_auc"), 3) + (f" ({s['cv']})" if s.get("cv") else ""),
             ]
         )
     return table(["part", "features", "version", "training grasps", "positives", "C", "5-fold CV ROC AUC"], rows)
@@ -998,7 +998,8 @@ def _image_weight(m: ShippedModel) -> str:
 
 def _label_source(m: ShippedModel) -> str:
     t = m.get("training", default={}) or {}
-    parts = [f"{k}: {t[k]}" for k in ("label_source", "judge", "judge_version", "grip_force") if k in t]
+    keys = ("label_source", "grasp_sources", "judge", "judge_version", "grip_force")
+    parts = [f"{k}: {t[k]}" for k in keys if k in t]
     return "; ".join(parts) if parts else "not recorded in the model file"
 
 

@@ -24,7 +24,7 @@ from grasp_opt.planner import GraspPlanner
 from grasp_opt.refine import RefineConfig  # importing it registers paper_refined and geometric_refined
 from grasp_opt.registry import Registry
 from grasp_opt.result import GraspResult
-from grasp_opt.score.datasets import load_dataset, shard_path, write_shard
+from grasp_opt.score.datasets import load_dataset, load_datasets, shard_path, write_shard
 from grasp_opt.score.heuristic import NoTrainedModelWarning, heuristic_model
 from grasp_opt.score.model import GraspModel
 
@@ -58,6 +58,7 @@ __all__ = [
     "heuristic_model",
     "least_width",
     "load_dataset",
+    "load_datasets",
     "method_names",
     "pose_from_support",
     "register_method",

@@ -64,38 +64,58 @@ def cmd_dataset(args: argparse.Namespace) -> int:
         arm_check_every=args.arm_check_every,
     )
     summary = generate_dataset(cfg, args.out, engine=args.engine, address=args.address or None)
-    print(f"{args.out}: {summary['trials']} trials in {summary['scenes']} scenes, {summary['successes']} successes")
+    print(
+        f"{args.out}: {summary['trials']} trials in {summary['scenes']} scenes, {summary['successes']} successes, "
+        f"{summary['robust']} robust"
+    )
     return 0
 
 
 def cmd_train(args: argparse.Namespace) -> int:
     """Fit the grasp score and the image classifier; write the model JSON with its training summary.
 
-    Reads the dataset with grasp_opt alone (no simulator needed)."""
+    Reads the datasets with grasp_opt alone (no simulator needed); several ``--data`` folders (random labels and
+    the planner-choice rounds) are read as one."""
     import json
 
-    from grasp_opt.score.datasets import load_dataset
+    from grasp_opt.score.datasets import default_label, load_datasets
     from grasp_opt.score.features import feature_names
     from grasp_opt.score.training import fit_model
     from kinematics import load_robot
 
-    train = load_dataset(args.data)
+    train = load_datasets(args.data)
     if train["split"] != "training":
-        print(f"grasp-opt train: error: {args.data} is a {train['split']} dataset, not training data", file=sys.stderr)
+        data = " ".join(args.data)
+        print(f"grasp-opt train: error: {data} is a {train['split']} dataset, not training data", file=sys.stderr)
         return 2
     robot_name = str(train["robot"])
     robot = load_robot(robot_name)
-    validation = load_dataset(args.validation) if args.validation else None
-    if validation is not None and _holds_test_classes("train", validation, args.validation):
+    validation = load_datasets(args.validation) if args.validation else None
+    if validation is not None and _holds_test_classes("train", validation, " ".join(args.validation)):
         return 2
+    if validation is not None and str(validation["robot"]) != robot_name:
+        print(
+            f"grasp-opt train: error: the validation data are labelled for {validation['robot']}, the training "
+            f"data for {robot_name}",
+            file=sys.stderr,
+        )
+        return 2
+    label = default_label(train) if args.label == "auto" else args.label
+    if args.label == "auto" and label == "lift":
+        print(
+            f"grasp-opt train: training on the lift label: {len(train['shards_without_robust'])} shards hold no "
+            "robust label (labelled before it was stored; relabel them for the robust label)",
+            file=sys.stderr,
+        )
     names = feature_names(len(robot.metadata.closing_directions))
-    model = fit_model(robot_name, train, names, validation, seed=args.seed)
+    model = fit_model(robot_name, train, names, validation, seed=args.seed, label=label)
     model.training.update(
         {
-            "data": str(args.data),
-            "validation_data": str(args.validation) if args.validation else None,
+            "data": ", ".join(args.data),
+            "validation_data": ", ".join(args.validation) if args.validation else None,
             "classes": sorted(set(train["object_class"].tolist())),
             "validation_classes": sorted(set(validation["object_class"].tolist())) if validation else [],
+            "validation_scenes": int(len(set(validation["scene_seed"].tolist()))) if validation else 0,
         }
     )
     model.save(args.out)
@@ -331,11 +351,25 @@ def build_parser() -> argparse.ArgumentParser:
         help="with --engine ray: join this Ray cluster (HOST:PORT or 'auto'; empty: start a local instance)",
     )
     s = _sub(sub, "train", "fit the grasp score and the image classifier from a labelled dataset", cmd_train)
-    s.add_argument("--data", required=True, help="training dataset folder (from grasp-opt dataset)")
+    s.add_argument(
+        "--data",
+        required=True,
+        nargs="+",
+        help="training dataset folders (from grasp-opt dataset; several: read as one, e.g. the random labels "
+        "and the planner-choice rounds)",
+    )
     s.add_argument(
         "--validation",
-        default="",
-        help="held-out validation dataset folder (grasp-opt dataset --validation; empty: none)",
+        nargs="+",
+        default=[],
+        help="held-out validation dataset folders (grasp-opt dataset --validation; none: no validation)",
+    )
+    s.add_argument(
+        "--label",
+        default="auto",
+        choices=["auto", "robust", "lift"],
+        help="the label fitted: robust (held through the 6-direction disturbance), lift (lifted and held), or "
+        "auto: robust where every grasp holds it, else lift",
     )
     s.add_argument("--out", required=True, help="output model JSON")
     s.add_argument("--seed", type=int, default=0, help="seed of the cross-validation folds (non-negative)")

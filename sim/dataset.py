@@ -12,7 +12,9 @@ are executed too, so that the data holds good grasps and their near misses alike
 ``arm_check_every``-th scene also runs its first grasp in arm mode (``arm_success``, NaN when not run), so the
 data carries the agreement of floating and arm labels.
 Stored per grasp (:mod:`grasp_opt.score.datasets` defines the shard format): the features psi, the image features
-at the hand centre's pixel, theta, the hand pose, and the outcome.
+at the hand centre's pixel, theta, the hand pose, the outcome (``success``: lifted and held; ``robust``: and held
+through the harness's 6-direction 1 g disturbance, :func:`sim.trial.disturb`) and how the grasp was chosen
+(``source``: ``random`` or ``explore``).
 
 Shards are written atomically; each finished scene is appended to ``trials.jsonl`` in the folder (the one
 trial-log mechanism, :class:`sim.trial_log.TrialLog`), and a rerun skips the scenes that are in the log and
@@ -39,6 +41,9 @@ from sim.errors import SimError
 from sim.objects import NOVEL_CLASSES, TRAINING_CLASSES
 
 __all__ = ["DatasetConfig", "generate_dataset", "label_scene"]
+
+SCENES_PER_SEED = 100_000  # scene seeds of --seed s: base + s * SCENES_PER_SEED + k
+SEED_BLOCKS = 10  # seeds 0..9 keep the training scenes below 1,000,000 and the validation ones below 2,000,000
 
 
 @dataclass(frozen=True)
@@ -72,6 +77,12 @@ class DatasetConfig:
             )
         if self.scenes < 1 or self.per_scene < 1:
             raise SimError("scenes and per_scene must be positive")
+        if not 0 <= self.seed < SEED_BLOCKS or self.scenes > SCENES_PER_SEED:
+            raise SimError(
+                f"seed must lie in 0..{SEED_BLOCKS - 1} and scenes be at most {SCENES_PER_SEED:,} (got seed "
+                f"{self.seed}, {self.scenes} scenes): the scene seeds are base + seed * {SCENES_PER_SEED:,} + k, and "
+                "larger ones would reach the validation scenes (from 1,000,000) or the benchmarks' (from 2,000,000)"
+            )
         if self.arm_check_every < 1:
             raise SimError(f"arm_check_every must be >= 1 (1: every scene); got {self.arm_check_every}")
         if self.mode not in ("floating", "arm"):
@@ -82,13 +93,15 @@ class DatasetConfig:
 
     def scene_seeds(self) -> list[int]:
         base = 1_000_000 if self.validation else 0  # validation scenes never share seeds with training scenes
-        return [base + self.seed * 100_000 + k for k in range(self.scenes)]
+        return [base + self.seed * SCENES_PER_SEED + k for k in range(self.scenes)]
 
 
 def label_scene(cfg: DatasetConfig, scene_seed: int, out_dir) -> dict:
     """Label one scene (see the module docstring), write its shard, return its log row."""
     from grasp_opt import PlannerConfig, write_shard
+    from grasp_opt.score.datasets import SHARD_VERSION
     from sim.episode import Episode
+    from sim.trial import JUDGE_VERSION
 
     rng = np.random.default_rng([cfg.seed, scene_seed])
     cls = cfg.classes[int(rng.integers(len(cfg.classes)))]
@@ -103,6 +116,7 @@ def label_scene(cfg: DatasetConfig, scene_seed: int, out_dir) -> dict:
         plan = ep.plan_path(scored, scored.theta[s], seed=int(s))
         if plan is not None:
             plans.append(plan)
+    sources = ["random"] * len(plans)
     outcomes = [ep.execute(p, mode=cfg.mode) for p in plans]
     # sample around the good grasps too: perturbed copies of each success, and of the copies that succeed
     # (up to ``explore_successes`` explored grasps), so that the labels hold good grasps and their near misses
@@ -118,6 +132,7 @@ def label_scene(cfg: DatasetConfig, scene_seed: int, out_dir) -> dict:
             plan = ep.plan_path(scored, robot.limits.clip(th), seed=1000 + 100 * explored + k)
             if plan is not None:
                 plans.append(plan)
+                sources.append("explore")
                 outcomes.append(ep.execute(plan, mode=cfg.mode))
                 if outcomes[-1].success:
                     queue.append(len(plans) - 1)
@@ -136,13 +151,17 @@ def label_scene(cfg: DatasetConfig, scene_seed: int, out_dir) -> dict:
         "theta": theta,
         "transform_hand_to_world": T,
         "success": np.array([o.success for o in outcomes], bool),
+        "robust": np.array([o.robust_success for o in outcomes], bool),
         "strict": np.array([o.strict_success for o in outcomes], bool),
         "lift": np.array([o.lift_height for o in outcomes], float),
         "reason": np.array([o.failure_reason or "" for o in outcomes], dtype="U24"),
         "arm_success": arm,
+        "source": np.array(sources, dtype="U16"),
         "object_class": np.array([cls] * n, dtype="U24"),
         "size_class": np.array([ep.target.size_class] * n, dtype="U8"),
         "scene_seed": np.full(n, scene_seed),
+        "shard_version": np.array(SHARD_VERSION),
+        "judge_version": np.array(JUDGE_VERSION),
         "feasible": np.array(len(scored)),
         # what train needs to recompute the features when their definition changes
         "depth": obs.depth.astype(np.float32),
@@ -151,7 +170,14 @@ def label_scene(cfg: DatasetConfig, scene_seed: int, out_dir) -> dict:
         "transform_base_to_world": robot.transform_base_to_world,
     }
     write_shard(out_dir, scene_seed, shard)
-    return {"seed": scene_seed, "class": cls, "n": n, "successes": int(shard["success"].sum()), "feasible": len(scored)}
+    return {
+        "seed": scene_seed,
+        "class": cls,
+        "n": n,
+        "successes": int(shard["success"].sum()),
+        "robust": int(shard["robust"].sum()),
+        "feasible": len(scored),
+    }
 
 
 def _label_scene_job(args) -> dict:
@@ -211,7 +237,8 @@ def generate_dataset(
                 eta = rate * (len(seeds) - done)
                 print(
                     f"[dataset] {done}/{len(seeds)} scenes, {sum(x['n'] for x in rows)} trials "
-                    f"({sum(x['successes'] for x in rows)} successes), {rate:.1f} s/scene, eta {eta:.0f} s",
+                    f"({sum(x['successes'] for x in rows)} successes, {sum(x.get('robust', 0) for x in rows)} "
+                    f"robust), {rate:.1f} s/scene, eta {eta:.0f} s",
                     file=progress,
                     flush=True,
                 )
@@ -229,6 +256,7 @@ def generate_dataset(
         "scenes": len(seeds),
         "trials": int(sum(rows[s]["n"] for s in seeds)),
         "successes": int(sum(rows[s]["successes"] for s in seeds)),
+        "robust": int(sum(rows[s].get("robust", 0) for s in seeds)),  # 0 for scenes logged before robust labels
     }
 
 

@@ -35,6 +35,10 @@ def test_dataset_shards_resume_and_labels(tmp_path, capsys):
     d = load_dataset(out)
     assert d["features"].shape[0] == d["success"].shape[0] == first["trials"]
     assert d["image_features"].shape[1] == 51 and set(d["object_class"]) <= {"plate", "bowl", "block"}
+    # every grasp carries the disturbance verdict (robust implies lifted and held) and how it was chosen
+    assert d["robust"].dtype == bool and d["robust_known"].all() and not (d["robust"] & ~d["success"]).any()
+    assert set(d["source"]) <= {"random", "explore"} and (d["source"] == "random").any()
+    assert d["shards_without_robust"] == [] and int(np.load(shards[1])["shard_version"]) == 2
     assert "[dataset]" in capsys.readouterr().err
     assert len((out / "trials.jsonl").read_text().splitlines()) == 3  # one log row per finished scene
 
@@ -79,15 +83,23 @@ def test_fit_recovers_a_known_logistic_rule():
 
 
 def _write_box_dataset(
-    folder, split: str, object_class: str = "block", robot_name: str = "katana_gripper", image_features: str = "random"
+    folder,
+    split: str,
+    object_class: str = "block",
+    robot_name: str = "katana_gripper",
+    image_features: str = "random",
+    robust: bool = False,
+    seeds=range(5),
 ):
-    """Two scenes of a box on a table (a depth image), 40 random configurations each, labelled by a known rule;
-    ``image_features`` ``"random"`` (normal draws) or ``"nan"`` (no image)."""
+    """Five scenes of a box on a table (a depth image), 16 random configurations each, labelled by a known rule
+    (``success``: theta_0 above its median); ``image_features`` ``"random"`` (normal draws) or ``"nan"`` (no
+    image). ``robust``: shards of the current format, with ``robust`` (a success with theta_1 above its median)
+    and ``source``; else version-1 shards, without them."""
     import json
 
     import numpy as np
 
-    from grasp_opt.score.datasets import write_shard
+    from grasp_opt.score.datasets import SHARD_VERSION, write_shard
     from kinematics import load_robot
 
     folder.mkdir()
@@ -98,32 +110,37 @@ def _write_box_dataset(
     T_cam = np.array([[0, -1, 0, 0.1], [-1, 0, 0, 0], [0, 0, -1, 0.8], [0, 0, 0, 1.0]])
     depth = np.full((144, 176), 0.8)
     depth[50:90, 70:110] = 0.75
-    for seed in (0, 1):
-        theta = robot.random_theta(rng, 40)
+    for seed in seeds:
+        theta = robot.random_theta(rng, 16)
         n = len(theta)
-        write_shard(
-            folder,
-            seed,
-            {
-                "features": np.zeros((n, 1)),
-                "image_features": rng.normal(size=(n, 51)),
-                "theta": theta,
-                "transform_hand_to_world": np.array([robot.hand_pose(t) for t in theta]),
-                "success": theta[:, 0] > np.median(theta[:, 0]),
-                "strict": np.zeros(n, bool),
-                "lift": np.zeros(n),
-                "reason": np.array([""] * n),
-                "arm_success": np.full(n, np.nan),
-                "object_class": np.array([object_class] * n),
-                "size_class": np.array(["small"] * n),
-                "scene_seed": np.full(n, seed),
-                "feasible": np.array(n),
-                "depth": depth,
-                "K": K,
-                "transform_camera_to_world": T_cam,
-                "transform_base_to_world": np.eye(4),
-            },
-        )
+        success = theta[:, 0] > np.median(theta[:, 0])
+        shard = {
+            "features": np.zeros((n, 1)),
+            "image_features": rng.normal(size=(n, 51)) if image_features == "random" else np.full((n, 51), np.nan),
+            "theta": theta,
+            "transform_hand_to_world": np.array([robot.hand_pose(t) for t in theta]),
+            "success": success,
+            "strict": np.zeros(n, bool),
+            "lift": np.zeros(n),
+            "reason": np.array([""] * n),
+            "arm_success": np.full(n, np.nan),
+            "object_class": np.array([object_class] * n),
+            "size_class": np.array(["small"] * n),
+            "scene_seed": np.full(n, seed),
+            "feasible": np.array(n),
+            "depth": depth,
+            "K": K,
+            "transform_camera_to_world": T_cam,
+            "transform_base_to_world": np.eye(4),
+        }
+        if robust:
+            shard.update(
+                robust=success & (theta[:, 1] > np.median(theta[:, 1])),
+                source=np.array(["random"] * n),
+                shard_version=np.array(SHARD_VERSION),
+                judge_version=np.array(2),
+            )
+        write_shard(folder, seed, shard)
 
 
 def test_reweigh_chooses_the_image_weight_on_held_out_scenes_only(tmp_path):
@@ -144,8 +161,82 @@ def test_reweigh_chooses_the_image_weight_on_held_out_scenes_only(tmp_path):
     assert after["grasp_score"] == before["grasp_score"]  # the score's weights are kept
     assert after["training"]["image_weight"]["source"] == "validation: max within-scene AUC"
     assert after["image_weight"] == after["training"]["image_weight"]["weight"]
-    assert after["training"]["validation_classes"] == ["block"] and after["training"]["validation_scenes"] == 2
+    assert after["training"]["validation_classes"] == ["block"] and after["training"]["validation_scenes"] == 5
     assert "ranking" in after["training"]["validation"]
     # a test class, or training data, never choose the weight
     assert main(["reweigh", "--model", str(model), "--validation", str(tmp_path / "novel"), "--out", str(out)]) == 2
     assert main(["reweigh", "--model", str(model), "--validation", str(tmp_path / "train"), "--out", str(out)]) == 2
+
+
+def test_old_shards_load_without_robust_labels_and_training_on_robust_refuses_them(tmp_path):
+    from grasp_opt.errors import DatasetError
+    from grasp_opt.score.datasets import default_label, grasp_labels, load_datasets
+
+    _write_box_dataset(tmp_path / "old", "training")  # version-1 shards: no robust, no source
+    _write_box_dataset(tmp_path / "new", "training", robust=True, seeds=range(5, 10))
+    old = load_dataset(tmp_path / "old")
+    assert (
+        not old["robust_known"].any() and set(old["source"]) == {"unknown"} and len(old["shards_without_robust"]) == 5
+    )
+    assert default_label(old) == "lift" and grasp_labels(old, "lift").sum() == old["success"].sum()
+    with pytest.raises(DatasetError, match=r"80 of 80 grasps have no robust label .*--label lift"):
+        grasp_labels(old, "robust")
+    new = load_dataset(tmp_path / "new")
+    assert default_label(new) == "robust" and np.array_equal(grasp_labels(new, "robust"), new["robust"])
+    both = load_datasets([tmp_path / "old", tmp_path / "new"])  # mixed formats read together
+    assert len(both["success"]) == 160 and both["robust_known"].sum() == 80 and default_label(both) == "lift"
+    with pytest.raises(DatasetError, match="80 of 160 grasps have no robust label"):
+        grasp_labels(both, "robust")
+    _write_box_dataset(tmp_path / "val", "validation", robust=True)
+    with pytest.raises(DatasetError, match="must share the robot and the split"):
+        load_datasets([tmp_path / "new", tmp_path / "val"])
+
+
+def test_train_label_choice_is_recorded_and_several_folders_train_as_one(tmp_path, capsys):
+    import json
+
+    from grasp_opt_cli.main import main
+
+    _write_box_dataset(tmp_path / "a", "training", robust=True)
+    _write_box_dataset(tmp_path / "b", "training", robust=True, seeds=range(5, 10))
+    _write_box_dataset(tmp_path / "old", "training", seeds=range(10, 15))
+    _write_box_dataset(tmp_path / "val", "validation", robust=True)
+    out = tmp_path / "m.json"
+    args = ["train", "--data", str(tmp_path / "a"), str(tmp_path / "b"), "--validation", str(tmp_path / "val")]
+    assert main([*args, "--out", str(out)]) == 0  # auto: robust, every grasp holds it
+    t = json.loads(out.read_text())["training"]
+    assert t["label"] == "robust" and t["validation"]["label"] == "robust" and t["scenes"] == 10
+    assert t["grasp_score"]["n"] == 160 and t["grasp_sources"] == {"random": 160}
+    d = load_dataset(tmp_path / "a")
+    n_robust = int(d["robust"].sum()) + int(load_dataset(tmp_path / "b")["robust"].sum())
+    assert t["grasp_score"]["positives"] == n_robust < int(d["success"].sum()) * 2
+    assert t["grasp_score"]["cv"] == "scene-grouped 5-fold (10 scenes)"
+    assert main([*args, "--label", "lift", "--out", str(out)]) == 0
+    t = json.loads(out.read_text())["training"]
+    assert t["label"] == "lift" and t["label_source"].startswith("lift") and t["validation"]["label"] == "lift"
+    capsys.readouterr()
+    old = ["train", "--data", str(tmp_path / "a"), str(tmp_path / "old"), "--out", str(out)]
+    assert main([*old, "--label", "robust"]) == 2  # robust asked for, some grasps lack it
+    assert "have no robust label" in capsys.readouterr().err
+    assert main(old) == 0 and json.loads(out.read_text())["training"]["label"] == "lift"  # auto falls back, says so
+    assert "training on the lift label: 5 shards hold no robust label" in capsys.readouterr().err
+
+
+def test_cross_validation_keeps_each_scene_in_one_fold():
+    """Scene-level labels and a feature that identifies the scene: folds over grasps see every scene in both parts
+    and report a near-perfect AUC; scene-grouped folds report chance, as a new scene would."""
+    from grasp_opt.score.training import cv_folds
+
+    rng = np.random.default_rng(1)
+    scenes = np.repeat(np.arange(40), 10)
+    X = rng.normal(size=(40, 30))[scenes] + 0.05 * rng.normal(size=(400, 30))
+    y = (rng.random(40) < 0.5)[scenes]
+    for tr, te in cv_folds(y, scenes, seed=0):
+        assert not set(scenes[tr]) & set(scenes[te])
+    names = [f"f{i}" for i in range(30)]
+    _, grouped = fit_logistic(X, y, names, FEATURE_VERSION, groups=scenes)
+    _, by_row = fit_logistic(X, y, names, FEATURE_VERSION)
+    assert grouped["cv"] == "scene-grouped 5-fold (40 scenes)" and grouped["cv_folds_used"] == 5
+    assert by_row["cv_roc_auc"] > 0.95 and grouped["cv_roc_auc"] < 0.75
+    with pytest.raises(ValueError, match="scene-grouped 5-fold cross-validation needs at least 5"):
+        fit_logistic(X[:60], np.arange(60) % 2 == 0, names, FEATURE_VERSION, groups=np.arange(60) % 4)

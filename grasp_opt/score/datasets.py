@@ -3,10 +3,17 @@
 A dataset is a folder: ``dataset.json`` (``{"config": {..., "robot": NAME}, "split": "training" |
 "validation"}``) and one ``shard_<seed>.npz`` per labelled scene, written atomically (:func:`write_shard`).
 A shard holds, per grasp (rows aligned): ``features`` (psi), ``image_features`` (at the hand centre's pixel),
-``theta``, ``transform_hand_to_world``, ``success``, ``strict``, ``lift``, ``reason``, ``arm_success``,
-``object_class``, ``size_class``, ``scene_seed``; and per scene (:data:`PER_SCENE_KEYS`): ``feasible``, the
-depth image ``depth`` (m) with its ``K``, ``transform_camera_to_world`` and ``transform_base_to_world`` (the
-robot's base), so that the features can be recomputed with the current code (:func:`load_dataset`).
+``theta``, ``transform_hand_to_world``, ``success`` (lifted and held: the ``lift`` label), ``robust`` (lifted,
+held and held through the 6-direction 1 g disturbance: the ``robust`` label), ``strict``, ``lift`` (m),
+``reason``, ``arm_success``, ``source`` (how the grasp was chosen, :data:`GRASP_SOURCES`), ``object_class``,
+``size_class``, ``scene_seed``; and per scene (:data:`PER_SCENE_KEYS`): ``shard_version``
+(:data:`SHARD_VERSION`), ``judge_version`` (the harness judge's), ``feasible``, the depth image ``depth`` (m)
+with its ``K``, ``transform_camera_to_world`` and ``transform_base_to_world`` (the robot's base), so that the
+features can be recomputed with the current code (:func:`load_dataset`).
+
+Shards of version 1 (no ``shard_version``) hold no ``robust`` and no ``source``: :func:`load_dataset` gives their
+rows ``robust`` False with ``robust_known`` False and ``source`` ``"unknown"``, and :func:`grasp_labels` refuses
+to train on the robust label where any row lacks it (the message names the shards and the fix).
 """
 
 from __future__ import annotations
@@ -22,9 +29,37 @@ from grasp_opt.perception.observation import Observation
 from grasp_opt.score.features import robot_features
 from kinematics import load_robot
 
-__all__ = ["PER_SCENE_KEYS", "dataset_info", "load_dataset", "shard_path", "write_shard"]
+__all__ = [
+    "GRASP_SOURCES",
+    "LABELS",
+    "PER_SCENE_KEYS",
+    "SHARD_VERSION",
+    "dataset_info",
+    "default_label",
+    "grasp_labels",
+    "load_dataset",
+    "load_datasets",
+    "shard_path",
+    "write_shard",
+]
 
-PER_SCENE_KEYS = ("feasible", "depth", "K", "transform_camera_to_world", "transform_base_to_world")
+#: The shard format written now: 2 adds ``robust``, ``source``, ``shard_version`` and ``judge_version``.
+SHARD_VERSION = 2
+PER_SCENE_KEYS = (
+    "shard_version",
+    "judge_version",
+    "feasible",
+    "depth",
+    "K",
+    "transform_camera_to_world",
+    "transform_base_to_world",
+)
+#: How a grasp was chosen for labelling: a random feasible one, a perturbed copy of a success, one of the
+#: learned score's top rows, a refined row (``grasp-opt dataset --source planner``); ``unknown`` in version-1 shards.
+GRASP_SOURCES = ("random", "explore", "score_top", "refined", "unknown")
+#: The labels a model can be trained on: ``lift`` (``success``: lifted and held), ``robust`` (and held through
+#: the disturbance).
+LABELS = ("lift", "robust")
 
 
 def shard_path(folder, scene_seed: int) -> Path:
@@ -68,11 +103,26 @@ def load_dataset(folder, recompute_features: bool = True) -> dict:
     if not shards:
         raise DatasetError(f"{folder}: no shard_*.npz files (run grasp-opt dataset first)")
     parts = []
+    without_robust = []
     for s in shards:
         try:
-            parts.append(dict(np.load(s)))
+            p = dict(np.load(s))
         except (OSError, ValueError) as exc:
             raise DatasetError(f"{s}: unreadable shard ({exc}); delete it and rerun grasp-opt dataset") from exc
+        version = int(p.get("shard_version", 1))
+        if version > SHARD_VERSION:
+            raise DatasetError(
+                f"{s}: shard format {version}, newer than this code's {SHARD_VERSION}; update grasp-opt to read it"
+            )
+        n = len(p["success"])
+        if version == 1:  # written before robust labels and sources were stored
+            p["robust"] = np.zeros(n, bool)
+            p["source"] = np.full(n, "unknown", dtype="U16")
+            without_robust.append(str(s))
+        p["robust_known"] = np.full(n, version >= 2)
+        p.pop("shard_version", None)
+        p.pop("judge_version", None)
+        parts.append(p)
     if recompute_features:
         robot = load_robot(info["config"]["robot"])
         for p in parts:
@@ -85,4 +135,57 @@ def load_dataset(folder, recompute_features: bool = True) -> dict:
     out = {k: np.concatenate([p[k] for p in parts]) for k in keys}
     out["split"] = info["split"]
     out["robot"] = info["config"]["robot"]
+    out["folders"] = [str(folder)]
+    out["shards_without_robust"] = without_robust
     return out
+
+
+def load_datasets(folders) -> dict:
+    """Several dataset folders of one robot and one split read as one (:func:`load_dataset` each, rows
+    concatenated): e.g. random labels and the planner-choice rounds (``grasp-opt dataset --source planner``).
+    A scene labelled in two folders keeps one ``scene_seed``, so scene-grouped folds keep its rows together."""
+    folders = [folders] if isinstance(folders, str | Path) else list(folders)
+    if not folders:
+        raise DatasetError("no dataset folder given")
+    parts = [load_dataset(f) for f in folders]
+    for f, p in zip(folders[1:], parts[1:], strict=True):
+        for key in ("robot", "split"):
+            if p[key] != parts[0][key]:
+                raise DatasetError(
+                    f"{f} is a {p['split']} dataset for {p['robot']}, {folders[0]} a {parts[0]['split']} dataset "
+                    f"for {parts[0]['robot']}: datasets read together must share the robot and the split"
+                )
+    if len(parts) == 1:
+        return parts[0]
+    keys = [k for k, v in parts[0].items() if isinstance(v, np.ndarray)]
+    out = {k: np.concatenate([p[k] for p in parts]) for k in keys}
+    out["split"], out["robot"] = parts[0]["split"], parts[0]["robot"]
+    out["folders"] = [f for p in parts for f in p["folders"]]
+    out["shards_without_robust"] = [s for p in parts for s in p["shards_without_robust"]]
+    return out
+
+
+def default_label(data: dict) -> str:
+    """``"robust"`` where every row of ``data`` holds a robust label, else ``"lift"``."""
+    known = data.get("robust_known")
+    return "robust" if "robust" in data and (known is None or bool(np.all(known))) else "lift"
+
+
+def grasp_labels(data: dict, label: str) -> np.ndarray:
+    """The boolean labels ``label`` (:data:`LABELS`) of ``data``'s rows: ``lift`` is ``success``, ``robust`` the
+    disturbance verdict. Refuses (:class:`DatasetError`) the robust label where rows lack it (version-1 shards)."""
+    if label not in LABELS:
+        raise DatasetError(f"unknown label {label!r}; one of {', '.join(LABELS)}")
+    if label == "lift":
+        return np.asarray(data["success"], bool)
+    known = data.get("robust_known")
+    if "robust" not in data or (known is not None and not np.all(known)):
+        shards = data.get("shards_without_robust") or []
+        n = len(data["success"]) if "robust" not in data else int(np.sum(~np.asarray(known, bool)))
+        where = f" ({len(shards)} shards, e.g. {shards[0]})" if shards else ""
+        raise DatasetError(
+            f"{n} of {len(data['success'])} grasps have no robust label{where}: they were labelled before the "
+            "disturbance verdict was stored. Relabel those scenes (delete the shards and rerun grasp-opt dataset "
+            "on the folder) or train on the lift label (--label lift)"
+        )
+    return np.asarray(data["robust"], bool)

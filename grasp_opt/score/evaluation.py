@@ -174,13 +174,14 @@ def image_log_prob(classifier, image_features: np.ndarray) -> np.ndarray:
     return out
 
 
-def ranking_report(model, data: dict, fit_weight: bool = True, seed: int = 0) -> dict:
+def ranking_report(model, data: dict, fit_weight: bool = True, seed: int = 0, labels: np.ndarray | None = None) -> dict:
     """The ranking figures of a :class:`~grasp_opt.score.model.GraspModel` on labelled grasps ``data`` (arrays
     ``features``, ``image_features``, ``success``, ``scene_seed``, as :func:`grasp_opt.score.datasets.load_dataset`
-    gives them): per term (``grasp_score``, ``image_term``, ``product``) an :class:`AucSummary` as JSON;
-    with ``fit_weight`` the fitted image weight, its curve and its cross-fitted AUC (``image_weight``); the
-    product uses the fitted weight, else the model's."""
-    y, scene = np.asarray(data["success"], bool), np.asarray(data["scene_seed"])
+    gives them; ``labels`` in place of ``success``, e.g. the robust ones): per term (``grasp_score``,
+    ``image_term``, ``product``) an :class:`AucSummary` as JSON; with ``fit_weight`` the fitted image weight, its
+    curve and its cross-fitted AUC (``image_weight``); the product uses the fitted weight, else the model's."""
+    y = np.asarray(data["success"] if labels is None else labels, bool)
+    scene = np.asarray(data["scene_seed"])
     lc = model.grasp_score.log_prob(data["features"])
     li = image_log_prob(model.image_classifier, data["image_features"])
     out: dict = {}
