@@ -49,19 +49,31 @@ def cmd_objects(args: argparse.Namespace) -> int:
 def cmd_dataset(args: argparse.Namespace) -> int:
     """Label grasps in the harness: training-class scenes (with --validation, held-out ones)."""
     from sim.dataset import DatasetConfig, generate_dataset
+    from sim.errors import SimError
     from sim.objects import TRAINING_CLASSES
 
     classes = tuple(args.classes.split(",")) if args.classes else TRAINING_CLASSES
-    scenes = max(1, -(-args.trials // args.per_scene))
+    if (args.trials is None) == (args.scenes is None):
+        raise SimError("give the size as --scenes N or as --trials N (scenes = trials / --per-scene), one of them")
+    if args.source == "planner" and args.trials is not None:
+        raise SimError(
+            "with --source planner give --scenes N: each scene labels the --top-k best rows and their refinements "
+            "(and perturbed copies of the successes), not --per-scene random ones"
+        )
+    scenes = args.scenes if args.scenes is not None else max(1, -(-args.trials // args.per_scene))
     cfg = DatasetConfig(
         robot=args.robot,
         scenes=scenes,
         per_scene=args.per_scene,
+        explore_per_success=args.explore_per_success,
         classes=classes,
         validation=args.validation,
         seed=args.seed,
         workers=args.workers,
         arm_check_every=args.arm_check_every,
+        source=args.source,
+        model=args.model,
+        top_k=args.top_k,
     )
     summary = generate_dataset(cfg, args.out, engine=args.engine, address=args.address or None)
     print(
@@ -322,8 +334,24 @@ def build_parser() -> argparse.ArgumentParser:
     )
     s.add_argument("--robot", required=True, help="built-in robot name or a robot folder")
     s.add_argument("--out", required=True, help="output folder (resumable: rerun to continue)")
-    s.add_argument("--trials", type=int, required=True, help="number of grasps to execute")
+    s.add_argument("--trials", type=int, default=None, help="random grasps to execute: scenes = trials / --per-scene")
+    s.add_argument("--scenes", type=int, default=None, help="number of scenes (in place of --trials)")
     s.add_argument("--per-scene", type=int, default=6, help="random grasps executed per scene")
+    s.add_argument(
+        "--explore-per-success",
+        type=int,
+        default=5,
+        help="perturbed copies executed around each success (of the first 4; 0: none)",
+    )
+    s.add_argument(
+        "--source",
+        default="random",
+        choices=["random", "planner"],
+        help="which grasps are labelled: random feasible ones, or where the planner with --model goes (its "
+        "--top-k best-scored rows and their refinements: the planner-choice rounds, docs/training.md)",
+    )
+    s.add_argument("--model", default="", help="with --source planner: the model JSON whose choices are labelled")
+    s.add_argument("--top-k", type=int, default=3, help="with --source planner: best rows executed and refined")
     s.add_argument("--classes", default="", help="comma-separated training classes (empty: plate,bowl,block)")
     s.add_argument(
         "--validation",
@@ -414,8 +442,8 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 #: options that must be non-negative (an argparse type would print the usage too; one line is clearer)
-_NON_NEGATIVE = ("seed", "port", "seconds")
-_POSITIVE = ("trials", "per_scene", "width", "height", "workers")
+_NON_NEGATIVE = ("seed", "port", "seconds", "explore_per_success")
+_POSITIVE = ("trials", "scenes", "per_scene", "width", "height", "workers", "top_k")
 #: what each command's --out names: a file with this suffix, or a folder
 _OUT_KIND = {
     "render-robot": ".png",

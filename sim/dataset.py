@@ -4,17 +4,28 @@ Each scene is one :class:`~sim.episode.Episode`: an object of a training class (
 blocks; novel classes only with ``validation=True``, for held-out validation, never for fitting) on the
 table, observed with the simulated sensors. The planner's public scoring step
 (:meth:`grasp_opt.GraspPlanner.score`, candidates from the cloud, the planner's own sampler and collision
-rules) gives the checked configurations; ``per_scene`` of them, picked at random among those the planner
-can plan a path for, are executed in the harness (``mode``, floating hand by default); around each success
+rules) gives the checked configurations. Which of them are executed in the harness (``mode``, floating hand
+by default) is ``source``:
+
+- ``"random"``: ``per_scene`` of them, picked at random among those the planner can plan a path for
+  (``source`` ``random`` in the shard);
+- ``"planner"``, the planner-choice rounds: where the planner with ``model`` goes. The configurations are
+  scored by ``model`` (the planner's own configuration: image candidates and term), and the ``top_k`` best
+  that have a path are executed (``score_top``, planned as :meth:`~grasp_opt.GraspPlanner.plan` plans them),
+  then the ``top_k`` best rows are refined (:func:`grasp_opt.refine.refine`, as ``paper_refined`` does) and each
+  accepted refinement that has a path is executed (``refined``). So the labels land where the score's argmax
+  and the refiner's land, and a model trained on them is corrected there.
+
+Around each success
 (the random ones first, then the perturbed copies that succeed, up to ``explore_successes`` in all),
 ``explore_per_success`` perturbed copies (arm joints +-``explore_arm_rad``, hand dofs +-``explore_hand``, normal)
-are executed too, so that the data holds good grasps and their near misses alike. Every
+are executed too (``explore``), so that the data holds good grasps and their near misses alike. Every
 ``arm_check_every``-th scene also runs its first grasp in arm mode (``arm_success``, NaN when not run), so the
 data carries the agreement of floating and arm labels.
 Stored per grasp (:mod:`grasp_opt.score.datasets` defines the shard format): the features psi, the image features
 at the hand centre's pixel, theta, the hand pose, the outcome (``success``: lifted and held; ``robust``: and held
 through the harness's 6-direction 1 g disturbance, :func:`sim.trial.disturb`) and how the grasp was chosen
-(``source``: ``random`` or ``explore``).
+(``source``: ``random``, ``explore``, ``score_top`` or ``refined``).
 
 Shards are written atomically; each finished scene is appended to ``trials.jsonl`` in the folder (the one
 trial-log mechanism, :class:`sim.trial_log.TrialLog`), and a rerun skips the scenes that are in the log and
@@ -27,11 +38,12 @@ the KeyboardInterrupt on (``grasp-opt dataset`` exits with 130). Scenes run in p
 
 from __future__ import annotations
 
+import hashlib
 import json
 import os
 import sys
 import time
-from dataclasses import asdict, dataclass
+from dataclasses import asdict, dataclass, replace
 from pathlib import Path
 
 import numpy as np
@@ -42,6 +54,9 @@ from sim.objects import NOVEL_CLASSES, TRAINING_CLASSES
 
 __all__ = ["DatasetConfig", "generate_dataset", "label_scene"]
 
+#: How the grasps of a scene are chosen (see the module docstring).
+SOURCES = ("random", "planner")
+PLAN_ATTEMPTS_PER_PICK = 4  # source "planner": the best top_k * this many rows are tried for the top_k paths
 SCENES_PER_SEED = 100_000  # scene seeds of --seed s: base + s * SCENES_PER_SEED + k
 SEED_BLOCKS = 10  # seeds 0..9 keep the training scenes below 1,000,000 and the validation ones below 2,000,000
 
@@ -63,6 +78,9 @@ class DatasetConfig:
     mode: str = "floating"
     arm_check_every: int = 3
     workers: int = 2
+    source: str = "random"  # "random" | "planner" (module docstring)
+    model: str = ""  # source "planner": the model JSON whose choices are labelled (from grasp-opt train)
+    top_k: int = 3  # source "planner": the best rows with a path executed, and the best rows refined
 
     def validate(self) -> DatasetConfig:
         bad = [c for c in self.classes if c not in TRAINING_CLASSES + NOVEL_CLASSES]
@@ -89,7 +107,36 @@ class DatasetConfig:
             raise SimError(f"mode must be 'floating' or 'arm'; got {self.mode!r}")
         if isinstance(self.workers, bool) or not isinstance(self.workers, int) or self.workers < 1:
             raise SimError(f"workers must be a positive number of processes (1: in this process); got {self.workers!r}")
+        if self.source not in SOURCES:
+            raise SimError(f"source must be one of {', '.join(SOURCES)}; got {self.source!r}")
+        if self.source == "random" and self.model:
+            raise SimError(
+                "a model is for --source planner (the planner's choices under that model); random grasps are "
+                "chosen without one: drop --model, or add --source planner"
+            )
+        if self.source == "planner":
+            self._check_model()
+        if self.top_k < 1:
+            raise SimError(f"top_k must be >= 1; got {self.top_k}")
         return self
+
+    def _check_model(self) -> None:
+        from grasp_opt import GraspModel
+        from grasp_opt.errors import ModelFileError
+
+        if not self.model:
+            raise SimError(
+                "--source planner labels a model's choices: give the model (--model MODEL.json, from grasp-opt "
+                "train; the shipped one is grasp_opt/models/<robot>.json)"
+            )
+        if not Path(self.model).is_file():
+            raise SimError(f"model {self.model} not found: give the model JSON written by grasp-opt train")
+        try:
+            model = GraspModel.load(self.model)
+        except ModelFileError as exc:
+            raise SimError(f"model {self.model}: {exc}") from exc
+        if Path(self.robot).name != model.robot and self.robot != model.robot:
+            raise SimError(f"model {self.model} is {model.robot}'s, the dataset is for {self.robot}: use its own model")
 
     def scene_seeds(self) -> list[int]:
         base = 1_000_000 if self.validation else 0  # validation scenes never share seeds with training scenes
@@ -107,16 +154,21 @@ def label_scene(cfg: DatasetConfig, scene_seed: int, out_dir) -> dict:
     cls = cfg.classes[int(rng.integers(len(cfg.classes)))]
     ep = Episode.start(cfg.robot, "single", seed=scene_seed, object_class=cls, observe_seed=scene_seed)
     robot = ep.scene.robot
-    planner_cfg = PlannerConfig(n_candidates=cfg.n_candidates, image_candidates=False)
-    scored = ep.score(seed=scene_seed, budget=cfg.sample_attempts, config=planner_cfg)
-    plans = []
-    for s in rng.permutation(len(scored)):
-        if len(plans) == cfg.per_scene:
-            break
-        plan = ep.plan_path(scored, scored.theta[s], seed=int(s))
-        if plan is not None:
-            plans.append(plan)
-    sources = ["random"] * len(plans)
+    if cfg.source == "planner":  # the planner's own configuration, with the round's model
+        planner_cfg = PlannerConfig(n_candidates=cfg.n_candidates)
+        scored = ep.score(seed=scene_seed, budget=cfg.sample_attempts, config=planner_cfg, model=cfg.model)
+        plans, sources = _planner_choices(ep, scored, scene_seed, cfg.top_k)
+    else:
+        planner_cfg = PlannerConfig(n_candidates=cfg.n_candidates, image_candidates=False)
+        scored = ep.score(seed=scene_seed, budget=cfg.sample_attempts, config=planner_cfg)
+        plans = []
+        for s in rng.permutation(len(scored)):
+            if len(plans) == cfg.per_scene:
+                break
+            plan = ep.plan_path(scored, scored.theta[s], seed=int(s))
+            if plan is not None:
+                plans.append(plan)
+        sources = ["random"] * len(plans)
     outcomes = [ep.execute(p, mode=cfg.mode) for p in plans]
     # sample around the good grasps too: perturbed copies of each success, and of the copies that succeed
     # (up to ``explore_successes`` explored grasps), so that the labels hold good grasps and their near misses
@@ -177,7 +229,36 @@ def label_scene(cfg: DatasetConfig, scene_seed: int, out_dir) -> dict:
         "successes": int(shard["success"].sum()),
         "robust": int(shard["robust"].sum()),
         "feasible": len(scored),
+        "sources": {k: sources.count(k) for k in sorted(set(sources))},
     }
+
+
+def _planner_choices(ep, scored, scene_seed: int, top_k: int) -> tuple[list, list[str]]:
+    """Where the planner goes (source ``"planner"``): the plans of the ``top_k`` best-scored rows that have a
+    path (of the best ``top_k * PLAN_ATTEMPTS_PER_PICK``), each with the path seed ``plan()`` gives its rank,
+    then those of the accepted refinements of the ``top_k`` best rows; with their sources."""
+    from grasp_opt.refine import RefineConfig, refine
+
+    plans, sources = [], []
+    order = scored.order()
+    for rank, s in enumerate(order[: top_k * PLAN_ATTEMPTS_PER_PICK]):
+        if sources.count("score_top") == top_k:
+            break
+        plan = ep.plan_path(scored, scored.theta[s], seed=scene_seed + rank)
+        if plan is not None:
+            plans.append(plan)
+            sources.append("score_top")
+    if len(scored) == 0:
+        return plans, sources
+    refined = refine(scored, RefineConfig(n_seeds=top_k))
+    for report in refined.diagnostics["refinement"]:
+        if report["decision"] != "accepted":  # the row kept its seed: labelled above already, or not a top one
+            continue
+        plan = ep.plan_path(refined, refined.theta[report["row"]], seed=scene_seed + report["rank"])
+        if plan is not None:
+            plans.append(plan)
+            sources.append("refined")
+    return plans, sources
 
 
 def _label_scene_job(args) -> dict:
@@ -199,15 +280,26 @@ def generate_dataset(
     from sim.trial_log import TrialLog
 
     cfg = cfg.validate()
+    if cfg.model:  # every worker (a Ray node too) reads it by this path
+        cfg = replace(cfg, model=str(Path(cfg.model).resolve()))
     progress = progress or sys.stderr
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
     meta_path = out / "dataset.json"
     meta = {"config": asdict(cfg), "split": "validation" if cfg.validation else "training"}
+    if cfg.model:
+        meta["model_sha256"] = hashlib.sha256(Path(cfg.model).read_bytes()).hexdigest()
     if meta_path.is_file():
         old = json.loads(meta_path.read_text())
         if old["config"]["robot"] != cfg.robot or old["split"] != meta["split"]:
             raise SimError(f"{out} holds a {old['split']} dataset for {old['config']['robot']}: use another folder")
+        was = (old["config"].get("source", "random"), old.get("model_sha256"))
+        if was != (cfg.source, meta.get("model_sha256")):
+            what = "random grasps" if was[0] == "random" else f"the choices of the model with sha256 {was[1]}"
+            raise SimError(
+                f"{out} holds labels of {what}: each round's labels (a source and a model) go into their own "
+                "folder; grasp-opt train --data reads several"
+            )
     meta_path.write_text(json.dumps(meta, indent=1))
     _remove_partial_shards(out)  # a run killed while writing one (a shard is renamed into place whole)
     log = TrialLog(out / "trials.jsonl", ("seed",))

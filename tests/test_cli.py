@@ -185,6 +185,21 @@ def test_zero_workers_is_refused(capsys):
     )
 
 
+def test_dataset_size_and_planner_source_are_checked_before_any_scene(tmp_path, capsys):
+    base = ["dataset", "--robot", "katana_gripper", "--out", str(tmp_path / "d")]
+    _one_line_error(capsys, base, "give the size as --scenes N or as --trials N")
+    _one_line_error(capsys, [*base, "--scenes", "2", "--trials", "6"], "give the size as --scenes N or as --trials N")
+    _one_line_error(capsys, [*base, "--scenes", "0"], "--scenes must be a positive number; got 0")
+    _one_line_error(capsys, [*base, "--scenes", "1", "--source", "planner"], "give the model (--model MODEL.json")
+    _one_line_error(
+        capsys,
+        [*base, "--trials", "6", "--source", "planner", "--model", "grasp_opt/models/katana_gripper.json"],
+        "with --source planner give --scenes N",
+    )
+    _one_line_error(capsys, [*base, "--scenes", "1", "--model", "grasp_opt/models/katana_gripper.json"], "drop --model")
+    assert not list((tmp_path / "d").glob("shard_*.npz"))  # refused before any scene ran
+
+
 def test_a_binary_model_file_is_a_clear_error(tmp_path, capsys):
     (tmp_path / "model.json").write_bytes(bytes(range(256)) * 4)  # was UnicodeDecodeError's traceback
     _one_line_error(

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import json
 import subprocess
 import sys
 
@@ -240,3 +241,63 @@ def test_cross_validation_keeps_each_scene_in_one_fold():
     assert by_row["cv_roc_auc"] > 0.95 and grouped["cv_roc_auc"] < 0.75
     with pytest.raises(ValueError, match="scene-grouped 5-fold cross-validation needs at least 5"):
         fit_logistic(X[:60], np.arange(60) % 2 == 0, names, FEATURE_VERSION, groups=np.arange(60) % 4)
+
+
+def test_planner_round_labels_the_scores_top_rows_and_refinements_and_resumes(tmp_path, capsys):
+    from grasp_opt import PlannerConfig
+    from sim.episode import Episode
+
+    model = "grasp_opt/models/wam_barrett.json"
+    cfg = DatasetConfig(
+        robot="wam_barrett",
+        scenes=1,
+        workers=1,
+        source="planner",
+        model=model,
+        top_k=2,
+        explore_per_success=1,
+        explore_successes=1,
+    )
+    out = tmp_path / "round1"
+    first = generate_dataset(cfg, out)
+    (shard,) = sorted(out.glob("shard_*.npz"))
+    d = dict(np.load(shard))
+    src = list(d["source"])
+    assert src.count("score_top") == 2 and "refined" in src and set(src) <= {"score_top", "refined", "explore"}
+    assert src == sorted(src, key=["score_top", "refined", "explore"].index)  # the top rows first, then the refined
+    assert not (d["robust"] & ~d["success"]).any() and int(d["shard_version"]) == 2
+    # the score_top rows are the model's best-scored rows, best first (those with a path)
+    ep = Episode.start("wam_barrett", "single", seed=0, object_class=str(d["object_class"][0]), observe_seed=0)
+    scored = ep.score(
+        seed=0, budget=cfg.sample_attempts, config=PlannerConfig(n_candidates=cfg.n_candidates), model=model
+    )
+    ranked = [scored.theta[i] for i in scored.order()[:8]]
+    top = d["theta"][d["source"] == "score_top"]
+    picks = [next(r for r, th in enumerate(ranked) if np.allclose(th, t)) for t in top]
+    assert picks == sorted(picks)
+    refined = d["theta"][d["source"] == "refined"]  # moved rows, none of them a row of the scored set
+    assert not any(np.allclose(th, t) for th in scored.theta for t in refined)
+    # a better row was passed over only for want of a path (the path seed plan() gives its rank)
+    assert all(ep.plan_path(scored, ranked[r], seed=r) is None for r in range(picks[-1]) if r not in picks)
+    assert json.loads((out / "dataset.json").read_text())["model_sha256"]
+    # resume: nothing left to do; another source or model into the same folder is refused
+    capsys.readouterr()
+    assert generate_dataset(cfg, out) == first and "0 of 1 scenes to label" in capsys.readouterr().err
+    with pytest.raises(SimError, match="each round's labels .* go into their own folder"):
+        generate_dataset(DatasetConfig(robot="wam_barrett", scenes=1, workers=1), out)
+
+
+def test_planner_round_refusals(tmp_path):
+    shipped = "grasp_opt/models/katana_gripper.json"
+    with pytest.raises(SimError, match="--source planner labels a model's choices: give the model"):
+        DatasetConfig(robot="katana_gripper", scenes=1, source="planner").validate()
+    with pytest.raises(SimError, match="a model is for --source planner"):
+        DatasetConfig(robot="katana_gripper", scenes=1, model=shipped).validate()
+    with pytest.raises(SimError, match="is katana_gripper's, the dataset is for wam_barrett"):
+        DatasetConfig(robot="wam_barrett", scenes=1, source="planner", model=shipped).validate()
+    with pytest.raises(SimError, match="not found"):
+        DatasetConfig(robot="katana_gripper", scenes=1, source="planner", model=str(tmp_path / "no.json")).validate()
+    with pytest.raises(SimError, match="source must be one of random, planner"):
+        DatasetConfig(robot="katana_gripper", scenes=1, source="oracle").validate()
+    with pytest.raises(SimError, match="seed must lie in 0..9"):
+        DatasetConfig(robot="katana_gripper", scenes=1, seed=10).validate()
