@@ -11,7 +11,18 @@ from sim.dataset_engines import ENGINES, make_engine
 from sim.errors import SimError
 
 # what must not depend on the engine: every per-grasp label and decision of a shard
-COMPARED = ("theta", "transform_hand_to_world", "success", "strict", "reason", "object_class", "scene_seed", "feasible")
+COMPARED = (
+    "theta",
+    "transform_hand_to_world",
+    "success",
+    "robust",
+    "strict",
+    "reason",
+    "source",
+    "object_class",
+    "scene_seed",
+    "feasible",
+)
 
 
 def _shards(folder) -> dict[str, dict]:

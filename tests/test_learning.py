@@ -301,3 +301,20 @@ def test_planner_round_refusals(tmp_path):
         DatasetConfig(robot="katana_gripper", scenes=1, source="oracle").validate()
     with pytest.raises(SimError, match="seed must lie in 0..9"):
         DatasetConfig(robot="katana_gripper", scenes=1, seed=10).validate()
+
+
+def test_learning_curve_reads_several_folders_and_fits_the_chosen_label(tmp_path):
+    from benchmarks.learning_curve import main as learning_curve
+
+    _write_box_dataset(tmp_path / "a", "training", robust=True)
+    _write_box_dataset(tmp_path / "b", "training", robust=True, seeds=range(5, 10))
+    _write_box_dataset(tmp_path / "val", "validation", robust=True, seeds=range(20, 25))
+    out = tmp_path / "curve.json"
+    argv = ["--data", str(tmp_path / "a"), str(tmp_path / "b"), "--validation", str(tmp_path / "val")]
+    assert learning_curve([*argv, "--fractions", "0.5,1.0", "--repeats", "1", "--out", str(out)]) == 0
+    payload = json.loads(out.read_text())
+    assert payload["label"] == "robust" and payload["training_scenes"] == 10 and payload["training_grasps"] == 160
+    assert [p["scenes"] for p in payload["points"]] == [5, 10]  # whole scenes, at least the 5 grouped folds need
+    assert payload["points"][1]["positives"] == int(load_dataset(tmp_path / "a")["robust"].sum()) + int(
+        load_dataset(tmp_path / "b")["robust"].sum()
+    )
