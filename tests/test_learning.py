@@ -91,11 +91,14 @@ def _write_box_dataset(
     image_features: str = "random",
     robust: bool = False,
     seeds=range(5),
+    sources=None,
+    config=None,
 ):
     """Five scenes of a box on a table (a depth image), 16 random configurations each, labelled by a known rule
     (``success``: theta_0 above its median); ``image_features`` ``"random"`` (normal draws) or ``"nan"`` (no
     image). ``robust``: shards of the current format, with ``robust`` (a success with theta_1 above its median)
-    and ``source``; else version-1 shards, without them."""
+    and ``source`` (``sources``, one per row of a scene; default all ``random``); else version-1 shards, without
+    them. ``config``: more of ``dataset.json``'s config."""
     import json
 
     import numpy as np
@@ -104,7 +107,9 @@ def _write_box_dataset(
     from kinematics import load_robot
 
     folder.mkdir()
-    (folder / "dataset.json").write_text(json.dumps({"config": {"robot": robot_name}, "split": split}))
+    (folder / "dataset.json").write_text(
+        json.dumps({"config": {"robot": robot_name, **(config or {})}, "split": split})
+    )
     robot = load_robot(robot_name)
     rng = np.random.default_rng(0)
     K = np.array([[150.0, 0, 88], [0, 150.0, 72], [0, 0, 1]])
@@ -137,7 +142,7 @@ def _write_box_dataset(
         if robust:
             shard.update(
                 robust=success & (theta[:, 1] > np.median(theta[:, 1])),
-                source=np.array(["random"] * n),
+                source=np.array(sources or ["random"] * n),
                 shard_version=np.array(SHARD_VERSION),
                 judge_version=np.array(2),
             )
@@ -318,3 +323,24 @@ def test_learning_curve_reads_several_folders_and_fits_the_chosen_label(tmp_path
     assert payload["points"][1]["positives"] == int(load_dataset(tmp_path / "a")["robust"].sum()) + int(
         load_dataset(tmp_path / "b")["robust"].sum()
     )
+
+
+def test_planner_rounds_reads_the_first_choice_of_each_scene(tmp_path):
+    from benchmarks.planner_rounds import main as planner_rounds
+
+    sources = ["score_top", "score_top", "refined", "refined"] + ["explore"] * 12
+    folder = tmp_path / "val_round1"
+    cfg = {"source": "planner", "model": "m.json"}
+    _write_box_dataset(folder, "validation", robust=True, sources=sources, config=cfg)
+    d = load_dataset(folder, recompute_features=False)
+    out = tmp_path / "rounds.json"
+    assert planner_rounds(["--data", str(folder), "--out", str(out)]) == 0
+    (r,) = json.loads(out.read_text())["rounds"]
+    first = np.arange(5) * 16  # each scene's first row is its first score_top row
+    assert r["scenes"] == 5 and r["first_choice"]["robust"]["n"] == 5
+    assert r["first_choice"]["robust"]["count"] == int(d["robust"][first].sum())
+    assert r["refined_choice"]["lift"]["count"] == int(d["success"][first + 2].sum())
+    assert r["every_score_top"]["lift"]["n"] == 10
+    _write_box_dataset(tmp_path / "random", "validation", robust=True)
+    with pytest.raises(SystemExit):  # random labels hold no planner choice
+        planner_rounds(["--data", str(tmp_path / "random"), "--out", str(out)])
