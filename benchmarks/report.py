@@ -999,7 +999,11 @@ def _image_weight(m: ShippedModel) -> str:
 def _label_source(m: ShippedModel) -> str:
     t = m.get("training", default={}) or {}
     keys = ("label_source", "grasp_sources", "judge", "judge_version", "grip_force")
-    parts = [f"{k}: {t[k]}" for k in keys if k in t]
+    parts = [
+        f"{k}: " + (", ".join(f"{s} {n}" for s, n in t[k].items()) if isinstance(t[k], dict) else str(t[k]))
+        for k in keys
+        if k in t
+    ]
     return "; ".join(parts) if parts else "not recorded in the model file"
 
 

@@ -308,7 +308,12 @@ def test_model_cards_are_written_beside_each_model_and_checked(repo, capsys):
 def test_a_card_says_what_the_model_file_records_and_what_it_does_not(tmp_path):
     """Scenes and the label source are shown where recorded, else 'not recorded'; validation data holding test
     classes is called out; an unreadable model file is listed with its error and gets no card."""
-    _write(tmp_path, "a.json", _model(scenes=150, label_source="sim.trial, arm mode", validation_classes=["ball"]))
+    sources = {"random": 30, "score_top": 6}
+    _write(
+        tmp_path,
+        "a.json",
+        _model(scenes=150, label_source="sim.trial, arm mode", validation_classes=["ball"], grasp_sources=sources),
+    )
     _write(tmp_path, "b.json", _model())
     (tmp_path / "c.json").write_text("{not json")
     models = report.load_models(tmp_path)
@@ -316,6 +321,7 @@ def test_a_card_says_what_the_model_file_records_and_what_it_does_not(tmp_path):
     assert sorted(cards) == ["grasp_opt/models/a.md", "grasp_opt/models/b.md"]
     a, b = cards["grasp_opt/models/a.md"], cards["grasp_opt/models/b.md"]
     assert "scenes: 150" in a and "label_source: sim.trial, arm mode" in a
+    assert "grasp_sources: random 30, score_top 6" in a  # how the grasps were chosen, as counts
     assert "holds test classes (ball)" in a and "test classes" not in b
     assert "scenes: not recorded" in b and "labels: not recorded" in b
     section = "\n".join(report.shipped_models(models))
