@@ -49,53 +49,85 @@ def cmd_objects(args: argparse.Namespace) -> int:
 def cmd_dataset(args: argparse.Namespace) -> int:
     """Label grasps in the harness: training-class scenes (with --validation, held-out ones)."""
     from sim.dataset import DatasetConfig, generate_dataset
+    from sim.errors import SimError
     from sim.objects import TRAINING_CLASSES
 
     classes = tuple(args.classes.split(",")) if args.classes else TRAINING_CLASSES
-    scenes = max(1, -(-args.trials // args.per_scene))
+    if (args.trials is None) == (args.scenes is None):
+        raise SimError("give the size as --scenes N or as --trials N (scenes = trials / --per-scene), one of them")
+    if args.source == "planner" and args.trials is not None:
+        raise SimError(
+            "with --source planner give --scenes N: each scene labels the --top-k best rows and their refinements "
+            "(and perturbed copies of the successes), not --per-scene random ones"
+        )
+    scenes = args.scenes if args.scenes is not None else max(1, -(-args.trials // args.per_scene))
     cfg = DatasetConfig(
         robot=args.robot,
         scenes=scenes,
         per_scene=args.per_scene,
+        explore_per_success=args.explore_per_success,
         classes=classes,
         validation=args.validation,
         seed=args.seed,
         workers=args.workers,
         arm_check_every=args.arm_check_every,
+        source=args.source,
+        model=args.model,
+        top_k=args.top_k,
     )
     summary = generate_dataset(cfg, args.out, engine=args.engine, address=args.address or None)
-    print(f"{args.out}: {summary['trials']} trials in {summary['scenes']} scenes, {summary['successes']} successes")
+    print(
+        f"{args.out}: {summary['trials']} trials in {summary['scenes']} scenes, {summary['successes']} successes, "
+        f"{summary['robust']} robust"
+    )
     return 0
 
 
 def cmd_train(args: argparse.Namespace) -> int:
     """Fit the grasp score and the image classifier; write the model JSON with its training summary.
 
-    Reads the dataset with grasp_opt alone (no simulator needed)."""
+    Reads the datasets with grasp_opt alone (no simulator needed); several ``--data`` folders (random labels and
+    the planner-choice rounds) are read as one."""
     import json
 
-    from grasp_opt.score.datasets import load_dataset
+    from grasp_opt.score.datasets import default_label, load_datasets
     from grasp_opt.score.features import feature_names
     from grasp_opt.score.training import fit_model
     from kinematics import load_robot
 
-    train = load_dataset(args.data)
+    train = load_datasets(args.data)
     if train["split"] != "training":
-        print(f"grasp-opt train: error: {args.data} is a {train['split']} dataset, not training data", file=sys.stderr)
+        data = " ".join(args.data)
+        print(f"grasp-opt train: error: {data} is a {train['split']} dataset, not training data", file=sys.stderr)
         return 2
     robot_name = str(train["robot"])
     robot = load_robot(robot_name)
-    validation = load_dataset(args.validation) if args.validation else None
-    if validation is not None and _holds_test_classes("train", validation, args.validation):
+    validation = load_datasets(args.validation) if args.validation else None
+    if validation is not None and _holds_test_classes("train", validation, " ".join(args.validation)):
         return 2
+    if validation is not None and str(validation["robot"]) != robot_name:
+        print(
+            f"grasp-opt train: error: the validation data are labelled for {validation['robot']}, the training "
+            f"data for {robot_name}",
+            file=sys.stderr,
+        )
+        return 2
+    label = default_label(train) if args.label == "auto" else args.label
+    if args.label == "auto" and label == "lift":
+        print(
+            f"grasp-opt train: training on the lift label: {len(train['shards_without_robust'])} shards hold no "
+            "robust label (labelled before it was stored; relabel them for the robust label)",
+            file=sys.stderr,
+        )
     names = feature_names(len(robot.metadata.closing_directions))
-    model = fit_model(robot_name, train, names, validation, seed=args.seed)
+    model = fit_model(robot_name, train, names, validation, seed=args.seed, label=label)
     model.training.update(
         {
-            "data": str(args.data),
-            "validation_data": str(args.validation) if args.validation else None,
+            "data": ", ".join(args.data),
+            "validation_data": ", ".join(args.validation) if args.validation else None,
             "classes": sorted(set(train["object_class"].tolist())),
             "validation_classes": sorted(set(validation["object_class"].tolist())) if validation else [],
+            "validation_scenes": int(len(set(validation["scene_seed"].tolist()))) if validation else 0,
         }
     )
     model.save(args.out)
@@ -302,8 +334,24 @@ def build_parser() -> argparse.ArgumentParser:
     )
     s.add_argument("--robot", required=True, help="built-in robot name or a robot folder")
     s.add_argument("--out", required=True, help="output folder (resumable: rerun to continue)")
-    s.add_argument("--trials", type=int, required=True, help="number of grasps to execute")
+    s.add_argument("--trials", type=int, default=None, help="random grasps to execute: scenes = trials / --per-scene")
+    s.add_argument("--scenes", type=int, default=None, help="number of scenes (in place of --trials)")
     s.add_argument("--per-scene", type=int, default=6, help="random grasps executed per scene")
+    s.add_argument(
+        "--explore-per-success",
+        type=int,
+        default=5,
+        help="perturbed copies executed around each success (of the first 4; 0: none)",
+    )
+    s.add_argument(
+        "--source",
+        default="random",
+        choices=["random", "planner"],
+        help="which grasps are labelled: random feasible ones, or where the planner with --model goes (its "
+        "--top-k best-scored rows and their refinements: the planner-choice rounds, docs/training.md)",
+    )
+    s.add_argument("--model", default="", help="with --source planner: the model JSON whose choices are labelled")
+    s.add_argument("--top-k", type=int, default=3, help="with --source planner: best rows executed and refined")
     s.add_argument("--classes", default="", help="comma-separated training classes (empty: plate,bowl,block)")
     s.add_argument(
         "--validation",
@@ -331,11 +379,25 @@ def build_parser() -> argparse.ArgumentParser:
         help="with --engine ray: join this Ray cluster (HOST:PORT or 'auto'; empty: start a local instance)",
     )
     s = _sub(sub, "train", "fit the grasp score and the image classifier from a labelled dataset", cmd_train)
-    s.add_argument("--data", required=True, help="training dataset folder (from grasp-opt dataset)")
+    s.add_argument(
+        "--data",
+        required=True,
+        nargs="+",
+        help="training dataset folders (from grasp-opt dataset; several: read as one, e.g. the random labels "
+        "and the planner-choice rounds)",
+    )
     s.add_argument(
         "--validation",
-        default="",
-        help="held-out validation dataset folder (grasp-opt dataset --validation; empty: none)",
+        nargs="+",
+        default=[],
+        help="held-out validation dataset folders (grasp-opt dataset --validation; none: no validation)",
+    )
+    s.add_argument(
+        "--label",
+        default="auto",
+        choices=["auto", "robust", "lift"],
+        help="the label fitted: robust (held through the 6-direction disturbance), lift (lifted and held), or "
+        "auto: robust where every grasp holds it, else lift",
     )
     s.add_argument("--out", required=True, help="output model JSON")
     s.add_argument("--seed", type=int, default=0, help="seed of the cross-validation folds (non-negative)")
@@ -380,8 +442,8 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 #: options that must be non-negative (an argparse type would print the usage too; one line is clearer)
-_NON_NEGATIVE = ("seed", "port", "seconds")
-_POSITIVE = ("trials", "per_scene", "width", "height", "workers")
+_NON_NEGATIVE = ("seed", "port", "seconds", "explore_per_success")
+_POSITIVE = ("trials", "scenes", "per_scene", "width", "height", "workers", "top_k")
 #: what each command's --out names: a file with this suffix, or a folder
 _OUT_KIND = {
     "render-robot": ".png",
