@@ -57,6 +57,11 @@ gives the same grasp under any load; ``diagnostics["sections"]`` says how many s
 were searched. Chosen on the training classes, 30 scenes per class: wam_barrett 76
 of 90 with it against 76, katana_gripper 33 against 32.
 
+The side family (:mod:`grasp_opt.methods.side_grasps`: level approaches, and tilted ones for an arm whose approach
+stays in a vertical plane) is off by default (``side``); ``"fallback"`` tries it where no top-down grasp passes the
+hand's checks, ``"merge"`` ranks its grasps with the top-down ones (``side_weight`` added to their score); the
+method ``geometric_side`` is ``geometric`` with ``"merge"``.
+
 Where the target has no 3-D points (a dark surface returns no depth), the rule runs on the prism of its
 silhouette (:func:`silhouette_prism`: the mask's rays meeting the support plane give the foot and width, the
 depth is taken equal to the width); ``diagnostics["dark_target"]`` gives the assumed depth. Where even that
@@ -82,6 +87,7 @@ from grasp_opt.methods.clearance import clearance_checker
 from grasp_opt.methods.family import GraspMethod, PlanContext, ScoredGrasps
 from grasp_opt.methods.paper_sampling import PaperSampling
 from grasp_opt.methods.section_grasps import PointObject, section_grasps
+from grasp_opt.methods.side_grasps import side_grasps
 from grasp_opt.perception.cloud import median_depth, voxel_downsample
 from grasp_opt.perception.observation import project
 from grasp_opt.score.features import compute_features
@@ -90,6 +96,7 @@ from kinematics import solve_ik
 __all__ = [
     "GeometricConfig",
     "GeometricGrasps",
+    "GeometricSide",
     "complete_to_support",
     "largest_cluster",
     "least_violated_run",
@@ -98,6 +105,9 @@ __all__ = [
     "visibility_mirror",
     "MirrorChoice",
 ]
+
+#: ``GeometricConfig.side``: no side grasps, side grasps only where no top-down grasp passes, or both ranked together.
+SIDE_MODES = ("off", "fallback", "merge")
 
 
 @dataclass(frozen=True)
@@ -123,6 +133,14 @@ class GeometricConfig:
     mirror_max_violation: float = 0.15  # no mirror where every plane's violated fraction exceeds this
     mirror_plane: str = "far"  # which plane of the least violated run: its "far" end or its "mean" (docstring)
     denoised_retry: bool = True  # where the raw points admit no section grasp, the denoised ones are tried
+    side: str = "off"  # level approaches (``side_grasps``): "off", "fallback" (where no top-down grasp), "merge"
+    side_weight: float = 0.0  # score added to a side grasp when ranked with the top-down ones
+
+    def __post_init__(self) -> None:
+        if self.side not in SIDE_MODES:
+            raise PlannerInputError(f"GeometricConfig.side is {self.side!r}; use one of {', '.join(SIDE_MODES)}")
+        if not np.isfinite(self.side_weight):
+            raise PlannerInputError(f"GeometricConfig.side_weight must be a finite score; got {self.side_weight!r}")
 
 
 def largest_cluster(points: np.ndarray, radius: float, keep_fraction: float = 0.0) -> np.ndarray:
@@ -427,6 +445,9 @@ class GeometricGrasps(GraspMethod):
                 sections["retry"] = retry_sections
                 if grasps:
                     completed, denoised_retry = retry, True
+            if cfg.side != "off" and (cfg.side == "merge" or not grasps):
+                side = side_grasps(r, PointObject.from_points(completed), base, cfg.side_weight, sections)
+                grasps = sorted(grasps + side, key=lambda g: g.score)
             if not grasps:
                 rejected["no_section_grasp"] += 1
             else:
@@ -525,3 +546,14 @@ class GeometricGrasps(GraspMethod):
             diagnostics=diagnostics,
             cause="no_target" if rejected["no_target"] and not n else None,
         )
+
+
+class GeometricSide(GeometricGrasps):
+    """``geometric_side``: ``geometric`` with the side family (:mod:`grasp_opt.methods.side_grasps`: level and, for a
+    5-dof arm, tilted approaches) ranked with the top-down grasps (``GeometricConfig.side`` "merge")."""
+
+    name = "geometric_side"
+    summary = "geometric with level and tilted approaches (side grasps) ranked with the top-down ones"
+
+    def __init__(self, config: GeometricConfig | None = None):
+        super().__init__(config or GeometricConfig(side="merge"))

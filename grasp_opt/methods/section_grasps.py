@@ -55,7 +55,7 @@ from grasp_opt.perception.proximity import Proximity, any_below, first_touch, sw
 from kinematics import HandTable, Robot, hand_table
 from kinematics.closing_table import TIP_AHEAD
 
-__all__ = ["PointObject", "SectionGrasp", "least_width", "prepare", "section_grasps"]
+__all__ = ["PointObject", "SectionGrasp", "evaluate_pose", "fitted_index", "least_width", "prepare", "section_grasps"]
 
 CONTACT_TOL = 0.002  # m: a finger point this close to an object point touches it
 CLEARANCE = 0.003  # m kept from object and table during the approach
@@ -508,3 +508,9 @@ def section_grasps(
             g.T[2, 3] += support_z
         return out
     return _candidates(robot, obj, hand_table(robot), friction, max_sections, report)
+
+
+#: The hand checks of one pose (:func:`_evaluate`) and the fitted pre-shape's row (:func:`_fitted_index`), for the
+#: other families that share them (:mod:`grasp_opt.methods.side_grasps`).
+evaluate_pose = _evaluate
+fitted_index = _fitted_index
