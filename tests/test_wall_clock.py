@@ -31,9 +31,11 @@ class Hogs:
 def test_a_loaded_machine_plans_the_same_grasp(method, recorded):
     robot, obs, _ = recorded("wam_single_block_3")
     planner = GraspPlanner(robot)
-    idle = planner.plan(obs, seed=3, method=method)
+    # a quarter of the default sampling budget: the same steps, and a short time under the hogs (which also slow
+    # every other test running beside this one)
+    idle = planner.plan(obs, seed=3, method=method, budget=60)
     with Hogs():
-        loaded = planner.plan(obs, seed=3, method=method)
+        loaded = planner.plan(obs, seed=3, method=method, budget=60)
     assert idle.ok and loaded.ok
     assert sum(loaded.timings.values()) > 1.3 * sum(idle.timings.values())  # the load did slow the planner
     np.testing.assert_array_equal(idle.theta, loaded.theta)
