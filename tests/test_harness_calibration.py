@@ -80,8 +80,12 @@ def test_the_benchmark_aggregates_and_resumes(tmp_path):
     assert "| block |" in payload["table_markdown"]
     log = out.with_suffix(".trials.jsonl")
     n = len(log.read_text().splitlines())
-    subprocess.run(cmd, cwd=root, check=True, capture_output=True)  # a rerun resumes: nothing new to run
+    # a rerun resumes: nothing new to run (the same command line, its main called here: no second start-up)
+    from benchmarks.harness_calibration import main
+
+    assert main(cmd[3:]) == 0
     assert len(log.read_text().splitlines()) == n == 2
+    assert json.loads(out.read_text())["overall"] == payload["overall"]
 
 
 def test_the_tripod_spaces_the_barrett_fingertips_evenly(wam, katana):
