@@ -21,6 +21,31 @@ sys.path.append(str(Path(__file__).resolve().parents[1]))
 
 ROBOT_NAMES = robot_names()
 
+#: The longest tests, run first (longest first): in a parallel run (``make test``: xdist, worksteal) a long test
+#: that starts last keeps one worker busy after the others are done, while short tests fill in around the long
+#: ones started early. ``(file, test name prefix)``; whole files where their tests share a module fixture.
+LONGEST_FIRST = (
+    ("test_tutorials.py", "test_tutorial_runs[dataset_and_training]"),
+    ("test_dataset_ray.py", ""),
+    ("test_tutorials.py", "test_tutorial_runs[benchmarks"),
+    ("test_dataset_interrupt.py", ""),
+    ("test_wall_clock.py", ""),
+    ("test_docs.py", ""),
+    ("test_learning.py", ""),
+    ("test_harness_calibration.py", ""),
+    ("test_approach_planning.py", ""),
+)
+
+
+def pytest_collection_modifyitems(config, items):
+    def rank(item) -> int:
+        for k, (file, prefix) in enumerate(LONGEST_FIRST):
+            if item.path.name == file and item.name.startswith(prefix):
+                return k
+        return len(LONGEST_FIRST)
+
+    items.sort(key=rank)  # stable: the collection order otherwise
+
 
 @pytest.fixture(scope="session", params=ROBOT_NAMES)
 def robot(request):
