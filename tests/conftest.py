@@ -29,6 +29,7 @@ LONGEST_FIRST = (
     ("test_dataset_ray.py", ""),
     ("test_tutorials.py", "test_tutorial_runs[benchmarks"),
     ("test_dataset_interrupt.py", ""),
+    ("test_runner.py", ""),  # with the validation meshes (GRASP_OPT_VALIDATION); skipped without
     ("test_wall_clock.py", ""),
     ("test_docs.py", ""),
     ("test_learning.py", ""),

@@ -30,7 +30,7 @@ def tiny(tmp_path, **kw) -> Spec:
 
 
 def test_a_spec_runs_stops_at_its_limit_and_resumes_without_redoing_a_trial(tmp_path):
-    spec = tiny(tmp_path)
+    spec = tiny(tmp_path, options={"budget": 60})  # a small sampling budget: six trials of the real harness
     err = io.StringIO()
     first = run_spec(spec, limit=1, stream=err)
     assert [(r.methods, r.new_units, r.complete) for r in first] == [(("geometric",), 1, False), (("paper",), 1, False)]
@@ -56,7 +56,7 @@ def test_a_spec_runs_stops_at_its_limit_and_resumes_without_redoing_a_trial(tmp_
         assert field in prov, field
     assert prov["split"] == "validation" and prov["seed_offset"] == 0 and prov["target"] == "segmented"
     assert prov["seeds"][:3] == [r["seed"] for r in rows] and len(prov["seeds"]) == 3 + 16  # the whole plan
-    assert prov["run"] == "wam_barrett/geometric/segmented/model=None/budget=None/grip=None"
+    assert prov["run"] == "wam_barrett/geometric/segmented/model=None/budget=60/grip=None"
     assert prov["spec"] == "tiny" and payload["spec"]["methods"] == ["geometric", "paper"]
     assert payload["versions"]["mujoco"] and payload["machine"]["cpu_count"]
 
