@@ -2,6 +2,7 @@
 
     python -m benchmarks.table3 --racks 10 --out results/table3.json
     python -m benchmarks run table3_test --seed-offset N    # the spec (benchmarks/specs/table3_test.py)
+    python -m benchmarks run table3_validation               # plates and bowls only (the validation split)
 
 A rack (``dishwasher`` scene: three or more plates, bowls and mugs) is unloaded in rounds: re-observe the rack, take
 the remaining items in turn as the target (named by a click and found by the planner's segmenter, ``--target
@@ -18,6 +19,10 @@ method slightly where an attempt disturbs its neighbours). Each executed attempt
 (:class:`sim.trial_log.TrialLog`, key rack seed + round); a rerun replays the logged rounds and continues.
 Reported: success per class (attempts executed; the paper: 85% plates, 75% bowls, 60% mugs), prediction per
 class (an item got a plan when it was tried), items unloaded per rack.
+
+Splits: ``test`` racks (seeds from :data:`SEED_BASE`) hold plates, bowls and mugs, as the paper's; ``validation``
+racks (seeds from :data:`VALIDATION_RACK_SEED_BASE`, which no other experiment uses) hold plates and bowls only
+(:data:`VALIDATION_KINDS`, the training classes: the mug is a test class), the place to choose on.
 """
 
 from __future__ import annotations
@@ -30,11 +35,16 @@ from pathlib import Path
 import numpy as np
 
 from benchmarks._common import add_judge_arguments, check_judge_arguments, save_figure
+from benchmarks.splits import VALIDATION_SEED_BASE
 from benchmarks.table2 import approach_fields
 
 CLASSES = ("plate", "bowl", "mug")
 PAPER = {"plate": 0.85, "bowl": 0.75, "mug": 0.60}
-SEED_BASE = 70_000
+SEED_BASE = 70_000  # the test racks
+#: The validation racks' seeds start here (``benchmarks.splits.VALIDATION_SEED_BASE`` + 70_000).
+VALIDATION_RACK_SEED_BASE = VALIDATION_SEED_BASE + 70_000
+#: The items of a validation rack (the ``dishwasher`` kind's ``kinds``): training classes only.
+VALIDATION_KINDS = ("plate", "bowl")
 MAX_FAILURES_PER_ITEM = 2
 
 
@@ -46,15 +56,24 @@ def rack_scene(base, keep: list[int], target: int):
 
 
 def unload_rack(
-    robot, seed: int, method: str, log, max_rounds: int, model=None, target: str = "segmented", grip_force=None
+    robot,
+    seed: int,
+    method: str,
+    log,
+    max_rounds: int,
+    model=None,
+    target: str = "segmented",
+    grip_force=None,
+    kinds: tuple[str, ...] | None = None,
 ) -> dict:
     """Unload one rack (see the module text); returns its summary. Logged rounds are replayed, not rerun.
-    ``grip_force`` (N): the hand's stall force in the judge (None: hand.json's)."""
+    ``grip_force`` (N): the hand's stall force in the judge (None: hand.json's). ``kinds``: the rack's item kinds
+    (the ``dishwasher`` scene kind's option; None: plates, bowls and mugs)."""
     from sim.episode import Episode, target_observation
     from sim.harness import TrialConfig
     from sim.scene import make_scene
 
-    base = make_scene("dishwasher", robot, seed=seed)
+    base = make_scene("dishwasher", robot, seed=seed, kinds=kinds)
     n = len(base.objects)
     remaining = list(range(n))
     failures = dict.fromkeys(range(n), 0)
@@ -169,8 +188,10 @@ def chart(payload: dict, out: Path) -> Path:
 class Table3:
     """Table 3 as a runner benchmark (:mod:`benchmarks.runner`): one run per robot and method; a unit is one rack
     (``trials_per_unit`` racks), unloaded round by round, each executed attempt one row keyed by rack seed, round
-    and method (a logged round is replayed, not rerun). Split ``test`` only; no paired comparison (racks diverge
-    after the first round). Options: ``model`` (a model JSON; None: the shipped one), ``max_rounds`` per rack."""
+    and method (a logged round is replayed, not rerun). Split ``test`` (plates, bowls, mugs; seeds from
+    :data:`SEED_BASE`) or ``validation`` (plates and bowls; seeds from :data:`VALIDATION_RACK_SEED_BASE`); no paired
+    comparison (racks diverge after the first round). Options: ``model`` (a model JSON; None: the shipped one),
+    ``max_rounds`` per rack."""
 
     name = "table3"
     key_fields = ("rack_seed", "round", "method")
@@ -185,8 +206,8 @@ class Table3:
         from kinematics import load_robot
 
         o = {**self.options, **spec.options}
-        if spec.split != "test":
-            raise SpecError("Table 3's racks are of the test split: a spec of it names split 'test'")
+        if spec.split not in ("test", "validation"):
+            raise SpecError(f"Table 3's racks are of the test or validation split; got split {spec.split!r}")
         if o["max_rounds"] < 1:
             raise SpecError("option max_rounds must be >= 1")
         (method,) = methods
@@ -197,13 +218,17 @@ class Table3:
         robot = load_robot(robot_name)
         model = GraspModel.load(o["model"]) if o["model"] else None
         grip = spec.judge.grip_force
-        rack_seeds = [SEED_BASE + spec.seed_offset + k for k in range(spec.trials_per_unit)]
+        validation = spec.split == "validation"
+        first = (VALIDATION_RACK_SEED_BASE if validation else SEED_BASE) + spec.seed_offset
+        rack_seeds = [first + k for k in range(spec.trials_per_unit)]
+        kinds = VALIDATION_KINDS if validation else None
         run_id = f"{robot.name}/{method}/{spec.judge.target}/model={o['model']}/grip={grip}"
         config = {"robot": robot_name, "racks": spec.trials_per_unit, "method": method, "model": o["model"],
                   "max_rounds": o["max_rounds"], "target": spec.judge.target, "grip_force": grip,
-                  "seed": spec.seed_offset, "out": str(out)}  # fmt: skip
+                  "seed": spec.seed_offset, "split": spec.split, "kinds": list(kinds) if kinds else None,
+                  "out": str(out)}  # fmt: skip
         state = {"model": model, "max_rounds": o["max_rounds"], "grip_force": grip, "rack_seeds": rack_seeds,
-                 "racks": {}}  # fmt: skip
+                 "racks": {}, "kinds": kinds}  # fmt: skip
         return Prepared(
             robot,
             (method,),
@@ -223,7 +248,15 @@ class Table3:
     def run_unit(self, run, unit, log) -> None:
         st = run.state
         st["racks"][unit] = unload_rack(
-            run.robot, unit, run.methods[0], log, st["max_rounds"], st["model"], run.target, st["grip_force"]
+            run.robot,
+            unit,
+            run.methods[0],
+            log,
+            st["max_rounds"],
+            st["model"],
+            run.target,
+            st["grip_force"],
+            st["kinds"],
         )
 
     def describe(self, run, row: dict, log) -> str:
@@ -268,6 +301,12 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--max-rounds", type=int, default=8, help="rounds per rack at most (default %(default)s)")
     add_judge_arguments(p, grip_force=True)
     p.add_argument("--seed", type=int, default=0, help="offset of every rack seed (default %(default)s)")
+    p.add_argument(
+        "--split",
+        choices=("test", "validation"),
+        default="test",
+        help="test racks (plates, bowls, mugs) or validation racks (plates, bowls) (default %(default)s)",
+    )
     p.add_argument("--out", default="results/table3.json")
     args = p.parse_args(argv)
     if args.racks < 1 or args.max_rounds < 1 or args.seed < 0:
@@ -277,7 +316,7 @@ def main(argv: list[str] | None = None) -> int:
         spec = Spec(
             "table3",
             "table3",
-            "test",
+            args.split,
             (args.robot,),
             (args.method,),
             args.racks,

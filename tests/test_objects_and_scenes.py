@@ -78,3 +78,43 @@ def test_dishwasher_plates_settle_standing(katana):
                 leans.append(np.degrees(np.arcsin(min(1.0, abs(normal[2])))))
     assert len(leans) >= 5
     assert max(leans) < 20.0, leans
+
+
+def _dishwasher_fingerprint(seed: int, **options) -> str:
+    """A hash of what the ``dishwasher`` kind builds for ``seed`` (before settling): items, poses, the rack."""
+    import hashlib
+
+    from kinematics import load_robot
+    from sim.layout import layout_for
+    from sim.scene_kinds import scene_kind
+
+    robot = load_robot("katana_gripper")
+    robot = robot.placed(robot.transform_base_to_world)
+    layout = layout_for(robot)
+    robot.set_base(layout.transform_base_to_world)
+    kind = scene_kind("dishwasher")
+    contents = kind.build(np.random.default_rng([seed, kind.stream]), layout, **options)
+    h = hashlib.sha256()
+    for spec, T in zip(contents.specs, contents.poses, strict=True):
+        h.update(repr(spec).encode())
+        h.update(np.round(np.asarray(T), 12).tobytes())
+    h.update("".join(contents.static_xml).encode() + str(contents.target).encode())
+    return h.hexdigest()[:16]
+
+
+def test_dishwasher_default_racks_unchanged_by_the_kinds_option():
+    """The ``kinds`` option leaves the default racks as they were built before it existed (hashes taken then)."""
+    expected = ["3b1e69a5ab9ae443", "f640ad4ebe56dfe3", "cb0b4f5724c8b4a9"]
+    assert [_dishwasher_fingerprint(s) for s in (1, 2, 3)] == expected
+    assert _dishwasher_fingerprint(2, kinds=("plate", "bowl", "mug")) == "f640ad4ebe56dfe3"
+
+
+def test_dishwasher_kinds_option_draws_only_those_items(katana):
+    from sim.errors import SceneError
+
+    for seed in (2_070_000, 2_070_001, 2_070_002):
+        scene = make_scene("dishwasher", katana, seed=seed, kinds=("plate", "bowl"))
+        assert {o.spec.object_class for o in scene.objects} <= {"plate", "bowl"}
+        assert scene.objects[scene.target].spec.object_class == "plate"
+    with pytest.raises(SceneError):
+        make_scene("dishwasher", katana, seed=1, kinds=("plate", "cup"))

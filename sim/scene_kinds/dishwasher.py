@@ -17,16 +17,26 @@ TINE_RADIUS = 0.003  # m
 TINE_HALF_LENGTH = 0.06  # m: tines 12 cm tall, as in a dishwasher's lower rack, hold a dinner plate upright
 
 
+#: The item kinds a rack holds by default (the paper's Table 3).
+ITEM_KINDS = ("plate", "bowl", "mug")
+
+
 class Dishwasher(SceneKind):
-    """Options: ``n_objects`` (three or more; default 3-4). The target (a plate) stands in a middle slot,
-    within the robot's reach."""
+    """Options: ``n_objects`` (three or more; default 3-4) and ``kinds`` (the item kinds the items after the
+    target are drawn from, uniformly: a subset of :data:`ITEM_KINDS` in that order, default all three; plates and
+    bowls only, ``("plate", "bowl")``, make a rack of training classes). The target (a plate) stands in a middle
+    slot, within the robot's reach. The default draws exactly what it did before the option existed, so a seed
+    gives the same rack."""
 
     name = "dishwasher"
     stream = 3
 
-    def build(self, rng, layout, n_objects: int | None = None, **options):
+    def build(self, rng, layout, n_objects: int | None = None, kinds: tuple[str, ...] | None = None, **options):
         if options:
-            raise SceneError(f"scene kind 'dishwasher' takes n_objects; got {sorted(options)}")
+            raise SceneError(f"scene kind 'dishwasher' takes n_objects and kinds; got {sorted(options)}")
+        kinds = ITEM_KINDS if kinds is None else tuple(kinds)
+        if not kinds or len(set(kinds)) != len(kinds) or any(k not in ITEM_KINDS for k in kinds):
+            raise SceneError(f"dishwasher kinds must be distinct items of {ITEM_KINDS}; got {kinds!r}")
         n = n_objects if n_objects is not None else int(rng.integers(3, 5))
         if n < 3:
             raise SceneError(f"dishwasher scenes hold three or more items; got n_objects={n}")
@@ -40,12 +50,12 @@ class Dishwasher(SceneKind):
                     f'pos="{cx + dx:g} {y:g} {0.008 + TINE_HALF_LENGTH:g}" '
                     'rgba="0.8 0.8 0.85 1" condim="4"/>'
                 )
-        kinds = ["plate"] + [("plate", "bowl", "mug")[int(rng.integers(3))] for _ in range(n - 1)]
+        items = ["plate"] + [kinds[int(rng.integers(len(kinds)))] for _ in range(n - 1)]
         middle = len(slots_y) // 2 - 1
         free_slots = [s for s in rng.permutation(len(slots_y) - 1) if s not in (middle, middle + 1)]
         free_slots.append(middle + int(rng.integers(2)))
         specs, poses = [], []
-        for i, c in enumerate(kinds):
+        for i, c in enumerate(items):
             spec = make_object(
                 c, int(rng.integers(1 << 30)), size="small" if c != "plate" else "medium", name=f"object_{i}"
             )
