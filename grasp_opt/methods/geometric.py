@@ -82,6 +82,7 @@ from grasp_opt.methods.clearance import clearance_checker
 from grasp_opt.methods.family import GraspMethod, PlanContext, ScoredGrasps
 from grasp_opt.methods.paper_sampling import PaperSampling
 from grasp_opt.methods.section_grasps import PointObject, section_grasps
+from grasp_opt.methods.wall_grasps import WallGraspConfig, wall_grasps
 from grasp_opt.perception.cloud import median_depth, voxel_downsample
 from grasp_opt.perception.observation import project
 from grasp_opt.score.features import compute_features
@@ -93,6 +94,7 @@ __all__ = [
     "complete_to_support",
     "largest_cluster",
     "least_violated_run",
+    "by_direction",
     "mirror_about_top",
     "silhouette_prism",
     "visibility_mirror",
@@ -123,6 +125,9 @@ class GeometricConfig:
     mirror_max_violation: float = 0.15  # no mirror where every plane's violated fraction exceeds this
     mirror_plane: str = "far"  # which plane of the least violated run: its "far" end or its "mean" (docstring)
     denoised_retry: bool = True  # where the raw points admit no section grasp, the denoised ones are tried
+    wall_grasps: bool = True  # a thin target: pinches across its wall (``wall_grasps``) before the section grasps
+    wall: WallGraspConfig = WallGraspConfig()  # the wall pinches' settings
+    wall_max_ik: int = 40  # the wall pinches tried with IK (each approach line's best first: ``by_direction``)
 
 
 def largest_cluster(points: np.ndarray, radius: float, keep_fraction: float = 0.0) -> np.ndarray:
@@ -346,6 +351,25 @@ def silhouette_prism(cloud, step: float) -> tuple[np.ndarray, float] | None:
     return (pool[None] + offsets[:, None, None] * prop.view).reshape(-1, 3), prop.depth_m
 
 
+#: Added to the wall pinches' priority (the negated score) so that they come before the top-down rule's grasps.
+WALL_TIER = 10.0
+
+
+def by_direction(grasps: list) -> list:
+    """``grasps`` (best first, each with its hand pose ``T``) reordered so that each approach line's best (the
+    hand's approach direction and its position across it, to 1 cm) comes first, in their order, then each
+    one's second best, and so on: a budget of inverse kinematics spreads over the lines instead of spending
+    itself on the poses of one the arm cannot reach."""
+    rank: dict[tuple, int] = {}
+    keyed = []
+    for i, g in enumerate(grasps):
+        d, p = np.asarray(g.T)[:3, 0], np.asarray(g.T)[:3, 3]
+        key = (*np.round(d, 3), *np.round(p - (p @ d) * d, 2))
+        keyed.append((rank.get(key, 0), i, g))
+        rank[key] = rank.get(key, 0) + 1
+    return [g for _, _, g in sorted(keyed, key=lambda x: (x[0], x[1]))]
+
+
 class GeometricGrasps(GraspMethod):
     name = "geometric"
     summary = "top-down pinch/tripod grasps of the observed target completed to the support, by a geometric rule"
@@ -375,6 +399,8 @@ class GeometricGrasps(GraspMethod):
         mirror_choice = None
         denoised_retry = False
         sections: dict = {}
+        completed = seen_points = None
+        base = floor - cfg.above_support
         if len(target) < 10 and cfg.dark_targets and support is not None:
             silhouette = silhouette_prism(ctx.cloud, cfg.extrude_step)  # no depth on the target: its silhouette
             if silhouette is not None:
@@ -404,12 +430,12 @@ class GeometricGrasps(GraspMethod):
                     depth_median=ctx.cloud.depth_median,
                 )
 
+            seen_points = obj
             if cfg.mirror and silhouette is None:
                 obj = mirror_about_top(obj, ctx.cloud.camera_position, cfg.top_quantile, denoised)
             if vmirror:  # one completion at a time: ``mirror`` (off by default) replaces this one when set
                 probe = largest_cluster(denoised, cfg.cluster_radius, cfg.cluster_keep_fraction)
                 obj, mirror_choice = mirrored(obj)
-            base = floor - cfg.above_support
             completed = complete_to_support(obj, base, cfg.extrude_step, cfg.voxel)
             grasps = section_grasps(
                 r, PointObject.from_points(completed), cfg.friction, base, cfg.max_sections, sections
@@ -429,38 +455,53 @@ class GeometricGrasps(GraspMethod):
                     completed, denoised_retry = retry, True
             if not grasps:
                 rejected["no_section_grasp"] += 1
-            else:
-                pts = ctx.cloud.points
-                columns = np.ascontiguousarray(completed[:, :2]).view(np.complex128).ravel()  # each (x, y) once:
-                footprint = np.unique(columns).view(np.float64).reshape(-1, 2)  # the completion repeats them
-                near, _ = cKDTree(footprint).query(pts[:, :2], distance_upper_bound=cfg.target_gap)
-                grasp_checker = clearance_checker(
-                    r, pts[~np.isfinite(near)], ctx.config, include_fingers=ctx.config.fingers_clear_at_grasp
-                )
+            pts = ctx.cloud.points
+            columns = np.ascontiguousarray(completed[:, :2]).view(np.complex128).ravel()  # each (x, y) once:
+            footprint = np.unique(columns).view(np.float64).reshape(-1, 2)  # the completion repeats them
+            near, _ = cKDTree(footprint).query(pts[:, :2], distance_upper_bound=cfg.target_gap)
+            grasp_checker = clearance_checker(
+                r, pts[~np.isfinite(near)], ctx.config, include_fingers=ctx.config.fingers_clear_at_grasp
+            )
         ctx.timings["section_grasps"] = time.perf_counter() - t
         t = time.perf_counter()
         tol = np.radians(cfg.rotation_tolerance_deg)
         seen: list[np.ndarray] = []
-        for k, g in enumerate(grasps):
-            if len(seen) >= cfg.max_ik:
-                break
-            if any(np.allclose(g.T, s, atol=1e-6) for s in seen):
-                continue
-            seen.append(g.T)
-            ik = solve_ik(r, g.T, hand=g.hand_values, seed=ctx.seed + k)
-            T_hand = r.hand_pose(ik.theta)
-            dR = T_hand[:3, :3].T @ g.T[:3, :3]
-            angle = float(np.arccos(np.clip((np.trace(dR) - 1.0) / 2.0, -1.0, 1.0)))
-            if np.linalg.norm(T_hand[:3, 3] - g.T[:3, 3]) > cfg.position_tolerance or angle > tol:
-                rejected["ik"] += 1
-                continue
-            if grasp_checker.check(ik.theta, stop_at_first=True).in_collision:
-                rejected["collision"] += 1
-                continue
-            thetas.append(ik.theta)
-            poses.append(T_hand)
-            priority.append(-g.score)
-            seeds.append(ctx.seed + k)
+
+        def place(grasps, offset: int, max_ik: int) -> None:
+            """IK for the best ``max_ik`` of ``grasps`` (seeds from ``ctx.seed + offset``); the reachable ones
+            clear of the grasp checker become rows."""
+            tried = 0
+            for k, g in enumerate(grasps):
+                if tried >= max_ik:
+                    break
+                if any(np.allclose(g.T, s, atol=1e-6) for s in seen):
+                    continue
+                seen.append(g.T)
+                tried += 1
+                ik = solve_ik(r, g.T, hand=g.hand_values, seed=ctx.seed + offset + k)
+                T_hand = r.hand_pose(ik.theta)
+                dR = T_hand[:3, :3].T @ g.T[:3, :3]
+                angle = float(np.arccos(np.clip((np.trace(dR) - 1.0) / 2.0, -1.0, 1.0)))
+                if np.linalg.norm(T_hand[:3, 3] - g.T[:3, 3]) > cfg.position_tolerance or angle > tol:
+                    rejected["ik"] += 1
+                    continue
+                if grasp_checker.check(ik.theta, stop_at_first=True).in_collision:
+                    rejected["collision"] += 1
+                    continue
+                thetas.append(ik.theta)
+                poses.append(T_hand)
+                priority.append(-g.score)
+                seeds.append(ctx.seed + offset + k)
+
+        n_wall = 0
+        if cfg.wall_grasps and completed is not None:  # a thin target: its wall pinches first
+            wall_report: dict = {}
+            walls = wall_grasps(r, PointObject.from_points(completed), seen_points, base, cfg.wall, wall_report)
+            sections["wall"] = wall_report | {"grasps": len(walls)}
+            place(by_direction(walls), 0, cfg.wall_max_ik)
+            n_wall = len(thetas)
+            priority[:] = [p + WALL_TIER for p in priority]
+        place(grasps, len(seen), cfg.max_ik)
         ctx.timings["ik"] = time.perf_counter() - t
         n = len(thetas)
         if n:  # the rows' straight approach is checked without the target's column; a fallback keeps the cloud
@@ -502,6 +543,8 @@ class GeometricGrasps(GraspMethod):
         diagnostics["sections"] = sections
         if denoised_retry:
             diagnostics["denoised_retry"] = True
+        if n_wall:
+            diagnostics["wall_grasps"] = n_wall
         if mirror_choice is not None:
             v = mirror_choice.violation
             diagnostics["mirror"] = {"offset_m": mirror_choice.offset, "violation": v if np.isfinite(v) else None,
