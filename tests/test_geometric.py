@@ -192,3 +192,34 @@ def test_the_compiled_completion_equals_extruding_every_copy_and_downsampling():
         drops = np.arange(0.0, float(p[:, 2].max() - support) + 0.004, 0.004)
         every = np.vstack([q[q[:, 2] > support] for q in (p - [0.0, 0.0, dz] for dz in drops)])
         np.testing.assert_array_equal(complete_to_support(p, support, 0.004, 0.003), voxel_downsample(every, 0.003))
+
+
+def _standing_disk(radius: float, thickness: float, centre) -> np.ndarray:
+    """Points of a disk standing on its edge in the x-z plane (normal y), its two faces and its rim, every 3 mm."""
+    s = np.arange(-radius, radius + 1e-9, 0.003)
+    u, v = np.meshgrid(s, s)
+    inside = u**2 + v**2 <= radius**2
+    faces = [
+        np.stack([u[inside], np.full(inside.sum(), y), v[inside]], axis=1) for y in (-thickness / 2, thickness / 2)
+    ]
+    a = np.linspace(0.0, 2 * np.pi, 400)
+    rim = np.stack([radius * np.cos(a), np.zeros_like(a), radius * np.sin(a)], axis=1)
+    return np.vstack(faces + [rim]) + centre
+
+
+def test_wall_pinches_close_across_a_standing_disk_and_leave_a_thick_target_alone(katana):
+    from grasp_opt.methods.wall_grasps import wall_grasps, wall_normal
+
+    disk = _standing_disk(0.1, 0.012, [0.3, 0.0, 0.102])
+    n, thickness = wall_normal(disk)
+    assert abs(n[1]) > 0.99 and thickness == pytest.approx(0.012, abs=0.002)
+    grasps = wall_grasps(katana, PointObject.from_points(disk), disk, 0.0)
+    assert grasps and all(g.kind == "wall" for g in grasps)
+    for g in grasps[:10]:
+        assert abs(g.T[1, 1]) > 0.95  # the fingers close along the disk's normal
+        assert g.T[2, 0] <= 1e-9 and abs(g.T[1, 0]) < 1e-6  # approach from above or level, in the base's plane
+    assert [g.score for g in grasps] == sorted(g.score for g in grasps)
+    cube = box_surface_points([0.035, 0.035, 0.035], 0.003) + [0.3, 0.0, 0.035]
+    report: dict = {}
+    assert wall_grasps(katana, PointObject.from_points(cube), cube, 0.0, report=report) == []
+    assert report["thickness_m"] > 0.05
