@@ -48,21 +48,6 @@ mirror plane 37; katana_gripper 17: 54 against 54), and the palm alone clearing 
 their neighbours' within 1.5 cm (the fingers still clearing every point; it lowers the Katana's hand 2 cm on boxes,
 towards the ideal grasp): on 30 scenes per class, wam_barrett 76 of 90 against 76, katana_gripper 30 against 32.
 
-A thin target (its seen points spread less than ``wall.max_thickness`` along their least principal axis: a plate
-standing in a rack, a board on its edge) is first pinched across its wall (``wall_grasps``,
-:mod:`grasp_opt.methods.wall_grasps`: the fingers close along the wall's normal and approach along the wall onto
-its edge, tilted as far as horizontal where the arm cannot reach over the top; the best ``wall_max_ik`` of them,
-each approach line's best first, :func:`by_direction`, are placed by inverse kinematics). Their rows come before
-the section grasps' (their priority is raised by :data:`WALL_TIER`); the section grasps follow as before, so a
-thin target whose wall pinches are all unreachable or fail the checks is taken by the top-down rule.
-``diagnostics["wall_grasps"]`` counts the wall rows, ``diagnostics["sections"]["wall"]`` what the search saw.
-
-The rule's approach sweep (section and wall grasps) keeps clear of the other objects too (``neighbours``): the
-denoised cloud's points outside the target mask, more than ``neighbour_floor`` above the support and farther
-than ``neighbour_gap`` from the completed target (:func:`neighbour_points`). The grasp checker leaves out the
-target's whole column (``target_gap``), and with it a neighbour standing that close (a plate in the next slot of
-a rack); the sweep sees it, with the palm and the open fingers.
-
 Where the raw points admit no section grasp, the denoised ones (completed the same way) are tried before the
 fallback (``denoised_retry``, ``diagnostics["denoised_retry"]``): the range noise spreads a target along the view,
 and a 5 cm box seen end-on looks wider than the Katana's 10.5 cm fingers open (4 of 5 Table 1 boxes fell back to the
@@ -101,7 +86,7 @@ from grasp_opt.methods.wall_grasps import WallGraspConfig, wall_grasps
 from grasp_opt.perception.cloud import median_depth, voxel_downsample
 from grasp_opt.perception.observation import project
 from grasp_opt.score.features import compute_features
-from kinematics import CollisionChecker, solve_ik
+from kinematics import solve_ik
 
 __all__ = [
     "GeometricConfig",
@@ -111,7 +96,6 @@ __all__ = [
     "least_violated_run",
     "by_direction",
     "mirror_about_top",
-    "neighbour_points",
     "silhouette_prism",
     "visibility_mirror",
     "MirrorChoice",
@@ -143,12 +127,6 @@ class GeometricConfig:
     denoised_retry: bool = True  # where the raw points admit no section grasp, the denoised ones are tried
     wall_grasps: bool = True  # a thin target: pinches across its wall (``wall_grasps``) before the section grasps
     wall: WallGraspConfig = WallGraspConfig()  # the wall pinches' settings
-    neighbours: bool = True  # the rule's approach sweep keeps clear of the other objects' points too
-    neighbour_gap: float = 0.015  # [m] cloud points this close to the completed target are the target's
-    neighbour_floor: float = 0.01  # [m] cloud points this close above the support are the support's
-    neighbour_completion: bool = True  # the other objects completed down to the support, as the target is
-    neighbour_path: bool = True  # the path from the start to the pre-grasp keeps clear of them, completed, too
-    path_hand_margin: float = 0.01  # [m] the hand's clearance on that path (with ``neighbour_path``)
     wall_max_ik: int = 40  # the wall pinches tried with IK (each approach line's best first: ``by_direction``)
 
 
@@ -373,28 +351,6 @@ def silhouette_prism(cloud, step: float) -> tuple[np.ndarray, float] | None:
     return (pool[None] + offsets[:, None, None] * prop.view).reshape(-1, 3), prop.depth_m
 
 
-def neighbour_points(
-    cloud, completed: np.ndarray, floor_z: float, gap: float, extrude_step: float | None = None, voxel: float = 0.003
-) -> np.ndarray:
-    """The denoised points (world) of everything but the target and its support: the cloud's points outside
-    the target mask, above ``floor_z`` and farther than ``gap`` (m) from every point of ``completed`` (the
-    completed target; its mixed and stray pixels lie near it); with ``extrude_step`` (m) completed down to
-    ``floor_z`` as the target is (:func:`complete_to_support`, one point per ``voxel``)."""
-    pts = cloud.points
-    mask = cloud.observation.point_mask
-    keep = pts[:, 2] > floor_z
-    if mask is not None:
-        keep &= ~mask
-    pts = pts[keep]
-    if len(pts) == 0 or len(completed) == 0:
-        return pts
-    d, _ = cKDTree(completed).query(pts, distance_upper_bound=gap)
-    pts = pts[~np.isfinite(d)]
-    if extrude_step is not None and len(pts):
-        pts = complete_to_support(pts, floor_z, extrude_step, voxel)
-    return pts
-
-
 #: Added to the wall pinches' priority (the negated score) so that they come before the top-down rule's grasps.
 WALL_TIER = 10.0
 
@@ -443,7 +399,7 @@ class GeometricGrasps(GraspMethod):
         mirror_choice = None
         denoised_retry = False
         sections: dict = {}
-        completed = seen_points = neighbours = None
+        completed = seen_points = None
         base = floor - cfg.above_support
         if len(target) < 10 and cfg.dark_targets and support is not None:
             silhouette = silhouette_prism(ctx.cloud, cfg.extrude_step)  # no depth on the target: its silhouette
@@ -481,17 +437,8 @@ class GeometricGrasps(GraspMethod):
                 probe = largest_cluster(denoised, cfg.cluster_radius, cfg.cluster_keep_fraction)
                 obj, mirror_choice = mirrored(obj)
             completed = complete_to_support(obj, base, cfg.extrude_step, cfg.voxel)
-            if cfg.neighbours:
-                neighbours = neighbour_points(
-                    ctx.cloud,
-                    completed,
-                    base + cfg.neighbour_floor,
-                    cfg.neighbour_gap,
-                    cfg.extrude_step if cfg.neighbour_completion else None,
-                    cfg.voxel,
-                )
             grasps = section_grasps(
-                r, PointObject.from_points(completed), cfg.friction, base, cfg.max_sections, sections, neighbours
+                r, PointObject.from_points(completed), cfg.friction, base, cfg.max_sections, sections
             )
             if not grasps and cfg.denoised_retry and cfg.raw_points and silhouette is None and len(denoised) >= 10:
                 # the raw range noise spreads a target along the view; its denoised points are thinner
@@ -501,13 +448,7 @@ class GeometricGrasps(GraspMethod):
                 retry = complete_to_support(den, base, cfg.extrude_step, cfg.voxel)
                 retry_sections: dict = {}
                 grasps = section_grasps(
-                    r,
-                    PointObject.from_points(retry),
-                    cfg.friction,
-                    base,
-                    cfg.max_sections,
-                    retry_sections,
-                    neighbours,
+                    r, PointObject.from_points(retry), cfg.friction, base, cfg.max_sections, retry_sections
                 )
                 sections["retry"] = retry_sections
                 if grasps:
@@ -555,9 +496,7 @@ class GeometricGrasps(GraspMethod):
         n_wall = 0
         if cfg.wall_grasps and completed is not None:  # a thin target: its wall pinches first
             wall_report: dict = {}
-            walls = wall_grasps(
-                r, PointObject.from_points(completed), seen_points, base, cfg.wall, wall_report, neighbours
-            )
+            walls = wall_grasps(r, PointObject.from_points(completed), seen_points, base, cfg.wall, wall_report)
             sections["wall"] = wall_report | {"grasps": len(walls)}
             place(by_direction(walls), 0, cfg.wall_max_ik)
             n_wall = len(thetas)
@@ -567,16 +506,6 @@ class GeometricGrasps(GraspMethod):
         n = len(thetas)
         if n:  # the rows' straight approach is checked without the target's column; a fallback keeps the cloud
             ctx.checker = grasp_checker
-            if cfg.neighbour_path and neighbours is not None and len(neighbours):
-                # the path from the start keeps clear of the other objects as completed, not only as seen, and
-                # the hand ``path_hand_margin`` from everything
-                margin = ctx.config.collision_margin
-                hand = set(r.metadata.finger_bodies) | {r.metadata.hand_root_body}
-                margins = {b: max(margin, cfg.path_hand_margin) if b in hand else margin for b in r.geometry_bodies}
-                path_checker = CollisionChecker(r, link_margins=margins, include_fingers=True)
-                path_checker.add_obstacles_from(ctx.path_checker)
-                path_checker.add_point_cloud("neighbours_completed", neighbours, ctx.config.octree_resolution)
-                ctx.path_checker = path_checker
         theta = np.array(thetas).reshape(n, r.dof)
         T = np.array(poses).reshape(n, 4, 4)
         if n:

@@ -24,8 +24,7 @@ completed down to the support); the gap between the two is what perception costs
    the pinch dropped but lost small bowls, a ball and a medium plate the pinch lifted; at 0.5 x the opening
    it took a 15 cm section of a ski boot and lost it. The 0.6 threshold was chosen on those same scenes.)
 3. **Checks.** The hand at its pre-shape, swept along the straight approach from the pre-grasp
-   (``standoff`` back along the approach) to the grasp, keeps 3 mm from the points and the support (and from
-   the points of other objects, ``obstacles_world``, where the caller gives them). Each
+   (``standoff`` back along the approach) to the grasp, keeps 3 mm from the points and the support. Each
    closing dof then closes alone until its finger first comes within 2 mm of a point (a kinematic closure
    on the samples); it must touch the object before its limit and before touching the support, and the
    contacts must lie on both sides of the hand.
@@ -56,7 +55,7 @@ from grasp_opt.perception.proximity import Proximity, any_below, first_touch, sw
 from kinematics import HandTable, Robot, hand_table
 from kinematics.closing_table import TIP_AHEAD
 
-__all__ = ["PointObject", "SectionGrasp", "least_width", "obstacle_proximity", "prepare", "section_grasps"]
+__all__ = ["PointObject", "SectionGrasp", "least_width", "prepare", "section_grasps"]
 
 CONTACT_TOL = 0.002  # m: a finger point this close to an object point touches it
 CLEARANCE = 0.003  # m kept from object and table during the approach
@@ -169,11 +168,8 @@ def _sweep_points(cap: HandTable, j0: int) -> tuple[np.ndarray, PointGroups]:
     return hand0, groups
 
 
-def _evaluate(
-    cap: HandTable, geo: PointObject, T: np.ndarray, j0: int, standoff: float, obstacles: Proximity | None = None
-):
-    """Approach sweep and kinematic closure of a hand pose ``T`` with pre-shape row ``j0``; the sweep keeps
-    :data:`CLEARANCE` from the points of ``obstacles`` too (other objects: the closure touches only ``geo``).
+def _evaluate(cap: HandTable, geo: PointObject, T: np.ndarray, j0: int, standoff: float):
+    """Approach sweep and kinematic closure of a hand pose ``T`` with pre-shape row ``j0``.
 
     Returns ``(contacts (n, 3), touching (n, 3))``, one per finger (the mean of the object points each finger
     first touches and of its touching points; world), or None when a check fails.
@@ -182,8 +178,6 @@ def _evaluate(
     hand0, groups = _sweep_points(cap, j0)
     shifts = np.linspace(standoff, 0.0, 6)  # the hand along the approach, from the pre-grasp to the grasp
     if sweep_blocked(geo.proximity, hand0, groups, R, t, shifts, CLEARANCE, CLEARANCE):
-        return None
-    if obstacles is not None and sweep_blocked(obstacles, hand0, groups, R, t, shifts, CLEARANCE, -np.inf):
         return None
     contacts, touching = [], []
     for table in cap.finger_points.values():
@@ -363,13 +357,7 @@ def _band_intervals(u, z, low, gap):
 
 
 def _candidates(
-    robot: Robot,
-    geo: PointObject,
-    cap: HandTable,
-    friction: float,
-    max_sections: int | None,
-    report: dict,
-    obstacles: Proximity | None = None,
+    robot: Robot, geo: PointObject, cap: HandTable, friction: float, max_sections: int | None, report: dict
 ) -> list[SectionGrasp]:
     cone = np.arctan(friction) + np.radians(CONE_SLACK_DEG)
     meta = robot.metadata
@@ -408,19 +396,7 @@ def _candidates(
             if width > tab.max_opening:
                 continue
             found = _table_candidates(
-                tab,
-                geo,
-                c,
-                kind,
-                width,
-                centre_xy,
-                z_floor,
-                z_top,
-                z_bottom,
-                z_target,
-                cone,
-                meta.pregrasp_standoff,
-                obstacles,
+                tab, geo, c, kind, width, centre_xy, z_floor, z_top, z_bottom, z_target, cone, meta.pregrasp_standoff
             )
             out += found
             if found:
@@ -442,7 +418,6 @@ def _table_candidates(
     z_target,
     cone,
     standoff,
-    obstacles: Proximity | None = None,
 ) -> list[SectionGrasp]:
     """The valid hand heights over one span with the pre-shapes of one hand table (pinch or tripod)."""
     a = np.array([0.0, 0.0, -1.0])
@@ -461,7 +436,7 @@ def _table_candidates(
             if valid >= HEIGHTS_KEPT:
                 break  # higher hands only add palm gap and lift the contacts further from their target
             T = _hand_frame(a, c, np.array([centre_xy[0], centre_xy[1], zh]))
-            found = _evaluate(cap, geo, T, j0, standoff, obstacles)
+            found = _evaluate(cap, geo, T, j0, standoff)
             if found is None:
                 continue
             contacts, touching = found
@@ -514,7 +489,6 @@ def section_grasps(
     support_z: float = 0.0,
     max_sections: int | None = None,
     report: dict | None = None,
-    obstacles_world: np.ndarray | None = None,
 ) -> list[SectionGrasp]:
     """Every top-down grasp of ``obj`` that passes the hand's checks (module docstring), best first.
 
@@ -522,27 +496,15 @@ def section_grasps(
     transforms are in the world frame. ``max_sections``: the search's budget, a count of sections that fit
     the hand's opening, taken contact level by contact level over every closing axis (None: all, as the
     harness's ideal grasps do). ``report``, when given, receives ``sections`` (how many fit) and
-    ``sections_searched``. ``obstacles_world``: points ``(M, 3)`` (world) of other things (the target's
-    neighbours) that the hand's approach sweep keeps :data:`CLEARANCE` from too (None or empty: none). Empty
-    when no section fits the hand or every pose fails a check."""
+    ``sections_searched``. Empty when no section fits the hand or every pose fails a check."""
     if max_sections is not None and (isinstance(max_sections, bool) or int(max_sections) < 1):
         raise ValueError(f"max_sections must be a positive count of sections or None; got {max_sections!r}")
     report = {} if report is None else report
-    shift = np.array([0.0, 0.0, support_z])
-    obstacles = obstacle_proximity(obstacles_world, support_z)
     if support_z != 0.0:  # the rule's support is z = 0: shift the object down, the grasps back up
+        shift = np.array([0.0, 0.0, support_z])
         moved = PointObject.from_points(obj.points_world - shift, obj.com_world - shift)
-        out = _candidates(robot, moved, hand_table(robot), friction, max_sections, report, obstacles)
+        out = _candidates(robot, moved, hand_table(robot), friction, max_sections, report)
         for g in out:
             g.T[2, 3] += support_z
         return out
-    return _candidates(robot, obj, hand_table(robot), friction, max_sections, report, obstacles)
-
-
-def obstacle_proximity(points_world: np.ndarray | None, support_z: float = 0.0) -> Proximity | None:
-    """The :class:`~grasp_opt.perception.proximity.Proximity` grid of obstacle points (world; moved into the rule's
-    frame, the support at z = 0) for the approach sweep, or None for none."""
-    if points_world is None or len(points_world) == 0:
-        return None
-    p = np.asarray(points_world, dtype=np.float64).reshape(-1, 3) - [0.0, 0.0, support_z]
-    return Proximity.build(p, max(CLEARANCE, CONTACT_TOL))
+    return _candidates(robot, obj, hand_table(robot), friction, max_sections, report)

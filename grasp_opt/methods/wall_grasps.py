@@ -40,7 +40,6 @@ from grasp_opt.methods.section_grasps import (
     _evaluate,
     _fitted_index,
     _hand_frame,
-    obstacle_proximity,
 )
 from kinematics import Robot, hand_table
 
@@ -77,12 +76,10 @@ def wall_grasps(
     support_z: float = 0.0,
     config: WallGraspConfig | None = None,
     report: dict | None = None,
-    obstacles_world: np.ndarray | None = None,
 ) -> list[SectionGrasp]:
     """Every wall pinch of ``obj`` (its points and centre of mass, world, the completed target) that passes the
     hand's checks, best first (module docstring). ``seen_world``: the target's seen points (world), whose principal
-    axes give the wall. ``report``, when given, receives ``thickness_m`` and ``approaches`` (directions tried).
-    ``obstacles_world``: points (world) of other things that the approach sweep keeps clear of too."""
+    axes give the wall. ``report``, when given, receives ``thickness_m`` and ``approaches`` (directions tried)."""
     cfg = config or WallGraspConfig()
     report = {} if report is None else report
     cap = hand_table(robot)
@@ -97,7 +94,6 @@ def wall_grasps(
     shift = np.array([0.0, 0.0, support_z])
     geo = PointObject.from_points(obj.points_world - shift, obj.com_world - shift)  # the rule's frame: support z = 0
     P, com = geo.points_world, geo.com_world
-    obstacles = obstacle_proximity(obstacles_world, support_z)
     u1 = np.cross(n, [0.0, 0.0, 1.0])
     if np.linalg.norm(u1) < 1e-6:  # a horizontal wall: any horizontal direction lies in it
         u1 = np.array([1.0, 0.0, 0.0])
@@ -159,7 +155,7 @@ def wall_grasps(
                         break
                     centre = line + (entry - depth + reach) * (-d)
                     T = _hand_frame(d, c, centre)
-                    found = _evaluate(cap, geo, T, j0, meta.pregrasp_standoff, obstacles)
+                    found = _evaluate(cap, geo, T, j0, meta.pregrasp_standoff)
                     if found is None:
                         continue
                     contacts, touching = found
