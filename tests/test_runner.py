@@ -96,3 +96,18 @@ def test_the_sign_test_is_the_exact_binomial_tail():
     assert sign_test_p(0, 5) == pytest.approx(2 / 32)
     assert sign_test_p(6, 0) == pytest.approx(2 / 64)
     assert sign_test_p(1, 9) == pytest.approx(2 * 11 / 1024)
+
+
+def test_table3_validation_racks_are_their_own_seeds_of_plates_and_bowls(tmp_path):
+    from benchmarks.table3 import BENCHMARK, SEED_BASE, VALIDATION_KINDS, VALIDATION_RACK_SEED_BASE
+
+    def spec(split: str) -> Spec:
+        return Spec("t3", "table3", split, ("katana_gripper",), ("geometric",), 2, 5, out=str(tmp_path / "t3.json"))
+
+    run = BENCHMARK.prepare(spec("validation"), "katana_gripper", ("geometric",), tmp_path / "t3.json")
+    assert run.state["rack_seeds"] == [VALIDATION_RACK_SEED_BASE + 5, VALIDATION_RACK_SEED_BASE + 6]
+    assert run.state["kinds"] == VALIDATION_KINDS == ("plate", "bowl")
+    test = BENCHMARK.prepare(spec("test"), "katana_gripper", ("geometric",), tmp_path / "t3.json")
+    assert test.state["rack_seeds"] == [SEED_BASE + 5, SEED_BASE + 6] and test.state["kinds"] is None
+    with pytest.raises(SpecError):
+        BENCHMARK.prepare(spec("user"), "katana_gripper", ("geometric",), tmp_path / "t3.json")

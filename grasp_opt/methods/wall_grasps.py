@@ -1,5 +1,5 @@
 """Pinches of a thin wall across its thickness (world frame, m, rad; the support plane horizontal at
-``support_z``): a plate standing in a rack, a board on its edge, the lip of a bowl. The fingers close along the
+``support_z``): a plate standing in a rack, a board on its edge, a dish on its side. The fingers close along the
 wall's normal (perpendicular to its surface) and approach along the wall, onto its edge, towards its centre of
 mass; the approach may be tilted anywhere from straight down to horizontal, so that an arm which cannot reach
 over the top of a tall wall takes its edge from the side. It uses no class name.
@@ -8,20 +8,28 @@ over the top of a tall wall takes its edge from the side. It uses no class name.
    the points' spread along it (5-95% quantiles) is its thickness. A target thicker than
    :attr:`WallGraspConfig.max_thickness` is no wall and gets no grasp here.
 2. **Approaches.** Directions ``d`` in the wall's plane every :attr:`WallGraspConfig.direction_step_deg`,
-   those that do not rise (``d_z <= 0``: from above or level). Along each, the wall's edge is where the points
-   in the fingers' band (the hand's lateral extent about the line through the centre of mass along ``d``, and
-   its opening across) end; the entry ``e`` is the farthest of them from the centre of mass against ``d``.
+   those that do not rise (``d_z <= 0``: from above or level), each along lines parallel to it through the
+   centre of mass and offset across it every :attr:`WallGraspConfig.offset_step` up to
+   :attr:`WallGraspConfig.max_offset`. For an arm that does not orient its hand freely (a 5-dof arm, whose
+   approach stays in the vertical plane through its base and the hand), ``d`` is projected onto that plane
+   (through the base and the line's point level with the centre of mass). Along each line the wall's edge is
+   where the points in the fingers' band (the hand's lateral extent about the line, and its opening across)
+   end; the entry is the farthest of them from the line's point against ``d``.
 3. **Hand poses.** Approach ``d``, closing axis ``n`` (made perpendicular to ``d``), the hand centred on the
-   line through the centre of mass, its fingertips ``depth`` behind the entry, ``depth`` from
+   line, its fingertips ``depth`` behind the entry, ``depth`` from
    :attr:`WallGraspConfig.max_depth` to -1 cm in 1 cm steps (deepest first), with the pre-shape fitted
    (:func:`grasp_opt.methods.section_grasps` ``_fitted_index``: the section's width plus 2 cm each side) or
    fully open. Each pose is checked as the top-down rule checks its own
    (:mod:`grasp_opt.methods.section_grasps` 3.: the sweep from the pre-grasp keeps 3 mm from the points and the
    support, each finger touches the object before its limit and before the support, contacts on both sides);
-   the three deepest valid poses per approach and pre-shape are kept.
-4. **Score** (lower is better): the torque arm (horizontal distance from the contacts' middle to the centre of
-   mass) plus a quarter of the gripped width plus half the distance of the grip's depth behind the entry from
-   :attr:`WallGraspConfig.target_depth`.
+   the :attr:`WallGraspConfig.heights_kept` deepest valid poses per line and pre-shape are kept.
+4. **Score** (lower is better): :attr:`WallGraspConfig.arm_weight` x the torque arm (horizontal distance from
+   the contacts' middle to the centre of mass) plus a quarter of the gripped width plus half the distance of the
+   grip's depth behind the entry from :attr:`WallGraspConfig.target_depth` plus
+   :attr:`WallGraspConfig.slant_weight` x the slant (rad): the angle between the approach and the edge's inward
+   normal, taken as the direction from the entry to the centre of mass in the wall's plane (an approach oblique
+   to a rim meets it with one pad on its corner). Approaches slanted more than
+   :attr:`WallGraspConfig.max_slant_deg` are left out.
 
 The arm is not checked here: inverse kinematics, the arm's collisions and the path are the caller's.
 """
@@ -54,6 +62,7 @@ class WallGraspConfig:
     target_depth: float = 0.02  # [m] the preferred depth of the contacts behind the edge
     heights_kept: int = 2  # valid depths kept per approach line and pre-shape (the deepest)
     max_slant_deg: float = 180.0  # approaches further than this from the edge's inward normal are left out
+    arm_weight: float = 1.0  # score per m of torque arm (as the top-down rule's)
     slant_weight: float = 0.2  # score per rad between the approach and the edge's inward normal
     max_offset: float = 0.12  # [m] approach lines up to this far from the centre of mass, across the approach
     offset_step: float = 0.02  # [m] between the approach lines
@@ -165,7 +174,7 @@ def wall_grasps(
                     mid = (contacts[side > 0].mean(0) + contacts[side < 0].mean(0)) / 2
                     arm = float(np.linalg.norm((mid - com)[:2]))
                     grip_depth = entry - float(-(mid - line) @ d)
-                    score = arm + WIDTH_WEIGHT * width + 0.5 * abs(grip_depth - cfg.target_depth)
+                    score = cfg.arm_weight * arm + WIDTH_WEIGHT * width + 0.5 * abs(grip_depth - cfg.target_depth)
                     score += cfg.slant_weight * slant
                     Tw = T.copy()
                     Tw[:3, 3] += shift
