@@ -110,6 +110,8 @@ __all__ = [
 
 #: ``GeometricConfig.side``: no side grasps, side grasps only where no top-down grasp passes, or both ranked together.
 SIDE_MODES = ("off", "fallback", "merge")
+#: ``GeometricConfig.wall_order``: where a thin target's wall pinches rank against its section grasps.
+WALL_ORDERS = ("after", "first")
 
 
 @dataclass(frozen=True)
@@ -137,11 +139,16 @@ class GeometricConfig:
     denoised_retry: bool = True  # where the raw points admit no section grasp, the denoised ones are tried
     side: str = "off"  # level approaches (``side_grasps``): "off", "fallback" (where no top-down grasp), "merge"
     side_weight: float = 0.0  # score added to a side grasp when ranked with the top-down ones
-    wall_grasps: bool = True  # a thin target: pinches across its wall (``wall_grasps``) before the section grasps
+    wall_grasps: bool = True  # a thin target: pinches across its wall (``wall_grasps``) beside the section grasps
+    wall_order: str = "after"  # wall rows "after" the section grasps' (tried where none has a path), or "first"
     wall: WallGraspConfig = WallGraspConfig()  # the wall pinches' settings
     wall_max_ik: int = 40  # the wall pinches tried with IK (each approach line's best first: ``by_direction``)
 
     def __post_init__(self) -> None:
+        if self.wall_order not in WALL_ORDERS:
+            raise PlannerInputError(
+                f"GeometricConfig.wall_order is {self.wall_order!r}; use one of {', '.join(WALL_ORDERS)}"
+            )
         if self.side not in SIDE_MODES:
             raise PlannerInputError(f"GeometricConfig.side is {self.side!r}; use one of {', '.join(SIDE_MODES)}")
         if not np.isfinite(self.side_weight):
@@ -369,7 +376,8 @@ def silhouette_prism(cloud, step: float) -> tuple[np.ndarray, float] | None:
     return (pool[None] + offsets[:, None, None] * prop.view).reshape(-1, 3), prop.depth_m
 
 
-#: Added to the wall pinches' priority (the negated score) so that they come before the top-down rule's grasps.
+#: Added to (``wall_order`` "first") or taken from ("after") the wall pinches' priority (the negated score): their rows
+#: come before or after every section grasp's.
 WALL_TIER = 10.0
 
 
@@ -515,14 +523,21 @@ class GeometricGrasps(GraspMethod):
                 seeds.append(ctx.seed + offset + k)
 
         n_wall = 0
-        if cfg.wall_grasps and completed is not None:  # a thin target: its wall pinches first
+        walls: list = []
+        if cfg.wall_grasps and completed is not None:  # a thin target: its wall pinches
             wall_report: dict = {}
             walls = wall_grasps(r, PointObject.from_points(completed), seen_points, base, cfg.wall, wall_report)
             sections["wall"] = wall_report | {"grasps": len(walls)}
+        if walls and cfg.wall_order == "first":  # their rows above every section grasp's
             place(by_direction(walls), 0, cfg.wall_max_ik)
             n_wall = len(thetas)
             priority[:] = [p + WALL_TIER for p in priority]
         place(grasps, len(seen), cfg.max_ik)
+        if walls and cfg.wall_order == "after":  # their rows below every section grasp's: tried where none has a path
+            n_sections = len(thetas)
+            place(by_direction(walls), len(seen), cfg.wall_max_ik)
+            n_wall = len(thetas) - n_sections
+            priority[n_sections:] = [p - WALL_TIER for p in priority[n_sections:]]
         ctx.timings["ik"] = time.perf_counter() - t
         n = len(thetas)
         if n:  # the rows' straight approach is checked without the target's column; a fallback keeps the cloud
