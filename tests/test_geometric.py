@@ -223,3 +223,9 @@ def test_wall_pinches_close_across_a_standing_disk_and_leave_a_thick_target_alon
     report: dict = {}
     assert wall_grasps(katana, PointObject.from_points(cube), cube, 0.0, report=report) == []
     assert report["thickness_m"] > 0.05
+
+
+def test_the_wall_order_is_checked():
+    with pytest.raises(PlannerInputError, match="wall_order"):
+        GeometricConfig(wall_order="last")
+    assert GeometricConfig().wall_order == "after"

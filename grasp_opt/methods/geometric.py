@@ -57,6 +57,11 @@ gives the same grasp under any load; ``diagnostics["sections"]`` says how many s
 were searched. Chosen on the training classes, 30 scenes per class: wam_barrett 76
 of 90 with it against 76, katana_gripper 33 against 32.
 
+A thin target (its seen points within 5 cm along their thinnest direction: a plate standing in a rack) also gets
+the wall pinches of :mod:`grasp_opt.methods.wall_grasps` (closing along the wall's normal onto its edge); with
+``wall_order`` "after" (the default) their rows come after every section grasp's, so they are tried where no section
+grasp has a path; "first" puts them before.
+
 The side family (:mod:`grasp_opt.methods.side_grasps`: level approaches, and tilted ones for an arm whose approach
 stays in a vertical plane) is off by default (``side``); ``"fallback"`` tries it where no top-down grasp passes the
 hand's checks, ``"merge"`` ranks its grasps with the top-down ones (``side_weight`` added to their score); the
