@@ -22,9 +22,10 @@ from grasp_opt.perception.segmentation import Segmentation, SegmenterConfig, seg
 from grasp_opt.plan import GraspPlan
 from grasp_opt.planner import GraspPlanner
 from grasp_opt.refine import RefineConfig  # importing it registers paper_refined and geometric_refined
+from grasp_opt.refine import refine as refine_grasps  # any method's scored rows refined (grasp_opt.refine.refine)
 from grasp_opt.registry import Registry
 from grasp_opt.result import GraspResult
-from grasp_opt.score.datasets import load_dataset, load_datasets, shard_path, write_shard
+from grasp_opt.score.datasets import SHARD_VERSION, load_dataset, load_datasets, shard_path, write_shard
 from grasp_opt.score.heuristic import NoTrainedModelWarning, heuristic_model
 from grasp_opt.score.model import GraspModel
 
@@ -45,6 +46,7 @@ __all__ = [
     "PointObject",
     "PlannerInputError",
     "RefineConfig",
+    "refine_grasps",
     "Registry",
     "SectionGrasp",
     "Segmentation",
@@ -67,4 +69,5 @@ __all__ = [
     "shard_path",
     "with_target",
     "write_shard",
+    "SHARD_VERSION",
 ]

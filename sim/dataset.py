@@ -121,8 +121,7 @@ class DatasetConfig:
         return self
 
     def _check_model(self) -> None:
-        from grasp_opt import GraspModel
-        from grasp_opt.errors import ModelFileError
+        from grasp_opt import GraspModel, ModelFileError
 
         if not self.model:
             raise SimError(
@@ -145,8 +144,7 @@ class DatasetConfig:
 
 def label_scene(cfg: DatasetConfig, scene_seed: int, out_dir) -> dict:
     """Label one scene (see the module docstring), write its shard, return its log row."""
-    from grasp_opt import PlannerConfig, write_shard
-    from grasp_opt.score.datasets import SHARD_VERSION
+    from grasp_opt import SHARD_VERSION, PlannerConfig, write_shard
     from sim.episode import Episode
     from sim.trial import JUDGE_VERSION
 
@@ -237,7 +235,7 @@ def _planner_choices(ep, scored, scene_seed: int, top_k: int) -> tuple[list, lis
     """Where the planner goes (source ``"planner"``): the plans of the ``top_k`` best-scored rows that have a
     path (of the best ``top_k * PLAN_ATTEMPTS_PER_PICK``), each with the path seed ``plan()`` gives its rank,
     then those of the accepted refinements of the ``top_k`` best rows; with their sources."""
-    from grasp_opt.refine import RefineConfig, refine
+    from grasp_opt import RefineConfig, refine_grasps
 
     plans, sources = [], []
     order = scored.order()
@@ -250,7 +248,7 @@ def _planner_choices(ep, scored, scene_seed: int, top_k: int) -> tuple[list, lis
             sources.append("score_top")
     if len(scored) == 0:
         return plans, sources
-    refined = refine(scored, RefineConfig(n_seeds=top_k))
+    refined = refine_grasps(scored, RefineConfig(n_seeds=top_k))
     for report in refined.diagnostics["refinement"]:
         if report["decision"] != "accepted":  # the row kept its seed: labelled above already, or not a top one
             continue

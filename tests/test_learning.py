@@ -5,15 +5,19 @@ from __future__ import annotations
 import json
 import subprocess
 import sys
+from pathlib import Path
 
 import numpy as np
 import pytest
 
+import grasp_opt
 from grasp_opt.score.datasets import load_dataset
 from grasp_opt.score.features import FEATURE_VERSION
 from grasp_opt.score.training import evaluate, fit_logistic
 from sim.dataset import DatasetConfig, generate_dataset
 from sim.errors import SimError
+
+MODELS = Path(grasp_opt.__file__).parent / "models"  # the shipped models, where the package is installed
 
 
 def test_dataset_refuses_test_classes_for_training_and_for_validation():
@@ -252,7 +256,7 @@ def test_planner_round_labels_the_scores_top_rows_and_refinements_and_resumes(tm
     from grasp_opt import PlannerConfig
     from sim.episode import Episode
 
-    model = "grasp_opt/models/wam_barrett.json"
+    model = str(MODELS / "wam_barrett.json")
     cfg = DatasetConfig(
         robot="wam_barrett",
         scenes=1,
@@ -293,7 +297,7 @@ def test_planner_round_labels_the_scores_top_rows_and_refinements_and_resumes(tm
 
 
 def test_planner_round_refusals(tmp_path):
-    shipped = "grasp_opt/models/katana_gripper.json"
+    shipped = str(MODELS / "katana_gripper.json")
     with pytest.raises(SimError, match="--source planner labels a model's choices: give the model"):
         DatasetConfig(robot="katana_gripper", scenes=1, source="planner").validate()
     with pytest.raises(SimError, match="a model is for --source planner"):
