@@ -55,7 +55,16 @@ from grasp_opt.perception.proximity import Proximity, any_below, first_touch, sw
 from kinematics import HandTable, Robot, hand_table
 from kinematics.closing_table import TIP_AHEAD
 
-__all__ = ["PointObject", "SectionGrasp", "evaluate_pose", "fitted_index", "least_width", "prepare", "section_grasps"]
+__all__ = [
+    "PointObject",
+    "SectionGrasp",
+    "evaluate_pose",
+    "fitted_index",
+    "least_width",
+    "pinch_contacts",
+    "prepare",
+    "section_grasps",
+]
 
 CONTACT_TOL = 0.002  # m: a finger point this close to an object point touches it
 CLEARANCE = 0.003  # m kept from object and table during the approach
@@ -511,6 +520,22 @@ def section_grasps(
 
 
 #: The hand checks of one pose (:func:`_evaluate`) and the fitted pre-shape's row (:func:`_fitted_index`), for the
-#: other families that share them (:mod:`grasp_opt.methods.side_grasps`).
+#: other families that share them (:mod:`grasp_opt.methods.side_grasps`, :mod:`grasp_opt.methods.wall_grasps`).
 evaluate_pose = _evaluate
 fitted_index = _fitted_index
+
+
+def pinch_contacts(cap: HandTable, geo: PointObject, T: np.ndarray, j0: int, standoff: float):
+    """The checks of a pinch at hand pose ``T`` (:func:`evaluate_pose`) and its contacts on both sides of the hand:
+    ``(contacts, touching, side, mid)`` (``side``: each contact's coordinate along the closing axis from the hand
+    centre; ``mid``: the middle of the two sides' mean contacts, world), or None when a check fails or every contact
+    is on one side."""
+    found = _evaluate(cap, geo, T, j0, standoff)
+    if found is None:
+        return None
+    contacts, touching = found
+    side = (contacts - T[:3, 3]) @ T[:3, 1]
+    if not (side.max() > 0 and side.min() < 0):
+        return None
+    mid = (contacts[side > 0].mean(0) + contacts[side < 0].mean(0)) / 2
+    return contacts, touching, side, mid

@@ -19,7 +19,7 @@ the same kind of score as the top-down rule, so the two families rank together.
    ``PALM_GAP`` before the section's nearest point, back in ``DEPTH_STEP`` steps; a depth where the
    fingertips do not pass the centre of mass is not tried. Each pose, with the pre-shape fitted (the most
    closed whose fingertip gap is the section width plus ``FIT_MARGIN`` a side) or fully open, passes the
-   top-down rule's checks (:func:`grasp_opt.methods.section_grasps.evaluate_pose`: the approach sweep keeps
+   top-down rule's checks (:func:`grasp_opt.methods.section_grasps.pinch_contacts`: the approach sweep keeps
    3 mm from the points and the support, each finger closes onto the object before its limit and before the
    support, contacts on both sides). The first ``DEPTHS_KEPT`` valid depths per section and pre-shape are kept.
 4. **Score** (lower is better; the top-down rule's terms): the torque arm (horizontal distance from the
@@ -41,8 +41,8 @@ from grasp_opt.methods.section_grasps import (
     WIDTH_WEIGHT,
     PointObject,
     SectionGrasp,
-    evaluate_pose,
     fitted_index,
+    pinch_contacts,
 )
 from kinematics import Robot, hand_table
 
@@ -135,14 +135,10 @@ def side_grasps(
                     T = np.eye(4)
                     T[:3, 0], T[:3, 1], T[:3, 2] = a, c, lat
                     T[:3, 3] = centre - s * a
-                    found = evaluate_pose(cap, geo, T, j0, meta.pregrasp_standoff)
+                    found = pinch_contacts(cap, geo, T, j0, meta.pregrasp_standoff)
                     if found is None:
                         continue
-                    contacts, touching = found
-                    side = (contacts - T[:3, 3]) @ c
-                    if not (side.max() > 0 and side.min() < 0):
-                        continue
-                    mid = (contacts[side > 0].mean(0) + contacts[side < 0].mean(0)) / 2
+                    contacts, touching, side, mid = found
                     arm = float(np.linalg.norm((mid - com)[:2]))
                     palm_gap = max(0.0, float(x_near + s - cap.palm_face))
                     score = (

@@ -18,7 +18,7 @@ over the top of a tall wall takes its edge from the side. It uses no class name.
 3. **Hand poses.** Approach ``d``, closing axis ``n`` (made perpendicular to ``d``), the hand centred on the
    line, its fingertips ``depth`` behind the entry, ``depth`` from
    :attr:`WallGraspConfig.max_depth` to -1 cm in 1 cm steps (deepest first), with the pre-shape fitted
-   (:func:`grasp_opt.methods.section_grasps` ``_fitted_index``: the section's width plus 2 cm each side) or
+   (:func:`grasp_opt.methods.section_grasps` ``fitted_index``: the section's width plus 2 cm each side) or
    fully open. Each pose is checked as the top-down rule checks its own
    (:mod:`grasp_opt.methods.section_grasps` 3.: the sweep from the pre-grasp keeps 3 mm from the points and the
    support, each finger touches the object before its limit and before the support, contacts on both sides);
@@ -45,9 +45,9 @@ from grasp_opt.methods.section_grasps import (
     WIDTH_WEIGHT,
     PointObject,
     SectionGrasp,
-    _evaluate,
-    _fitted_index,
     _hand_frame,
+    fitted_index,
+    pinch_contacts,
 )
 from kinematics import Robot, hand_table
 
@@ -153,7 +153,7 @@ def wall_grasps(
             width = float(np.ptp(across[inband][near]))
             if width > cap.max_opening - 2 * CLEARANCE:
                 continue
-            fit = _fitted_index(cap, width)
+            fit = fitted_index(cap, width)
             for pre_name, j0 in (("fitted", fit), ("open", 0)) if fit > 0 else (("open", 0),):
                 if cap.tip_gap[j0] < width + 2 * CLEARANCE:
                     continue
@@ -164,14 +164,10 @@ def wall_grasps(
                         break
                     centre = line + (entry - depth + reach) * (-d)
                     T = _hand_frame(d, c, centre)
-                    found = _evaluate(cap, geo, T, j0, meta.pregrasp_standoff)
+                    found = pinch_contacts(cap, geo, T, j0, meta.pregrasp_standoff)
                     if found is None:
                         continue
-                    contacts, touching = found
-                    side = (contacts - centre) @ c
-                    if not (side.max() > 0 and side.min() < 0):
-                        continue
-                    mid = (contacts[side > 0].mean(0) + contacts[side < 0].mean(0)) / 2
+                    contacts, touching, side, mid = found
                     arm = float(np.linalg.norm((mid - com)[:2]))
                     grip_depth = entry - float(-(mid - line) @ d)
                     score = cfg.arm_weight * arm + WIDTH_WEIGHT * width + 0.5 * abs(grip_depth - cfg.target_depth)
