@@ -14,6 +14,7 @@ from grasp_opt.methods import get_method, method_names
 from grasp_opt.refine import (
     CONVERGED_STATUSES,
     ContactSurface,
+    RandomStepGeometric,
     RefineConfig,
     RefinedGeometric,
     RefinedSampling,
@@ -153,6 +154,40 @@ def test_any_method_can_end_with_refinement(refined):
     assert sampled.method == "paper_refined" and len(sampled.diagnostics["refinement"]) == 1
     with pytest.raises(ValueError, match="n_seeds"):
         RefinedSampling(n_seeds=-1)
+
+
+def test_random_step_control_moves_the_same_rows_as_far_in_another_direction(refined):
+    """The control (``step="random"``, ``geometric_random_step``) moves the rows refinement moves, by a step as long
+    as the accepted one, in a direction of its own that passes the same exact re-check, drawn the same way for
+    the same input; the rows refinement keeps, it keeps."""
+    robot, planner, obs, seeds, scored = refined
+    control = refine(seeds, RefineConfig(n_seeds=N_SEEDS, step="random"))
+    again = refine(seeds, RefineConfig(n_seeds=N_SEEDS, step="random"))
+    np.testing.assert_array_equal(control.theta, again.theta)
+    ctx = control.context
+    moved = 0
+    for opt, rnd in zip(scored.diagnostics["refinement"], control.diagnostics["refinement"], strict=True):
+        assert opt["step"] == "optimised" and rnd["step"] == "random" and opt["row"] == rnd["row"]
+        assert rnd["iterations"] == opt["iterations"]  # the same solve; only the step applied differs
+        i = rnd["row"]
+        if rnd["decision"] == "accepted":
+            moved += 1
+            assert opt["decision"] == "accepted"
+            assert rnd["step_norm"] == pytest.approx(opt["step_norm"], rel=1e-9)
+            th = control.theta[i]
+            assert np.linalg.norm(th - seeds.theta[i]) == pytest.approx(rnd["step_norm"], rel=1e-9)
+            assert robot.limits.contains(th, tol=1e-6) and not ctx.checker.check(th).in_collision
+            assert not np.allclose(th, scored.theta[i])
+        else:
+            assert rnd["step_norm"] == 0.0
+            np.testing.assert_array_equal(control.theta[i], seeds.theta[i])
+    assert moved >= 1
+    assert isinstance(get_method("geometric_random_step"), RandomStepGeometric)
+    assert get_method("geometric_random_step").config.step == "random"
+    with pytest.raises(ValueError, match="step"):
+        RefineConfig(step="sideways").validate()
+    with pytest.raises(ValueError, match="random_draws"):
+        RefineConfig(random_draws=0).validate()
 
 
 def test_five_dof_sampler_draws_approaches_the_arm_reaches(katana):

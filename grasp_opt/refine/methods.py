@@ -6,6 +6,9 @@
 - ``geometric_refined`` (:class:`RefinedGeometric`): the rule's grasps (``geometric``, ranked by the rule's own
   priority), then refinement of its best rows. Where ``geometric`` hands over to the paper's sampler, the
   sampler's rows are refined.
+- ``geometric_random_step`` (:class:`RandomStepGeometric`): a control for comparisons, not a planner to use:
+  ``geometric_refined`` with each accepted step replaced by one of the same length in a random direction that
+  passes the same exact re-check (``RefineConfig.step = "random"``).
 
 Each solve's report is in ``scored.diagnostics["refinement"]``; ``refine=False`` returns the base method's rows
 unchanged (the same samples, for comparisons).
@@ -21,7 +24,7 @@ from grasp_opt.refine.neighbourhood import NeighbourhoodSizes
 from grasp_opt.refine.problem import RefineOptions
 from grasp_opt.refine.refinement import RefineConfig, refine
 
-__all__ = ["RefinedGeometric", "RefinedMethod", "RefinedSampling"]
+__all__ = ["RandomStepGeometric", "RefinedGeometric", "RefinedMethod", "RefinedSampling"]
 
 
 class RefinedMethod(GraspMethod):
@@ -36,8 +39,9 @@ class RefinedMethod(GraspMethod):
         refine: bool = True,
         sizes: NeighbourhoodSizes | None = None,
         options: RefineOptions | None = None,
+        step: str = "optimised",
     ):
-        self.config = RefineConfig(n_seeds, sizes or NeighbourhoodSizes(), options or RefineOptions()).validate()
+        self.config = RefineConfig(n_seeds, sizes or NeighbourhoodSizes(), options or RefineOptions(), step).validate()
         self.refine = refine
 
     @property
@@ -76,10 +80,27 @@ class RefinedGeometric(RefinedMethod):
     summary = "the geometric rule's grasps, the best refined by a constrained IPOPT optimisation of the learned score"
 
     def __init__(
-        self, n_seeds: int = 3, refine: bool = True, sizes=None, options=None, geometric: GeometricConfig | None = None
+        self,
+        n_seeds: int = 3,
+        refine: bool = True,
+        sizes=None,
+        options=None,
+        geometric: GeometricConfig | None = None,
+        step: str = "optimised",
     ):
-        super().__init__(n_seeds, refine, sizes, options)
+        super().__init__(n_seeds, refine, sizes, options, step)
         self.geometric = geometric
 
     def base(self) -> GraspMethod:
         return GeometricGrasps(self.geometric)
+
+
+class RandomStepGeometric(RefinedGeometric):
+    """``geometric_random_step``: the control of ``geometric_refined``, each accepted step replaced by a random one of
+    the same length (:data:`~grasp_opt.refine.refinement.STEPS`)."""
+
+    name = "geometric_random_step"
+    summary = "a control: geometric_refined with each accepted step replaced by a random step of the same length"
+
+    def __init__(self, n_seeds: int = 3, refine: bool = True, sizes=None, options=None, geometric=None):
+        super().__init__(n_seeds, refine, sizes, options, geometric, step="random")

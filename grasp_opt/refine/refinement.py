@@ -13,6 +13,13 @@ returns them with their best rows refined (docs/math.md; the NLP is :mod:`grasp_
    fails, half and a quarter of it are tried (:data:`STEP_FRACTIONS`). A failed solve (infeasible, restoration
    failed, an invalid number, an evaluation error) keeps the row.
 
+With ``RefineConfig.step = "random"`` (the control of a comparison, method ``geometric_random_step``), a row whose
+solve step 3 accepts is moved instead by a step of the same length (the Euclidean norm in theta) in a uniformly
+random direction: the first of ``random_draws`` draws whose end passes the same exact re-check, rescored, its
+score not compared with the seed's. The control moves the same rows as far as refinement does, so a gain over it
+is the optimisation's direction, not the movement. Its random generator is seeded by ``RefineConfig.random_seed``,
+the rank and the seed row's theta.
+
 Everything is a count (seeds, iterations, steps), so the same input refines the same way under any load. Each
 solve is a :class:`SolveReport` in ``diagnostics["refinement"]`` (as a dict); the call's wall time (measured,
 never used to decide) is ``workspace.timings["refinement"]``.
@@ -21,6 +28,7 @@ never used to decide) is ``workspace.timings["refinement"]``.
 from __future__ import annotations
 
 import dataclasses
+import hashlib
 import time
 from dataclasses import dataclass, field
 
@@ -32,24 +40,35 @@ from grasp_opt.refine.neighbourhood import NeighbourhoodSizes
 from grasp_opt.refine.problem import RefineOptions, refinement_problem
 from grasp_opt.score.features import compute_features
 
-__all__ = ["STEP_FRACTIONS", "RefineConfig", "SolveReport", "refine"]
+__all__ = ["STEP_FRACTIONS", "STEPS", "RefineConfig", "SolveReport", "refine"]
 
 BOUNDED_STATUSES = ("Maximum_Iterations_Exceeded",)  # a stop by the iteration budget: its end point is re-checked
 STEP_FRACTIONS = (1.0, 0.5, 0.25)  # the solve's step, then shorter ones, until one passes the exact re-check
+STEPS = ("optimised", "random")  # the solve's own step, or the control's random one of the same length
 
 
 @dataclass(frozen=True)
 class RefineConfig:
     """What :func:`refine` does: how many of the best rows it refines (``n_seeds``), the neighbourhood sizes of a
-    solve and the solver's options (:class:`RefineOptions`: iteration budget, tolerances)."""
+    solve, the solver's options (:class:`RefineOptions`: iteration budget, tolerances), and which step is
+    applied (``step``: ``"optimised"``, the solve's; ``"random"``, the control's: where the solve's step is accepted,
+    a step of its length in a random direction instead, the first of ``random_draws`` drawn with ``random_seed``
+    that passes the exact re-check)."""
 
     n_seeds: int = 3
     sizes: NeighbourhoodSizes = field(default_factory=NeighbourhoodSizes)
     options: RefineOptions = field(default_factory=RefineOptions)
+    step: str = "optimised"
+    random_seed: int = 0
+    random_draws: int = 20
 
     def validate(self) -> RefineConfig:
         if self.n_seeds < 0:
             raise ValueError(f"RefineConfig.n_seeds must be >= 0; got {self.n_seeds}")
+        if self.step not in STEPS:
+            raise ValueError(f"RefineConfig.step must be one of {STEPS}; got {self.step!r}")
+        if self.random_draws < 1:
+            raise ValueError(f"RefineConfig.random_draws must be >= 1; got {self.random_draws}")
         self.sizes.validate()
         self.options.validate()
         return self
@@ -63,8 +82,10 @@ class SolveReport:
     reach), each finger's signed contact distance at closure (m) and opposition margin (cosine beyond the
     cone's; >= 0 met; None for a finger with no opposite side) at the seed and at the end, the closure
     fractions at the end, the score of the seed and of the refined row
-    (None where none was accepted), how far theta and the hand centre moved, and the re-check's verdict
-    (``decision``: ``"accepted"`` or why the full step was not; ``step_reasons``: each step tried)."""
+    (None where none was accepted), how far the solve moved theta and the hand centre, the re-check's verdict
+    (``decision``: ``"accepted"`` or why the full step was not; ``step_reasons``: each step tried), and which
+    step was applied (``step``, :data:`STEPS`; ``step_norm``, the Euclidean length in theta of the step taken, 0
+    where the seed was kept)."""
 
     rank: int
     row: int
@@ -89,6 +110,8 @@ class SolveReport:
     truncated: list[str]
     score_refined: float | None = None
     step_fraction: float | None = None
+    step: str = "optimised"
+    step_norm: float = 0.0
 
     @property
     def success(self) -> bool:
@@ -144,25 +167,34 @@ def _refine_rows(ctx: PlanContext, scored: ScoredGrasps, config: RefineConfig) -
         setup = problem.prepare(robot, theta0, ctx.cloud.index, surface, beta, beta0)
         out = problem.solve(robot, setup, clear_m, plane_m, setup.neighbourhood.support_z is not None)
         usable = out.converged or out.status in BOUNDED_STATUSES
+        step = out.theta - theta0
         reasons = [] if usable else ["solver failed: seed kept"]
-        accepted = None
+        accepted, new, applied = None, None, np.zeros_like(theta0)
         for alpha in STEP_FRACTIONS if usable else ():
-            theta = theta0 + alpha * (out.theta - theta0)
+            theta = theta0 + alpha * step
             why = _invalid(ctx, theta, c0, config.sizes.reach_m)
             if why is None:
                 new = _rescore(ctx, theta)
                 score = float(new["log_p_cloud"] + new["log_p_image"])
                 if score > score0 + 1e-9:
-                    for k in ("theta", "transform_hand_to_world", "log_p_cloud", "log_p_image", "features"):
-                        if getattr(scored, k) is not None:
-                            getattr(scored, k)[i] = new[k]
-                    accepted = (score, alpha)
+                    accepted, applied = (score, alpha), alpha * step
                     why = "accepted"
                 else:
                     why = "no better than the seed"
             reasons.append(why)
             if why == "accepted":
                 break
+        if accepted is not None and config.step == "random":
+            new, applied = _random_move(ctx, theta0, c0, applied, config, rank)
+            if new is None:
+                accepted = None
+                reasons = [f"no random step passed the re-check in {config.random_draws} draws", *reasons]
+            else:
+                accepted = (float(new["log_p_cloud"] + new["log_p_image"]), accepted[1])
+        if accepted is not None:
+            for k in ("theta", "transform_hand_to_world", "log_p_cloud", "log_p_image", "features"):
+                if getattr(scored, k) is not None:
+                    getattr(scored, k)[i] = new[k]
         reports.append(
             SolveReport(
                 rank,
@@ -188,9 +220,29 @@ def _refine_rows(ctx: PlanContext, scored: ScoredGrasps, config: RefineConfig) -
                 [k for k, v in setup.neighbourhood.truncated.items() if v],
                 None if accepted is None else accepted[0],
                 None if accepted is None else accepted[1],
+                config.step,
+                float(np.linalg.norm(applied)),
             )
         )
     return reports
+
+
+def _random_move(
+    ctx: PlanContext, theta0: np.ndarray, c0: np.ndarray, applied: np.ndarray, config: RefineConfig, rank: int
+) -> tuple[dict | None, np.ndarray]:
+    """The control's move: the first of ``config.random_draws`` steps of ``applied``'s Euclidean length, each in a
+    uniformly random direction, whose end passes the exact re-check, rescored (its score is not compared with
+    the seed's); ``(None, zeros)`` when none passes. The generator is seeded by ``config.random_seed``, ``rank`` and
+    ``theta0``'s bytes, so the same input draws the same steps."""
+    norm = float(np.linalg.norm(applied))
+    key = int.from_bytes(hashlib.sha256(np.ascontiguousarray(theta0, dtype=float).tobytes()).digest()[:8], "little")
+    rng = np.random.default_rng([int(config.random_seed), int(rank), key])
+    for _ in range(config.random_draws):
+        direction = rng.standard_normal(theta0.shape)
+        step = direction / np.linalg.norm(direction) * norm
+        if _invalid(ctx, theta0 + step, c0, config.sizes.reach_m) is None:
+            return _rescore(ctx, theta0 + step), step
+    return None, np.zeros_like(theta0)
 
 
 def _invalid(ctx: PlanContext, theta: np.ndarray, c_seed: np.ndarray, reach_m: float) -> str | None:
