@@ -252,6 +252,38 @@ def test_cross_validation_keeps_each_scene_in_one_fold():
         fit_logistic(X[:60], np.arange(60) % 2 == 0, names, FEATURE_VERSION, groups=np.arange(60) % 4)
 
 
+def test_image_classifier_is_fitted_to_rank_the_grasps_of_a_scene():
+    """A feature whose scene mean marks the hard scenes (high where a scene's grasps mostly fail) and whose value
+    within a scene marks its good grasps: a pooled fit learns the scene effect and ranks each scene's grasps
+    backwards; the within-scene fit (scene-centred features) ranks them right, and fit_model fits the image
+    classifier that way."""
+    from grasp_opt.score.evaluation import within_scene_auc
+    from grasp_opt.score.image_features import IMAGE_FEATURE_VERSION, image_feature_names
+    from grasp_opt.score.training import fit_model
+
+    rng = np.random.default_rng(2)
+    n_scenes, per = 120, 12
+    scenes = np.repeat(np.arange(n_scenes), per)
+    hardness = rng.normal(size=n_scenes)[scenes]
+    within = rng.normal(size=len(scenes))
+    y = within + 0.7 * rng.normal(size=len(scenes)) > 1.5 * hardness  # hard scenes: few successes
+    names = image_feature_names()
+    X = rng.normal(size=(len(scenes), len(names)))
+    X[:, 0] = 3.0 * hardness + within  # the scene's hardness dominates the feature's spread
+    pooled, _ = fit_logistic(X, y, names, IMAGE_FEATURE_VERSION, groups=scenes)
+    ranked, summary = fit_logistic(X, y, names, IMAGE_FEATURE_VERSION, groups=scenes, within_scene=True)
+    assert within_scene_auc(pooled.log_prob(X), y, scenes).within_scene < 0.45
+    assert within_scene_auc(ranked.log_prob(X), y, scenes).within_scene > 0.85
+    assert summary["objective"].startswith("within-scene") and summary["cv_within_scene_auc"] > 0.8
+    with pytest.raises(ValueError, match="scene seeds"):
+        fit_logistic(X, y, names, IMAGE_FEATURE_VERSION, within_scene=True)
+    data = {"features": X[:, 1:4], "image_features": X, "success": y, "scene_seed": scenes}
+    model = fit_model("katana_gripper", data, ["a", "b", "c"])
+    assert model.training["image_classifier"]["objective"].startswith("within-scene")
+    assert "objective" not in model.training["grasp_score"]
+    assert within_scene_auc(model.image_classifier.log_prob(X), y, scenes).within_scene > 0.85
+
+
 def test_planner_round_labels_the_scores_top_rows_and_refinements_and_resumes(tmp_path, capsys):
     from grasp_opt import PlannerConfig
     from sim.episode import Episode

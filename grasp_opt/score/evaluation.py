@@ -33,6 +33,7 @@ __all__ = [
     "fit_image_weight",
     "format_ranking",
     "image_log_prob",
+    "mean_within_scene_auc",
     "pooled_auc",
     "ranking_report",
     "within_scene_auc",
@@ -103,7 +104,9 @@ def within_scene_auc(
     return AucSummary(pooled_auc(score, y), mean, low, high, len(ranked), len(per) - len(ranked), len(y))
 
 
-def _mean_within(score, y, scene) -> float:
+def mean_within_scene_auc(score, y, scene) -> float:
+    """The mean over scenes holding both labels of the AUC among that scene's grasps (NaN without such a
+    scene): :func:`within_scene_auc`'s figure without its interval."""
     per = _per_scene_aucs(score, y, scene)
     per = per[np.isfinite(per)]
     return float(per.mean()) if len(per) else float("nan")

@@ -2,6 +2,12 @@
 
 Both parts are L2-regularised logistic regressions on standardised features, the regularisation chosen by
 5-fold cross-validation over C in 10^-3 .. 10^2 (ROC AUC as the criterion), classes weighted to balance.
+The image classifier is fitted for what the planner asks of it, to rank the grasps *of one scene*
+(``within_scene``): its weights are fitted on scene-centred features (each scene's mean subtracted, the
+fixed-effects form of a conditional logistic regression, so that what separates easy scenes from hard ones
+does not take the weights) and its C chosen by the within-scene AUC of the held-out scenes
+(:func:`grasp_opt.score.evaluation.within_scene_auc`). The model stays one logistic regression on the
+uncentred features (the planner has no scene mean to subtract: a per-scene offset changes no ranking).
 The folds are scene-grouped (:class:`~sklearn.model_selection.StratifiedGroupKFold` on ``scene_seed``): a scene's
 grasps share its cloud and object, and neighbouring grasps of one scene (a success and its perturbed copies)
 in both the fitting and the scoring part of a fold would flatter the AUC and choose too weak a
@@ -28,7 +34,7 @@ from threadpoolctl import threadpool_limits
 
 from grasp_opt.errors import TrainingDataError
 from grasp_opt.score.datasets import default_label, grasp_labels
-from grasp_opt.score.evaluation import ranking_report
+from grasp_opt.score.evaluation import mean_within_scene_auc, ranking_report
 from grasp_opt.score.features import FEATURE_VERSION
 from grasp_opt.score.image_features import IMAGE_FEATURE_VERSION, image_feature_names
 from grasp_opt.score.model import GraspModel, LogisticModel
@@ -79,9 +85,12 @@ def fit_logistic(
     seed: int = 0,
     what: str = "the model",
     groups: np.ndarray | None = None,
+    within_scene: bool = False,
 ):
     """Fit one part; returns (LogisticModel, summary dict). ``groups`` (the rows' scene seeds) makes the
-    cross-validation folds scene-grouped; None: stratified folds over rows. Refuses (:class:`TrainingDataError`)
+    cross-validation folds scene-grouped; None: stratified folds over rows. ``within_scene`` (needs ``groups``)
+    fits the weights on scene-centred features and chooses C by the held-out within-scene AUC (module
+    docstring); the model applies to uncentred features as any other. Refuses (:class:`TrainingDataError`)
     fewer than :data:`MIN_GRASPS` grasps, fewer than :data:`MIN_PER_CLASS` of either class, or, with ``groups``,
     fewer than :data:`CV_FOLDS` scenes. A fold whose held-out scenes hold one class has no AUC: it is left out of
     the mean and counted (``cv_folds_used``). The warnings scikit-learn
@@ -99,11 +108,13 @@ def fit_logistic(
                 f"too few scenes to fit {what}: {n_scenes}; scene-grouped {CV_FOLDS}-fold cross-validation needs "
                 f"at least {CV_FOLDS}. Label more scenes (grasp-opt dataset --trials N)"
             )
+    if within_scene and groups is None:
+        raise TrainingDataError(f"fitting {what} to rank within scenes needs the rows' scene seeds (scene_seed)")
 
     # the fits are small: BLAS threads only contend; one thread gives the same weights, faster
     with warnings.catch_warnings(record=True) as caught, threadpool_limits(1):
         warnings.simplefilter("always")
-        model, summary = _fit(X, y, names, version, seed, groups)
+        model, summary = _fit(X, y, names, version, seed, groups, within_scene)
     counts: dict[str, int] = {}
     for w in caught:
         if "sklearn" in str(w.filename) or type(w.message).__module__.startswith("sklearn"):
@@ -128,7 +139,23 @@ def cv_folds(y: np.ndarray, groups: np.ndarray | None, seed: int) -> list[tuple[
     return [(tr, te) for tr, te in split if len(np.unique(y[tr])) == 2 and len(np.unique(y[te])) == 2]
 
 
-def _fit(X: np.ndarray, y: np.ndarray, names: list[str], version: str, seed: int, groups: np.ndarray | None):
+def _scene_centred(Z: np.ndarray, groups: np.ndarray) -> np.ndarray:
+    """``Z`` less the mean of each row's scene (``groups``)."""
+    _, inverse, counts = np.unique(groups, return_inverse=True, return_counts=True)
+    sums = np.zeros((len(counts), Z.shape[1]))
+    np.add.at(sums, inverse, Z)
+    return Z - (sums / counts[:, None])[inverse]
+
+
+def _fit(
+    X: np.ndarray,
+    y: np.ndarray,
+    names: list[str],
+    version: str,
+    seed: int,
+    groups: np.ndarray | None,
+    within_scene: bool = False,
+):
 
     mean = X.mean(0)
     scale = X.std(0)
@@ -141,27 +168,37 @@ def _fit(X: np.ndarray, y: np.ndarray, names: list[str], version: str, seed: int
             f"{int(y.sum())} successes, {len(np.unique(groups)) if groups is not None else '-'} scenes): "
             "label more scenes"
         )
-    cv = {}
+    # within_scene: the weights see each scene's grasps relative to the scene's mean (centred over the rows
+    # fitted, so a fold's held-out scenes never shape its fit); scored on the uncentred held-out rows
+    Zfit = _scene_centred(Z, groups) if within_scene else Z
+    cv, cv_pooled = {}, {}
     for C in np.logspace(-3, 2, 10):
-        aucs = []
+        aucs, pooled = [], []
         for tr, te in folds:
-            m = LogisticRegression(C=C, class_weight="balanced", max_iter=5000).fit(Z[tr], y[tr])
-            aucs.append(roc_auc_score(y[te], m.decision_function(Z[te])))
-        cv[float(C)] = float(np.mean(aucs))
+            Ztr = _scene_centred(Z[tr], groups[tr]) if within_scene else Z[tr]
+            m = LogisticRegression(C=C, class_weight="balanced", max_iter=5000).fit(Ztr, y[tr])
+            s_te = m.decision_function(Z[te])
+            pooled.append(roc_auc_score(y[te], s_te))
+            aucs.append(mean_within_scene_auc(s_te, y[te], groups[te]) if within_scene else pooled[-1])
+        cv[float(C)] = float(np.nanmean(aucs))
+        cv_pooled[float(C)] = float(np.mean(pooled))
     best = max(cv, key=cv.get)
-    clf = LogisticRegression(C=best, class_weight="balanced", max_iter=5000).fit(Z, y)
+    clf = LogisticRegression(C=best, class_weight="balanced", max_iter=5000).fit(Zfit, y)
     model = LogisticModel(clf.coef_[0].copy(), float(clf.intercept_[0]), mean, scale, list(names), version)
     summary = {
         "n": int(len(y)),
         "positives": int(y.sum()),
         "positive_fraction": float(y.mean()),
         "C": best,
-        "cv_roc_auc": cv[best],
+        "cv_roc_auc": cv_pooled[best],
         "cv": f"scene-grouped {CV_FOLDS}-fold ({len(np.unique(groups))} scenes)"
         if groups is not None
         else f"stratified {CV_FOLDS}-fold over grasps (no scene seeds)",
         "cv_folds_used": len(folds),
     }
+    if within_scene:
+        summary["objective"] = "within-scene: weights fitted on scene-centred features, C by held-out within-scene AUC"
+        summary["cv_within_scene_auc"] = cv[best]
     return model, summary
 
 
@@ -207,6 +244,7 @@ def fit_model(
             seed,
             "the image classifier",
             None if groups is None else groups[ok],
+            within_scene=groups is not None,
         )
     summary = {
         "label": label,
