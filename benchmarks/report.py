@@ -692,9 +692,12 @@ def score_ranking(results: list[Result]) -> list[str]:
     for r in sorted(results, key=lambda r: (r.robot, r.name)):
         ci = r.get("top1_gain_over_random_ci") or [None, None]
         vs = r.get("top1_vs_rank2") or {}
+        models = r.get("provenance", "models", default={}) or {}
         rows.append(
             [
                 r.robot,
+                ", ".join(f"`{str(k).rsplit('/', 1)[-1]}` {str(v)[:8]}" for k, v in models.items()) or "-",
+                r.get("provenance", "label", default="-"),
                 r.get("scenes", default="-"),
                 pct(r.get("top1_rate")),
                 pct(r.get("rank2_rate")),
@@ -708,6 +711,8 @@ def score_ranking(results: list[Result]) -> list[str]:
     return table(
         [
             "robot",
+            "model (SHA-256)",
+            "label",
             "scenes",
             "top-1",
             "rank 2",

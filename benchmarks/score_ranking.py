@@ -11,7 +11,8 @@ The model scores them (log P(y=1 | theta, R) + w log P(y=1 | theta, I), the plan
 label of its best (top-1), second and third, and the mean label of the candidates (the expected label of a
 random choice among them). Reported: the rates over scenes, the top-1's gain over random with a 95% bootstrap
 interval over scenes, and the exact sign test of top-1 against rank 2 on the scenes where they differ. Labels
-are the dataset's (floating-hand lift, as labelled), not a new execution.
+are the dataset's, as labelled by the floating-hand harness, not a new execution: ``--label`` ``robust`` (held
+through the disturbance; the default where every grasp holds it) or ``lift``.
 """
 
 from __future__ import annotations
@@ -66,10 +67,13 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--data", required=True, help="a validation dataset folder (grasp-opt dataset --validation)")
     p.add_argument("--model", default=None, help="model JSON (default: the robot's shipped model)")
     p.add_argument("--per-scene", type=int, default=6, help="the random candidates per scene (the dataset's)")
+    p.add_argument(
+        "--label", choices=("auto", "robust", "lift"), default="auto", help="the label (auto: robust where known)"
+    )
     p.add_argument("--out", required=True)
     args = p.parse_args(argv)
     from grasp_opt import GraspModel
-    from grasp_opt.score.datasets import dataset_info, load_dataset
+    from grasp_opt.score.datasets import dataset_info, default_label, grasp_labels, load_dataset
     from grasp_opt.score.evaluation import image_log_prob
     from grasp_opt.score.model import default_model_path
 
@@ -81,7 +85,9 @@ def main(argv: list[str] | None = None) -> int:
     score = model.grasp_score.log_prob(data["features"]) + model.image_weight * image_log_prob(
         model.image_classifier, data["image_features"]
     )
-    figures = ranking_figures(score, np.asarray(data["success"], bool), np.asarray(data["scene_seed"]), args.per_scene)
+    label = default_label(data) if args.label == "auto" else args.label
+    y = grasp_labels(data, label)
+    figures = ranking_figures(score, y, np.asarray(data["scene_seed"]), args.per_scene)
     info = dataset_info(args.data)
     seeds = sorted({int(s) for s in np.asarray(data["scene_seed"]).tolist()})
     payload = {
@@ -92,7 +98,7 @@ def main(argv: list[str] | None = None) -> int:
             "seeds": seeds,
             "models": model_hashes(robot, args.model),
             "dataset": {"folder": str(args.data), "config": info.get("config", {})},
-            "label": "floating-hand lift, as labelled",
+            "label": f"floating-hand {label}, as labelled",
         },
         "robot": robot,
         "per_scene": args.per_scene,

@@ -252,11 +252,12 @@ def test_cross_validation_keeps_each_scene_in_one_fold():
         fit_logistic(X[:60], np.arange(60) % 2 == 0, names, FEATURE_VERSION, groups=np.arange(60) % 4)
 
 
-def test_image_classifier_is_fitted_to_rank_the_grasps_of_a_scene():
+def test_both_parts_are_fitted_to_rank_the_grasps_of_a_scene():
     """A feature whose scene mean marks the hard scenes (high where a scene's grasps mostly fail) and whose value
     within a scene marks its good grasps: a pooled fit learns the scene effect and ranks each scene's grasps
-    backwards; the within-scene fit (scene-centred features) ranks them right, and fit_model fits the image
-    classifier that way."""
+    backwards; the within-scene fit (scene-centred features) ranks them right, its refitted intercept balances
+    the classes on the uncentred rows (the class-weighted mean probability is 1/2, the balanced log-loss's
+    optimum), and fit_model fits both parts that way."""
     from grasp_opt.score.evaluation import within_scene_auc
     from grasp_opt.score.image_features import IMAGE_FEATURE_VERSION, image_feature_names
     from grasp_opt.score.training import fit_model
@@ -275,13 +276,17 @@ def test_image_classifier_is_fitted_to_rank_the_grasps_of_a_scene():
     assert within_scene_auc(pooled.log_prob(X), y, scenes).within_scene < 0.45
     assert within_scene_auc(ranked.log_prob(X), y, scenes).within_scene > 0.85
     assert summary["objective"].startswith("within-scene") and summary["cv_within_scene_auc"] > 0.8
+    p = ranked.prob(X)
+    assert 0.5 * p[y].mean() + 0.5 * p[~y].mean() == pytest.approx(0.5, abs=1e-4)
     with pytest.raises(ValueError, match="scene seeds"):
         fit_logistic(X, y, names, IMAGE_FEATURE_VERSION, within_scene=True)
     data = {"features": X[:, 1:4], "image_features": X, "success": y, "scene_seed": scenes}
     model = fit_model("katana_gripper", data, ["a", "b", "c"])
     assert model.training["image_classifier"]["objective"].startswith("within-scene")
-    assert "objective" not in model.training["grasp_score"]
+    assert model.training["grasp_score"]["objective"].startswith("within-scene")
     assert within_scene_auc(model.image_classifier.log_prob(X), y, scenes).within_scene > 0.85
+    no_scenes = fit_model("katana_gripper", {k: v for k, v in data.items() if k != "scene_seed"}, ["a", "b", "c"])
+    assert "objective" not in no_scenes.training["grasp_score"]  # no scenes to centre on: the pooled fit
 
 
 def test_planner_round_labels_the_scores_top_rows_and_refinements_and_resumes(tmp_path, capsys):

@@ -2,12 +2,14 @@
 
 Both parts are L2-regularised logistic regressions on standardised features, the regularisation chosen by
 5-fold cross-validation over C in 10^-3 .. 10^2 (ROC AUC as the criterion), classes weighted to balance.
-The image classifier is fitted for what the planner asks of it, to rank the grasps *of one scene*
-(``within_scene``): its weights are fitted on scene-centred features (each scene's mean subtracted, the
-fixed-effects form of a conditional logistic regression, so that what separates easy scenes from hard ones
-does not take the weights) and its C chosen by the within-scene AUC of the held-out scenes
-(:func:`grasp_opt.score.evaluation.within_scene_auc`). The model stays one logistic regression on the
-uncentred features (the planner has no scene mean to subtract: a per-scene offset changes no ranking).
+Where the rows carry their scene (``scene_seed``), both parts are fitted for what the planner asks of them, to
+rank the grasps *of one scene* (``within_scene``): the weights are fitted on scene-centred features (each
+scene's mean subtracted, the fixed-effects form of a conditional logistic regression, so that what separates
+easy scenes from hard ones does not take the weights), C is chosen by the within-scene AUC of the held-out
+scenes (:func:`grasp_opt.score.evaluation.mean_within_scene_auc`), and the intercept is refitted, the weights
+fixed, on the uncentred features (the class-balanced log-loss, as the pooled fit's). The model stays one
+logistic regression on the uncentred features (the planner has no scene mean to subtract: a per-scene offset
+changes no ranking).
 The folds are scene-grouped (:class:`~sklearn.model_selection.StratifiedGroupKFold` on ``scene_seed``): a scene's
 grasps share its cloud and object, and neighbouring grasps of one scene (a success and its perturbed copies)
 in both the fitting and the scoring part of a fold would flatter the AUC and choose too weak a
@@ -27,6 +29,7 @@ from __future__ import annotations
 import warnings
 
 import numpy as np
+from scipy.optimize import minimize_scalar
 from sklearn.linear_model import LogisticRegression
 from sklearn.metrics import accuracy_score, roc_auc_score
 from sklearn.model_selection import StratifiedGroupKFold, StratifiedKFold
@@ -147,6 +150,16 @@ def _scene_centred(Z: np.ndarray, groups: np.ndarray) -> np.ndarray:
     return Z - (sums / counts[:, None])[inverse]
 
 
+def _refit_bias(logit: np.ndarray, y: np.ndarray) -> float:
+    """The intercept that, added to the fixed ``logit`` (the uncentred rows' decision values without one),
+    minimises the class-balanced log-loss, as the pooled fit's intercept does: a scene-centred fit's weights
+    with a bias for the features the planner sees."""
+    w = np.where(y, 0.5 / max(y.mean(), 1e-12), 0.5 / max(1.0 - y.mean(), 1e-12))
+    sign = np.where(y, 1.0, -1.0)
+    res = minimize_scalar(lambda b: float(np.sum(w * np.logaddexp(0.0, -sign * (logit + b)))), bounds=(-50, 50))
+    return float(res.x)
+
+
 def _fit(
     X: np.ndarray,
     y: np.ndarray,
@@ -184,7 +197,8 @@ def _fit(
         cv_pooled[float(C)] = float(np.mean(pooled))
     best = max(cv, key=cv.get)
     clf = LogisticRegression(C=best, class_weight="balanced", max_iter=5000).fit(Zfit, y)
-    model = LogisticModel(clf.coef_[0].copy(), float(clf.intercept_[0]), mean, scale, list(names), version)
+    bias = _refit_bias(Z @ clf.coef_[0], y) if within_scene else float(clf.intercept_[0])
+    model = LogisticModel(clf.coef_[0].copy(), bias, mean, scale, list(names), version)
     summary = {
         "n": int(len(y)),
         "positives": int(y.sum()),
@@ -227,7 +241,9 @@ def fit_model(
     label = default_label(train) if label is None else label
     y = grasp_labels(train, label)
     groups = train.get("scene_seed")
-    score, s_sum = fit_logistic(train["features"], y, names, FEATURE_VERSION, seed, "the grasp score", groups)
+    score, s_sum = fit_logistic(
+        train["features"], y, names, FEATURE_VERSION, seed, "the grasp score", groups, within_scene=groups is not None
+    )
     image = None
     i_sum = None
     ok = np.all(np.isfinite(train["image_features"]), axis=1)
