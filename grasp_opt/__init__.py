@@ -25,7 +25,14 @@ from grasp_opt.refine import RefineConfig  # importing it registers paper_refine
 from grasp_opt.refine import refine as refine_grasps  # any method's scored rows refined (grasp_opt.refine.refine)
 from grasp_opt.registry import Registry
 from grasp_opt.result import GraspResult
-from grasp_opt.score.datasets import SHARD_VERSION, load_dataset, load_datasets, shard_path, write_shard
+from grasp_opt.score.datasets import (
+    SHARD_VERSION,
+    load_dataset,
+    load_datasets,
+    reduced_rgb,
+    shard_path,
+    write_shard,
+)
 from grasp_opt.score.heuristic import NoTrainedModelWarning, heuristic_model
 from grasp_opt.score.model import GraspModel
 
@@ -63,6 +70,7 @@ __all__ = [
     "load_datasets",
     "method_names",
     "pose_from_support",
+    "reduced_rgb",
     "register_method",
     "section_grasps",
     "segment",

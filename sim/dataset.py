@@ -144,7 +144,7 @@ class DatasetConfig:
 
 def label_scene(cfg: DatasetConfig, scene_seed: int, out_dir) -> dict:
     """Label one scene (see the module docstring), write its shard, return its log row."""
-    from grasp_opt import SHARD_VERSION, PlannerConfig, write_shard
+    from grasp_opt import SHARD_VERSION, PlannerConfig, reduced_rgb, write_shard
     from sim.episode import Episode
     from sim.trial import JUDGE_VERSION
 
@@ -219,6 +219,9 @@ def label_scene(cfg: DatasetConfig, scene_seed: int, out_dir) -> dict:
         "transform_camera_to_world": obs.transform_camera_to_world,
         "transform_base_to_world": robot.transform_base_to_world,
     }
+    if obs.rgb is not None and obs.rgb_K is not None:  # for image features beyond the stored ones
+        shard["rgb"], shard["rgb_K"] = reduced_rgb(obs.rgb, obs.rgb_K)
+        shard["transform_rgb_camera_to_world"] = obs.transform_rgb_camera_to_world
     write_shard(out_dir, scene_seed, shard)
     return {
         "seed": scene_seed,

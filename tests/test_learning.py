@@ -11,6 +11,7 @@ import numpy as np
 import pytest
 
 import grasp_opt
+from grasp_opt.errors import DatasetError
 from grasp_opt.score.datasets import load_dataset
 from grasp_opt.score.features import FEATURE_VERSION
 from grasp_opt.score.training import evaluate, fit_logistic
@@ -44,8 +45,27 @@ def test_dataset_shards_resume_and_labels(tmp_path, capsys):
     assert d["robust"].dtype == bool and d["robust_known"].all() and not (d["robust"] & ~d["success"]).any()
     assert set(d["source"]) <= {"random", "explore"} and (d["source"] == "random").any()
     assert d["shards_without_robust"] == [] and int(np.load(shards[1])["shard_version"]) == 2
+    shard = np.load(shards[1])  # the colour image, reduced, for image features beyond the stored ones
+    assert shard["rgb"].dtype == np.uint8 and shard["rgb"].shape == (240, 320, 3) and shard["rgb"].std() > 0
+    assert shard["rgb_K"].shape == (3, 3) and shard["transform_rgb_camera_to_world"].shape == (4, 4)
+    assert "rgb" not in d  # a per-scene key: not concatenated with the rows
     assert "[dataset]" in capsys.readouterr().err
     assert len((out / "trials.jsonl").read_text().splitlines()) == 3  # one log row per finished scene
+
+
+def test_reduced_rgb_averages_blocks_and_keeps_the_projection():
+    from grasp_opt import reduced_rgb
+
+    rgb = np.arange(5 * 7 * 3, dtype=np.uint8).reshape(5, 7, 3)  # a ragged edge: the last row and column go
+    K = np.array([[500.0, 0.0, 3.0], [0.0, 480.0, 2.0], [0.0, 0.0, 1.0]])
+    small, Ks = reduced_rgb(rgb, K)
+    assert small.shape == (2, 3, 3) and small.dtype == np.uint8
+    assert small[1, 2, 0] == round(rgb[2:4, 4:6, 0].astype(float).mean())
+    point = np.array([0.01, -0.02, 0.5])  # a point in the camera frame (m)
+    uv, uv_small = (K @ point)[:2] / point[2], (Ks @ point)[:2] / point[2]
+    np.testing.assert_allclose(uv_small, (uv + 0.5) / 2 - 0.5)  # the same point on the reduced pixel grid
+    with pytest.raises(DatasetError, match="uint8"):
+        reduced_rgb(rgb.astype(float), K)
 
 
 TRAIN_WITHOUT_MUJOCO = """
@@ -179,7 +199,7 @@ def test_reweigh_chooses_the_image_weight_on_held_out_scenes_only(tmp_path):
 
 
 def test_old_shards_load_without_robust_labels_and_training_on_robust_refuses_them(tmp_path):
-    from grasp_opt.errors import DatasetError
+
     from grasp_opt.score.datasets import default_label, grasp_labels, load_datasets
 
     _write_box_dataset(tmp_path / "old", "training")  # version-1 shards: no robust, no source

@@ -9,7 +9,10 @@ held and held through the 6-direction 1 g disturbance: the ``robust`` label), ``
 ``size_class``, ``scene_seed``; and per scene (:data:`PER_SCENE_KEYS`): ``shard_version``
 (:data:`SHARD_VERSION`), ``judge_version`` (the harness judge's), ``feasible``, the depth image ``depth`` (m)
 with its ``K``, ``transform_camera_to_world`` and ``transform_base_to_world`` (the robot's base), so that the
-features can be recomputed with the current code (:func:`load_dataset`).
+features can be recomputed with the current code (:func:`load_dataset`), and, in shards written since it was
+stored, the colour image ``rgb`` (uint8, the observation's reduced by :data:`RGB_REDUCTION` by area averaging)
+with its intrinsics ``rgb_K`` (scaled to it) and ``transform_rgb_camera_to_world``, for image features that need
+more than the stored ones at the hand centre (:func:`reduced_rgb`). Shards without it read as before.
 
 Shards of version 1 (no ``shard_version``) hold no ``robust`` and no ``source``: :func:`load_dataset` gives their
 rows ``robust`` False with ``robust_known`` False and ``source`` ``"unknown"``, and :func:`grasp_labels` refuses
@@ -33,6 +36,8 @@ __all__ = [
     "GRASP_SOURCES",
     "LABELS",
     "PER_SCENE_KEYS",
+    "RGB_REDUCTION",
+    "reduced_rgb",
     "SHARD_VERSION",
     "dataset_info",
     "default_label",
@@ -53,6 +58,9 @@ PER_SCENE_KEYS = (
     "K",
     "transform_camera_to_world",
     "transform_base_to_world",
+    "rgb",
+    "rgb_K",
+    "transform_rgb_camera_to_world",
 )
 #: How a grasp was chosen for labelling: a random feasible one, a perturbed copy of a success, one of the
 #: learned score's top rows, a refined row (``grasp-opt dataset --source planner``); ``unknown`` in version-1 shards.
@@ -60,6 +68,28 @@ GRASP_SOURCES = ("random", "explore", "score_top", "refined", "unknown")
 #: The labels a model can be trained on: ``lift`` (``success``: lifted and held), ``robust`` (and held through
 #: the disturbance).
 LABELS = ("lift", "robust")
+
+
+#: The factor by which a shard's colour image is reduced (640 x 480 -> 320 x 240), to keep shards small.
+RGB_REDUCTION = 2
+
+
+def reduced_rgb(rgb: np.ndarray, K: np.ndarray, factor: int = RGB_REDUCTION) -> tuple[np.ndarray, np.ndarray]:
+    """``rgb`` (H, W, 3) uint8 reduced by ``factor`` (area averaging over ``factor`` x ``factor`` blocks; a ragged
+    edge is cropped) and its intrinsics ``K`` (3 x 3) for the reduced pixel grid: a pixel centre ``u`` maps to
+    ``(u + 0.5) / factor - 0.5``."""
+    rgb = np.asarray(rgb)
+    if rgb.ndim != 3 or rgb.shape[2] != 3 or rgb.dtype != np.uint8:
+        raise DatasetError(f"rgb must be an (H, W, 3) uint8 image; got {rgb.dtype} {rgb.shape}")
+    h, w = rgb.shape[0] // factor, rgb.shape[1] // factor
+    blocks = rgb[: h * factor, : w * factor].reshape(h, factor, w, factor, 3).astype(np.float64)
+    small = np.round(blocks.mean(axis=(1, 3))).astype(np.uint8)
+    Ks = np.array(K, dtype=np.float64, copy=True)
+    Ks[0, 0] /= factor
+    Ks[1, 1] /= factor
+    Ks[0, 2] = (Ks[0, 2] + 0.5) / factor - 0.5
+    Ks[1, 2] = (Ks[1, 2] + 0.5) / factor - 0.5
+    return small, Ks
 
 
 def shard_path(folder, scene_seed: int) -> Path:
