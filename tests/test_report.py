@@ -330,7 +330,7 @@ def test_model_cards_are_written_beside_each_model_and_checked(repo, capsys):
     assert len(text.splitlines()) <= 40  # short
     t = json.loads((models / "katana_gripper.json").read_text())["training"]
     s = t["grasp_score"]
-    assert f"| {s['n']} | {s['positives']} (" in text and f"| {s['cv_roc_auc']:.3f} |" in text
+    assert f"| {s['n']} | {s['positives']} (" in text and f"| {s['cv_roc_auc']:.3f} " in text
     assert "classes: block, bowl, plate" in text and "## Validation" in text and "## Intended use and limits" in text
     pooled = t["validation"]["ranking"]["grasp_score"]["pooled"]
     docs = _paths(repo)[2].read_text()
@@ -352,7 +352,10 @@ def test_a_card_says_what_the_model_file_records_and_what_it_does_not(tmp_path):
         "a.json",
         _model(scenes=150, label_source="sim.trial, arm mode", validation_classes=["ball"], grasp_sources=sources),
     )
-    _write(tmp_path, "b.json", _model())
+    bare = _model()
+    for k in ("scenes", "label", "label_source", "grasp_sources"):  # a model file from before these were recorded
+        bare["training"].pop(k, None)
+    _write(tmp_path, "b.json", bare)
     (tmp_path / "c.json").write_text("{not json")
     models = report.load_models(tmp_path)
     cards = report.model_cards(models)
