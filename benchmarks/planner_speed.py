@@ -12,8 +12,9 @@ stdout and a log-log chart ``<out>.png``. Times are wall clock and CPU time of t
 shared: CPU time is the steadier of the two).
 
 Targets on the 2-core reference machine: features_1000_ms <= 20 (1,000 configurations on a 25,000-point
-cloud), plan_s_median <= 1.0 for wam_barrett and <= 0.5 for katana_gripper (clutter_kitchen scenes, the
-shipped models, the default budget). Approach planning (``--approach``, :func:`approach_speed`): 0.1 s median
+cloud); for wam_barrett, plan_s_median <= 1.0 and plan_s_p95 <= 2.0 (clutter_kitchen scenes, the shipped
+models, the default budget, ``plan()``'s default method with its refinement unless ``--method``). Approach
+planning (``--approach``, :func:`approach_speed`): 0.1 s median
 where the straight joint segment from home is blocked (clutter_terrain and clutter_kitchen).
 """
 
@@ -229,22 +230,28 @@ def print_tables(res: dict) -> None:
         )
 
 
-def plan_speed(robot_name: str, scenes: int, model=None) -> dict:
+def plan_speed(robot_name: str, scenes: int, model=None, method: str | None = None) -> dict:
+    """Whole plans (``method``; None: :data:`grasp_opt.planner.DEFAULT_METHOD`, as ``plan()`` plans) on ``scenes``
+    clutter_kitchen scenes: the median, 95th percentile and largest wall time (s), the stages' medians."""
+    from grasp_opt.planner import DEFAULT_METHOD
     from kinematics import load_robot
     from sim.episode import Episode
 
+    method = method or DEFAULT_METHOD
     robot = load_robot(robot_name)
     totals, stages, ok = [], {}, []
     for seed in range(scenes):
         ep = Episode.start(robot, "clutter_kitchen", seed=100 + seed)
         ep.planner(model=model)  # load the model outside the timing
-        res = ep.plan(seed=seed)
+        res = ep.plan(seed=seed, method=method)
         totals.append(ep.timings["plan"])
         ok.append(res.ok)
         for k, v in res.timings.items():
             stages.setdefault(k, []).append(v)
     return {
+        "method": method,
         "plan_s_median": float(np.median(totals)),
+        "plan_s_p95": float(np.percentile(totals, 95)),
         "plan_s_max": float(np.max(totals)),
         "stage_s_median": {k: float(np.median(v)) for k, v in stages.items()},
         "grasp_found_rate": float(np.mean(ok)),
@@ -367,6 +374,7 @@ def main(argv: list[str] | None = None) -> int:
         "model JSON, repeatable (default: the shipped models)",
         action="append",
     )
+    p.add_argument("--method", default=None, help="the plans' method (default: plan()'s default method)")
     p.add_argument("--approach", action="store_true", help="approach planning in clutter only (approach_speed)")
     p.add_argument("--scaling", action="store_true", help="stage growth with N, M, candidates; refinement solves")
     args = p.parse_args(argv)
@@ -402,8 +410,8 @@ def main(argv: list[str] | None = None) -> int:
     models = _models(args.model or [], p)
     for name in robot_names():
         print(f"[planner_speed] plans with {name} ...", flush=True)
-        res[name] = plan_speed(name, args.scenes, models.get(name, models.get("*")))
-    targets = {"features_1000_ms": 20.0, "wam_barrett.plan_s_median": 1.0, "katana_gripper.plan_s_median": 0.5}
+        res[name] = plan_speed(name, args.scenes, models.get(name, models.get("*")), args.method)
+    targets = {"features_1000_ms": 20.0, "wam_barrett.plan_s_median": 1.0, "wam_barrett.plan_s_p95": 2.0}
     write_json(
         {"benchmark": "planner_speed", "config": vars(args), "targets": targets, "results": res, **environment()},
         args.out,

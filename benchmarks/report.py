@@ -521,7 +521,9 @@ def planner_speed(results: list[Result]) -> list[str]:
             rows.append(
                 [
                     robot,
+                    code(e["method"]) if e.get("method") else "`paper`",
                     fixed(e.get("plan_s_median"), 2, " s"),
+                    fixed(e.get("plan_s_p95"), 2, " s"),
                     fixed(e.get("plan_s_max"), 2, " s"),
                     pct(e.get("grasp_found_rate")),
                     e.get("scenes", "-"),
@@ -538,7 +540,11 @@ def planner_speed(results: list[Result]) -> list[str]:
                 "",
             ]
     return (
-        table(["robot", "plan (median)", "plan (max)", "grasp found", "scenes", "target (median)", "file"], rows)
+        table(
+            ["robot", "method", "plan (median)", "plan (p95)", "plan (max)", "grasp found", "scenes", "target (median)"]
+            + ["file"],
+            rows,
+        )
         + lines
     )
 
