@@ -12,6 +12,10 @@ planned path from home). A lifted item is removed from the rack and the next rou
 counts one failure. Unloading stops when the rack is empty, when no remaining item gets a plan, or after
 ``--max-rounds`` rounds.
 
+The robot stands on a higher mount than on the table scenes (the ``dishwasher`` kind's ``mount_raise_m``,
+:data:`sim.scene_kinds.dishwasher.MOUNT_RAISE_M` by default; option ``mount_raise_m``), as STAIR 1 carried its arm
+above the rack.
+
 Every round starts from the rack as it settled when it was made, minus the removed items: the harness does not
 hand back where a failed attempt left the other items, so a knocked item is put back (this flatters the
 method slightly where an attempt disturbs its neighbours). Each executed attempt is one
@@ -66,15 +70,18 @@ def unload_rack(
     target: str = "segmented",
     grip_force=None,
     kinds: tuple[str, ...] | None = None,
+    mount_raise_m: float | None = None,
 ) -> dict:
     """Unload one rack (see the module text); returns its summary. Logged rounds are replayed, not rerun.
     ``grip_force`` (N): the hand's stall force in the judge (None: hand.json's). ``kinds``: the rack's item kinds
-    (the ``dishwasher`` scene kind's option; None: plates, bowls and mugs)."""
+    (the ``dishwasher`` scene kind's option; None: plates, bowls and mugs). ``mount_raise_m``: how much higher the
+    robot stands than on the table scenes (the kind's option; None: its default,
+    :data:`sim.scene_kinds.dishwasher.MOUNT_RAISE_M`)."""
     from sim.episode import Episode, target_observation
     from sim.harness import TrialConfig
     from sim.scene import make_scene
 
-    base = make_scene("dishwasher", robot, seed=seed, kinds=kinds)
+    base = make_scene("dishwasher", robot, seed=seed, kinds=kinds, mount_raise_m=mount_raise_m)
     n = len(base.objects)
     remaining = list(range(n))
     failures = dict.fromkeys(range(n), 0)
@@ -209,7 +216,7 @@ class Table3:
     pair_fields = None
     together = False
     guarded = True
-    options = {"model": None, "max_rounds": 8}
+    options = {"model": None, "max_rounds": 8, "mount_raise_m": None}
 
     def prepare(self, spec, robot_name: str, methods, out: Path):
         from benchmarks.runner import Prepared, SpecError
@@ -233,13 +240,18 @@ class Table3:
         first = (VALIDATION_RACK_SEED_BASE if validation else SEED_BASE) + spec.seed_offset
         rack_seeds = [first + k for k in range(spec.trials_per_unit)]
         kinds = VALIDATION_KINDS if validation else None
+        mount = o["mount_raise_m"]
+        if mount is not None and (isinstance(mount, bool) or not isinstance(mount, int | float) or mount < 0):
+            raise SpecError(f"option mount_raise_m must be a number of metres >= 0 or None; got {mount!r}")
         run_id = f"{robot.name}/{method}/{spec.judge.target}/model={o['model']}/grip={grip}"
+        if mount is not None:
+            run_id += f"/mount={mount:g}"
         config = {"robot": robot_name, "racks": spec.trials_per_unit, "method": method, "model": o["model"],
                   "max_rounds": o["max_rounds"], "target": spec.judge.target, "grip_force": grip,
                   "seed": spec.seed_offset, "split": spec.split, "kinds": list(kinds) if kinds else None,
-                  "out": str(out)}  # fmt: skip
+                  "mount_raise_m": mount, "out": str(out)}  # fmt: skip
         state = {"model": model, "max_rounds": o["max_rounds"], "grip_force": grip, "rack_seeds": rack_seeds,
-                 "racks": {}, "kinds": kinds}  # fmt: skip
+                 "racks": {}, "kinds": kinds, "mount_raise_m": mount}  # fmt: skip
         return Prepared(
             robot,
             (method,),
@@ -268,6 +280,7 @@ class Table3:
             run.target,
             st["grip_force"],
             st["kinds"],
+            st["mount_raise_m"],
         )
 
     def describe(self, run, row: dict, log) -> str:
@@ -310,6 +323,12 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--method", default="paper")
     p.add_argument("--model", default=None, help="model JSON (default: the shipped one)")
     p.add_argument("--max-rounds", type=int, default=8, help="rounds per rack at most (default %(default)s)")
+    p.add_argument(
+        "--mount-raise-m",
+        type=float,
+        default=None,
+        help="how much higher the robot stands than on the table scenes (m; default: the dishwasher's, 0.15)",
+    )
     add_judge_arguments(p, grip_force=True)
     p.add_argument("--seed", type=int, default=0, help="offset of every rack seed (default %(default)s)")
     p.add_argument(
@@ -334,7 +353,7 @@ def main(argv: list[str] | None = None) -> int:
             args.seed,
             Judge(args.target, args.grip_force),
             args.out,
-            options={"model": args.model, "max_rounds": args.max_rounds},
+            options={"model": args.model, "max_rounds": args.max_rounds, "mount_raise_m": args.mount_raise_m},
         )
         run_spec(spec)
     except (SpecError, SplitProtocolError) as e:

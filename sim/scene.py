@@ -196,10 +196,11 @@ def make_scene(
             f"robot must be a robot name, a robot folder or a kinematics.Robot; got {type(robot).__name__}"
         )
     robot = source.placed(source.transform_base_to_world)  # the scene's own instance; the argument is not modified
-    layout = layout_for(robot)
+    given = {k: v for k, v in options.items() if v is not None}
+    layout = builder.place(layout_for(robot), **given)
     robot.set_base(layout.transform_base_to_world)
     rng = np.random.default_rng([int(seed), builder.stream])
-    contents = builder.build(rng, layout, **{k: v for k, v in options.items() if v is not None})
+    contents = builder.build(rng, layout, **given)
     objects = [
         PlacedObject(s, f"object_{i}", T) for i, (s, T) in enumerate(zip(contents.specs, contents.poses, strict=True))
     ]

@@ -118,3 +118,22 @@ def test_dishwasher_kinds_option_draws_only_those_items(katana):
         assert scene.objects[scene.target].spec.object_class == "plate"
     with pytest.raises(SceneError):
         make_scene("dishwasher", katana, seed=1, kinds=("plate", "cup"))
+
+
+def test_dishwasher_stands_the_robot_on_a_higher_mount(katana):
+    """The rack's robot stands ``mount_raise_m`` higher than on the table scenes (default MOUNT_RAISE_M); 0 gives
+    the table scenes' base; a negative or non-numeric raise is refused, naming the option."""
+    from sim.errors import SceneError
+    from sim.layout import layout_for
+    from sim.scene import scene_kind
+    from sim.scene_kinds.dishwasher import MOUNT_RAISE_M
+
+    table_z = layout_for(katana).transform_base_to_world[2, 3]
+    kind = scene_kind("dishwasher")
+    assert kind.place(layout_for(katana)).transform_base_to_world[2, 3] == pytest.approx(table_z + MOUNT_RAISE_M)
+    assert kind.place(layout_for(katana), mount_raise_m=0.0).transform_base_to_world[2, 3] == pytest.approx(table_z)
+    scene = make_scene("dishwasher", katana, seed=1, mount_raise_m=0.05)
+    assert scene.robot.transform_base_to_world[2, 3] == pytest.approx(table_z + 0.05)
+    for bad in (-0.1, "high", True):
+        with pytest.raises(SceneError, match="mount_raise_m"):
+            kind.place(layout_for(katana), mount_raise_m=bad)

@@ -32,6 +32,12 @@ class SceneKind(ABC):
     name: ClassVar[str]
     stream: ClassVar[int]
 
+    def place(self, layout: Layout, **options) -> Layout:
+        """The layout this kind's scenes use, from the robot's (:func:`sim.layout.layout_for`) and the scene's
+        options (the same ones :meth:`build` gets): unchanged unless a kind needs the robot elsewhere (the
+        dishwasher stands it on a higher mount)."""
+        return layout
+
     @abstractmethod
     def build(self, rng: np.random.Generator, layout: Layout, **options) -> SceneContents:
         """The objects and static parts of one scene, from ``rng`` alone (same draws, same scene)."""

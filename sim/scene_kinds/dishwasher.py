@@ -3,6 +3,8 @@ tilted (the paper's Table 3)."""
 
 from __future__ import annotations
 
+import dataclasses
+
 import numpy as np
 from scipy.spatial.transform import Rotation
 
@@ -19,21 +21,44 @@ TINE_HALF_LENGTH = 0.06  # m: tines 12 cm tall, as in a dishwasher's lower rack,
 
 #: The item kinds a rack holds by default (the paper's Table 3).
 ITEM_KINDS = ("plate", "bowl", "mug")
+#: How much higher than on the table scenes the robot's base stands at the rack (m), by default. The paper's STAIR 1
+#: carried its arm on a mobile base above the dishwasher's rack. On the table scenes' mount (10 cm above the table)
+#: the Katana 6M180's hand, pointing within 15 degrees of straight down, reaches no higher than 0.29 m above the
+#: table 0.24-0.27 m out (150,000 sampled configurations): over a standing dinner plate's rim (0.20-0.28 m) that
+#: leaves 1-9 cm for the pre-grasp above it and the 10 cm lift; 15 cm more leaves 16-24 cm.
+MOUNT_RAISE_M = 0.15
 
 
 class Dishwasher(SceneKind):
     """Options: ``n_objects`` (three or more; default 3-4) and ``kinds`` (the item kinds the items after the
     target are drawn from, uniformly: a subset of :data:`ITEM_KINDS` in that order, default all three; plates and
-    bowls only, ``("plate", "bowl")``, make a rack of training classes). The target (a plate) stands in a middle
-    slot, within the robot's reach. The default draws exactly what it did before the option existed, so a seed
-    gives the same rack."""
+    bowls only, ``("plate", "bowl")``, make a rack of training classes) and ``mount_raise_m`` (:meth:`place`). The
+    target (a plate) stands in a middle slot, within the robot's reach. The default draws exactly what it did
+    before the options existed, so a seed gives the same rack."""
 
     name = "dishwasher"
     stream = 3
 
-    def build(self, rng, layout, n_objects: int | None = None, kinds: tuple[str, ...] | None = None, **options):
+    def place(self, layout, mount_raise_m: float = MOUNT_RAISE_M, **options):
+        """The robot's base ``mount_raise_m`` (m, >= 0; default :data:`MOUNT_RAISE_M`) higher than on the table
+        scenes, the rack and the camera where they were."""
+        if isinstance(mount_raise_m, bool) or not isinstance(mount_raise_m, int | float) or not mount_raise_m >= 0:
+            raise SceneError(f"dishwasher mount_raise_m must be a number of metres >= 0; got {mount_raise_m!r}")
+        T = layout.transform_base_to_world.copy()
+        T[2, 3] += float(mount_raise_m)
+        return dataclasses.replace(layout, transform_base_to_world=T)
+
+    def build(
+        self,
+        rng,
+        layout,
+        n_objects: int | None = None,
+        kinds: tuple[str, ...] | None = None,
+        mount_raise_m: float = MOUNT_RAISE_M,
+        **options,
+    ):
         if options:
-            raise SceneError(f"scene kind 'dishwasher' takes n_objects and kinds; got {sorted(options)}")
+            raise SceneError(f"scene kind 'dishwasher' takes n_objects, kinds and mount_raise_m; got {sorted(options)}")
         kinds = ITEM_KINDS if kinds is None else tuple(kinds)
         if not kinds or len(set(kinds)) != len(kinds) or any(k not in ITEM_KINDS for k in kinds):
             raise SceneError(f"dishwasher kinds must be distinct items of {ITEM_KINDS}; got {kinds!r}")
