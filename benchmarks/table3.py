@@ -12,9 +12,8 @@ planned path from home). A lifted item is removed from the rack and the next rou
 counts one failure. Unloading stops when the rack is empty, when no remaining item gets a plan, or after
 ``--max-rounds`` rounds.
 
-The robot stands on a higher mount than on the table scenes (the ``dishwasher`` kind's ``mount_raise_m``,
-:data:`sim.scene_kinds.dishwasher.MOUNT_RAISE_M` by default; option ``mount_raise_m``), as STAIR 1 carried its arm
-above the rack.
+The robot stands on the table scenes' mount unless option ``mount_raise_m`` (the ``dishwasher`` kind's, m) stands it
+higher, as STAIR 1 carried its arm above the rack.
 
 Every round starts from the rack as it settled when it was made, minus the removed items: the harness does not
 hand back where a failed attempt left the other items, so a knocked item is put back (this flatters the
@@ -327,7 +326,7 @@ def main(argv: list[str] | None = None) -> int:
         "--mount-raise-m",
         type=float,
         default=None,
-        help="how much higher the robot stands than on the table scenes (m; default: the dishwasher's, 0.15)",
+        help="how much higher the robot stands than on the table scenes (m; default: the dishwasher's, 0)",
     )
     add_judge_arguments(p, grip_force=True)
     p.add_argument("--seed", type=int, default=0, help="offset of every rack seed (default %(default)s)")

@@ -21,12 +21,10 @@ TINE_HALF_LENGTH = 0.06  # m: tines 12 cm tall, as in a dishwasher's lower rack,
 
 #: The item kinds a rack holds by default (the paper's Table 3).
 ITEM_KINDS = ("plate", "bowl", "mug")
-#: How much higher than on the table scenes the robot's base stands at the rack (m), by default. The paper's STAIR 1
-#: carried its arm on a mobile base above the dishwasher's rack. On the table scenes' mount (10 cm above the table)
-#: the Katana 6M180's hand, pointing within 15 degrees of straight down, reaches no higher than 0.29 m above the
-#: table 0.24-0.27 m out (150,000 sampled configurations): over a standing dinner plate's rim (0.20-0.28 m) that
-#: leaves 1-9 cm for the pre-grasp above it and the 10 cm lift; 15 cm more leaves 16-24 cm.
-MOUNT_RAISE_M = 0.15
+#: How much higher than on the table scenes the robot's base stands at the rack by default (m): 0, the table scenes'
+#: mount. ``mount_raise_m`` stands it higher, as STAIR 1 carried its arm on a mobile base above the rack; measured
+#: on the validation racks, 0.15 m unloaded fewer items than 0 (docs/decisions.md).
+MOUNT_RAISE_M = 0.0
 
 
 class Dishwasher(SceneKind):
