@@ -299,7 +299,7 @@ def approach_speed(robot_name: str, scenes: int, kinds=("clutter_terrain", "clut
         for seed in range(scenes):
             ep = Episode.start(robot, kind, seed=300 + seed)
             planner = ep.planner()
-            scored = ep.score(seed=seed)
+            scored = ep.score(seed=seed, method="paper")
             pres = []
             for rank, s in enumerate(scored.order()[: planner.config.max_plan_attempts]):
                 plan = planner.plan_path(scored, scored.theta[s], seed + rank, diags)

@@ -20,7 +20,7 @@ from grasp_opt.perception.camera_pose import SupportPose, pose_from_support
 from grasp_opt.perception.observation import Observation
 from grasp_opt.perception.segmentation import Segmentation, SegmenterConfig, segment, with_target
 from grasp_opt.plan import GraspPlan
-from grasp_opt.planner import GraspPlanner
+from grasp_opt.planner import DEFAULT_METHOD, GraspPlanner
 from grasp_opt.refine import RefineConfig  # importing it registers paper_refined and geometric_refined
 from grasp_opt.refine import refine as refine_grasps  # any method's scored rows refined (grasp_opt.refine.refine)
 from grasp_opt.registry import Registry
@@ -37,6 +37,7 @@ from grasp_opt.score.heuristic import NoTrainedModelWarning, heuristic_model
 from grasp_opt.score.model import GraspModel
 
 __all__ = [
+    "DEFAULT_METHOD",
     "DatasetError",
     "GraspMethod",
     "GraspModel",

@@ -154,11 +154,13 @@ def label_scene(cfg: DatasetConfig, scene_seed: int, out_dir) -> dict:
     robot = ep.scene.robot
     if cfg.source == "planner":  # the planner's own configuration, with the round's model
         planner_cfg = PlannerConfig(n_candidates=cfg.n_candidates)
-        scored = ep.score(seed=scene_seed, budget=cfg.sample_attempts, config=planner_cfg, model=cfg.model)
+        scored = ep.score(
+            seed=scene_seed, budget=cfg.sample_attempts, method="paper", config=planner_cfg, model=cfg.model
+        )
         plans, sources = _planner_choices(ep, scored, scene_seed, cfg.top_k)
     else:
         planner_cfg = PlannerConfig(n_candidates=cfg.n_candidates, image_candidates=False)
-        scored = ep.score(seed=scene_seed, budget=cfg.sample_attempts, config=planner_cfg)
+        scored = ep.score(seed=scene_seed, budget=cfg.sample_attempts, method="paper", config=planner_cfg)
         plans = []
         for s in rng.permutation(len(scored)):
             if len(plans) == cfg.per_scene:

@@ -3,7 +3,7 @@
 The demo, every benchmark and the labelling run this sequence and nothing else:
 
     ep = Episode.start("wam_barrett", "single", seed=3, object_class="ball")   # scene + sensors
-    result = ep.plan(method="paper")                                          # grasp_opt's public API
+X
     outcome = ep.execute(mode="arm")                                          # the harness
     row = ep.record()                                                         # one flat, JSON-ready row
 
@@ -25,6 +25,7 @@ from pathlib import Path
 import numpy as np
 
 from grasp_opt import (
+    DEFAULT_METHOD,
     GraspModel,
     GraspPlan,
     GraspPlanner,
@@ -124,15 +125,17 @@ class Episode:
             self._planner = GraspPlanner(self.scene.robot, model=model, config=config)
         return self._planner
 
-    def score(self, seed: int | None = None, budget: int | None = None, method: str = "paper", **planner_kw):
-        """The planner's scored, checked configurations (:meth:`GraspPlanner.score`)."""
+    def score(self, seed: int | None = None, budget: int | None = None, method: str = DEFAULT_METHOD, **planner_kw):
+        """The planner's scored, checked configurations (:meth:`GraspPlanner.score`; ``method`` defaults to its
+        default, :data:`grasp_opt.DEFAULT_METHOD`)."""
         t = time.perf_counter()
         scored = self.planner(**planner_kw).score(self.observation, self._seed(seed), budget, method)
         self.timings["score"] = time.perf_counter() - t
         return scored
 
-    def plan(self, seed: int | None = None, budget: int | None = None, method: str = "paper", **planner_kw):
-        """Plan a grasp (:meth:`GraspPlanner.plan`; ``seed`` defaults to the scene's)."""
+    def plan(self, seed: int | None = None, budget: int | None = None, method: str = DEFAULT_METHOD, **planner_kw):
+        """Plan a grasp (:meth:`GraspPlanner.plan`; ``seed`` defaults to the scene's, ``method`` to the planner's
+        default, :data:`grasp_opt.DEFAULT_METHOD`)."""
         t = time.perf_counter()
         self.result = self.planner(**planner_kw).plan(self.observation, self._seed(seed), budget, method)
         self.timings["plan"] = time.perf_counter() - t
@@ -228,7 +231,7 @@ def run_episode(
     robot: str | Robot,
     kind: str = "single",
     seed: int = 0,
-    method: str = "paper",
+    method: str = DEFAULT_METHOD,
     mode: str | None = "arm",
     model: GraspModel | str | Path | None = None,
     budget: int | None = None,

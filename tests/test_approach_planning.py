@@ -229,11 +229,11 @@ def test_an_rrt_connect_detour_executes_in_the_harness_without_collision(wam):
     from sim.episode import Episode
 
     ep = Episode.start(wam, "clutter_kitchen", seed=404)
-    res = ep.plan(seed=404)
+    res = ep.plan(seed=404, method="paper")
     assert res.ok, res.reason
     plan, n = res.plan, wam.n_arm
     start, goal = plan.path[0], plan.path[-1]
-    scored = ep.score(seed=404)
+    scored = ep.score(seed=404, method="paper")
     v = _ForbidMidpoint(
         scored.context.path_checker, plan.theta[n:], (start + goal) / 2, 0.25 * np.linalg.norm(goal - start)
     )

@@ -335,7 +335,11 @@ def test_planner_round_labels_the_scores_top_rows_and_refinements_and_resumes(tm
     # the score_top rows are the model's best-scored rows, best first (those with a path)
     ep = Episode.start("wam_barrett", "single", seed=0, object_class=str(d["object_class"][0]), observe_seed=0)
     scored = ep.score(
-        seed=0, budget=cfg.sample_attempts, config=PlannerConfig(n_candidates=cfg.n_candidates), model=model
+        seed=0,
+        budget=cfg.sample_attempts,
+        method="paper",
+        config=PlannerConfig(n_candidates=cfg.n_candidates),
+        model=model,
     )
     ranked = [scored.theta[i] for i in scored.order()[:8]]
     top = d["theta"][d["source"] == "score_top"]
