@@ -184,10 +184,16 @@ def code(name: str) -> str:
 
 
 def method_label(r) -> str:
-    """The method of a Table 1 or 3 result, with the judge's grip force where the run set one."""
+    """The method of a Table 1 or 3 result, with the judge's grip force and the dishwasher's raised mount where the
+    run set them."""
     label = code(str(r.get("config", "method", default="-")))
     grip = r.get("provenance", "grip_force", default=None)
-    return f"{label} at {grip:g} N" if isinstance(grip, int | float) else label
+    if isinstance(grip, int | float):
+        label = f"{label} at {grip:g} N"
+    mount = r.get("config", "mount_raise_m", default=None)
+    if isinstance(mount, int | float) and mount > 0:
+        label = f"{label}, mount +{mount * 100:g} cm"
+    return label
 
 
 def _sorted_items(d) -> list:
