@@ -83,6 +83,19 @@ def cmd_dataset(args: argparse.Namespace) -> int:
     return 0
 
 
+def cmd_add_images(args: argparse.Namespace) -> int:
+    """Add the colour image to the shards written before shards stored it (sim.dataset_images)."""
+    from sim.dataset_images import add_images
+
+    for folder in args.data:
+        counts = add_images(folder)
+        print(
+            f"{folder}: {counts['added']} images added, {counts['had_image']} shards had one "
+            f"({counts['empty']} of the added are scenes without grasps)"
+        )
+    return 0
+
+
 def cmd_train(args: argparse.Namespace) -> int:
     """Fit the grasp score and the image classifier; write the model JSON with its training summary.
 
@@ -378,6 +391,13 @@ def build_parser() -> argparse.ArgumentParser:
         default="",
         help="with --engine ray: join this Ray cluster (HOST:PORT or 'auto'; empty: start a local instance)",
     )
+    s = _sub(
+        sub,
+        "add-images",
+        "add the colour image to dataset shards labelled before shards stored it (rebuilds and checks each scene)",
+        cmd_add_images,
+    )
+    s.add_argument("--data", required=True, nargs="+", help="dataset folders (from grasp-opt dataset)")
     s = _sub(sub, "train", "fit the grasp score and the image classifier from a labelled dataset", cmd_train)
     s.add_argument(
         "--data",

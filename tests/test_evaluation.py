@@ -149,3 +149,22 @@ def test_planner_scores_with_the_models_image_weight():
     np.testing.assert_allclose(half.log_p_image, 0.5 * full.log_p_image)
     np.testing.assert_allclose(half.log_p_cloud, full.log_p_cloud)
     np.testing.assert_allclose(half.score, full.log_p_cloud + 0.5 * full.log_p_image)
+
+
+def test_an_older_image_classifier_reads_the_leading_columns_of_the_current_features():
+    """A classifier of version 1 (51 features) scores rows of the current 66 from their first 51 columns, also
+    where only the newer columns are missing (a shard without an image); rows missing its own columns are
+    uniform."""
+    from grasp_opt.score.evaluation import LOG_HALF, image_log_prob
+    from grasp_opt.score.image_features import IMAGE_FEATURE_VERSIONS, image_feature_names
+    from grasp_opt.score.model import LogisticModel
+
+    rng = np.random.default_rng(0)
+    names = image_feature_names(IMAGE_FEATURE_VERSIONS[0])
+    clf = LogisticModel(rng.normal(size=51), 0.3, np.zeros(51), np.ones(51), names, IMAGE_FEATURE_VERSIONS[0])
+    X = rng.normal(size=(6, 66))
+    X[1, 60] = np.nan  # only a newer column missing
+    X[2, 10] = np.nan  # one of its own missing
+    out = image_log_prob(clf, X)
+    expected = clf.log_prob(np.nan_to_num(X[:, :51]))
+    assert np.allclose(out[[0, 1, 3, 4, 5]], expected[[0, 1, 3, 4, 5]]) and out[2] == LOG_HALF

@@ -40,7 +40,11 @@ def test_dataset_shards_resume_and_labels(tmp_path, capsys):
     assert again == first and shards[1].stat().st_mtime_ns == mtime  # only the missing scene was redone
     d = load_dataset(out)
     assert d["features"].shape[0] == d["success"].shape[0] == first["trials"]
-    assert d["image_features"].shape[1] == 51 and set(d["object_class"]) <= {"plate", "bowl", "block"}
+    assert d["image_features"].shape[1] == 66 and set(d["object_class"]) <= {"plate", "bowl", "block"}
+    # recomputed from the stored (reduced) image, the image features stay those the planner computed from the full one
+    stored = np.concatenate([np.load(s)["image_features"] for s in shards])
+    assert np.isfinite(d["image_features"]).all()
+    assert np.allclose(d["image_features"], stored, rtol=0.05, atol=0.02)
     # every grasp carries the disturbance verdict (robust implies lifted and held) and how it was chosen
     assert d["robust"].dtype == bool and d["robust_known"].all() and not (d["robust"] & ~d["success"]).any()
     assert set(d["source"]) <= {"random", "explore"} and (d["source"] == "random").any()
@@ -51,6 +55,19 @@ def test_dataset_shards_resume_and_labels(tmp_path, capsys):
     assert "rgb" not in d  # a per-scene key: not concatenated with the rows
     assert "[dataset]" in capsys.readouterr().err
     assert len((out / "trials.jsonl").read_text().splitlines()) == 3  # one log row per finished scene
+    # a shard written before shards stored the image gets it back from its rebuilt scene, bit for bit
+    from sim.dataset_images import add_images
+
+    rgb = shard["rgb"].copy()
+    old = {k: v for k, v in dict(shard).items() if k not in ("rgb", "rgb_K", "transform_rgb_camera_to_world")}
+    np.savez(shards[1], **old)
+    assert add_images(out, progress=None) == {"added": 1, "had_image": 1, "empty": 0}
+    assert np.array_equal(np.load(shards[1])["rgb"], rgb)
+    assert add_images(out, progress=None)["added"] == 0  # a rerun has nothing left to do
+    old["depth"] = old["depth"] + np.float32(0.01)  # a scene that no longer renders what was stored
+    np.savez(shards[1], **old)
+    with pytest.raises(SimError, match="another depth image than the stored one"):
+        add_images(out, progress=None)
 
 
 def test_reduced_rgb_averages_blocks_and_keeps_the_projection():

@@ -124,8 +124,8 @@ class ScoredGrasps:
         return robot_features(self.context.robot, self.context.cloud.index, theta)
 
     def image_features_at(self, points: np.ndarray) -> np.ndarray:
-        """The image features ``(n, 51)`` at world points' pixels (the hand centres'); NaN rows outside the
-        image, and everywhere when the observation has no image."""
+        """The image features ``(n, F)`` (the current version's) at world points' pixels (the hand centres'); NaN
+        rows outside the image, and everywhere when the observation has no image."""
         points = np.asarray(points, dtype=np.float64).reshape(-1, 3)
         if not self.context.image.has_image:
             return np.full((len(points), len(image_feature_names())), np.nan)

@@ -30,6 +30,8 @@ from grasp_opt.errors import DatasetError
 from grasp_opt.perception.cloud import PreparedCloud
 from grasp_opt.perception.observation import Observation
 from grasp_opt.score.features import robot_features
+from grasp_opt.score.image_features import image_feature_names
+from grasp_opt.score.image_term import ImageTerm
 from kinematics import load_robot
 
 __all__ = [
@@ -125,7 +127,10 @@ def load_dataset(folder, recompute_features: bool = True) -> dict:
 
     With ``recompute_features`` the features are computed anew from each shard's stored depth image and
     grasps, through the planner's pipeline (:class:`grasp_opt.perception.cloud.PreparedCloud`) and this code's feature
-    definition, so a model never trains on features of another version.
+    definition, so a model never trains on features of another version; so are the image features at the hand
+    centres, where the shard stores its colour image (:class:`grasp_opt.score.image_term.ImageTerm`). A shard
+    without one keeps its stored image features, and the columns an older version lacks are NaN (rows a
+    classifier of the current version does not train on).
     """
     folder = Path(folder)
     info = dataset_info(folder)
@@ -153,14 +158,29 @@ def load_dataset(folder, recompute_features: bool = True) -> dict:
         p.pop("shard_version", None)
         p.pop("judge_version", None)
         parts.append(p)
+    n_image = len(image_feature_names())
     if recompute_features:
         robot = load_robot(info["config"]["robot"])
         for p in parts:
             if len(p["theta"]) == 0:
                 continue
             robot.set_base(p["transform_base_to_world"])
-            obs = Observation.from_depth(p["depth"].astype(np.float64), p["K"], p["transform_camera_to_world"])
+            rgb = {}
+            if "rgb" in p:  # the image features too, from the stored image (reduced: its own intrinsics)
+                rgb = {
+                    "rgb": p["rgb"],
+                    "rgb_K": p["rgb_K"],
+                    "transform_rgb_camera_to_world": p["transform_rgb_camera_to_world"],
+                }
+            obs = Observation.from_depth(p["depth"].astype(np.float64), p["K"], p["transform_camera_to_world"], **rgb)
             p["features"] = robot_features(robot, PreparedCloud.from_observation(obs).index, p["theta"])
+            if rgb:
+                p["image_features"] = ImageTerm(obs, None).features(p["transform_hand_to_world"][:, :3, 3])
+    for p in parts:  # shards of an older image feature version without an image: its columns, the rest NaN
+        width = p["image_features"].shape[1] if p["image_features"].ndim == 2 else 0
+        if width < n_image:
+            pad = np.full((len(p["success"]), n_image - width), np.nan)
+            p["image_features"] = np.hstack([p["image_features"].reshape(len(p["success"]), width), pad])
     keys = [k for k in parts[0] if k not in PER_SCENE_KEYS]
     out = {k: np.concatenate([p[k] for p in parts]) for k in keys}
     out["split"] = info["split"]

@@ -170,6 +170,8 @@ def image_log_prob(classifier, image_features: np.ndarray) -> np.ndarray:
     """log P(y=1 | I) of stored image features, as the planner's image term gives it: uniform (log 0.5)
     without a classifier and for rows without image features (NaN: the hand centre outside the image)."""
     X = np.asarray(image_features, float)
+    if classifier is not None and X.ndim == 2:
+        X = X[:, : len(classifier.feature_names)]  # an older version's classifier reads the leading columns
     out = np.full(len(X), LOG_HALF)
     ok = np.all(np.isfinite(X), axis=1) if X.ndim == 2 else np.zeros(len(X), bool)
     if classifier is not None and ok.any():

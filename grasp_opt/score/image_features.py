@@ -5,7 +5,17 @@ Y: Laws' 3x3 masks (the 9 outer products of L3 = [1 2 1], E3 = [-1 0 1], S3 = [-
 edge filters (derivatives of a Gaussian, sigma 1 px, at 0, 30, ..., 150 degrees); and the two colour
 channels Cb, Cr. Each response's energy (absolute value; the colour channels as they are) is averaged
 over a 3x3 patch, at three scales (the base image, and reduced by 3 and by 9, brought back to the base
-grid): 17 filters x 3 scales = 51 features per pixel, named ``{filter}_s{scale}``.
+grid): 17 filters x 3 scales = 51 features per pixel, named ``{filter}_s{scale}``: version ``filterbank-v1``.
+
+Version ``filterbank-context-v2`` (:data:`IMAGE_FEATURE_VERSION`, what training fits now) adds 15 context maps on
+the same base grid, which say where a pixel lies in the object's image rather than what its 3x3 patch holds:
+``edge_dist_p{80,90,95}`` (log(1 + the distance in base pixels to the nearest pixel whose gradient magnitude, a
+derivative of a Gaussian of sigma 1 px on Y, passes that percentile of the image's)); ``fg_g{1,2,4,8,16}`` (the
+colour distance from the median colour of the image's border, the likely background, smoothed by a Gaussian of
+that sigma in base pixels) and ``grad_g{1,2,4,8,16}`` (the gradient magnitude, smoothed the same); and two
+centre-surround differences, ``fg_cs2_8`` and ``fg_cs4_16``. Its 66 names begin with version 1's 51, in order,
+so a classifier of either version reads the first ``len(feature_names)`` columns of the same maps
+(:func:`image_feature_maps` computes version 2's).
 """
 
 from __future__ import annotations
@@ -16,9 +26,19 @@ from scipy import ndimage
 
 from grasp_opt.jit import compiled
 
-__all__ = ["BASE_WIDTH", "IMAGE_FEATURE_VERSION", "image_feature_maps", "image_feature_names", "sample_maps"]
+__all__ = [
+    "BASE_WIDTH",
+    "IMAGE_FEATURE_VERSION",
+    "IMAGE_FEATURE_VERSIONS",
+    "image_feature_maps",
+    "image_feature_names",
+    "sample_maps",
+]
 
-IMAGE_FEATURE_VERSION = "filterbank-v1"
+#: The definitions a classifier may be trained on; each one's names begin with the previous one's.
+IMAGE_FEATURE_VERSIONS = ("filterbank-v1", "filterbank-context-v2")
+#: The definition training fits now.
+IMAGE_FEATURE_VERSION = IMAGE_FEATURE_VERSIONS[-1]
 BASE_WIDTH = 160
 _L3, _E3, _S3 = np.array([1.0, 2.0, 1.0]), np.array([-1.0, 0.0, 1.0]), np.array([-1.0, 2.0, -1.0])
 _KERNELS_1D = {"L": _L3, "E": _E3, "S": _S3}
@@ -31,8 +51,26 @@ def _filter_names() -> list[str]:
     return list(_LAWS) + [f"edge_{a}" for a in _ANGLES] + ["cb", "cr"]
 
 
-def image_feature_names() -> list[str]:
-    return [f"{n}_s{s}" for s in SCALES for n in _filter_names()]
+EDGE_PERCENTILES = (80, 90, 95)
+CONTEXT_SIGMAS_PX = (1, 2, 4, 8, 16)  # base pixels
+CENTRE_SURROUND = ((2, 8), (4, 16))
+
+
+def _context_names() -> list[str]:
+    return (
+        [f"edge_dist_p{q}" for q in EDGE_PERCENTILES]
+        + [f"fg_g{s}" for s in CONTEXT_SIGMAS_PX]
+        + [f"grad_g{s}" for s in CONTEXT_SIGMAS_PX]
+        + [f"fg_cs{a}_{b}" for a, b in CENTRE_SURROUND]
+    )
+
+
+def image_feature_names(version: str = IMAGE_FEATURE_VERSION) -> list[str]:
+    """The feature names of ``version`` (:data:`IMAGE_FEATURE_VERSIONS`), in column order."""
+    if version not in IMAGE_FEATURE_VERSIONS:
+        raise ValueError(f"unknown image feature version {version!r}; known: {', '.join(IMAGE_FEATURE_VERSIONS)}")
+    names = [f"{n}_s{s}" for s in SCALES for n in _filter_names()]
+    return names if version == IMAGE_FEATURE_VERSIONS[0] else names + _context_names()
 
 
 def _base(rgb: np.ndarray) -> np.ndarray:
@@ -89,8 +127,30 @@ def _zoom_linear_compiled(image, out_h, out_w):
     return out
 
 
+def _context(base: np.ndarray) -> list[np.ndarray]:
+    """The context maps of version 2 (module docstring) of the base image ``(h, w, 3)`` in [0, 1]."""
+    y = 0.299 * base[..., 0] + 0.587 * base[..., 1] + 0.114 * base[..., 2]
+    grad = np.hypot(
+        ndimage.gaussian_filter(y, 1.0, order=(0, 1), mode="nearest"),
+        ndimage.gaussian_filter(y, 1.0, order=(1, 0), mode="nearest"),
+    )
+    out = []
+    for q in EDGE_PERCENTILES:
+        edges = grad > np.percentile(grad, q)
+        dist = ndimage.distance_transform_edt(~edges) if edges.any() else np.full(y.shape, float(max(y.shape)))
+        out.append(np.log1p(dist))
+    border = np.concatenate([base[0], base[-1], base[:, 0], base[:, -1]])
+    fg = np.linalg.norm(base - np.median(border, axis=0), axis=2)
+    smooth_fg = {s: ndimage.gaussian_filter(fg, s, mode="nearest") for s in CONTEXT_SIGMAS_PX}
+    out += [smooth_fg[s] for s in CONTEXT_SIGMAS_PX]
+    out += [ndimage.gaussian_filter(grad, s, mode="nearest") for s in CONTEXT_SIGMAS_PX]
+    out += [smooth_fg[a] - smooth_fg[b] for a, b in CENTRE_SURROUND]
+    return out
+
+
 def image_feature_maps(rgb: np.ndarray) -> np.ndarray:
-    """Feature maps ``(51, h, w)`` on the base grid (``w`` = :data:`BASE_WIDTH`) of an ``(H, W, 3)`` uint8 image."""
+    """Feature maps ``(66, h, w)`` of the current version (:func:`image_feature_names`; version 1's are the first
+    51) on the base grid (``w`` = :data:`BASE_WIDTH`) of an ``(H, W, 3)`` uint8 image."""
     base = _base(rgb)
     h, w = base.shape[:2]
     maps = []
@@ -103,11 +163,12 @@ def image_feature_maps(rgb: np.ndarray) -> np.ndarray:
             if s != 1:
                 resp = _zoom_linear(resp, (h / resp.shape[0], w / resp.shape[1]))[:h, :w]
             maps.append(resp)
+    maps += _context(base)
     return np.stack(maps)
 
 
 def sample_maps(maps: np.ndarray, uv: np.ndarray, image_shape: tuple[int, int]) -> np.ndarray:
-    """Features ``(N, 51)`` at pixel coordinates ``uv`` ``(N, 2)`` of the original image (nearest base pixel)."""
+    """Features ``(N, F)`` at pixel coordinates ``uv`` ``(N, 2)`` of the original image (nearest base pixel)."""
     h, w = maps.shape[1:]
     H, W = image_shape
     u = np.clip(np.round(uv[:, 0] * w / W - 0.5 * (1 - w / W)).astype(int), 0, w - 1)

@@ -37,7 +37,9 @@ class ImageTerm:
         return uv, ok
 
     def features(self, points: np.ndarray) -> np.ndarray:
-        """Image features ``(N, 51)`` at the pixels of world points; NaN rows for points outside the image."""
+        """Image features ``(N, F)`` of the current version
+        (:func:`~grasp_opt.score.image_features.image_feature_names`) at the pixels of world points; NaN rows for
+        points outside the image."""
         uv, ok = self.pixels(points)
         out = sample_maps(self.maps, uv, self.shape)
         out[~ok] = np.nan
@@ -51,5 +53,6 @@ class ImageTerm:
         uv, ok = self.pixels(points)
         out = np.full(len(points), LOG_HALF)
         if ok.any():
-            out[ok] = self.model.log_prob(sample_maps(self.maps, uv[ok], self.shape))
+            X = sample_maps(self.maps, uv[ok], self.shape)
+            out[ok] = self.model.log_prob(X[:, : len(self.model.feature_names)])  # its version's leading columns
         return out

@@ -17,7 +17,7 @@ import numpy as np
 
 from grasp_opt.errors import ModelFileError
 from grasp_opt.score.features import FEATURE_VERSION, feature_names
-from grasp_opt.score.image_features import IMAGE_FEATURE_VERSION, image_feature_names
+from grasp_opt.score.image_features import IMAGE_FEATURE_VERSIONS, image_feature_names
 
 __all__ = ["FORMAT_VERSION", "GraspModel", "LogisticModel", "default_model_path"]
 
@@ -141,11 +141,13 @@ class GraspModel:
         image = None
         if raw.get("image_classifier") is not None:
             image = LogisticModel.from_json(raw["image_classifier"], f"{path} image_classifier")
-            if image.feature_version != IMAGE_FEATURE_VERSION or image.feature_names != image_feature_names():
+            if image.feature_version not in IMAGE_FEATURE_VERSIONS:
                 raise ModelFileError(
                     f"{path}: the image classifier was trained on features {image.feature_version!r}, this code "
-                    f"computes {IMAGE_FEATURE_VERSION!r}; retrain it"
+                    f"computes {', '.join(IMAGE_FEATURE_VERSIONS)}; retrain it"
                 )
+            if image.feature_names != image_feature_names(image.feature_version):
+                raise ModelFileError(f"{path}: image_classifier feature_names do not match {image.feature_version}")
         weight = raw.get("image_weight", 1.0)
         if isinstance(weight, bool) or not isinstance(weight, int | float) or not (np.isfinite(weight) and weight >= 0):
             raise ModelFileError(f"{path}: image_weight must be a non-negative number; got {weight!r}")

@@ -294,9 +294,11 @@ def choose_image_weight(model: GraspModel, validation: dict, seed: int = 0, labe
     label = label or model.training.get("label", "lift")
     y = grasp_labels(validation, label)
     out = {"label": label, "grasp_score": evaluate(model.grasp_score, validation["features"], y)}
-    vok = np.all(np.isfinite(validation["image_features"]), axis=1)
-    if model.image_classifier is not None and vok.any():
-        out["image_classifier"] = evaluate(model.image_classifier, validation["image_features"][vok], y[vok])
+    if model.image_classifier is not None:
+        VI = np.asarray(validation["image_features"], float)[:, : len(model.image_classifier.feature_names)]
+        vok = np.all(np.isfinite(VI), axis=1)
+        if vok.any():
+            out["image_classifier"] = evaluate(model.image_classifier, VI[vok], y[vok])
     ranking = ranking_report(model, validation, fit_weight=True, seed=seed, labels=y)
     out["ranking"] = ranking
     model.training["validation"] = out
