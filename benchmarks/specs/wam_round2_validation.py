@@ -6,9 +6,8 @@ model's choices: `grasp-opt dataset --source planner --model models/wam_barrett_
 data/wam_barrett_round2 --validation data/wam_barrett_val --label robust`, plan better than the shipped model?
 Table 1 on the validation split, the scenes of `wam_model_validation` (offset 5000, 6 poses each),
 `geometric_refined` and `paper`. The question, by the sign test on robust success, scene by scene against the
-shipped model on the same scenes (`results/wam_model_ws_wam_barrett_geometric_refined.json`; its grasp score is
-the shipped one's and its image weight 0, so the image classifier refitted since does not enter
-`geometric_refined`): does `geometric_refined` hold more often? Rule, as for round 1: the round-2 model replaces
+shipped model on the same scenes (`wam_shipped_validation`, run beside it): does `geometric_refined` hold more
+often? Rule, as for round 1: the round-2 model replaces
 the shipped one if `geometric_refined` wins more discordant scenes than it loses; `paper` (against
 `results/image_v2_wam_barrett_paper.json`) is reported beside it."""
 
