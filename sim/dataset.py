@@ -142,15 +142,24 @@ class DatasetConfig:
         return [base + self.seed * SCENES_PER_SEED + k for k in range(self.scenes)]
 
 
+def scene_episode(robot: str, seed: int, classes, scene_seed: int):
+    """The episode of labelled scene ``scene_seed`` of a dataset of ``robot``, ``seed`` and ``classes`` (its
+    ``DatasetConfig`` fields), as labelling builds it: the object class drawn from ``[seed, scene_seed]``, the
+    sensors seeded by the scene seed. Returns ``(episode, class, rng)``, the rng as the draw left it."""
+    from sim.episode import Episode
+
+    rng = np.random.default_rng([int(seed), int(scene_seed)])
+    cls = classes[int(rng.integers(len(classes)))]
+    ep = Episode.start(robot, "single", seed=scene_seed, object_class=cls, observe_seed=scene_seed)
+    return ep, cls, rng
+
+
 def label_scene(cfg: DatasetConfig, scene_seed: int, out_dir) -> dict:
     """Label one scene (see the module docstring), write its shard, return its log row."""
     from grasp_opt import SHARD_VERSION, PlannerConfig, reduced_rgb, write_shard
-    from sim.episode import Episode
     from sim.trial import JUDGE_VERSION
 
-    rng = np.random.default_rng([cfg.seed, scene_seed])
-    cls = cfg.classes[int(rng.integers(len(cfg.classes)))]
-    ep = Episode.start(cfg.robot, "single", seed=scene_seed, object_class=cls, observe_seed=scene_seed)
+    ep, cls, rng = scene_episode(cfg.robot, cfg.seed, cfg.classes, scene_seed)
     robot = ep.scene.robot
     if cfg.source == "planner":  # the planner's own configuration, with the round's model
         planner_cfg = PlannerConfig(n_candidates=cfg.n_candidates)

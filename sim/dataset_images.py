@@ -30,7 +30,7 @@ def add_images(folder, progress: Callable[[str], None] | None = print, every: in
     simulator or the scene generator changed since it was labelled: relabel that folder instead).
     """
     from grasp_opt import reduced_rgb, write_shard
-    from sim.episode import Episode
+    from sim.dataset import scene_episode
 
     folder = Path(folder)
     meta = folder / "dataset.json"
@@ -49,14 +49,10 @@ def add_images(folder, progress: Callable[[str], None] | None = print, every: in
             counts["had_image"] += 1
             continue
         scene_seed = int(path.stem.split("_")[1])
-        # the class as the labelling drew it (sim.dataset.label_scene), checked against the stored one
-        rng = np.random.default_rng([int(cfg.get("seed", 0)), scene_seed])
-        classes = tuple(cfg["classes"])
-        cls = classes[int(rng.integers(len(classes)))]
+        ep, cls, _ = scene_episode(cfg["robot"], cfg.get("seed", 0), tuple(cfg["classes"]), scene_seed)
         stored = shard.get("object_class")
         if stored is not None and len(stored) and str(stored[0]) != cls:
             raise SimError(f"{path}: labelled with class {stored[0]!r}, the scene seed now draws {cls!r}; relabel")
-        ep = Episode.start(cfg["robot"], "single", seed=scene_seed, object_class=cls, observe_seed=scene_seed)
         obs = ep.observation
         if not np.array_equal(obs.depth.astype(np.float32), shard["depth"], equal_nan=True):
             raise SimError(
