@@ -69,4 +69,4 @@ def test_a_vertical_plane_arm_approaches_in_the_plane_through_its_base():
 def test_the_side_mode_is_checked():
     with pytest.raises(PlannerInputError, match="side"):
         GeometricConfig(side="sideways")
-    assert GeometricConfig().side == "off" and GeometricSide().config.side == "merge"
+    assert GeometricConfig().side == "fallback" and GeometricSide().config.side == "merge"

@@ -62,10 +62,17 @@ the wall pinches of :mod:`grasp_opt.methods.wall_grasps` (closing along the wall
 ``wall_order`` "after" (the default) their rows come after every section grasp's, so they are tried where no section
 grasp has a path; "first" puts them before.
 
+The lift test (``lift_test``, on) drops the section grasps whose contacts cannot carry the object up: their lift
+capacity (:func:`grasp_opt.methods.section_grasps.lift_capacity`, the upward force per unit of squeeze that the
+contacts' friction, at ``friction``, leaves once the squeeze's own downward push on surfaces facing up is taken off;
+normals from :func:`~grasp_opt.methods.section_grasps.lift_normal`) must exceed ``min_lift_capacity``.
+``diagnostics["sections"]["lift_rejected"]`` counts the grasps it dropped.
+
 The side family (:mod:`grasp_opt.methods.side_grasps`: level approaches, and tilted ones for an arm whose approach
-stays in a vertical plane) is off by default (``side``); ``"fallback"`` tries it where no top-down grasp passes the
-hand's checks, ``"merge"`` ranks its grasps with the top-down ones (``side_weight`` added to their score); the
-method ``geometric_side`` is ``geometric`` with ``"merge"``.
+stays in a vertical plane) is by default the fallback where no top-down grasp is left after the lift test (``side``
+``"fallback"``; its grasps take the lift test too, ``side_lift_rejected``); ``"off"`` leaves it out, ``"merge"``
+ranks its grasps with the top-down ones (``side_weight`` added to their score); the method ``geometric_side`` is
+``geometric`` with ``"merge"``.
 
 Where the target has no 3-D points (a dark surface returns no depth), the rule runs on the prism of its
 silhouette (:func:`silhouette_prism`: the mask's rays meeting the support plane give the foot and width, the
@@ -142,12 +149,14 @@ class GeometricConfig:
     mirror_max_violation: float = 0.15  # no mirror where every plane's violated fraction exceeds this
     mirror_plane: str = "far"  # which plane of the least violated run: its "far" end or its "mean" (docstring)
     denoised_retry: bool = True  # where the raw points admit no section grasp, the denoised ones are tried
-    side: str = "off"  # level approaches (``side_grasps``): "off", "fallback" (where no top-down grasp), "merge"
+    side: str = "fallback"  # level approaches (``side_grasps``): "off", "fallback" (where no top-down grasp), "merge"
     side_weight: float = 0.0  # score added to a side grasp when ranked with the top-down ones
     wall_grasps: bool = True  # a thin target: pinches across its wall (``wall_grasps``) beside the section grasps
     wall_order: str = "after"  # wall rows "after" the section grasps' (tried where none has a path), or "first"
     wall: WallGraspConfig = WallGraspConfig()  # the wall pinches' settings
     wall_max_ik: int = 40  # the wall pinches tried with IK (each approach line's best first: ``by_direction``)
+    lift_test: bool = True  # drop section grasps whose contacts cannot carry the object up (``lift_capacity``)
+    min_lift_capacity: float = 0.0  # [N per N of squeeze] the least lift capacity a section grasp keeps
 
     def __post_init__(self) -> None:
         if self.wall_order not in WALL_ORDERS:
@@ -408,6 +417,18 @@ class GeometricGrasps(GraspMethod):
     def __init__(self, config: GeometricConfig | None = None):
         self.config = config or GeometricConfig()
 
+    def _lift_test(self, grasps: list, report: dict, key: str) -> list:
+        """``grasps`` without those whose contacts cannot carry the object up (``lift_test``: a lift capacity,
+        :func:`~grasp_opt.methods.section_grasps.lift_capacity` at ``friction``, of at most ``min_lift_capacity``:
+        fingertips on a surface facing up more steeply than the friction angle slide up it when the hand lifts);
+        ``report[key]`` counts those dropped."""
+        cfg = self.config
+        if not cfg.lift_test or not grasps:
+            return grasps
+        kept = [g for g in grasps if g.lift_capacity(cfg.friction) > cfg.min_lift_capacity]
+        report[key] = len(grasps) - len(kept)
+        return kept
+
     def propose(self, ctx: PlanContext, candidates: Candidates) -> ScoredGrasps:
         t = time.perf_counter()
         cfg = self.config
@@ -484,8 +505,10 @@ class GeometricGrasps(GraspMethod):
                 sections["retry"] = retry_sections
                 if grasps:
                     completed, denoised_retry = retry, True
+            grasps = self._lift_test(grasps, sections, "lift_rejected")
             if cfg.side != "off" and (cfg.side == "merge" or not grasps):
                 side = side_grasps(r, PointObject.from_points(completed), base, cfg.side_weight, sections)
+                side = self._lift_test(side, sections, "side_lift_rejected")
                 grasps = sorted(grasps + side, key=lambda g: g.score)
             if not grasps:
                 rejected["no_section_grasp"] += 1

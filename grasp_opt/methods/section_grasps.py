@@ -36,7 +36,8 @@ completed down to the support); the gap between the two is what perception costs
    0.01 for a fully open pre-shape where a fitted one exists. The antipodal excess (rad, summed over the
    contacts, by which each contact's inward surface normal leaves atan(friction) + 5 deg of the line to the
    other side's contacts) is reported but weighted 0: weighted 0.2 it lost 3 of 6 ski boots for 1 of 6
-   bowls (wam_barrett, floating).
+   bowls (wam_barrett, floating). :meth:`SectionGrasp.lift_capacity` (:func:`lift_capacity`) says whether the
+   contacts can carry the object up at all; the rule does not use it, ``geometric`` drops the grasps it fails.
 
 The arm is not checked here: inverse kinematics, the arm's collisions and the path are the caller's.
 """
@@ -61,6 +62,8 @@ __all__ = [
     "evaluate_pose",
     "fitted_index",
     "least_width",
+    "lift_capacity",
+    "lift_normal",
     "pinch_contacts",
     "prepare",
     "section_grasps",
@@ -131,6 +134,13 @@ class SectionGrasp:
     def antipodal_excess(self) -> float:
         """The antipodal excess (rad, see the module docstring): how far the squeeze leaves the friction cones."""
         return _excess_of(*self.excess_inputs)
+
+    def lift_capacity(self, friction: float) -> float:
+        """The upward force the contacts can carry per unit of squeeze (:func:`lift_capacity`), with the object's
+        surface normals at them (:func:`lift_normal`) and the friction coefficient ``friction``."""
+        geo, contacts, touching = self.excess_inputs[:3]
+        normals = np.array([lift_normal(geo, h, f) for h, f in zip(contacts, touching, strict=True)])
+        return lift_capacity(normals, friction)
 
 
 def _hand_frame(approach: np.ndarray, closing: np.ndarray, centre: np.ndarray) -> np.ndarray:
@@ -214,6 +224,51 @@ def _surface_normal(geo: PointObject, p: np.ndarray, towards: np.ndarray) -> np.
     return n if n @ (towards - p) >= 0 else -n
 
 
+#: Heights (m) below a contact at which :func:`lift_normal` reads the surface's extent towards the finger, and the
+#: half thickness (m) of each height's slice and of the vertical strip through the contact.
+LIFT_PROFILE_DEPTHS = (0.0, 0.003, 0.006, 0.009, 0.012)
+LIFT_SLICE_HALF = 0.0015
+LIFT_STRIP_HALF = 0.004
+
+
+def lift_normal(geo: PointObject, p: np.ndarray, towards: np.ndarray) -> np.ndarray:
+    """The outward normal (world, unit) of the surface that carries the finger touching ``geo`` at ``p`` (from
+    ``towards``, the finger's touching points) when the hand lifts, read from the object's profile below the
+    contact: in the vertical strip through ``p`` towards the finger (``LIFT_STRIP_HALF`` across it), the
+    object's extent towards the finger at each height of ``LIFT_PROFILE_DEPTHS`` below ``p``; the least-squares
+    slope ``s`` of that extent against the depth gives the normal's elevation, ``atan(s)`` (a wall: 0; a surface
+    reaching further out below, facing up: positive). The profile below, not the samples round the first touch:
+    at a convex edge (a box's or a plate's top edge) those hold both faces and rise halfway between them, where the
+    fingertip presses on the face below. The direction towards the finger is the level part of the samples' own
+    normal (:func:`_surface_normal`), or of the line to the finger where that normal is within 6 degrees of
+    vertical; a finger touching from straight above, or a profile of fewer than 3 heights, gives the samples' own
+    normal."""
+    p = np.asarray(p, dtype=np.float64)
+    n0 = _surface_normal(geo, p, towards)
+    h = n0[:2] if np.linalg.norm(n0[:2]) > 0.1 else (np.asarray(towards, dtype=np.float64) - p)[:2]
+    if np.linalg.norm(h) < 1e-6:
+        return n0
+    h = h / np.linalg.norm(h)
+    near = geo.points_world[geo.tree.query_ball_point(p, 0.02)] - p
+    if len(near) < 3:
+        return n0
+    across = np.abs(near[:, 0] * -h[1] + near[:, 1] * h[0]) <= LIFT_STRIP_HALF
+    out = near[across, 0] * h[0] + near[across, 1] * h[1]
+    z = near[across, 2]
+    depths, extents = [], []
+    for d in LIFT_PROFILE_DEPTHS:
+        m = np.abs(z + d) <= LIFT_SLICE_HALF
+        if m.any():
+            depths.append(d)
+            extents.append(float(out[m].max()))
+    if len(depths) < 3:
+        return n0
+    d, e = np.array(depths), np.array(extents)
+    slope = float(((d - d.mean()) @ (e - e.mean())) / ((d - d.mean()) @ (d - d.mean())))
+    phi = np.arctan(slope)
+    return np.array([np.cos(phi) * h[0], np.cos(phi) * h[1], np.sin(phi)])
+
+
 def _excess_of(geo: PointObject, contacts: np.ndarray, touching: np.ndarray, side: np.ndarray, cone: float) -> float:
     """The antipodal excess of ``contacts`` (each with the mean of the finger points touching there, ``touching``)
     on the sides ``side`` of the hand, with the surface normals of ``geo`` at them."""
@@ -234,6 +289,19 @@ def _antipodal_excess(contacts: np.ndarray, normals: np.ndarray, side: np.ndarra
         angle = float(np.arccos(np.clip(-normals[i] @ line, -1.0, 1.0)))
         excess += max(0.0, angle - cone)
     return excess
+
+
+def lift_capacity(normals_outward: np.ndarray, friction: float) -> float:
+    """The largest upward force the contacts can carry for a unit squeeze of each (N per N): each finger presses
+    along its contact's inward normal, and friction (coefficient ``friction``) adds at most ``friction`` times the
+    press along the surface, so a contact whose outward normal ``n`` (unit, world, z up) rises at elevation phi
+    carries at most ``friction * cos(phi) - sin(phi)``: negative on a surface facing up more steeply than the
+    friction angle (a dome's shoulder, a bowl's wall squeezed from outside), where the squeeze pushes the object
+    down and the fingertips slide up. Summed over the contacts; a grasp with a capacity of 0 or less cannot lift
+    anything, however hard it squeezes."""
+    n = np.asarray(normals_outward, dtype=np.float64).reshape(-1, 3)
+    nz = np.clip(n[:, 2], -1.0, 1.0)
+    return float(np.sum(friction * np.sqrt(1.0 - nz**2) - nz))
 
 
 def least_width(points: np.ndarray) -> float:
