@@ -33,6 +33,10 @@ from benchmarks._common import add_judge_arguments, save_figure
 
 KINDS = {"clutter_terrain": ("cardboard_tube", "rock"), "clutter_kitchen": ("plate", "bowl")}
 SEED_BASE = {"clutter_terrain": 50_000, "clutter_kitchen": 60_000}
+#: The validation split's kitchen scenes: seeds from here (``benchmarks.splits.VALIDATION_SEED_BASE`` + 60_000, which
+#: no other experiment uses), the other objects drawn from the training classes only (``clutter_kitchen``'s ``pool``).
+VALIDATION_KITCHEN_SEED_BASE = 2_060_000
+VALIDATION_POOL = ("plate", "bowl", "block")
 
 
 def approach_fields(result) -> dict:
@@ -50,15 +54,18 @@ def approach_fields(result) -> dict:
     }
 
 
-def scene_rows(robot, kind: str, seed: int, methods, log, model=None, target: str = "segmented") -> list[dict]:
-    """One scene, observed once, planned and executed with each method not yet in ``log``."""
+def scene_rows(
+    robot, kind: str, seed: int, methods, log, model=None, target: str = "segmented", scene_options=None
+) -> list[dict]:
+    """One scene (``scene_options`` passed to the scene kind), observed once, planned and executed with each
+    method not yet in ``log``."""
     from sim.episode import Episode
 
     todo = [m for m in methods if not log.done(seed=seed, method=m)]
     if not todo:
         return []
     t0 = time.perf_counter()
-    first = Episode.start(robot, kind, seed=seed, target=target)
+    first = Episode.start(robot, kind, seed=seed, target=target, **(scene_options or {}))
     t_scene = time.perf_counter() - t0
     rows = []
     planner = None
@@ -155,7 +162,9 @@ def failure_counts(rows: list[dict]) -> dict[str, int]:
 class Table2:
     """Table 2 as a runner benchmark (:mod:`benchmarks.runner`): one run per robot with all its methods on the
     same scenes; a unit is one scene (kind, seed), drawn per kind until every target class has
-    ``trials_per_unit`` trials of the first method; rows keyed by seed and method. Split ``test`` only. Options:
+    ``trials_per_unit`` trials of the first method; rows keyed by seed and method. Split ``test`` (the default
+    scenes), or ``validation``: kitchen scenes only (their targets, plates and bowls, are training classes), at
+    seeds from :data:`VALIDATION_KITCHEN_SEED_BASE`, the other objects of :data:`VALIDATION_POOL`. Options:
     ``model`` (a model JSON; None: the shipped one), ``kinds`` (the scene kinds), ``max_scenes`` (per kind)."""
 
     name = "table2"
@@ -171,8 +180,8 @@ class Table2:
         from kinematics import load_robot
 
         o = {**self.options, **spec.options}
-        if spec.split != "test":
-            raise SpecError("Table 2's scenes are of the test split: a spec of it names split 'test'")
+        if spec.split not in ("test", "validation"):
+            raise SpecError(f"Table 2's scenes are of the test or validation split; got split {spec.split!r}")
         if spec.judge.grip_force is not None:
             raise SpecError("Table 2 takes no judge grip_force (the harness uses hand.json's)")
         if not methods:
@@ -182,27 +191,39 @@ class Table2:
                 get_method(m)
             except ValueError as e:
                 raise SpecError(str(e)) from None
-        kinds = list(o["kinds"])
+        validation = spec.split == "validation"
+        kinds = list(o["kinds"]) if not validation or "kinds" in spec.options else ["clutter_kitchen"]
         unknown = set(kinds) - set(KINDS)
         if unknown:
             raise SpecError(f"unknown kinds {sorted(unknown)}; Table 2's kinds: {', '.join(KINDS)}")
+        if validation and kinds != ["clutter_kitchen"]:
+            raise SpecError(
+                "Table 2's validation split has kitchen scenes only (option kinds ['clutter_kitchen']): the terrain's "
+                "targets (cardboard tubes, rocks) are not training classes"
+            )
         if o["max_scenes"] < 1:
             raise SpecError("option max_scenes must be >= 1")
         robot = load_robot(robot_name)
         model = GraspModel.load(o["model"]) if o["model"] else None
         run_id = f"{robot.name}/{','.join(methods)}/{spec.judge.target}/model={o['model']}"
+        if validation:
+            run_id += "/validation"
         config = {"robot": robot_name, "trials_per_class": spec.trials_per_unit, "max_scenes": o["max_scenes"],
                   "methods": list(methods), "kinds": kinds, "model": o["model"], "target": spec.judge.target,
-                  "seed": spec.seed_offset, "out": str(out), "targets": {k: list(KINDS[k]) for k in kinds}}  # fmt: skip
+                  "seed": spec.seed_offset, "out": str(out), "targets": {k: list(KINDS[k]) for k in kinds},
+                  "split": spec.split}  # fmt: skip
+        if validation:
+            config["pool"] = list(VALIDATION_POOL)
         state = {"model": model, "kinds": kinds, "max_scenes": o["max_scenes"], "trials": spec.trials_per_unit,
-                 "offset": spec.seed_offset}  # fmt: skip
+                 "offset": spec.seed_offset, "validation": validation}  # fmt: skip
         return Prepared(robot, tuple(methods), run_id, [], None, o["model"], spec.judge.target, {}, config, state)
 
     def units(self, run, log):
         st, first = run.state, run.methods[0]
         for kind in st["kinds"]:
+            base = VALIDATION_KITCHEN_SEED_BASE if st["validation"] else SEED_BASE[kind]
             for k in range(st["max_scenes"]):
-                seed = SEED_BASE[kind] + st["offset"] + k
+                seed = base + st["offset"] + k
                 used = set(run.seeds)
                 mine = [r for r in log.rows if r["seed"] in used and r["method"] == first]
                 if min(sum(r["class"] == c for r in mine) for c in KINDS[kind]) >= st["trials"]:
@@ -212,7 +233,8 @@ class Table2:
 
     def run_unit(self, run, unit, log) -> None:
         kind, seed = unit
-        scene_rows(run.robot, kind, seed, run.methods, log, run.state["model"], run.target)
+        options = {"pool": VALIDATION_POOL} if run.state["validation"] else None
+        scene_rows(run.robot, kind, seed, run.methods, log, run.state["model"], run.target, options)
 
     def describe(self, run, row: dict, log) -> str:
         return (

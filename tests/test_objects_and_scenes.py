@@ -7,6 +7,7 @@ import numpy as np
 import pytest
 
 from grasp_opt import Observation
+from sim.errors import SceneError
 from sim.objects import CLASSES, NOVEL_CLASSES, TRAINING_CLASSES, make_object
 from sim.scene import SCENE_KINDS, make_scene
 
@@ -137,3 +138,13 @@ def test_dishwasher_stands_the_robot_on_a_higher_mount(katana):
     for bad in (-0.1, "high", True):
         with pytest.raises(SceneError, match="mount_raise_m"):
             kind.place(layout_for(katana), mount_raise_m=bad)
+
+
+def test_the_kitchen_pool_option_draws_the_neighbours_from_it_and_is_checked(katana):
+    scene = make_scene("clutter_kitchen", katana, 2_060_000, pool=("plate", "bowl", "block"))
+    assert {o.spec.object_class for o in scene.objects} <= {"plate", "bowl", "block"}
+    default = make_scene("clutter_kitchen", katana, 4)
+    assert [o.spec.object_class for o in default.objects] == [o.spec.object_class for o in make_scene(
+        "clutter_kitchen", katana, 4, pool=None).objects]  # fmt: skip
+    with pytest.raises(SceneError, match="pool"):
+        make_scene("clutter_kitchen", katana, 1, pool=("helmet",))

@@ -111,3 +111,22 @@ def test_table3_validation_racks_are_their_own_seeds_of_plates_and_bowls(tmp_pat
     assert test.state["rack_seeds"] == [SEED_BASE + 5, SEED_BASE + 6] and test.state["kinds"] is None
     with pytest.raises(SpecError):
         BENCHMARK.prepare(spec("user"), "katana_gripper", ("geometric",), tmp_path / "t3.json")
+
+
+def test_table2_validation_is_the_kitchen_at_its_own_seeds_with_training_class_neighbours(tmp_path):
+    from benchmarks.table2 import BENCHMARK, SEED_BASE, VALIDATION_KITCHEN_SEED_BASE, VALIDATION_POOL
+    from sim.trial_log import TrialLog
+
+    def spec(split: str, **options) -> Spec:
+        return Spec("t2", "table2", split, ("wam_barrett",), ("geometric",), 1, 3, out=str(tmp_path / "t2.json"),
+                    options=options)  # fmt: skip
+
+    run = BENCHMARK.prepare(spec("validation"), "wam_barrett", ("geometric",), tmp_path / "t2.json")
+    assert run.state["kinds"] == ["clutter_kitchen"] and run.config["pool"] == list(VALIDATION_POOL)
+    log = TrialLog(tmp_path / "t2.trials.jsonl", BENCHMARK.key_fields)
+    assert next(iter(BENCHMARK.units(run, log))) == ("clutter_kitchen", VALIDATION_KITCHEN_SEED_BASE + 3)
+    test = BENCHMARK.prepare(spec("test"), "wam_barrett", ("geometric",), tmp_path / "t2.json")
+    assert next(iter(BENCHMARK.units(test, log))) == ("clutter_terrain", SEED_BASE["clutter_terrain"] + 3)
+    assert run.run_id != test.run_id
+    with pytest.raises(SpecError, match="kitchen scenes only"):
+        BENCHMARK.prepare(spec("validation", kinds=("clutter_terrain",)), "wam_barrett", ("geometric",), tmp_path)
