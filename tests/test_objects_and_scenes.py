@@ -143,8 +143,7 @@ def test_dishwasher_stands_the_robot_on_a_higher_mount(katana):
 def test_the_kitchen_pool_option_draws_the_neighbours_from_it_and_is_checked(katana):
     scene = make_scene("clutter_kitchen", katana, 2_060_000, pool=("plate", "bowl", "block"))
     assert {o.spec.object_class for o in scene.objects} <= {"plate", "bowl", "block"}
-    default = make_scene("clutter_kitchen", katana, 4)
-    assert [o.spec.object_class for o in default.objects] == [o.spec.object_class for o in make_scene(
-        "clutter_kitchen", katana, 4, pool=None).objects]  # fmt: skip
+    default = [o.spec.object_class for o in make_scene("clutter_kitchen", katana, 4).objects]
+    assert default == [o.spec.object_class for o in make_scene("clutter_kitchen", katana, 4, pool=None).objects]
     with pytest.raises(SceneError, match="pool"):
         make_scene("clutter_kitchen", katana, 1, pool=("helmet",))

@@ -118,8 +118,8 @@ def test_table2_validation_is_the_kitchen_at_its_own_seeds_with_training_class_n
     from sim.trial_log import TrialLog
 
     def spec(split: str, **options) -> Spec:
-        return Spec("t2", "table2", split, ("wam_barrett",), ("geometric",), 1, 3, out=str(tmp_path / "t2.json"),
-                    options=options)  # fmt: skip
+        out = str(tmp_path / "t2.json")
+        return Spec("t2", "table2", split, ("wam_barrett",), ("geometric",), 1, 3, out=out, options=options)
 
     run = BENCHMARK.prepare(spec("validation"), "wam_barrett", ("geometric",), tmp_path / "t2.json")
     assert run.state["kinds"] == ["clutter_kitchen"] and run.config["pool"] == list(VALIDATION_POOL)
