@@ -6,6 +6,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
+from grasp_opt.errors import PlannerInputError
 from grasp_opt.methods.geometric import GeometricConfig, GeometricGrasps
 from grasp_opt.methods.section_grasps import PointObject, _surface_normal, lift_capacity, lift_normal, section_grasps
 from kinematics import load_robot
@@ -90,3 +91,8 @@ def test_a_fingertip_on_a_box_top_edge_presses_on_the_wall_below_it():
     c = cone.points_world[i]
     n = lift_normal(cone, c, c + [0.003, 0.0, 0.003])
     assert np.degrees(np.arcsin(n[2])) == pytest.approx(45.0, abs=8.0)
+
+
+def test_the_least_capacity_is_checked():
+    with pytest.raises(PlannerInputError, match="min_lift_capacity"):
+        GeometricConfig(min_lift_capacity=float("nan"))

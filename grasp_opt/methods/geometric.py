@@ -167,6 +167,11 @@ class GeometricConfig:
             raise PlannerInputError(f"GeometricConfig.side is {self.side!r}; use one of {', '.join(SIDE_MODES)}")
         if not np.isfinite(self.side_weight):
             raise PlannerInputError(f"GeometricConfig.side_weight must be a finite score; got {self.side_weight!r}")
+        if not np.isfinite(self.min_lift_capacity):
+            raise PlannerInputError(
+                f"GeometricConfig.min_lift_capacity must be a finite force per unit of squeeze (N per N, 0 by "
+                f"default); got {self.min_lift_capacity!r}"
+            )
 
 
 def largest_cluster(points: np.ndarray, radius: float, keep_fraction: float = 0.0) -> np.ndarray:
