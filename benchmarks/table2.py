@@ -130,12 +130,15 @@ def chart(payload: dict, out: Path) -> Path:
     return save_figure(fig, out)
 
 
-def summarise(rows: list[dict], methods) -> dict:
+def summarise(rows: list[dict], methods, kinds=None) -> dict:
+    """Per kind and class, per kind and overall, per method; ``kinds`` (default every kind of :data:`KINDS`) are the
+    kinds the run drew scenes of."""
     from sim.trial_log import aggregate
 
     per_kind_class: dict = {}
     per_kind: dict = {}
-    for kind, classes in KINDS.items():
+    for kind in KINDS if kinds is None else kinds:
+        classes = KINDS[kind]
         per_kind_class[kind] = {
             c: {
                 m: aggregate(r for r in rows if r["kind"] == kind and r["class"] == c and r["method"] == m)
@@ -251,7 +254,7 @@ class Table2:
             "benchmark": "table2",
             "provenance": prov,
             "config": run.config,
-            **summarise(rows, methods),
+            **summarise(rows, methods, run.state["kinds"]),
             "failure_reasons": {m: failure_counts([r for r in rows if r["method"] == m]) for m in methods},
             "paper": {"paper_success_rate": 0.75, "image_only_success_rate_below": 0.05},
             "seeds": used,
