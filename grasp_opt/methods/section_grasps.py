@@ -108,6 +108,12 @@ class PointObject:
         return cKDTree(self.points_world)
 
     @cached_property
+    def lift_normals(self) -> dict:
+        """:func:`lift_normal` of each (contact, touching points) pair asked for so far, by their bytes: the grasps
+        of one search share many contacts."""
+        return {}
+
+    @cached_property
     def proximity(self) -> Proximity:
         """The points' :class:`~grasp_opt.perception.proximity.Proximity` grid (the approach sweep and the closure)."""
         return Proximity.build(self.points_world, max(CLEARANCE, CONTACT_TOL))
@@ -139,8 +145,14 @@ class SectionGrasp:
         """The upward force the contacts can carry per unit of squeeze (:func:`lift_capacity`), with the object's
         surface normals at them (:func:`lift_normal`) and the friction coefficient ``friction``."""
         geo, contacts, touching = self.excess_inputs[:3]
-        normals = np.array([lift_normal(geo, h, f) for h, f in zip(contacts, touching, strict=True)])
-        return lift_capacity(normals, friction)
+        cache = geo.lift_normals
+        normals = []
+        for h, f in zip(contacts, touching, strict=True):
+            key = (h.tobytes(), f.tobytes())
+            if key not in cache:
+                cache[key] = lift_normal(geo, h, f)
+            normals.append(cache[key])
+        return lift_capacity(np.array(normals), friction)
 
 
 def _hand_frame(approach: np.ndarray, closing: np.ndarray, centre: np.ndarray) -> np.ndarray:
