@@ -112,6 +112,7 @@ __all__ = [
     "GeometricSide",
     "complete_to_support",
     "largest_cluster",
+    "near_target",
     "least_violated_run",
     "by_direction",
     "mirror_about_top",
@@ -124,6 +125,8 @@ __all__ = [
 SIDE_MODES = ("off", "fallback", "merge")
 #: ``GeometricConfig.wall_order``: where a thin target's wall pinches rank against its section grasps.
 WALL_ORDERS = ("after", "first")
+#: What :func:`near_target` measures the gap to: the target's footprint (any height) or its completed points.
+TARGET_GAP_SHAPES = ("column", "surface")
 
 
 @dataclass(frozen=True)
@@ -138,7 +141,8 @@ class GeometricConfig:
     position_tolerance: float = 0.005  # [m]
     rotation_tolerance_deg: float = 10.0
     friction: float = 0.5  # assumed friction coefficient (only reported: the antipodal excess)
-    target_gap: float = 0.03  # [m] cloud points this close to the target's footprint leave the grasp checker
+    target_gap: float = 0.03  # [m] cloud points this close to the target leave the grasp checker (``near_target``)
+    target_gap_shape: str = "surface"  # "column": close to its footprint, at any height; "surface": to its points
     fallback: bool = True  # the paper's sampler where the rule proposes nothing
     mirror: bool = False  # complete the unseen back half by its mirror about the top (off: see the docstring)
     top_quantile: float = 0.9  # the target's top: its points above this height quantile
@@ -163,6 +167,11 @@ class GeometricConfig:
             raise PlannerInputError(
                 f"GeometricConfig.wall_order is {self.wall_order!r}; use one of {', '.join(WALL_ORDERS)}"
             )
+        if self.target_gap_shape not in TARGET_GAP_SHAPES:
+            raise PlannerInputError(
+                f"GeometricConfig.target_gap_shape is {self.target_gap_shape!r}; use one of "
+                f"{', '.join(TARGET_GAP_SHAPES)}"
+            )
         if self.side not in SIDE_MODES:
             raise PlannerInputError(f"GeometricConfig.side is {self.side!r}; use one of {', '.join(SIDE_MODES)}")
         if not np.isfinite(self.side_weight):
@@ -172,6 +181,27 @@ class GeometricConfig:
                 f"GeometricConfig.min_lift_capacity must be a finite force per unit of squeeze (N per N, 0 by "
                 f"default); got {self.min_lift_capacity!r}"
             )
+
+
+def near_target(points: np.ndarray, completed: np.ndarray, gap: float, shape: str = "column") -> np.ndarray:
+    """Which of ``points`` ``(N, 3)`` (world) the grasp checker leaves out as the target's own: with ``shape``
+    ``"column"``, those within ``gap`` (m) of the footprint of ``completed`` (the completed target's points),
+    horizontally, at any height (a neighbour beside the target, in a rack, is left out with it); with
+    ``"surface"``, those within ``gap`` of a completed point in 3-D (a neighbour further than ``gap`` from the
+    target stays in the checker, at any height). Empty ``completed``: none."""
+    points = np.asarray(points, dtype=np.float64).reshape(-1, 3)
+    completed = np.asarray(completed, dtype=np.float64).reshape(-1, 3)
+    if shape not in TARGET_GAP_SHAPES:
+        raise PlannerInputError(f"near_target: shape is {shape!r}; use one of {', '.join(TARGET_GAP_SHAPES)}")
+    if len(completed) == 0 or len(points) == 0:
+        return np.zeros(len(points), dtype=bool)
+    if shape == "column":
+        columns = np.ascontiguousarray(completed[:, :2]).view(np.complex128).ravel()  # each (x, y) once:
+        footprint = np.unique(columns).view(np.float64).reshape(-1, 2)  # the completion repeats them
+        near, _ = cKDTree(footprint).query(points[:, :2], distance_upper_bound=gap)
+    else:
+        near, _ = cKDTree(completed).query(points, distance_upper_bound=gap)
+    return np.isfinite(near)
 
 
 def largest_cluster(points: np.ndarray, radius: float, keep_fraction: float = 0.0) -> np.ndarray:
@@ -518,11 +548,11 @@ class GeometricGrasps(GraspMethod):
             if not grasps:
                 rejected["no_section_grasp"] += 1
             pts = ctx.cloud.points
-            columns = np.ascontiguousarray(completed[:, :2]).view(np.complex128).ravel()  # each (x, y) once:
-            footprint = np.unique(columns).view(np.float64).reshape(-1, 2)  # the completion repeats them
-            near, _ = cKDTree(footprint).query(pts[:, :2], distance_upper_bound=cfg.target_gap)
             grasp_checker = clearance_checker(
-                r, pts[~np.isfinite(near)], ctx.config, include_fingers=ctx.config.fingers_clear_at_grasp
+                r,
+                pts[~near_target(pts, completed, cfg.target_gap, cfg.target_gap_shape)],
+                ctx.config,
+                include_fingers=ctx.config.fingers_clear_at_grasp,
             )
         ctx.timings["section_grasps"] = time.perf_counter() - t
         t = time.perf_counter()
