@@ -7,7 +7,13 @@ import pytest
 
 from grasp_opt import PointObject, section_grasps
 from grasp_opt.errors import PlannerInputError
-from grasp_opt.methods.geometric import GeometricConfig, GeometricGrasps, complete_to_support, largest_cluster
+from grasp_opt.methods.geometric import (
+    GeometricConfig,
+    GeometricGrasps,
+    complete_to_support,
+    largest_cluster,
+    near_target,
+)
 from kinematics import load_robot
 from kinematics.surface_samples import box_surface_points
 from sim.episode import Episode
@@ -229,3 +235,24 @@ def test_the_wall_order_is_checked():
     with pytest.raises(PlannerInputError, match="wall_order"):
         GeometricConfig(wall_order="last")
     assert GeometricConfig().wall_order == "after"
+
+
+def test_the_checker_gap_leaves_out_the_target_column_or_only_its_surface():
+    # a completed box 10 x 10 cm, 5 cm tall on z = 0; a neighbour 2 cm beside it and a point 10 cm above its top
+    completed = box_surface_points((0.05, 0.05, 0.025), 0.005) + [0.0, 0.0, 0.025]
+    cloud = np.array(
+        [
+            [0.0, 0.0, 0.06],  # on the target's top, 1 cm above it: its own (noise)
+            [0.07, 0.0, 0.025],  # 2 cm beside its wall, at mid-height: a rack neighbour
+            [0.0, 0.0, 0.15],  # 10 cm above its top
+            [0.2, 0.0, 0.025],  # far away
+        ]
+    )
+    assert near_target(cloud, completed, 0.03, "column").tolist() == [True, True, True, False]
+    assert near_target(cloud, completed, 0.03, "surface").tolist() == [True, True, False, False]
+    assert near_target(cloud, completed, 0.015, "surface").tolist() == [True, False, False, False]
+    assert not near_target(cloud, np.zeros((0, 3)), 0.03, "surface").any()
+    with pytest.raises(PlannerInputError, match="target_gap_shape"):
+        GeometricConfig(target_gap_shape="ball")
+    with pytest.raises(PlannerInputError, match="shape"):
+        near_target(cloud, completed, 0.03, "ball")

@@ -15,9 +15,10 @@ rule's grasps are placed by inverse kinematics in the rule's order; a configurat
 the hand within ``position_tolerance`` of the rule's hand pose and ``rotation_tolerance_deg`` of its rotation,
 and the non-finger links are clear of the rest of the cloud. The hand's clearance from the target itself is
 the rule's sweep and closure test on the completed points (3 mm), so the method's grasp checker (the
-plan context's, which the planner's straight approach uses too) holds the cloud without the target's column (the
-points within ``target_gap`` of the completed target's footprint, horizontally, at any height: the stray
-points a time-of-flight sensor puts above a silhouette are there); the path from the robot's start to the
+plan context's, which the planner's straight approach uses too) holds the cloud without the target's own points
+(:func:`near_target`: with ``target_gap_shape`` "surface", the points within ``target_gap`` of a completed target
+point in 3-D, the range noise about its surface; with "column", those within ``target_gap`` of its footprint at
+any height, which also hides a neighbour beside it or anything above it); the path from the robot's start to the
 pre-grasp is checked against the whole cloud, every link. The learned score of each configuration's features
 is reported beside it (``log_p_cloud``) but does not order them: ``priority`` is the negated rule score. The
 planner then takes the first with a plan.
