@@ -6,8 +6,10 @@
   their masses) and held-out scenes of the training classes at seeds from :data:`VALIDATION_SEED_BASE`, which no
   dataset uses. Every constant, threshold, variant, weight and default is chosen here or on training.
 - ``test``: the 13 novel classes (:data:`sim.objects.NOVEL_CLASSES`; Tables 1-3). A test run happens once per
-  change, from a clean commit, with a seed offset no earlier test result used (:func:`check_test_run`), and is
-  never used to choose anything.
+  change, from a clean commit, with a seed offset no earlier test result used and scenes no earlier test run of
+  the same configuration ran (:func:`check_test_run`, :func:`check_fresh_seeds`: a benchmark's scene seeds are its
+  base plus the offset plus the trial's index, so consecutive offsets share most scenes), and is never used to
+  choose anything.
 
 The decisions taken on training or validation, each with its result file, are listed in ``docs/decisions.md``.
 """
@@ -26,9 +28,11 @@ __all__ = [
     "Split",
     "SplitProtocolError",
     "ValidationMesh",
+    "check_fresh_seeds",
     "check_test_run",
     "split_of_classes",
     "used_test_offsets",
+    "used_test_seeds",
     "validation_dir",
     "validation_scene_seeds",
 ]
@@ -153,6 +157,49 @@ def used_test_offsets(
     return used
 
 
+def used_test_seeds(
+    results_dir: str | Path = "results", benchmark: str | None = None, run: str | None = None
+) -> set[int]:
+    """The scene seeds (``provenance["seeds"]``) of the test-split results already in ``results_dir``; only
+    ``benchmark``'s when given, and only those of the configuration ``run`` when given."""
+    import json
+
+    seeds: set[int] = set()
+    for path in sorted(Path(results_dir).glob("*.json")):
+        try:
+            payload = json.loads(path.read_text())
+        except (OSError, ValueError):
+            continue
+        prov = payload.get("provenance") if isinstance(payload, dict) else None
+        if not isinstance(prov, dict) or prov.get("split") != "test":
+            continue
+        if benchmark is not None and payload.get("benchmark") != benchmark:
+            continue
+        if run is not None and prov.get("run") != run:
+            continue
+        seeds.update(int(s) for s in prov.get("seeds") or [])
+    return seeds
+
+
+def check_fresh_seeds(seeds, out: str | Path, benchmark: str, run: str | None) -> None:
+    """Refuse a test-split run of configuration ``run`` whose scene ``seeds`` (those it will run, or every one it
+    may draw) include one an earlier ``benchmark`` test result of the same configuration in ``out``'s folder ran
+    (other than ``out`` itself): consecutive seed offsets share most of their scenes, so a fresh offset is not
+    enough. ``GRASP_OPT_ALLOW_TEST_RERUN=1`` lifts the check."""
+    if os.environ.get("GRASP_OPT_ALLOW_TEST_RERUN") == "1":
+        return
+    out = Path(out)
+    if out.exists():
+        return  # a resumed run continues its own seeds
+    shared = sorted(set(int(s) for s in seeds) & used_test_seeds(out.parent, benchmark, run))
+    if shared:
+        raise SplitProtocolError(
+            f"{len(shared)} of this run's scene seeds ({shared[0]}..{shared[-1]}) were already run on the test split "
+            f"for this configuration ({run}): consecutive seed offsets share their scenes; pass a --seed offset "
+            f"whose scenes are all new"
+        )
+
+
 def check_test_run(provenance: dict, out: str | Path, benchmark: str) -> None:
     """Refuse a test-split run from a dirty tree, or one whose configuration (``provenance["run"]``) an earlier
     ``benchmark`` test result already ran with the same seed offset (other than ``out`` itself, which a resumed
@@ -182,3 +229,4 @@ def check_test_run(provenance: dict, out: str | Path, benchmark: str) -> None:
             f"seed offset {provenance.get('seed_offset')} was already used on the test split by {', '.join(others)} "
             f"for this configuration ({provenance.get('run')}): pass a fresh --seed (used: {sorted(used)})"
         )
+    check_fresh_seeds(provenance.get("seeds") or [], out, benchmark, provenance.get("run"))

@@ -6,7 +6,8 @@
     python -m benchmarks run table1_validation    # the spec: both robots, both methods, the comparison
 
 ``--split test`` (the default) runs the 13 novel classes: a test run needs a clean commit and a seed offset
-(``--seed``) that no earlier Table 1 test result in the output folder used (:func:`benchmarks.splits.check_test_run`).
+(``--seed``) that no earlier Table 1 test result in the output folder used, whose scenes (the offset plus 0 .. N-1
+per class) none of that configuration's earlier test runs ran (:func:`benchmarks.splits.check_test_run`).
 ``--split validation`` runs the validation split instead: held-out scenes of the training classes and the
 scanned meshes of ``shared/validation/ycb`` (:mod:`benchmarks.splits`), ``--trials-per-class`` poses each.
 The target is found by the planner's segmenter (``--target segmented``, the default) or given as the

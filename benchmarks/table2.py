@@ -7,8 +7,10 @@ Scenes: ``clutter_terrain`` (target a cardboard tube or a rock, on uneven ground
 plate or a bowl), more than five objects each, touching allowed. The planner sees the observation only; the target is
 found by the planner's segmenter, named by a click on it (``--target segmented``, the default: :mod:`sim.episode`), or
 given as the ground-truth mask (``--target oracle``, as the paper gave the target as an image region). ``--seed``
-offsets every scene seed; a test run needs a clean commit and a seed offset no earlier Table 2 result used
-(:func:`benchmarks.splits.check_test_run`). The whole arm executes the planned path (arm mode) from home, the approach
+offsets every scene seed; a test run needs a clean commit, a seed offset no earlier Table 2 result used, and none of
+the ``--max-scenes`` seeds per kind it may draw among those an earlier test run of its configuration ran
+(:func:`benchmarks.splits.check_test_run`, :func:`benchmarks.splits.check_fresh_seeds`). The whole arm executes the
+planned path (arm mode) from home, the approach
 planned by the configured approach planner (``rrt_connect``: the straight joint segment where valid).
 
 Each scene is planned and executed once per method (``--methods``, default the paper's and the image-only
@@ -179,6 +181,7 @@ class Table2:
 
     def prepare(self, spec, robot_name: str, methods, out: Path):
         from benchmarks.runner import Prepared, SpecError
+        from benchmarks.splits import RESULTS_DIR, SplitProtocolError, check_fresh_seeds
         from grasp_opt import GraspModel, get_method
         from kinematics import load_robot
 
@@ -211,6 +214,12 @@ class Table2:
         run_id = f"{robot.name}/{','.join(methods)}/{spec.judge.target}/model={o['model']}"
         if validation:
             run_id += "/validation"
+        elif Path(out).resolve().parent == RESULTS_DIR:  # a reported test run: every seed it may draw is new
+            candidates = [SEED_BASE[k] + spec.seed_offset + i for k in kinds for i in range(o["max_scenes"])]
+            try:
+                check_fresh_seeds(candidates, out, "table2", run_id)
+            except SplitProtocolError as e:
+                raise SpecError(str(e)) from None
         config = {"robot": robot_name, "trials_per_class": spec.trials_per_unit, "max_scenes": o["max_scenes"],
                   "methods": list(methods), "kinds": kinds, "model": o["model"], "target": spec.judge.target,
                   "seed": spec.seed_offset, "out": str(out), "targets": {k: list(KINDS[k]) for k in kinds},

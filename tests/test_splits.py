@@ -12,9 +12,11 @@ from benchmarks.splits import (
     VALIDATION_MESHES,
     VALIDATION_SEED_BASE,
     SplitProtocolError,
+    check_fresh_seeds,
     check_test_run,
     split_of_classes,
     used_test_offsets,
+    used_test_seeds,
     validation_dir,
     validation_scene_seeds,
 )
@@ -94,3 +96,27 @@ def test_a_test_run_needs_a_clean_tree_and_a_fresh_seed_offset(tmp_path, monkeyp
     prov = prov(3)
     check_test_run(prov, out, "table1")
     assert prov["rerun_allowed"] is True
+
+
+def test_a_test_run_needs_scenes_no_earlier_run_of_its_configuration_ran(tmp_path, monkeypatch):
+    monkeypatch.delenv("GRASP_OPT_ALLOW_TEST_RERUN", raising=False)
+    monkeypatch.setattr("benchmarks.splits.RESULTS_DIR", tmp_path.resolve())
+    payload = {
+        "benchmark": "table3",
+        "provenance": {"split": "test", "seed_offset": 5, "run": "k/g", "seeds": [15, 16]},
+    }
+    (tmp_path / "table3_old.json").write_text(json.dumps(payload))
+    assert used_test_seeds(tmp_path, "table3") == {15, 16} and used_test_seeds(tmp_path, "table1") == set()
+    out = tmp_path / "table3_new.json"
+
+    def prov(offset, seeds, run="k/g"):
+        return {"split": "test", "dirty": False, "seed_offset": offset, "run": run, "seeds": seeds}
+
+    with pytest.raises(SplitProtocolError, match="1 of this run's scene seeds"):
+        check_test_run(prov(6, [16, 17]), out, "table3")  # a fresh offset, but the next one: a shared scene
+    check_test_run(prov(7, [17, 18]), out, "table3")
+    check_test_run(prov(6, [16, 17], run="k/other"), out, "table3")  # another configuration: paired scenes
+    with pytest.raises(SplitProtocolError, match="scene seeds"):
+        check_fresh_seeds(range(10, 20), out, "table3", "k/g")  # every seed a run may draw
+    monkeypatch.setenv("GRASP_OPT_ALLOW_TEST_RERUN", "1")
+    check_fresh_seeds([16], out, "table3", "k/g")
