@@ -67,7 +67,7 @@ class Spec:
     - ``trials_per_unit``: trials per unit of the benchmark (per object class for Table 1 and the calibration's
       poses, per target class for Table 2, racks for Table 3).
     - ``seed_offset``: added to every scene seed (a test run needs one no earlier result of its configuration
-      used).
+      used, and scenes none of them ran: consecutive offsets share most scenes).
     - ``judge``: :class:`Judge`.
     - ``out``: the result JSON, a template of ``{name}``, ``{benchmark}``, ``{robot}``, ``{method}`` (the run's
       methods joined by ``-``); the trial log is ``<out>.trials.jsonl`` beside it.
