@@ -39,6 +39,15 @@ SEED_BASE = {"clutter_terrain": 50_000, "clutter_kitchen": 60_000}
 #: no other experiment uses), the other objects drawn from the training classes only (``clutter_kitchen``'s ``pool``).
 VALIDATION_KITCHEN_SEED_BASE = 2_060_000
 VALIDATION_POOL = ("plate", "bowl", "block")
+#: The validation split's terrain scenes: seeds from here (``benchmarks.splits.VALIDATION_SEED_BASE`` + 50_000), the
+#: target a training class (:data:`VALIDATION_KINDS`), the other objects of :data:`VALIDATION_POOL`, on the same ground.
+VALIDATION_TERRAIN_SEED_BASE = 2_050_000
+#: The validation split's target classes per kind: training classes only (the test terrain's tubes and rocks are not).
+VALIDATION_KINDS = {"clutter_terrain": ("block", "bowl"), "clutter_kitchen": ("plate", "bowl")}
+VALIDATION_SEED_BASES = {
+    "clutter_terrain": VALIDATION_TERRAIN_SEED_BASE,
+    "clutter_kitchen": VALIDATION_KITCHEN_SEED_BASE,
+}
 
 
 def approach_fields(result) -> dict:
@@ -132,15 +141,16 @@ def chart(payload: dict, out: Path) -> Path:
     return save_figure(fig, out)
 
 
-def summarise(rows: list[dict], methods, kinds=None) -> dict:
+def summarise(rows: list[dict], methods, kinds=None, targets: dict | None = None) -> dict:
     """Per kind and class, per kind and overall, per method; ``kinds`` (default every kind of :data:`KINDS`) are the
-    kinds the run drew scenes of."""
+    kinds the run drew scenes of, ``targets`` each kind's target classes (default :data:`KINDS`)."""
     from sim.trial_log import aggregate
 
+    targets = KINDS if targets is None else targets
     per_kind_class: dict = {}
     per_kind: dict = {}
     for kind in KINDS if kinds is None else kinds:
-        classes = KINDS[kind]
+        classes = targets[kind]
         per_kind_class[kind] = {
             c: {
                 m: aggregate(r for r in rows if r["kind"] == kind and r["class"] == c and r["method"] == m)
@@ -168,9 +178,11 @@ class Table2:
     """Table 2 as a runner benchmark (:mod:`benchmarks.runner`): one run per robot with all its methods on the
     same scenes; a unit is one scene (kind, seed), drawn per kind until every target class has
     ``trials_per_unit`` trials of the first method; rows keyed by seed and method. Split ``test`` (the default
-    scenes), or ``validation``: kitchen scenes only (their targets, plates and bowls, are training classes), at
-    seeds from :data:`VALIDATION_KITCHEN_SEED_BASE`, the other objects of :data:`VALIDATION_POOL`. Options:
-    ``model`` (a model JSON; None: the shipped one), ``kinds`` (the scene kinds), ``max_scenes`` (per kind)."""
+    scenes), or ``validation``: the kinds' scenes with training-class targets only (:data:`VALIDATION_KINDS`: the
+    kitchen's plates and bowls; on the terrain blocks and bowls in place of the test's tubes and rocks), at seeds
+    from :data:`VALIDATION_SEED_BASES`, the other objects of :data:`VALIDATION_POOL`; the kitchen alone unless
+    ``kinds`` is given. Options: ``model`` (a model JSON; None: the shipped one), ``kinds`` (the scene kinds),
+    ``max_scenes`` (per kind)."""
 
     name = "table2"
     key_fields = ("seed", "method")
@@ -198,15 +210,11 @@ class Table2:
             except ValueError as e:
                 raise SpecError(str(e)) from None
         validation = spec.split == "validation"
+        targets = VALIDATION_KINDS if validation else KINDS
         kinds = list(o["kinds"]) if not validation or "kinds" in spec.options else ["clutter_kitchen"]
         unknown = set(kinds) - set(KINDS)
         if unknown:
             raise SpecError(f"unknown kinds {sorted(unknown)}; Table 2's kinds: {', '.join(KINDS)}")
-        if validation and kinds != ["clutter_kitchen"]:
-            raise SpecError(
-                "Table 2's validation split has kitchen scenes only (option kinds ['clutter_kitchen']): the terrain's "
-                "targets (cardboard tubes, rocks) are not training classes"
-            )
         if o["max_scenes"] < 1:
             raise SpecError("option max_scenes must be >= 1")
         robot = load_robot(robot_name)
@@ -222,30 +230,34 @@ class Table2:
                 raise SpecError(str(e)) from None
         config = {"robot": robot_name, "trials_per_class": spec.trials_per_unit, "max_scenes": o["max_scenes"],
                   "methods": list(methods), "kinds": kinds, "model": o["model"], "target": spec.judge.target,
-                  "seed": spec.seed_offset, "out": str(out), "targets": {k: list(KINDS[k]) for k in kinds},
+                  "seed": spec.seed_offset, "out": str(out), "targets": {k: list(targets[k]) for k in kinds},
                   "split": spec.split}  # fmt: skip
         if validation:
             config["pool"] = list(VALIDATION_POOL)
         state = {"model": model, "kinds": kinds, "max_scenes": o["max_scenes"], "trials": spec.trials_per_unit,
-                 "offset": spec.seed_offset, "validation": validation}  # fmt: skip
+                 "offset": spec.seed_offset, "validation": validation, "targets": targets}  # fmt: skip
         return Prepared(robot, tuple(methods), run_id, [], None, o["model"], spec.judge.target, {}, config, state)
 
     def units(self, run, log):
         st, first = run.state, run.methods[0]
         for kind in st["kinds"]:
-            base = VALIDATION_KITCHEN_SEED_BASE if st["validation"] else SEED_BASE[kind]
+            base = VALIDATION_SEED_BASES[kind] if st["validation"] else SEED_BASE[kind]
             for k in range(st["max_scenes"]):
                 seed = base + st["offset"] + k
                 used = set(run.seeds)
                 mine = [r for r in log.rows if r["seed"] in used and r["method"] == first]
-                if min(sum(r["class"] == c for r in mine) for c in KINDS[kind]) >= st["trials"]:
+                if min(sum(r["class"] == c for r in mine) for c in st["targets"][kind]) >= st["trials"]:
                     break
                 run.seeds.append(seed)
                 yield kind, seed
 
     def run_unit(self, run, unit, log) -> None:
         kind, seed = unit
-        options = {"pool": VALIDATION_POOL} if run.state["validation"] else None
+        options = None
+        if run.state["validation"]:
+            options = {"pool": VALIDATION_POOL}
+            if kind == "clutter_terrain":
+                options["targets"] = VALIDATION_KINDS[kind]
         scene_rows(run.robot, kind, seed, run.methods, log, run.state["model"], run.target, options)
 
     def describe(self, run, row: dict, log) -> str:
@@ -263,7 +275,7 @@ class Table2:
             "benchmark": "table2",
             "provenance": prov,
             "config": run.config,
-            **summarise(rows, methods, run.state["kinds"]),
+            **summarise(rows, methods, run.state["kinds"], run.state["targets"]),
             "failure_reasons": {m: failure_counts([r for r in rows if r["method"] == m]) for m in methods},
             "paper": {"paper_success_rate": 0.75, "image_only_success_rate_below": 0.05},
             "seeds": used,

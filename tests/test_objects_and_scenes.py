@@ -147,3 +147,16 @@ def test_the_kitchen_pool_option_draws_the_neighbours_from_it_and_is_checked(kat
     assert default == [o.spec.object_class for o in make_scene("clutter_kitchen", katana, 4, pool=None).objects]
     with pytest.raises(SceneError, match="pool"):
         make_scene("clutter_kitchen", katana, 1, pool=("helmet",))
+
+
+def test_the_terrain_targets_and_pool_options_draw_from_them_and_are_checked(katana):
+    scene = make_scene("clutter_terrain", katana, 2_050_000, targets=("block", "bowl"), pool=("plate", "bowl", "block"))
+    classes = [o.spec.object_class for o in scene.objects]
+    assert classes[0] in ("block", "bowl") and set(classes[1:]) <= {"plate", "bowl", "block"}
+    default = [o.spec.object_class for o in make_scene("clutter_terrain", katana, 4).objects]
+    assert default == [o.spec.object_class for o in make_scene("clutter_terrain", katana, 4, targets=None).objects]
+    assert default[0] in ("cardboard_tube", "rock")
+    with pytest.raises(SceneError, match="targets"):
+        make_scene("clutter_terrain", katana, 1, targets=("unicorn",))
+    with pytest.raises(SceneError, match="pool"):
+        make_scene("clutter_terrain", katana, 1, pool=())

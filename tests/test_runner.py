@@ -113,8 +113,14 @@ def test_table3_validation_racks_are_their_own_seeds_of_plates_and_bowls(tmp_pat
         BENCHMARK.prepare(spec("user"), "katana_gripper", ("geometric",), tmp_path / "t3.json")
 
 
-def test_table2_validation_is_the_kitchen_at_its_own_seeds_with_training_class_neighbours(tmp_path):
-    from benchmarks.table2 import BENCHMARK, SEED_BASE, VALIDATION_KITCHEN_SEED_BASE, VALIDATION_POOL
+def test_table2_validation_scenes_are_their_own_seeds_with_training_class_targets_and_neighbours(tmp_path):
+    from benchmarks.table2 import (
+        BENCHMARK,
+        SEED_BASE,
+        VALIDATION_KITCHEN_SEED_BASE,
+        VALIDATION_POOL,
+        VALIDATION_TERRAIN_SEED_BASE,
+    )
     from sim.trial_log import TrialLog
 
     def spec(split: str, **options) -> Spec:
@@ -128,5 +134,8 @@ def test_table2_validation_is_the_kitchen_at_its_own_seeds_with_training_class_n
     test = BENCHMARK.prepare(spec("test"), "wam_barrett", ("geometric",), tmp_path / "t2.json")
     assert next(iter(BENCHMARK.units(test, log))) == ("clutter_terrain", SEED_BASE["clutter_terrain"] + 3)
     assert run.run_id != test.run_id
-    with pytest.raises(SpecError, match="kitchen scenes only"):
-        BENCHMARK.prepare(spec("validation", kinds=("clutter_terrain",)), "wam_barrett", ("geometric",), tmp_path)
+    terrain = BENCHMARK.prepare(spec("validation", kinds=("clutter_terrain",)), "wam_barrett", ("geometric",), tmp_path)
+    assert next(iter(BENCHMARK.units(terrain, log))) == ("clutter_terrain", VALIDATION_TERRAIN_SEED_BASE + 3)
+    assert terrain.config["targets"] == {"clutter_terrain": ["block", "bowl"]}  # training classes, not tubes and rocks
+    with pytest.raises(SpecError, match="kinds"):
+        BENCHMARK.prepare(spec("validation", kinds=("clutter_moon",)), "wam_barrett", ("geometric",), tmp_path)
