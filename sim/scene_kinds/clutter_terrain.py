@@ -16,8 +16,8 @@ TARGETS = ("cardboard_tube", "rock")
 
 class ClutterTerrain(SceneKind):
     """Options: ``n_objects`` (more than five; default 6-8), ``targets`` (the classes the target is drawn from;
-    default :data:`TARGETS`) and ``pool`` (the classes the other objects are drawn from; default :data:`POOL`), any
-    of :data:`sim.objects.CLASSES`."""
+    default :data:`TARGETS`) and ``pool`` (the classes the other objects are drawn from, their plates, bowls and
+    blocks made small as the kitchen's; default :data:`POOL`), any of :data:`sim.objects.CLASSES`."""
 
     name = "clutter_terrain"
     stream = 1
@@ -53,6 +53,6 @@ class ClutterTerrain(SceneKind):
             POOL if pool is None else tuple(pool),
             TARGETS if targets is None else tuple(targets),
             n,
-            small_extras=False,
+            small_extras=pool is not None,
             static=static,
         )
