@@ -132,15 +132,12 @@ def split_of_classes(classes) -> str:
     return "test" if novel else "validation"
 
 
-def used_test_offsets(
-    results_dir: str | Path = "results", benchmark: str | None = None, run: str | None = None
-) -> dict[int, list[str]]:
-    """Seed offsets of the test-split results already in ``results_dir`` (those that record a split), per offset
-    the files; only ``benchmark``'s when given, and only those of the configuration ``run`` (the provenance's
-    ``run``: robot, method, target, settings) when given."""
+def _test_provenances(results_dir: str | Path, benchmark: str | None, run: str | None):
+    """``(file, provenance)`` of each test-split result in ``results_dir`` (those that record a split); only
+    ``benchmark``'s when given, and only those of the configuration ``run`` (the provenance's ``run``: robot,
+    method, target, settings) when given."""
     import json
 
-    used: dict[int, list[str]] = {}
     for path in sorted(Path(results_dir).glob("*.json")):
         try:
             payload = json.loads(path.read_text())
@@ -153,6 +150,16 @@ def used_test_offsets(
             continue
         if run is not None and prov.get("run") != run:
             continue
+        yield path, prov
+
+
+def used_test_offsets(
+    results_dir: str | Path = "results", benchmark: str | None = None, run: str | None = None
+) -> dict[int, list[str]]:
+    """Seed offsets of the test-split results already in ``results_dir``, per offset the files (filtered as
+    :func:`_test_provenances`)."""
+    used: dict[int, list[str]] = {}
+    for path, prov in _test_provenances(results_dir, benchmark, run):
         used.setdefault(int(prov.get("seed_offset", 0)), []).append(path.name)
     return used
 
@@ -160,25 +167,9 @@ def used_test_offsets(
 def used_test_seeds(
     results_dir: str | Path = "results", benchmark: str | None = None, run: str | None = None
 ) -> set[int]:
-    """The scene seeds (``provenance["seeds"]``) of the test-split results already in ``results_dir``; only
-    ``benchmark``'s when given, and only those of the configuration ``run`` when given."""
-    import json
-
-    seeds: set[int] = set()
-    for path in sorted(Path(results_dir).glob("*.json")):
-        try:
-            payload = json.loads(path.read_text())
-        except (OSError, ValueError):
-            continue
-        prov = payload.get("provenance") if isinstance(payload, dict) else None
-        if not isinstance(prov, dict) or prov.get("split") != "test":
-            continue
-        if benchmark is not None and payload.get("benchmark") != benchmark:
-            continue
-        if run is not None and prov.get("run") != run:
-            continue
-        seeds.update(int(s) for s in prov.get("seeds") or [])
-    return seeds
+    """The scene seeds (``provenance["seeds"]``) of the test-split results already in ``results_dir`` (filtered as
+    :func:`_test_provenances`)."""
+    return {int(s) for _, prov in _test_provenances(results_dir, benchmark, run) for s in prov.get("seeds") or []}
 
 
 def check_fresh_seeds(seeds, out: str | Path, benchmark: str, run: str | None) -> None:
