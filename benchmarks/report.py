@@ -1191,19 +1191,12 @@ def render_docs(results: list[Result], models: list[ShippedModel] | None = None)
 
 
 def render_readme(results: list[Result]) -> str:
-    """The README's results block, markers included: Tables 1-3 on the current yardstick (for Table 1 the newest
-    run of each robot, method, split and target; docs/results.md lists every run)."""
+    """The README's results block, markers included: Tables 1-3 on the current yardstick, the newest run of each
+    robot, method (Table 2: methods and scene kinds), split and target (:func:`_newest`; docs/results.md lists every
+    run)."""
     rows = []
     current = [r for r in results if r.current]
-    newest: dict[tuple, Result] = {}  # one Table 1 row per robot, method, split and target: the newest run's
-    for r in (r for r in current if r.benchmark == "table1"):
-        key = (r.robot, method_label(r), *_split_target(r))
-        if key not in newest or (str(r.get("date", default="")), r.name) > (
-            str(newest[key].get("date", default="")),
-            newest[key].name,
-        ):
-            newest[key] = r
-    for r in sorted(newest.values(), key=lambda r: (r.robot, r.name)):
+    for r in _newest(current, "table1", lambda r: (method_label(r),)):
         o = r.get("overall") or {}
         rows.append(
             [
@@ -1218,7 +1211,9 @@ def render_readme(results: list[Result]) -> str:
                 _link(r),
             ]
         )
-    for r in sorted((r for r in current if r.benchmark == "table2"), key=lambda r: (r.robot, r.name)):
+    for r in _newest(
+        current, "table2", lambda r: (tuple(sorted(r.get("overall") or {})), str(r.get("config", "kinds")))
+    ):
         for m, o in _sorted_items(r.get("overall")):
             rows.append(
                 [
@@ -1233,7 +1228,7 @@ def render_readme(results: list[Result]) -> str:
                     _link(r),
                 ]
             )
-    for r in sorted((r for r in current if r.benchmark == "table3"), key=lambda r: (r.robot, r.name)):
+    for r in _newest(current, "table3", lambda r: (method_label(r),)):
         rows.append(
             [
                 "Table 3 (dishwasher)",
@@ -1268,6 +1263,20 @@ def render_readme(results: list[Result]) -> str:
         lines += [f"{NO_CURRENT} The older results are history: [docs/results.md](docs/results.md#history).", ""]
     lines += [GENERATED + " Every result, per class, with its provenance: [docs/results.md](docs/results.md).", "", END]
     return "\n".join(lines)
+
+
+def _newest(results: list[Result], benchmark: str, key) -> list[Result]:
+    """``benchmark``'s results, only the newest run (by date, then file name) of each robot, split, target and
+    ``key(r)`` (the method, or the methods and scene kinds run together), sorted by robot and file."""
+    newest: dict[tuple, Result] = {}
+    for r in (r for r in results if r.benchmark == benchmark):
+        k = (r.robot, *_split_target(r), *key(r))
+        if k not in newest or (str(r.get("date", default="")), r.name) > (
+            str(newest[k].get("date", default="")),
+            newest[k].name,
+        ):
+            newest[k] = r
+    return sorted(newest.values(), key=lambda r: (r.robot, r.name))
 
 
 def _link(r: Result) -> str:
