@@ -57,6 +57,14 @@ def all_classes() -> list[str]:
     return [*TRAINING_CLASSES, *NOVEL_CLASSES, *EXTRA_CLASSES]
 
 
+def known_classes() -> list[str]:
+    """Every class the calibration can run, in seed order: :func:`all_classes` (the default), then the
+    validation-only shapes (``sim.objects.VALIDATION_CLASSES``, run only when named)."""
+    from sim.objects import VALIDATION_CLASSES
+
+    return [*all_classes(), *VALIDATION_CLASSES]
+
+
 def execute(scene, grasp, mode: str, strip_path=None):
     """Run the harness on an :class:`sim.ideal_grasps.IdealGrasp` with whichever ``run_trial`` API is present
     (a :class:`grasp_opt.GraspPlan`, or the older theta + path)."""
@@ -407,8 +415,8 @@ class HarnessCalibration:
             raise SpecError(f"option source must be one of {', '.join(SOURCES)}; got {o['source']!r}")
         if o["candidates"] < 1:
             raise SpecError(f"option candidates must be at least 1; got {o['candidates']}")
-        known = all_classes()
-        classes = list(o["classes"]) if o["classes"] else known
+        known = known_classes()
+        classes = list(o["classes"]) if o["classes"] else all_classes()
         unknown = sorted(set(classes) - set(known))
         if unknown:
             raise SpecError(f"unknown classes {unknown}; known: {', '.join(known)}")
@@ -576,9 +584,9 @@ def main(argv: list[str] | None = None) -> int:
     prefix = "harness_calibration_" if args.source == "rule" else "harness_calibration_sampled_"
     out = args.out or f"results/{prefix}{{robot}}.json"
     classes = tuple(args.classes.split(",")) if args.classes else None
-    known = set(all_classes())
+    known = set(known_classes())
     if classes and not set(classes) <= known:
-        p.error(f"unknown classes {sorted(set(classes) - known)}; known: {', '.join(all_classes())}")
+        p.error(f"unknown classes {sorted(set(classes) - known)}; known: {', '.join(known_classes())}")
     options = {"source": args.source, "candidates": args.candidates, "sample_seed": args.sample_seed,
                "classes": classes, "modes": tuple(m for m in args.modes.split(",") if m), "strips": args.strips,
                "rule_out": args.rule_out}  # fmt: skip

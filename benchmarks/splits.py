@@ -35,6 +35,7 @@ __all__ = [
     "used_test_seeds",
     "validation_dir",
     "validation_scene_seeds",
+    "validation_shape_seeds",
 ]
 
 #: The repository's result files: what the reports read, and where a test run is checked.
@@ -42,6 +43,9 @@ RESULTS_DIR = Path(__file__).resolve().parent.parent / "results"
 #: Held-out training-class scenes of the validation split start here (per class ``+ 1000 * index``); the
 #: datasets use seeds below 2_000_000 (training from 0, their own validation from 1_000_000).
 VALIDATION_SEED_BASE = 2_000_000
+#: Scenes of the validation-only shapes (``sim.objects.VALIDATION_CLASSES``) start here (per shape ``+ 1000 *
+#: index``), apart from the held-out scenes above and the validation clutter and racks (2_050_000 .. 2_079_999).
+VALIDATION_SHAPE_SEED_BASE = 2_080_000
 
 
 @dataclass(frozen=True)
@@ -87,11 +91,15 @@ class Split:
 
 
 def _splits() -> dict[str, Split]:
-    from sim.objects import NOVEL_CLASSES, TRAINING_CLASSES
+    from sim.objects import NOVEL_CLASSES, TRAINING_CLASSES, VALIDATION_CLASSES
 
     return {
         "training": Split("training", TRAINING_CLASSES, "fit the models"),
-        "validation": Split("validation", TRAINING_CLASSES, "choose (held-out training-class scenes + meshes)"),
+        "validation": Split(
+            "validation",
+            TRAINING_CLASSES + VALIDATION_CLASSES,
+            "choose (held-out training-class scenes + meshes + validation-only shapes)",
+        ),
         "test": Split("test", NOVEL_CLASSES, "report once per change; never choose"),
     }
 
@@ -119,6 +127,16 @@ def validation_scene_seeds(cls: str, n: int, offset: int = 0) -> list[int]:
     if cls not in TRAINING_CLASSES:
         raise ValueError(f"{cls!r} is not a training class; validation scenes are of {', '.join(TRAINING_CLASSES)}")
     base = VALIDATION_SEED_BASE + 1000 * TRAINING_CLASSES.index(cls) + offset
+    return [base + t for t in range(n)]
+
+
+def validation_shape_seeds(cls: str, n: int, offset: int = 0) -> list[int]:
+    """The scene seeds of validation-only shape ``cls`` (``sim.objects.VALIDATION_CLASSES``)."""
+    from sim.objects import VALIDATION_CLASSES
+
+    if cls not in VALIDATION_CLASSES:
+        raise ValueError(f"{cls!r} is not a validation shape; they are {', '.join(VALIDATION_CLASSES)}")
+    base = VALIDATION_SHAPE_SEED_BASE + 1000 * VALIDATION_CLASSES.index(cls) + offset
     return [base + t for t in range(n)]
 
 

@@ -179,19 +179,41 @@ class MeshFile:
 _LOADED: dict = {}
 
 
-def trial_plan(split: str, n: int, seed_offset: int, mesh=None, meshes: bool = True) -> tuple[list[tuple], list[str]]:
+def trial_plan(
+    split: str, n: int, seed_offset: int, mesh=None, meshes: bool = True, classes=None
+) -> tuple[list[tuple], list[str]]:
     """The trials ``(class or None, mesh or None, scene seed)`` of a run and the object names in order: ``n`` per
     novel class (``test``), per training class (held-out scenes) and, with ``meshes``, per validation mesh (a
-    :class:`MeshFile`; ``validation``), or on ``mesh`` (a loaded :mod:`sim.mesh_objects` spec; split ``user``)."""
+    :class:`MeshFile`; ``validation``), or on ``mesh`` (a loaded :mod:`sim.mesh_objects` spec; split ``user``).
+    ``classes`` (validation only): just these training classes (held-out scenes) and validation-only shapes
+    (``sim.objects.VALIDATION_CLASSES``, :func:`benchmarks.splits.validation_shape_seeds`), no meshes."""
     from benchmarks.runner import SpecError
-    from benchmarks.splits import VALIDATION_MESHES, validation_dir, validation_scene_seeds
-    from sim.objects import NOVEL_CLASSES, TRAINING_CLASSES
+    from benchmarks.splits import VALIDATION_MESHES, validation_dir, validation_scene_seeds, validation_shape_seeds
+    from sim.objects import NOVEL_CLASSES, TRAINING_CLASSES, VALIDATION_CLASSES
 
     if mesh is not None:
         return [(None, mesh, 5000 + seed_offset + t) for t in range(n)], [mesh.object_class]
     if split == "test":
+        if classes is not None:
+            raise SpecError("option classes is for the validation split; a test run takes the 13 novel classes")
         trials = [(c, None, 10_000 * (i + 1) + seed_offset + t) for i, c in enumerate(NOVEL_CLASSES) for t in range(n)]
         return trials, list(NOVEL_CLASSES)
+    if classes is not None:
+        allowed = TRAINING_CLASSES + VALIDATION_CLASSES
+        wrong = [c for c in classes if c not in allowed]
+        if wrong or not classes:
+            raise SpecError(
+                f"option classes: {wrong or 'none given'} not validation classes; use any of {', '.join(allowed)}"
+            )
+        trials = []
+        for c in classes:
+            seeds = (
+                validation_scene_seeds(c, n, seed_offset)
+                if c in TRAINING_CLASSES
+                else validation_shape_seeds(c, n, seed_offset)
+            )
+            trials += [(c, None, s) for s in seeds]
+        return trials, list(classes)
     trials = [(c, None, s) for c in TRAINING_CLASSES for s in validation_scene_seeds(c, n, seed_offset)]
     names = list(TRAINING_CLASSES)
     if not meshes:
@@ -212,7 +234,8 @@ class Table1:
     trial (class or mesh, scene seed), keyed in the log by seed, method and class. Options: ``model`` (a model
     JSON, ``"heuristic"``, or None: the shipped one), ``budget`` (sampling attempts per plan; None: the planner's),
     ``oracle`` (K: also execute the next K ranked plannable grasps), ``meshes`` (validation: False leaves the
-    scanned meshes out, the held-out training-class scenes only), ``mesh`` (a user mesh instead of the
+    scanned meshes out, the held-out training-class scenes only), ``classes`` (validation: only these training
+    classes and validation-only shapes, e.g. ``("upturned_bowl",)``), ``mesh`` (a user mesh instead of the
     classes; split ``user``), ``mesh_scale``, ``mass`` (kg) and ``allow_open`` for it."""
 
     name = "table1"
@@ -221,7 +244,7 @@ class Table1:
     together = False
     guarded = True
     options = {"model": None, "budget": None, "oracle": 0, "meshes": True, "mesh": None, "mesh_scale": 1.0,
-               "mass": None, "allow_open": False}  # fmt: skip
+               "mass": None, "allow_open": False, "classes": None}  # fmt: skip
 
     def prepare(self, spec, robot_name: str, methods, out: Path):
         import sim  # noqa: F401
@@ -256,7 +279,8 @@ class Table1:
                     f"--mesh {o['mesh']}: {e} (flags: --mesh-scale to rescale, --allow-open with --mass "
                     "for an open mesh)"
                 ) from None
-        trials, names = trial_plan(spec.split, spec.trials_per_unit, spec.seed_offset, mesh, o["meshes"])
+        classes = None if o["classes"] is None else tuple(o["classes"])
+        trials, names = trial_plan(spec.split, spec.trials_per_unit, spec.seed_offset, mesh, o["meshes"], classes)
         grip = spec.judge.grip_force
         run_id = f"{robot.name}/{method}/{spec.judge.target}/model={o['model']}/budget={o['budget']}/grip={grip}"
         config = {"robot": robot_name, "split": spec.split, "trials_per_class": spec.trials_per_unit, "method": method,

@@ -25,6 +25,7 @@ __all__ = [
     "HAND_SIZE",
     "NOVEL_CLASSES",
     "TRAINING_CLASSES",
+    "VALIDATION_CLASSES",
     "ObjectSpec",
     "Primitive",
     "make_object",
@@ -50,6 +51,8 @@ NOVEL_CLASSES = (
     "coil_of_wire",
 )
 EXTRA_CLASSES = ("mug", "rock")  # in the clutter and dishwasher scenes and the harness calibration
+#: Validation-only shapes (``benchmarks.table1``'s option ``classes``): neither trained on nor tested.
+VALIDATION_CLASSES = ("upturned_bowl",)
 
 
 @dataclass(frozen=True)
@@ -366,6 +369,29 @@ def _rock(rng, size):
     return [Primitive("ellipsoid", (a[2], a[1], a[0]))], (0.2, 0.6), 0.7
 
 
+def _upturned_bowl(rng, size):
+    """A mixing bowl upside down: a dome (an elliptical cap, height 0.8-1.0 of its radius) closed at the top by
+    the bowl's flat bottom. Each piece is the convex hull of one band-and-sector of the 4 mm shell."""
+    R, t = _U(rng, 0.085, 0.12), 0.004
+    H = _U(rng, 0.8, 1.0) * R
+    top = np.arccos(0.4)  # the flat bottom has 0.4 of the rim's radius
+    bands, sectors, overlap = 5, 16, np.radians(0.5)
+    parts = []
+    for i in range(bands):
+        e0, e1 = top * i / bands, top * (i + 1) / bands
+        for k in range(sectors):
+            a0, a1 = 2 * np.pi * k / sectors - overlap, 2 * np.pi * (k + 1) / sectors + overlap
+            pts = [
+                ((R - d) * np.cos(e) * np.cos(a), (R - d) * np.cos(e) * np.sin(a), (H - d) * np.sin(e))
+                for e in (e0, e1)
+                for a in (a0, a1)
+                for d in (0.0, t)
+            ]
+            parts.append(Primitive("mesh", (), vertices=np.array(pts)))
+    parts.append(Primitive("cylinder", (0.4 * R, t / 2), (0, 0, H * np.sin(top) - t / 2)))
+    return parts, (0.15, 0.45), 0.5
+
+
 @dataclass(frozen=True)
 class ClassInfo:
     generator: object
@@ -392,6 +418,7 @@ CLASSES: dict[str, ClassInfo] = {
     "coil_of_wire": ClassInfo(_coil_of_wire, ("large",), False),
     "mug": ClassInfo(_mug, ("small",), False),
     "rock": ClassInfo(_rock, ("small",), False),
+    "upturned_bowl": ClassInfo(_upturned_bowl, ("medium",), False),
 }
 
 

@@ -8,13 +8,38 @@ import pytest
 
 from grasp_opt import Observation
 from sim.errors import SceneError
-from sim.objects import CLASSES, NOVEL_CLASSES, TRAINING_CLASSES, make_object
+from sim.objects import CLASSES, NOVEL_CLASSES, TRAINING_CLASSES, VALIDATION_CLASSES, make_object
 from sim.scene import SCENE_KINDS, make_scene
 
 
 def test_the_paper_classes_exist():
     assert len(NOVEL_CLASSES) == 13 and set(TRAINING_CLASSES) == {"plate", "bowl", "block"}
     assert not set(NOVEL_CLASSES) & set(TRAINING_CLASSES)
+
+
+def test_validation_shapes_are_neither_trained_nor_tested_and_leave_the_other_objects_alone():
+    assert VALIDATION_CLASSES and not set(VALIDATION_CLASSES) & (set(NOVEL_CLASSES) | set(TRAINING_CLASSES))
+    # an object's stream is seeded by its class's place in sorted(CLASSES): a shape sorting before another class
+    # would change that class's objects, and with them every committed scene
+    others = sorted(c for c in CLASSES if c not in VALIDATION_CLASSES)
+    assert sorted(CLASSES)[: len(others)] == others
+
+
+def test_the_upturned_bowl_is_a_hollow_dome_as_tall_as_0_8_to_1_of_its_radius():
+    for seed in range(8):
+        obj = make_object("upturned_bowl", seed)
+        radius = obj.extents[0] / 2
+        assert 0.085 - 1e-3 <= radius <= 0.12 + 1e-3 and abs(obj.extents[1] - obj.extents[0]) < 0.01
+        # the flat bottom sits at sin(acos(0.4)) of the dome's height
+        assert 0.8 * 0.916 * radius - 1e-3 <= obj.extents[2] <= 1.0 * radius + 1e-3
+        assert 0.15 <= obj.mass <= 0.45
+        pieces = [p for p in obj.parts if p.kind == "mesh"]
+        assert len(pieces) == 80  # 5 bands x 16 sectors of the 4 mm shell, and the flat bottom
+        # hollow: no piece holds the point 2 cm above the rim's centre
+        centre = np.array([0.0, 0.0, -obj.extents[2] / 2 + 0.02])
+        for p in pieces:
+            v = p.vertices
+            assert np.min(np.linalg.norm(v - centre, axis=1)) > 0.05
 
 
 @pytest.mark.parametrize("cls", sorted(CLASSES))

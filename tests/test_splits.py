@@ -19,9 +19,10 @@ from benchmarks.splits import (
     used_test_seeds,
     validation_dir,
     validation_scene_seeds,
+    validation_shape_seeds,
 )
 from sim.dataset import DatasetConfig
-from sim.objects import NOVEL_CLASSES, TRAINING_CLASSES
+from sim.objects import NOVEL_CLASSES, TRAINING_CLASSES, VALIDATION_CLASSES
 from sim.trial import JUDGE_VERSION
 
 
@@ -41,6 +42,36 @@ def test_held_out_validation_scenes_never_meet_a_dataset_seed():
         assert max(data) < VALIDATION_SEED_BASE <= min(seeds)
     with pytest.raises(ValueError, match="training class"):
         validation_scene_seeds("ball", 3)
+
+
+def test_validation_shape_scenes_meet_no_other_scene_of_the_splits():
+    from benchmarks.table2 import VALIDATION_SEED_BASES
+    from benchmarks.table3 import VALIDATION_RACK_SEED_BASE
+
+    assert set(VALIDATION_CLASSES) <= set(SPLITS["validation"].classes)
+    assert not set(SPLITS["validation"].classes) & set(NOVEL_CLASSES)
+    shapes = {s for c in VALIDATION_CLASSES for s in validation_shape_seeds(c, 600)}
+    held_out = {s for c in TRAINING_CLASSES for s in validation_scene_seeds(c, 600)}
+    clutter = {base + t for base in [*VALIDATION_SEED_BASES.values(), VALIDATION_RACK_SEED_BASE] for t in range(600)}
+    assert not shapes & held_out and not shapes & clutter
+    with pytest.raises(ValueError, match="validation shape"):
+        validation_shape_seeds("helmet", 3)
+
+
+def test_table1_runs_named_validation_classes_and_refuses_test_ones():
+    from benchmarks.runner import SpecError
+    from benchmarks.table1 import trial_plan
+
+    trials, names = trial_plan("validation", 3, 0, classes=("upturned_bowl", "bowl"))
+    assert names == ["upturned_bowl", "bowl"]
+    assert [(c, s) for c, _, s in trials[:3]] == [
+        ("upturned_bowl", s) for s in validation_shape_seeds("upturned_bowl", 3)
+    ]
+    assert [s for c, _, s in trials[3:]] == validation_scene_seeds("bowl", 3)
+    with pytest.raises(SpecError, match="helmet"):
+        trial_plan("validation", 3, 0, classes=("helmet",))
+    with pytest.raises(SpecError, match="validation split"):
+        trial_plan("test", 3, 101, classes=("upturned_bowl",))
 
 
 def test_the_validation_meshes_are_where_the_split_says():
