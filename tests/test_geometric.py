@@ -10,6 +10,7 @@ from grasp_opt.errors import PlannerInputError
 from grasp_opt.methods.geometric import (
     GeometricConfig,
     GeometricGrasps,
+    capped_heights,
     complete_to_support,
     largest_cluster,
     near_target,
@@ -256,3 +257,23 @@ def test_the_checker_gap_leaves_out_the_target_column_or_only_its_surface():
         GeometricConfig(target_gap_shape="ball")
     with pytest.raises(PlannerInputError, match="shape"):
         near_target(cloud, completed, 0.03, "ball")
+
+
+def test_capped_heights_bring_a_noise_spike_down_to_its_neighbours_and_leave_the_rest():
+    x, y = np.meshgrid(np.arange(0.0, 0.05, 0.005), np.arange(0.0, 0.05, 0.005))
+    flat = np.column_stack([x.ravel(), y.ravel(), np.full(x.size, 0.10)])
+    spike = flat.copy()
+    spike[45, 2] = 0.14  # one range-noise point 4 cm above the top
+    capped = capped_heights(spike, 0.75, 0.015)
+    assert capped[45, 2] == pytest.approx(0.10) and np.allclose(capped[:, :2], spike[:, :2])
+    assert np.allclose(np.delete(capped, 45, 0), np.delete(flat, 45, 0))
+    assert np.allclose(capped_heights(spike, 1.0, 0.015), spike)  # the 100% quantile caps nothing
+    assert capped_heights(np.empty((0, 3)), 0.75, 0.015).shape == (0, 3)
+
+
+@pytest.mark.parametrize(
+    "field, value", [("top_cap_quantile", 0.0), ("top_cap_quantile", 1.5), ("top_cap_radius", 0.0)]
+)
+def test_the_top_cap_settings_are_checked(field, value):
+    with pytest.raises(PlannerInputError, match=field):
+        GeometricConfig(**{field: value})

@@ -162,6 +162,8 @@ class GeometricConfig:
     wall_max_ik: int = 40  # the wall pinches tried with IK (each approach line's best first: ``by_direction``)
     lift_test: bool = True  # drop section grasps whose contacts cannot carry the object up (``lift_capacity``)
     min_lift_capacity: float = 0.0  # [N per N of squeeze] the least lift capacity a section grasp keeps
+    top_cap_quantile: float | None = 0.75  # the rule's seen heights capped at this local quantile (``capped_heights``)
+    top_cap_radius: float = 0.015  # [m] the horizontal neighbourhood of that quantile
 
     def __post_init__(self) -> None:
         if self.wall_order not in WALL_ORDERS:
@@ -177,6 +179,13 @@ class GeometricConfig:
             raise PlannerInputError(f"GeometricConfig.side is {self.side!r}; use one of {', '.join(SIDE_MODES)}")
         if not np.isfinite(self.side_weight):
             raise PlannerInputError(f"GeometricConfig.side_weight must be a finite score; got {self.side_weight!r}")
+        q = self.top_cap_quantile
+        if q is not None and not (isinstance(q, (int, float)) and 0.0 < q <= 1.0):
+            raise PlannerInputError(f"GeometricConfig.top_cap_quantile must be a quantile in (0, 1] or None; got {q!r}")
+        if not (np.isfinite(self.top_cap_radius) and self.top_cap_radius > 0):
+            raise PlannerInputError(
+                f"GeometricConfig.top_cap_radius must be a positive distance in metres; got {self.top_cap_radius!r}"
+            )
         if not np.isfinite(self.min_lift_capacity):
             raise PlannerInputError(
                 f"GeometricConfig.min_lift_capacity must be a finite force per unit of squeeze (N per N, 0 by "
@@ -203,6 +212,19 @@ def near_target(points: np.ndarray, completed: np.ndarray, gap: float, shape: st
     else:
         near, _ = cKDTree(completed).query(points, distance_upper_bound=gap)
     return np.isfinite(near)
+
+
+def capped_heights(points: np.ndarray, quantile: float, radius: float) -> np.ndarray:
+    """``points`` (world, m) with each height lowered to at most the ``quantile`` of the heights of the points within
+    ``radius`` (m) of it horizontally (itself included): the range noise's highest points brought down to a robust
+    local top, the rest unchanged."""
+    p = np.array(points, dtype=np.float64).reshape(-1, 3)
+    if len(p) == 0:
+        return p
+    neighbours = cKDTree(p[:, :2]).query_ball_point(p[:, :2], radius)
+    cap = np.array([np.quantile(p[n, 2], quantile) for n in neighbours])
+    p[:, 2] = np.minimum(p[:, 2], cap)
+    return p
 
 
 def largest_cluster(points: np.ndarray, radius: float, keep_fraction: float = 0.0) -> np.ndarray:
@@ -465,6 +487,15 @@ class GeometricGrasps(GraspMethod):
         report[key] = len(grasps) - len(kept)
         return kept
 
+    def _rule_object(self, seen: np.ndarray, completed: np.ndarray, base: float) -> PointObject:
+        """The section rule's object: the ``completed`` points, or with ``top_cap_quantile`` the completion of the
+        ``seen`` points' :func:`capped_heights` (the grasp checker still leaves out the points near ``completed``)."""
+        cfg = self.config
+        if cfg.top_cap_quantile is None:
+            return PointObject.from_points(completed)
+        capped = capped_heights(seen, cfg.top_cap_quantile, cfg.top_cap_radius)
+        return PointObject.from_points(complete_to_support(capped, base, cfg.extrude_step, cfg.voxel))
+
     def propose(self, ctx: PlanContext, candidates: Candidates) -> ScoredGrasps:
         t = time.perf_counter()
         cfg = self.config
@@ -526,7 +557,7 @@ class GeometricGrasps(GraspMethod):
                 obj, mirror_choice = mirrored(obj)
             completed = complete_to_support(obj, base, cfg.extrude_step, cfg.voxel)
             grasps = section_grasps(
-                r, PointObject.from_points(completed), cfg.friction, base, cfg.max_sections, sections
+                r, self._rule_object(obj, completed, base), cfg.friction, base, cfg.max_sections, sections
             )
             if not grasps and cfg.denoised_retry and cfg.raw_points and silhouette is None and len(denoised) >= 10:
                 # the raw range noise spreads a target along the view; its denoised points are thinner
@@ -536,7 +567,7 @@ class GeometricGrasps(GraspMethod):
                 retry = complete_to_support(den, base, cfg.extrude_step, cfg.voxel)
                 retry_sections: dict = {}
                 grasps = section_grasps(
-                    r, PointObject.from_points(retry), cfg.friction, base, cfg.max_sections, retry_sections
+                    r, self._rule_object(den, retry, base), cfg.friction, base, cfg.max_sections, retry_sections
                 )
                 sections["retry"] = retry_sections
                 if grasps:
