@@ -1196,14 +1196,17 @@ def render_readme(results: list[Result]) -> str:
     run)."""
     rows = []
     current = [r for r in results if r.current]
-    for r in _newest(current, "table1", lambda r: (method_label(r),)):
+    for r in _newest(current, "table1", lambda r: (method_label(r), *_table1_subset(r))):
         o = r.get("overall") or {}
+        split, target = _split_target(r)
+        subset = _table1_subset(r)
         rows.append(
             [
                 "Table 1",
                 r.robot,
                 method_label(r),
-                *_split_target(r),
+                f"{split} ({', '.join(subset)})" if subset else split,
+                target,
                 pct(o.get("prediction_rate")),
                 agg_ci(o, "success"),
                 agg_ci(o, "robust_success"),
@@ -1263,6 +1266,15 @@ def render_readme(results: list[Result]) -> str:
         lines += [f"{NO_CURRENT} The older results are history: [docs/results.md](docs/results.md#history).", ""]
     lines += [GENERATED + " Every result, per class, with its provenance: [docs/results.md](docs/results.md).", "", END]
     return "\n".join(lines)
+
+
+def _table1_subset(r: Result) -> tuple[str, ...]:
+    """The classes of a Table 1 run of only some validation classes (its option ``classes``, e.g. the validation
+    dome), or () for a run of a whole split: such a run is its own row, not the split's newest."""
+    from sim.objects import VALIDATION_CLASSES
+
+    classes = r.get("config", "classes") or []
+    return tuple(classes) if isinstance(classes, list) and set(classes) <= set(VALIDATION_CLASSES) else ()
 
 
 def _newest(results: list[Result], benchmark: str, key) -> list[Result]:

@@ -368,3 +368,17 @@ def test_a_card_says_what_the_model_file_records_and_what_it_does_not(tmp_path):
     section = "\n".join(report.shipped_models(models))
     assert "`grasp_opt/models/c.json`" in section and "JSONDecodeError" in section
     assert "chosen on test classes" in section.split("a.json")[1].split("\n")[0]
+
+
+def test_a_run_of_validation_shapes_only_is_its_own_readme_row(tmp_path):
+    res = tmp_path / "results"
+    whole = _table1("geometric", {"plate": 3, "bowl": 2}, _provenance(split="validation"))
+    whole["config"]["classes"] = ["plate", "bowl", "block"]
+    dome = _table1("geometric", {"upturned_bowl": 3}, _provenance(split="validation"))
+    dome["config"]["classes"] = ["upturned_bowl"]
+    dome["date"] = "2027-02-02T03:04:05+0000"  # newer than the whole split's run: it must not replace it
+    _write(res, "validation_geometric.json", whole)
+    _write(res, "dome_geometric.json", dome)
+    block = report.render_readme(report.load_results(res))
+    assert "(results/validation_geometric.json)" in block and "(results/dome_geometric.json)" in block
+    assert "validation (upturned_bowl)" in block
