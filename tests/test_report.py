@@ -382,3 +382,17 @@ def test_a_run_of_validation_shapes_only_is_its_own_readme_row(tmp_path):
     block = report.render_readme(report.load_results(res))
     assert "(results/validation_geometric.json)" in block and "(results/dome_geometric.json)" in block
     assert "validation (upturned_bowl)" in block
+
+
+def test_a_variant_spec_left_off_never_stands_for_its_method_in_the_readme(tmp_path):
+    res = tmp_path / "results"
+    shipped = _table1("geometric", {"ball": 3}, _provenance(split="validation"))
+    variant = _table1("geometric", {"ball": 4}, _provenance(split="validation"))
+    variant["date"] = "2027-02-02T03:04:05+0000"
+    variant["spec"] = {"name": next(iter(report.VARIANT_SPECS))}
+    _write(res, "shipped.json", shipped)
+    _write(res, "variant.json", variant)
+    results = report.load_results(res)
+    block = report.render_readme(results)
+    assert "(results/shipped.json)" in block and "variant.json" not in block
+    assert "variant: " in "\n".join(report.provenance_table(results))

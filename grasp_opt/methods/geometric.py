@@ -162,7 +162,7 @@ class GeometricConfig:
     wall_max_ik: int = 40  # the wall pinches tried with IK (each approach line's best first: ``by_direction``)
     lift_test: bool = True  # drop section grasps whose contacts cannot carry the object up (``lift_capacity``)
     min_lift_capacity: float = 0.0  # [N per N of squeeze] the least lift capacity a section grasp keeps
-    top_cap_quantile: float | None = 0.75  # the rule's seen heights capped at this local quantile (``capped_heights``)
+    top_cap_quantile: float | None = None  # the rule's seen heights capped at this local quantile (``capped_heights``)
     top_cap_radius: float = 0.015  # [m] the horizontal neighbourhood of that quantile
 
     def __post_init__(self) -> None:
