@@ -277,3 +277,27 @@ def test_capped_heights_bring_a_noise_spike_down_to_its_neighbours_and_leave_the
 def test_the_top_cap_settings_are_checked(field, value):
     with pytest.raises(PlannerInputError, match=field):
         GeometricConfig(**{field: value})
+
+
+def test_the_tripod_checks_its_poses_on_its_own_object_and_the_pinches_keep_theirs():
+    robot = load_robot("wam_barrett")
+    box = box_surface_points([0.1, 0.1, 0.04], 0.004) + [0.0, 0.0, 0.04]  # 20 cm wide: enclosed by the tripod
+    spiked = box.copy()
+    top = np.flatnonzero(box[:, 2] > 0.079)
+    spiked[top[::4], 2] += 0.03  # range noise: a quarter of its top's points 3 cm above it
+    plain = section_grasps(robot, PointObject.from_points(spiked))
+    same = section_grasps(robot, PointObject.from_points(spiked), tripod_obj=PointObject.from_points(spiked))
+    assert [g.score for g in same] == [g.score for g in plain]
+    robust = section_grasps(robot, PointObject.from_points(spiked), tripod_obj=PointObject.from_points(box))
+
+    def lowest_tripod_hand(grasps):
+        return min(g.T[2, 3] for g in grasps if g.preshape.startswith("tripod"))
+
+    assert lowest_tripod_hand(robust) < lowest_tripod_hand(plain) - 0.02  # the spike no longer holds the hand up
+    pinches = [(g.kind, g.T.round(6).tobytes()) for g in plain if not g.preshape.startswith("tripod")]
+    assert pinches == [(g.kind, g.T.round(6).tobytes()) for g in robust if not g.preshape.startswith("tripod")]
+
+
+def test_the_top_cap_scope_is_checked():
+    with pytest.raises(PlannerInputError, match="top_cap_scope"):
+        GeometricConfig(top_cap_scope="pinch")

@@ -128,6 +128,9 @@ SIDE_MODES = ("off", "fallback", "merge")
 WALL_ORDERS = ("after", "first")
 #: What :func:`near_target` measures the gap to: the target's footprint (any height) or its completed points.
 TARGET_GAP_SHAPES = ("column", "surface")
+#: Where :attr:`GeometricConfig.top_cap_quantile` applies: every grasp of the rule, or only the tripod's (the wide
+#: enclosures from above; the pinches of rims, edges and narrow sections keep the seen heights).
+TOP_CAP_SCOPES = ("all", "tripod")
 
 
 @dataclass(frozen=True)
@@ -162,8 +165,9 @@ class GeometricConfig:
     wall_max_ik: int = 40  # the wall pinches tried with IK (each approach line's best first: ``by_direction``)
     lift_test: bool = True  # drop section grasps whose contacts cannot carry the object up (``lift_capacity``)
     min_lift_capacity: float = 0.0  # [N per N of squeeze] the least lift capacity a section grasp keeps
-    top_cap_quantile: float | None = None  # the rule's seen heights capped at this local quantile (``capped_heights``)
+    top_cap_quantile: float | None = 0.75  # the rule's seen heights capped at this local quantile (``capped_heights``)
     top_cap_radius: float = 0.015  # [m] the horizontal neighbourhood of that quantile
+    top_cap_scope: str = "tripod"  # where the capped top counts: "all" the rule's grasps, or only its "tripod" ones
 
     def __post_init__(self) -> None:
         if self.wall_order not in WALL_ORDERS:
@@ -182,6 +186,10 @@ class GeometricConfig:
         q = self.top_cap_quantile
         if q is not None and not (isinstance(q, (int, float)) and 0.0 < q <= 1.0):
             raise PlannerInputError(f"GeometricConfig.top_cap_quantile must be a quantile in (0, 1] or None; got {q!r}")
+        if self.top_cap_scope not in TOP_CAP_SCOPES:
+            raise PlannerInputError(
+                f"GeometricConfig.top_cap_scope is {self.top_cap_scope!r}; use one of {', '.join(TOP_CAP_SCOPES)}"
+            )
         if not (np.isfinite(self.top_cap_radius) and self.top_cap_radius > 0):
             raise PlannerInputError(
                 f"GeometricConfig.top_cap_radius must be a positive distance in metres; got {self.top_cap_radius!r}"
@@ -487,14 +495,21 @@ class GeometricGrasps(GraspMethod):
         report[key] = len(grasps) - len(kept)
         return kept
 
-    def _rule_object(self, seen: np.ndarray, completed: np.ndarray, base: float) -> PointObject:
-        """The section rule's object: the ``completed`` points, or with ``top_cap_quantile`` the completion of the
-        ``seen`` points' :func:`capped_heights` (the grasp checker still leaves out the points near ``completed``)."""
+    def _rule_objects(
+        self, seen: np.ndarray, completed: np.ndarray, base: float
+    ) -> tuple[PointObject, PointObject | None]:
+        """The section rule's object and its tripod's (None: the same): the ``completed`` points, or with
+        ``top_cap_quantile`` the completion of the ``seen`` points' :func:`capped_heights`, for every grasp
+        (``top_cap_scope`` "all") or the tripod's only ("tripod"). The grasp checker still leaves out the points
+        near ``completed``."""
         cfg = self.config
         if cfg.top_cap_quantile is None:
-            return PointObject.from_points(completed)
+            return PointObject.from_points(completed), None
         capped = capped_heights(seen, cfg.top_cap_quantile, cfg.top_cap_radius)
-        return PointObject.from_points(complete_to_support(capped, base, cfg.extrude_step, cfg.voxel))
+        capped_obj = PointObject.from_points(complete_to_support(capped, base, cfg.extrude_step, cfg.voxel))
+        if cfg.top_cap_scope == "all":
+            return capped_obj, None
+        return PointObject.from_points(completed), capped_obj
 
     def propose(self, ctx: PlanContext, candidates: Candidates) -> ScoredGrasps:
         t = time.perf_counter()
@@ -556,9 +571,8 @@ class GeometricGrasps(GraspMethod):
                 probe = largest_cluster(denoised, cfg.cluster_radius, cfg.cluster_keep_fraction)
                 obj, mirror_choice = mirrored(obj)
             completed = complete_to_support(obj, base, cfg.extrude_step, cfg.voxel)
-            grasps = section_grasps(
-                r, self._rule_object(obj, completed, base), cfg.friction, base, cfg.max_sections, sections
-            )
+            rule_obj, tripod_obj = self._rule_objects(obj, completed, base)
+            grasps = section_grasps(r, rule_obj, cfg.friction, base, cfg.max_sections, sections, tripod_obj)
             if not grasps and cfg.denoised_retry and cfg.raw_points and silhouette is None and len(denoised) >= 10:
                 # the raw range noise spreads a target along the view; its denoised points are thinner
                 if probe is None:
@@ -566,9 +580,8 @@ class GeometricGrasps(GraspMethod):
                 den = mirrored(probe)[0] if vmirror else probe
                 retry = complete_to_support(den, base, cfg.extrude_step, cfg.voxel)
                 retry_sections: dict = {}
-                grasps = section_grasps(
-                    r, self._rule_object(den, retry, base), cfg.friction, base, cfg.max_sections, retry_sections
-                )
+                rule_obj, tripod_obj = self._rule_objects(den, retry, base)
+                grasps = section_grasps(r, rule_obj, cfg.friction, base, cfg.max_sections, retry_sections, tripod_obj)
                 sections["retry"] = retry_sections
                 if grasps:
                     completed, denoised_retry = retry, True

@@ -446,7 +446,13 @@ def _band_intervals(u, z, low, gap):
 
 
 def _candidates(
-    robot: Robot, geo: PointObject, cap: HandTable, friction: float, max_sections: int | None, report: dict
+    robot: Robot,
+    geo: PointObject,
+    cap: HandTable,
+    friction: float,
+    max_sections: int | None,
+    report: dict,
+    tripod_geo: PointObject | None = None,
 ) -> list[SectionGrasp]:
     cone = np.arctan(friction) + np.radians(CONE_SLACK_DEG)
     meta = robot.metadata
@@ -484,8 +490,9 @@ def _candidates(
                 continue
             if width > tab.max_opening:
                 continue
+            on = tripod_geo if tab.tripod and tripod_geo is not None else geo
             found = _table_candidates(
-                tab, geo, c, kind, width, centre_xy, z_floor, z_top, z_bottom, z_target, cone, meta.pregrasp_standoff
+                tab, on, c, kind, width, centre_xy, z_floor, z_top, z_bottom, z_target, cone, meta.pregrasp_standoff
             )
             out += found
             if found:
@@ -578,8 +585,12 @@ def section_grasps(
     support_z: float = 0.0,
     max_sections: int | None = None,
     report: dict | None = None,
+    tripod_obj: PointObject | None = None,
 ) -> list[SectionGrasp]:
     """Every top-down grasp of ``obj`` that passes the hand's checks (module docstring), best first.
+
+    ``tripod_obj``, where given, is the object the tripod's poses are checked and scored on (the sections, their
+    spans and every pinch stay ``obj``'s): e.g. ``obj`` with a robust top, for a hand that encloses from above.
 
     ``support_z``: the height of the horizontal support plane (world, m) the object stands on; the hand's
     transforms are in the world frame. ``max_sections``: the search's budget, a count of sections that fit
@@ -592,11 +603,14 @@ def section_grasps(
     if support_z != 0.0:  # the rule's support is z = 0: shift the object down, the grasps back up
         shift = np.array([0.0, 0.0, support_z])
         moved = PointObject.from_points(obj.points_world - shift, obj.com_world - shift)
-        out = _candidates(robot, moved, hand_table(robot), friction, max_sections, report)
+        moved_tripod = None
+        if tripod_obj is not None:
+            moved_tripod = PointObject.from_points(tripod_obj.points_world - shift, tripod_obj.com_world - shift)
+        out = _candidates(robot, moved, hand_table(robot), friction, max_sections, report, moved_tripod)
         for g in out:
             g.T[2, 3] += support_z
         return out
-    return _candidates(robot, obj, hand_table(robot), friction, max_sections, report)
+    return _candidates(robot, obj, hand_table(robot), friction, max_sections, report, tripod_obj)
 
 
 #: The hand checks of one pose (:func:`_evaluate`) and the fitted pre-shape's row (:func:`_fitted_index`), for the
