@@ -13,7 +13,8 @@ SPEC = Spec(
     out="results/tripod_cap_dome_{robot}_{method}.json",
     options={"classes": ("upturned_bowl",)},
     comparison=Comparison(
-        question="With the tripod's capped top, does refinement hold the validation dome more or less often than the rule?",
+        question="With the tripod's capped top, does refinement hold the validation dome more or less often "
+        "than the rule?",
         arms=("geometric", "geometric_refined"),
         outcome="robust_success",
     ),

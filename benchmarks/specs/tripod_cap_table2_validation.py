@@ -14,7 +14,8 @@ SPEC = Spec(
     seed_offset=0,
     out="results/tripod_cap_table2_validation_{robot}.json",
     comparison=Comparison(
-        question="In the validation kitchen with the tripod's capped top, does refining geometric's grasps hold more or less "
+        question="In the validation kitchen with the tripod's capped top, does refining geometric's grasps hold more "
+        "or less "
         "often under the disturbance than geometric's grasps unrefined?",
         arms=("geometric", "geometric_refined"),
         outcome="robust_success",

@@ -14,7 +14,8 @@ SPEC = Spec(
     seed_offset=0,
     out="results/tripod_cap_terrain_validation_{robot}.json",
     comparison=Comparison(
-        question="On the validation terrain with the tripod's capped top, does refining geometric's grasps hold more or less "
+        question="On the validation terrain with the tripod's capped top, does refining geometric's grasps hold more "
+        "or less "
         "often under the disturbance than geometric's grasps unrefined?",
         arms=("geometric", "geometric_refined"),
         outcome="robust_success",
