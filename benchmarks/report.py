@@ -51,7 +51,7 @@ NO_CURRENT = "No result on the current yardstick yet."
 #: Specs that ran a setting the code does not ship (a variant measured and left off; docs/decisions.md): their
 #: results are listed in docs/results.md, but never stand for their method in the README's table.
 VARIANT_SPECS: dict[str, str] = {
-    name: "GeometricConfig.top_cap_quantile 0.75 (left off)"
+    name: "GeometricConfig.top_cap_scope 'all' (left off)"
     for name in (
         "top_cap_table1_validation",
         "top_cap_geometric_validation",

@@ -1,0 +1,30 @@
+"""Table 1 on the test split after the tripod's capped top (`tripod_cap_table1_validation`:
+`GeometricConfig.top_cap_quantile` 0.75, `top_cap_scope` "tripod"), on scenes no earlier Table 1 test run used
+(offset 147): the WAM, the 13 novel classes, 20 poses each, `geometric` and `geometric_refined` (the default method)
+on the same scenes. Pre-registered before the run:
+1. #23's targets, read from `geometric_refined`: helmet at least 80% lift, coil of wire at least 60%, every class
+   at least 60%, overall lift at least 90% (robust success reported beside each), and which grasp family each
+   class's executed grasps used. #22's: overall lift at least 85%, robust at least 76%; refinement adding at least
+   10 points of robust success over its unrefined seeds.
+2. The comparison below, on fresh scenes: does refining geometric's grasps hold more or less often under the
+   disturbance than the same grasps unrefined? (On the validation dome, with this change, the rule alone held 17 of
+   20 and the refined grasps 9.)"""
+
+from benchmarks.runner import Comparison, Spec
+
+SPEC = Spec(
+    name="table1_test_147",
+    benchmark="table1",
+    split="test",
+    robots=("wam_barrett",),
+    methods=("geometric", "geometric_refined"),
+    trials_per_unit=20,
+    seed_offset=147,
+    out="results/table1_{robot}_{method}_offset147.json",
+    comparison=Comparison(
+        question="On the novel classes, on fresh scenes, with the tripod's capped top, does refining geometric's "
+        "grasps (geometric_refined) hold more or less often under the disturbance than geometric's grasps unrefined?",
+        arms=("geometric", "geometric_refined"),
+        outcome="robust_success",
+    ),
+)
