@@ -49,6 +49,11 @@ mirror plane 37; katana_gripper 17: 54 against 54), and the palm alone clearing 
 their neighbours' within 1.5 cm (the fingers still clearing every point; it lowers the Katana's hand 2 cm on boxes,
 towards the ideal grasp): on 30 scenes per class, wam_barrett 76 of 90 against 76, katana_gripper 30 against 32.
 
+The tripod's poses (the rule's wide enclosures from above) are checked on the completion of the seen points with
+their heights capped at a local quantile (``top_cap_quantile``, ``top_cap_scope`` "tripod"; :func:`capped_heights`):
+the range noise lifts a target's highest points 3-4 cm above its top, and the palm must otherwise clear them. The
+pinches keep the seen heights, which hold a rim or an edge the cap would flatten.
+
 Where the raw points admit no section grasp, the denoised ones (completed the same way) are tried before the
 fallback (``denoised_retry``, ``diagnostics["denoised_retry"]``): the range noise spreads a target along the view,
 and a 5 cm box seen end-on looks wider than the Katana's 10.5 cm fingers open (4 of 5 Table 1 boxes fell back to the
