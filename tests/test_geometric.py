@@ -301,3 +301,16 @@ def test_the_tripod_checks_its_poses_on_its_own_object_and_the_pinches_keep_thei
 def test_the_top_cap_scope_is_checked():
     with pytest.raises(PlannerInputError, match="top_cap_scope"):
         GeometricConfig(top_cap_scope="pinch")
+
+
+def test_capped_heights_equal_each_points_own_quantile_of_its_neighbours():
+    from scipy.spatial import cKDTree
+
+    rng = np.random.default_rng(5)
+    for _ in range(10):
+        n, q = int(rng.integers(5, 600)), float(rng.uniform(0.05, 1.0))
+        p = np.column_stack([rng.uniform(-0.05, 0.05, n), rng.uniform(-0.05, 0.05, n), rng.normal(0.1, 0.02, n)])
+        near = cKDTree(p[:, :2]).query_ball_point(p[:, :2], 0.015)
+        expected = p.copy()
+        expected[:, 2] = np.minimum(p[:, 2], [np.quantile(p[k, 2], q) for k in near])
+        assert np.array_equal(capped_heights(p, q, 0.015), expected)

@@ -110,7 +110,7 @@ from grasp_opt.methods.wall_grasps import WallGraspConfig, wall_grasps
 from grasp_opt.perception.cloud import median_depth, voxel_downsample
 from grasp_opt.perception.observation import project
 from grasp_opt.score.features import compute_features
-from kinematics import solve_ik
+from kinematics import hand_table, solve_ik
 
 __all__ = [
     "GeometricConfig",
@@ -235,7 +235,19 @@ def capped_heights(points: np.ndarray, quantile: float, radius: float) -> np.nda
     if len(p) == 0:
         return p
     neighbours = cKDTree(p[:, :2]).query_ball_point(p[:, :2], radius)
-    cap = np.array([np.quantile(p[n, 2], quantile) for n in neighbours])
+    lengths = np.fromiter(map(len, neighbours), dtype=np.int64, count=len(p))
+    flat = np.concatenate(neighbours).astype(np.int64)
+    rows = np.repeat(np.arange(len(p)), lengths)
+    cols = np.arange(len(flat)) - np.repeat(np.cumsum(lengths) - lengths, lengths)
+    heights = np.full((len(p), int(lengths.max())), np.inf)  # each point's neighbours' heights, padded after them
+    heights[rows, cols] = p[flat, 2]
+    heights.sort(axis=1)
+    at = quantile * (lengths - 1)  # NumPy's "linear" quantile of each row's first ``lengths`` entries
+    lo = np.floor(at).astype(np.int64)
+    hi = np.minimum(lo + 1, lengths - 1)
+    i = np.arange(len(p))
+    a, b, t = heights[i, lo], heights[i, hi], at - lo
+    cap = np.where(t >= 0.5, b - (b - a) * (1 - t), a + (b - a) * t)  # as NumPy interpolates
     p[:, 2] = np.minimum(p[:, 2], cap)
     return p
 
@@ -501,14 +513,15 @@ class GeometricGrasps(GraspMethod):
         return kept
 
     def _rule_objects(
-        self, seen: np.ndarray, completed: np.ndarray, base: float
+        self, robot, seen: np.ndarray, completed: np.ndarray, base: float
     ) -> tuple[PointObject, PointObject | None]:
         """The section rule's object and its tripod's (None: the same): the ``completed`` points, or with
         ``top_cap_quantile`` the completion of the ``seen`` points' :func:`capped_heights`, for every grasp
-        (``top_cap_scope`` "all") or the tripod's only ("tripod"). The grasp checker still leaves out the points
-        near ``completed``."""
+        (``top_cap_scope`` "all") or the tripod's only ("tripod"; none for a hand without a tripod). The grasp
+        checker still leaves out the points near ``completed``."""
         cfg = self.config
-        if cfg.top_cap_quantile is None:
+        no_tripod = cfg.top_cap_scope == "tripod" and hand_table(robot, tripod=True) is None
+        if cfg.top_cap_quantile is None or no_tripod:
             return PointObject.from_points(completed), None
         capped = capped_heights(seen, cfg.top_cap_quantile, cfg.top_cap_radius)
         capped_obj = PointObject.from_points(complete_to_support(capped, base, cfg.extrude_step, cfg.voxel))
@@ -576,7 +589,7 @@ class GeometricGrasps(GraspMethod):
                 probe = largest_cluster(denoised, cfg.cluster_radius, cfg.cluster_keep_fraction)
                 obj, mirror_choice = mirrored(obj)
             completed = complete_to_support(obj, base, cfg.extrude_step, cfg.voxel)
-            rule_obj, tripod_obj = self._rule_objects(obj, completed, base)
+            rule_obj, tripod_obj = self._rule_objects(r, obj, completed, base)
             grasps = section_grasps(r, rule_obj, cfg.friction, base, cfg.max_sections, sections, tripod_obj)
             if not grasps and cfg.denoised_retry and cfg.raw_points and silhouette is None and len(denoised) >= 10:
                 # the raw range noise spreads a target along the view; its denoised points are thinner
@@ -585,7 +598,7 @@ class GeometricGrasps(GraspMethod):
                 den = mirrored(probe)[0] if vmirror else probe
                 retry = complete_to_support(den, base, cfg.extrude_step, cfg.voxel)
                 retry_sections: dict = {}
-                rule_obj, tripod_obj = self._rule_objects(den, retry, base)
+                rule_obj, tripod_obj = self._rule_objects(r, den, retry, base)
                 grasps = section_grasps(r, rule_obj, cfg.friction, base, cfg.max_sections, retry_sections, tripod_obj)
                 sections["retry"] = retry_sections
                 if grasps:
