@@ -1,4 +1,5 @@
-"""Procedural objects: the paper's training classes, its 13 novel test classes, and a few scene extras.
+"""Procedural objects: the paper's training classes, its 13 novel test classes, a few scene extras, and the
+validation-only shapes (:data:`VALIDATION_CLASSES`).
 
 Every object is a set of convex primitives (concave shapes such as bowls, helmets, boots, coils and tubes are
 composed of boxes and capsules), with a mass drawn from a per-class range (0.02 .. 1.0 kg), a
