@@ -5,7 +5,8 @@
 - ``validation``: the 16 scanned household meshes of ``shared/validation/ycb`` (:data:`VALIDATION_MESHES`, with
   their masses), held-out scenes of the training classes at seeds from :data:`VALIDATION_SEED_BASE`, which no
   dataset uses, and the validation-only shapes (:data:`sim.objects.VALIDATION_CLASSES`) at seeds from
-  :data:`VALIDATION_SHAPE_SEED_BASE`. Every constant, threshold, variant, weight and default is chosen here or on training.
+  :data:`VALIDATION_SHAPE_SEED_BASE`. Every constant, threshold, variant, weight and default is chosen here or on
+  training.
 - ``test``: the 13 novel classes (:data:`sim.objects.NOVEL_CLASSES`; Tables 1-3). A test run happens once per
   change, from a clean commit, with a seed offset no earlier test result used and scenes no earlier test run of
   the same configuration ran (:func:`check_test_run`, :func:`check_fresh_seeds`: a benchmark's scene seeds are its
