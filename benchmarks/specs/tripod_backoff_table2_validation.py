@@ -1,0 +1,17 @@
+"""Refinement's tripod back-off bounded (``GeometricConfig.tripod_backoff`` 0.005 m) in Table 2's validation kitchen:
+the scenes of ``tripod_cap_table2_validation`` (its ``geometric_refined`` arm the control), ``geometric_refined``
+only. The rule is ``tripod_backoff_table1_validation``'s."""
+
+from benchmarks.runner import Spec
+
+SPEC = Spec(
+    name="tripod_backoff_table2_validation",
+    benchmark="table2",
+    split="validation",
+    robots=("wam_barrett",),
+    methods=("geometric_refined",),
+    trials_per_unit=20,
+    seed_offset=0,
+    out="results/tripod_backoff_table2_validation_{robot}.json",
+    options={"max_scenes": 80},
+)
