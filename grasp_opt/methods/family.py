@@ -63,7 +63,9 @@ class ScoredGrasps:
     own ranking (higher first) where it does not rank by the score. ``reason``: why there is no row, when there
     is none, and ``cause`` its kind (:data:`grasp_opt.result.NO_GRASP_CAUSES`; None: ``"no_feasible_grasp"``).
     ``fallback``: the method whose rows these are where the method asked for handed over (``geometric`` to
-    ``"paper"``). ``diagnostics``: what the method reports about how it got the rows.
+    ``"paper"``). ``diagnostics``: what the method reports about how it got the rows. ``max_backoff_m``: how far
+    (m) a later refinement may move each row's hand centre back along its approach axis (the hand frame's x), inf
+    where it is free (None: every row free).
     """
 
     method: str
@@ -84,6 +86,7 @@ class ScoredGrasps:
     priority: np.ndarray | None = None  # (S,) a method's own ranking, higher first (``geometric``); else the score
     cause: str | None = None  # the kind of ``reason`` (NO_GRASP_CAUSES), None for "no_feasible_grasp"
     fallback: str | None = None  # the method that answered in place of ``method``
+    max_backoff_m: np.ndarray | None = None  # (S,) refinement's bound on each row's back-off along its approach (m)
 
     @classmethod
     def empty(cls, method: str, ctx: PlanContext, reason: str, cause: str | None = None) -> ScoredGrasps:

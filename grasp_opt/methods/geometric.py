@@ -54,6 +54,11 @@ their heights capped at a local quantile (``top_cap_quantile``, ``top_cap_scope`
 the range noise lifts a target's highest points 3-4 cm above its top, and the palm must otherwise clear them. The
 pinches keep the seen heights, which hold a rim or an edge the cap would flatten.
 
+A refinement that ends this method (``geometric_refined``) may move a tripod row's hand centre back along its approach
+by at most ``tripod_backoff`` (``ScoredGrasps.max_backoff_m``; the other rows are free): the tripod closes round a
+wide body low under its capped top, and a hand backed off closes its fingers higher up the body's shoulder, where a
+dome's surface faces up more steeply than the friction holds.
+
 Where the raw points admit no section grasp, the denoised ones (completed the same way) are tried before the
 fallback (``denoised_retry``, ``diagnostics["denoised_retry"]``): the range noise spreads a target along the view,
 and a 5 cm box seen end-on looks wider than the Katana's 10.5 cm fingers open (4 of 5 Table 1 boxes fell back to the
@@ -173,6 +178,7 @@ class GeometricConfig:
     top_cap_quantile: float | None = 0.75  # the rule's seen heights capped at this local quantile (``capped_heights``)
     top_cap_radius: float = 0.015  # [m] the horizontal neighbourhood of that quantile
     top_cap_scope: str = "tripod"  # where the capped top counts: "all" the rule's grasps, or only its "tripod" ones
+    tripod_backoff: float | None = 0.005  # [m] how far refinement may back a tripod row's hand off (None: free)
 
     def __post_init__(self) -> None:
         if self.wall_order not in WALL_ORDERS:
@@ -198,6 +204,11 @@ class GeometricConfig:
         if not (np.isfinite(self.top_cap_radius) and self.top_cap_radius > 0):
             raise PlannerInputError(
                 f"GeometricConfig.top_cap_radius must be a positive distance in metres; got {self.top_cap_radius!r}"
+            )
+        b = self.tripod_backoff
+        if b is not None and not (isinstance(b, (int, float)) and np.isfinite(b) and b >= 0):
+            raise PlannerInputError(
+                f"GeometricConfig.tripod_backoff must be a distance >= 0 in metres or None; got {b!r}"
             )
         if not np.isfinite(self.min_lift_capacity):
             raise PlannerInputError(
@@ -543,7 +554,7 @@ class GeometricGrasps(GraspMethod):
             cfg.above_support
         )
         target = target[target[:, 2] > floor] if len(target) else target
-        thetas, poses, priority, seeds = [], [], [], []
+        thetas, poses, priority, seeds, backoff = [], [], [], [], []
         rejected = {"no_target": 0, "no_section_grasp": 0, "ik": 0, "collision": 0}
         grasps = []
         grasp_checker = ctx.checker
@@ -647,6 +658,8 @@ class GeometricGrasps(GraspMethod):
                 poses.append(T_hand)
                 priority.append(-g.score)
                 seeds.append(ctx.seed + offset + k)
+                tripod = str(getattr(g, "preshape", "")).startswith("tripod")
+                backoff.append(cfg.tripod_backoff if tripod and cfg.tripod_backoff is not None else np.inf)
 
         n_wall = 0
         walls: list = []
@@ -728,6 +741,7 @@ class GeometricGrasps(GraspMethod):
             reason=reason,
             priority=np.array(priority, dtype=float),
             diagnostics=diagnostics,
+            max_backoff_m=np.array(backoff, dtype=float),
             cause="no_target" if rejected["no_target"] and not n else None,
         )
 

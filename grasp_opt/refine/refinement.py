@@ -7,9 +7,10 @@ returns them with their best rows refined (docs/math.md; the NLP is :mod:`grasp_
    one IPOPT solve, warm-started at the row, of the learned log-probability of the smooth features under the
    contact, opposition, clearance, support, reach and joint-limit constraints, within ``max_iter`` iterations.
 3. Every end point of a converged solve, or of one stopped by its iteration budget, is re-checked exactly: joint
-   limits, the hand centre within reach of the seed's, the sampler's support and gap tests, the planner's
-   clearance checker (coal, the non-finger links with margin) and self-collision; then its exact features and
-   image term give its score. It replaces its row only if it is valid and scores higher; where the full step
+   limits, the hand centre within reach of the seed's and backed off along the seed's approach axis by no more than
+   the row's ``ScoredGrasps.max_backoff_m`` (where the method sets one), the sampler's support and gap tests, the
+   planner's clearance checker (coal, the non-finger links with margin) and self-collision; then its exact features
+   and image term give its score. It replaces its row only if it is valid and scores higher; where the full step
    fails, half and a quarter of it are tried (:data:`STEP_FRACTIONS`). A failed solve (infeasible, restoration
    failed, an invalid number, an evaluation error) keeps the row.
 
@@ -160,9 +161,11 @@ def _refine_rows(ctx: PlanContext, scored: ScoredGrasps, config: RefineConfig) -
     clear_m = cfg.collision_margin + cfg.octree_resolution * np.sqrt(3.0) / 2.0
     plane_m = cfg.collision_margin + cfg.octree_resolution
     reports = []
+    bounds = np.full(len(scored), np.inf) if scored.max_backoff_m is None else np.asarray(scored.max_backoff_m)
     for rank, i in enumerate(scored.order()[: config.n_seeds]):
         theta0 = scored.theta[i].copy()
         c0 = scored.transform_hand_to_world[i][:3, 3].copy()
+        back = _Backoff(scored.transform_hand_to_world[i][:3, 0].copy(), float(bounds[i]))
         score0 = float(scored.score[i])
         setup = problem.prepare(robot, theta0, ctx.cloud.index, surface, beta, beta0)
         out = problem.solve(robot, setup, clear_m, plane_m, setup.neighbourhood.support_z is not None)
@@ -172,7 +175,7 @@ def _refine_rows(ctx: PlanContext, scored: ScoredGrasps, config: RefineConfig) -
         accepted, new, applied = None, None, np.zeros_like(theta0)
         for alpha in STEP_FRACTIONS if usable else ():
             theta = theta0 + alpha * step
-            why = _invalid(ctx, theta, c0, config.sizes.reach_m)
+            why = _invalid(ctx, theta, c0, config.sizes.reach_m, back)
             if why is None:
                 new = _rescore(ctx, theta)
                 score = float(new["log_p_cloud"] + new["log_p_image"])
@@ -185,7 +188,7 @@ def _refine_rows(ctx: PlanContext, scored: ScoredGrasps, config: RefineConfig) -
             if why == "accepted":
                 break
         if accepted is not None and config.step == "random":
-            new, applied = _random_move(ctx, theta0, c0, applied, config, rank)
+            new, applied = _random_move(ctx, theta0, c0, applied, config, rank, back)
             if new is None:
                 accepted = None
                 reasons = [f"no random step passed the re-check in {config.random_draws} draws", *reasons]
@@ -228,7 +231,13 @@ def _refine_rows(ctx: PlanContext, scored: ScoredGrasps, config: RefineConfig) -
 
 
 def _random_move(
-    ctx: PlanContext, theta0: np.ndarray, c0: np.ndarray, applied: np.ndarray, config: RefineConfig, rank: int
+    ctx: PlanContext,
+    theta0: np.ndarray,
+    c0: np.ndarray,
+    applied: np.ndarray,
+    config: RefineConfig,
+    rank: int,
+    back: _Backoff | None = None,
 ) -> tuple[dict | None, np.ndarray]:
     """The control's move: the first of ``config.random_draws`` steps of ``applied``'s Euclidean length, each in a
     uniformly random direction, whose end passes the exact re-check, rescored (its score is not compared with
@@ -240,12 +249,26 @@ def _random_move(
     for _ in range(config.random_draws):
         direction = rng.standard_normal(theta0.shape)
         step = direction / np.linalg.norm(direction) * norm
-        if _invalid(ctx, theta0 + step, c0, config.sizes.reach_m) is None:
+        if _invalid(ctx, theta0 + step, c0, config.sizes.reach_m, back) is None:
             return _rescore(ctx, theta0 + step), step
     return None, np.zeros_like(theta0)
 
 
-def _invalid(ctx: PlanContext, theta: np.ndarray, c_seed: np.ndarray, reach_m: float) -> str | None:
+@dataclass(frozen=True)
+class _Backoff:
+    """A row's bound on refinement's back-off: the seed's approach axis (world, unit) and how far (m) the hand centre
+    may move against it (inf: free)."""
+
+    approach: np.ndarray
+    bound_m: float
+
+    def exceeded(self, c_seed: np.ndarray, c: np.ndarray) -> bool:
+        return bool(-(c - c_seed) @ self.approach > self.bound_m + 1e-6)
+
+
+def _invalid(
+    ctx: PlanContext, theta: np.ndarray, c_seed: np.ndarray, reach_m: float, back: _Backoff | None = None
+) -> str | None:
     """Why ``theta`` fails the exact checks, or None when it passes them."""
     robot, meta, cfg = ctx.robot, ctx.robot.metadata, ctx.config.sampler
     if not np.all(np.isfinite(theta)) or not robot.limits.contains(theta, tol=1e-6):
@@ -253,6 +276,8 @@ def _invalid(ctx: PlanContext, theta: np.ndarray, c_seed: np.ndarray, reach_m: f
     T = robot.hand_pose(theta)
     if np.linalg.norm(T[:3, 3] - c_seed) > reach_m + 1e-3:
         return "hand centre left the target"
+    if back is not None and back.exceeded(c_seed, T[:3, 3]):
+        return "hand backed off its approach beyond the row's bound"
     tips = robot.fingertip_positions(theta)
     sz = ctx.cloud.index.support_z
     if sz is not None and (tips[:, 2].min() < sz - cfg.support_tolerance or T[2, 3] < sz + cfg.support_tolerance):
