@@ -314,3 +314,28 @@ def test_capped_heights_equal_each_points_own_quantile_of_its_neighbours():
         expected = p.copy()
         expected[:, 2] = np.minimum(p[:, 2], [np.quantile(p[k, 2], q) for k in near])
         assert np.array_equal(capped_heights(p, q, 0.015), expected)
+
+
+def test_the_tripods_rows_bound_refinements_backoff_and_the_other_rows_do_not():
+    """``GeometricConfig.tripod_backoff``: each row of the rule says how far a refinement may back its hand off
+    (``ScoredGrasps.max_backoff_m``): the tripod's rows the bound, every other row free; a hand without a tripod has
+    no bounded row; ``None`` frees every row."""
+    from grasp_opt import GraspPlanner
+    from sim.scene import make_scene
+
+    scene = make_scene("single", load_robot("wam_barrett"), seed=2080013, object_class="upturned_bowl")
+    obs, _ = scene.observe()
+    planner = GraspPlanner(scene.robot)
+    rows = planner.score(obs, seed=0, method="geometric")
+    assert rows.max_backoff_m.shape == (len(rows),) and len(rows) > 0
+    assert set(rows.max_backoff_m.tolist()) <= {0.005, float("inf")}
+    assert (rows.max_backoff_m == 0.005).any()  # the dome is wide: the tripod encloses it
+    free = GeometricGrasps(GeometricConfig(tripod_backoff=None))
+    unbounded = planner.score(obs, seed=0, method=free)
+    assert np.isinf(unbounded.max_backoff_m).all()
+    np.testing.assert_array_equal(unbounded.theta, rows.theta)
+    katana = make_scene("single", load_robot("katana_gripper"), seed=4, object_class="block")
+    k_rows = GraspPlanner(katana.robot).score(katana.observe()[0], seed=0, method="geometric")
+    assert len(k_rows) > 0 and np.isinf(k_rows.max_backoff_m).all()
+    with pytest.raises(PlannerInputError, match="tripod_backoff"):
+        GeometricConfig(tripod_backoff=-0.01)

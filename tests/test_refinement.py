@@ -216,3 +216,20 @@ def test_five_dof_sampler_draws_approaches_the_arm_reaches(katana):
     for T in kept[True].transform_hand_to_world:
         n = np.cross(z, T[:3, 3] - o)
         assert abs(T[:3, 0] @ n / np.linalg.norm(n)) < np.sin(np.radians(20.5))
+
+
+def test_a_rows_backoff_bound_holds_its_hand_on_the_approach(refined):
+    """With every row's back-off bounded at 0 (``ScoredGrasps.max_backoff_m``), no accepted step moves a hand centre
+    back along its seed's approach; a step the unbounded refinement took that backed off is not taken whole."""
+    robot, planner, obs, seeds, scored = refined
+    bounded = refine(dataclasses.replace(seeds, max_backoff_m=np.zeros(len(seeds))), RefineConfig(n_seeds=N_SEEDS))
+    free = {e["row"]: e for e in scored.diagnostics["refinement"]}
+    for e in bounded.diagnostics["refinement"]:
+        i = e["row"]
+        a, c0 = seeds.transform_hand_to_world[i][:3, 0], seeds.transform_hand_to_world[i][:3, 3]
+        back = float(-(bounded.transform_hand_to_world[i][:3, 3] - c0) @ a)
+        assert back <= 1e-6
+        free_back = float(-(scored.transform_hand_to_world[i][:3, 3] - c0) @ a)
+        if free[i]["decision"] == "accepted" and free_back > 1e-4:
+            assert "hand backed off its approach beyond the row's bound" in e["step_reasons"]
+            assert not np.allclose(bounded.theta[i], scored.theta[i])
