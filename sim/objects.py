@@ -53,7 +53,7 @@ NOVEL_CLASSES = (
 )
 EXTRA_CLASSES = ("mug", "rock")  # in the clutter and dishwasher scenes and the harness calibration
 #: Validation-only shapes (``benchmarks.table1``'s option ``classes``): neither trained on nor tested.
-VALIDATION_CLASSES = ("upturned_bowl",)
+VALIDATION_CLASSES = ("upturned_bowl", "visored_dome")
 
 
 @dataclass(frozen=True)
@@ -370,12 +370,10 @@ def _rock(rng, size):
     return [Primitive("ellipsoid", (a[2], a[1], a[0]))], (0.2, 0.6), 0.7
 
 
-def _upturned_bowl(rng, size):
-    """A mixing bowl upside down: a dome (an elliptical cap, height 0.8-1.0 of its radius) closed at the top by
-    the bowl's flat bottom. Each piece is the convex hull of one band-and-sector of the 4 mm shell."""
-    R, t = _U(rng, 0.085, 0.12), 0.004
-    H = _U(rng, 0.8, 1.0) * R
-    top = np.arccos(0.4)  # the flat bottom has 0.4 of the rim's radius
+def _dome_shell(R: float, H: float, t: float) -> list[Primitive]:
+    """An elliptical cap of radius ``R`` and height ``H`` (m), hollow with a ``t`` m shell, its rim on z = 0, closed at
+    the top by a flat disc of 0.4 of ``R``: the convex hulls of 5 bands x 16 sectors of the shell, and the disc."""
+    top = np.arccos(0.4)  # the flat top has 0.4 of the rim's radius
     bands, sectors, overlap = 5, 16, np.radians(0.5)
     parts = []
     for i in range(bands):
@@ -390,7 +388,29 @@ def _upturned_bowl(rng, size):
             ]
             parts.append(Primitive("mesh", (), vertices=np.array(pts)))
     parts.append(Primitive("cylinder", (0.4 * R, t / 2), (0, 0, H * np.sin(top) - t / 2)))
-    return parts, (0.15, 0.45), 0.5
+    return parts
+
+
+def _upturned_bowl(rng, size):
+    """A mixing bowl upside down: a dome (an elliptical cap, height 0.8-1.0 of its radius) closed at the top by
+    the bowl's flat bottom. Each piece is the convex hull of one band-and-sector of the 4 mm shell."""
+    R, t = _U(rng, 0.085, 0.12), 0.004
+    H = _U(rng, 0.8, 1.0) * R
+    return _dome_shell(R, H, t), (0.15, 0.45), 0.5
+
+
+def _visored_dome(rng, size):
+    """A dome with a peak: the shell of :func:`_upturned_bowl` (radius 9-12 cm, height 0.8-1.0 of it, 5 mm) and a flat
+    peak 4-8 mm thick, 10-15 cm wide, sticking out 4-7 cm from its wall at 2-4.5 cm above the table, as a cap's or a
+    sun hat's brim at the front: a dome whose footprint and sections the peak breaks."""
+    R, t = _U(rng, 0.09, 0.12), 0.005
+    H = _U(rng, 0.8, 1.0) * R
+    out, half_w, z, thick = _U(rng, 0.04, 0.07), _U(rng, 0.05, 0.075), _U(rng, 0.02, 0.045), _U(rng, 0.004, 0.008)
+    wall = R * np.cos(np.arcsin(min(z / H, 1.0)))  # the shell's radius at the peak's height
+    inner = wall - 0.01  # the peak reaches 1 cm into the wall
+    half_l = (wall + out - inner) / 2
+    peak = Primitive("box", (half_l, half_w, thick / 2), (inner + half_l, 0.0, z))
+    return [*_dome_shell(R, H, t), peak], (0.25, 0.5), 0.55
 
 
 @dataclass(frozen=True)
@@ -420,6 +440,7 @@ CLASSES: dict[str, ClassInfo] = {
     "mug": ClassInfo(_mug, ("small",), False),
     "rock": ClassInfo(_rock, ("small",), False),
     "upturned_bowl": ClassInfo(_upturned_bowl, ("medium",), False),
+    "visored_dome": ClassInfo(_visored_dome, ("medium",), False),
 }
 
 

@@ -42,6 +42,23 @@ def test_the_upturned_bowl_is_a_hollow_dome_as_tall_as_0_8_to_1_of_its_radius():
             assert np.min(np.linalg.norm(v - centre, axis=1)) > 0.05
 
 
+def test_the_visored_dome_is_a_dome_with_a_flat_peak_beyond_its_wall():
+    for seed in range(8):
+        obj = make_object("visored_dome", seed)
+        pieces = [p for p in obj.parts if p.kind == "mesh"]
+        (peak,) = [p for p in obj.parts if p.kind == "box"]
+        assert len(pieces) == 80 and 0.25 <= obj.mass <= 0.5
+        shell = np.vstack([p.vertices for p in pieces])
+        middle = (shell[:, :2].min(0) + shell[:, :2].max(0)) / 2  # the object frame is centred on all its parts
+        radius = np.max(np.linalg.norm(shell[:, :2] - middle, axis=1))
+        assert 0.09 - 1e-3 <= radius <= 0.12 + 1e-3
+        tip = peak.pos[0] + peak.size[0] - middle[0]  # the peak's outer edge, beyond the wall at its height
+        floor = shell[:, 2].min()
+        assert 0.02 - 1e-6 <= peak.pos[2] - floor <= 0.045 + 1e-6
+        wall = radius * np.cos(np.arcsin((peak.pos[2] - floor) / (shell[:, 2].max() - floor)))
+        assert 0.04 - 0.01 <= tip - wall <= 0.07 + 0.01 and 0.1 - 1e-6 <= 2 * peak.size[1] <= 0.15 + 1e-6
+
+
 @pytest.mark.parametrize("cls", sorted(CLASSES))
 def test_every_class_compiles_and_comes_to_rest(cls, wam):
     for seed in (0, 1):
