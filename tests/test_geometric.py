@@ -316,10 +316,11 @@ def test_capped_heights_equal_each_points_own_quantile_of_its_neighbours():
         assert np.array_equal(capped_heights(p, q, 0.015), expected)
 
 
-def test_the_tripods_rows_bound_refinements_backoff_and_the_other_rows_do_not():
-    """``GeometricConfig.tripod_backoff``: each row of the rule says how far a refinement may back its hand off
+def test_the_tripods_rows_are_kept_or_bound_and_the_other_rows_are_free():
+    """``GeometricConfig.refine_tripod`` (off) and ``tripod_backoff``: each row of the rule says whether a refinement
+    may move it (``ScoredGrasps.refinable``: not the tripod's) and how far it may back its hand off
     (``ScoredGrasps.max_backoff_m``): the tripod's rows the bound, every other row free; a hand without a tripod has
-    no bounded row; ``None`` frees every row."""
+    no kept or bounded row; ``None`` frees every row."""
     from grasp_opt import GraspPlanner
     from sim.scene import make_scene
 
@@ -330,12 +331,14 @@ def test_the_tripods_rows_bound_refinements_backoff_and_the_other_rows_do_not():
     assert rows.max_backoff_m.shape == (len(rows),) and len(rows) > 0
     assert set(rows.max_backoff_m.tolist()) <= {0.005, float("inf")}
     assert (rows.max_backoff_m == 0.005).any()  # the dome is wide: the tripod encloses it
+    np.testing.assert_array_equal(rows.refinable, rows.max_backoff_m != 0.005)  # the tripod's rows are kept
+    assert planner.score(obs, seed=0, method=GeometricGrasps(GeometricConfig(refine_tripod=True))).refinable.all()
     free = GeometricGrasps(GeometricConfig(tripod_backoff=None))
     unbounded = planner.score(obs, seed=0, method=free)
     assert np.isinf(unbounded.max_backoff_m).all()
     np.testing.assert_array_equal(unbounded.theta, rows.theta)
     katana = make_scene("single", load_robot("katana_gripper"), seed=4, object_class="block")
     k_rows = GraspPlanner(katana.robot).score(katana.observe()[0], seed=0, method="geometric")
-    assert len(k_rows) > 0 and np.isinf(k_rows.max_backoff_m).all()
+    assert len(k_rows) > 0 and np.isinf(k_rows.max_backoff_m).all() and k_rows.refinable.all()
     with pytest.raises(PlannerInputError, match="tripod_backoff"):
         GeometricConfig(tripod_backoff=-0.01)

@@ -233,3 +233,16 @@ def test_a_rows_backoff_bound_holds_its_hand_on_the_approach(refined):
         if free[i]["decision"] == "accepted" and free_back > 1e-4:
             assert "hand backed off its approach beyond the row's bound" in e["step_reasons"]
             assert not np.allclose(bounded.theta[i], scored.theta[i])
+
+
+def test_rows_the_method_keeps_are_not_refined(refined):
+    """``ScoredGrasps.refinable``: a row the method keeps gets no solve and comes back as it was."""
+    robot, planner, obs, seeds, scored = refined
+    keep = np.zeros(len(seeds), dtype=bool)
+    first = int(seeds.order()[0])
+    keep[first] = True  # only the best row may move
+    out = refine(dataclasses.replace(seeds, refinable=keep), RefineConfig(n_seeds=N_SEEDS))
+    assert [e["row"] for e in out.diagnostics["refinement"]] == [first]
+    others = np.arange(len(seeds)) != first
+    np.testing.assert_array_equal(out.theta[others], seeds.theta[others])
+    np.testing.assert_array_equal(out.theta[first], scored.theta[first])  # as the unmasked refinement moved it

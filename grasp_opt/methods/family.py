@@ -65,7 +65,8 @@ class ScoredGrasps:
     ``fallback``: the method whose rows these are where the method asked for handed over (``geometric`` to
     ``"paper"``). ``diagnostics``: what the method reports about how it got the rows. ``max_backoff_m``: how far
     (m) a later refinement may move each row's hand centre back along its approach axis (the hand frame's x), inf
-    where it is free (None: every row free).
+    where it is free (None: every row free). ``refinable``: which rows a later refinement may move at all (None:
+    every row).
     """
 
     method: str
@@ -87,6 +88,7 @@ class ScoredGrasps:
     cause: str | None = None  # the kind of ``reason`` (NO_GRASP_CAUSES), None for "no_feasible_grasp"
     fallback: str | None = None  # the method that answered in place of ``method``
     max_backoff_m: np.ndarray | None = None  # (S,) refinement's bound on each row's back-off along its approach (m)
+    refinable: np.ndarray | None = None  # (S,) bool: the rows a later refinement may move (None: every row)
 
     @classmethod
     def empty(cls, method: str, ctx: PlanContext, reason: str, cause: str | None = None) -> ScoredGrasps:

@@ -3,7 +3,8 @@ returns them with their best rows refined (docs/math.md; the NLP is :mod:`grasp_
 
 1. The contact surface: the workspace's target points completed by their mirror image
    (:class:`~grasp_opt.refine.contact.ContactSurface`), made once per call.
-2. For each of the ``n_seeds`` best rows (:meth:`ScoredGrasps.order`: the score, or a method's own priority):
+2. For each of the ``n_seeds`` best rows (:meth:`ScoredGrasps.order`: the score, or a method's own priority) that
+   the method lets refinement move (``ScoredGrasps.refinable``; the others stay as they are, without a solve):
    one IPOPT solve, warm-started at the row, of the learned log-probability of the smooth features under the
    contact, opposition, clearance, support, reach and joint-limit constraints, within ``max_iter`` iterations.
 3. Every end point of a converged solve, or of one stopped by its iteration budget, is re-checked exactly: joint
@@ -162,7 +163,10 @@ def _refine_rows(ctx: PlanContext, scored: ScoredGrasps, config: RefineConfig) -
     plane_m = cfg.collision_margin + cfg.octree_resolution
     reports = []
     bounds = np.full(len(scored), np.inf) if scored.max_backoff_m is None else np.asarray(scored.max_backoff_m)
+    refinable = np.ones(len(scored), dtype=bool) if scored.refinable is None else np.asarray(scored.refinable, bool)
     for rank, i in enumerate(scored.order()[: config.n_seeds]):
+        if not refinable[i]:  # the method keeps this row as it placed it
+            continue
         theta0 = scored.theta[i].copy()
         c0 = scored.transform_hand_to_world[i][:3, 3].copy()
         back = _Backoff(scored.transform_hand_to_world[i][:3, 0].copy(), float(bounds[i]))

@@ -1,0 +1,16 @@
+"""The tripod's rows kept as the rule placed them (``GeometricConfig.refine_tripod`` off) on ``visor_validation``'s
+scenes (the visored dome), ``geometric_refined`` only: the question and the rule are
+``tripod_kept_table1_validation``'s."""
+
+from benchmarks.runner import Spec
+
+SPEC = Spec(
+    name="tripod_kept_visor_validation",
+    benchmark="table1",
+    split="validation",
+    robots=("wam_barrett",),
+    methods=("geometric_refined",),
+    trials_per_unit=20,
+    out="results/tripod_kept_visor_{robot}_{method}.json",
+    options={"classes": ("visored_dome",)},
+)
