@@ -60,6 +60,15 @@ VARIANT_SPECS: dict[str, str] = {
         "top_cap_terrain_validation",
         "top_cap_table3_validation",
     )
+} | {
+    name: "GeometricConfig.refine_tripod off (left on)"
+    for name in (
+        "tripod_kept_table1_validation",
+        "tripod_kept_dome_validation",
+        "tripod_kept_visor_validation",
+        "tripod_kept_table2_validation",
+        "tripod_kept_terrain_validation",
+    )
 }
 
 

@@ -317,10 +317,10 @@ def test_capped_heights_equal_each_points_own_quantile_of_its_neighbours():
 
 
 def test_the_tripods_rows_are_kept_or_bound_and_the_other_rows_are_free():
-    """``GeometricConfig.refine_tripod`` (off) and ``tripod_backoff``: each row of the rule says whether a refinement
-    may move it (``ScoredGrasps.refinable``: not the tripod's) and how far it may back its hand off
-    (``ScoredGrasps.max_backoff_m``): the tripod's rows the bound, every other row free; a hand without a tripod has
-    no kept or bounded row; ``None`` frees every row."""
+    """``GeometricConfig.refine_tripod`` and ``tripod_backoff``: each row of the rule says whether a refinement may
+    move it (``ScoredGrasps.refinable``: every row, or with ``refine_tripod`` off not the tripod's) and how far it may
+    back its hand off (``ScoredGrasps.max_backoff_m``): the tripod's rows the bound, every other row free; a hand
+    without a tripod has no kept or bounded row; ``None`` frees every row."""
     from grasp_opt import GraspPlanner
     from sim.scene import make_scene
 
@@ -331,8 +331,9 @@ def test_the_tripods_rows_are_kept_or_bound_and_the_other_rows_are_free():
     assert rows.max_backoff_m.shape == (len(rows),) and len(rows) > 0
     assert set(rows.max_backoff_m.tolist()) <= {0.005, float("inf")}
     assert (rows.max_backoff_m == 0.005).any()  # the dome is wide: the tripod encloses it
-    np.testing.assert_array_equal(rows.refinable, rows.max_backoff_m != 0.005)  # the tripod's rows are kept
-    assert planner.score(obs, seed=0, method=GeometricGrasps(GeometricConfig(refine_tripod=True))).refinable.all()
+    assert rows.refinable.all()
+    kept = planner.score(obs, seed=0, method=GeometricGrasps(GeometricConfig(refine_tripod=False)))
+    np.testing.assert_array_equal(kept.refinable, kept.max_backoff_m != 0.005)  # the tripod's rows are kept
     free = GeometricGrasps(GeometricConfig(tripod_backoff=None))
     unbounded = planner.score(obs, seed=0, method=free)
     assert np.isinf(unbounded.max_backoff_m).all()

@@ -54,12 +54,11 @@ their heights capped at a local quantile (``top_cap_quantile``, ``top_cap_scope`
 the range noise lifts a target's highest points 3-4 cm above its top, and the palm must otherwise clear them. The
 pinches keep the seen heights, which hold a rim or an edge the cap would flatten.
 
-A refinement that ends this method (``geometric_refined``) leaves the tripod's rows as the rule placed them
-(``refine_tripod`` off; ``ScoredGrasps.refinable``): the tripod closes round a wide body low under its capped top, and
-the learned score, fitted on the grasps of plates, bowls and blocks, moves such a hand up the body's shoulder or
-sideways off its middle. With ``refine_tripod`` on, a refinement may still back a tripod row's hand off along its
-approach by at most ``tripod_backoff`` (``ScoredGrasps.max_backoff_m``; the other rows are free): a hand backed off
-closes its fingers higher up, where a dome's surface faces up more steeply than the friction holds.
+A refinement that ends this method (``geometric_refined``) may back a tripod row's hand off along its approach by at
+most ``tripod_backoff`` (``ScoredGrasps.max_backoff_m``; the other rows are free): the tripod closes round a wide body
+low under its capped top, and a hand backed off closes its fingers higher up the body's shoulder, where a dome's
+surface faces up more steeply than the friction holds. With ``refine_tripod`` off (``ScoredGrasps.refinable``) the
+tripod's rows are kept as the rule placed them, not refined at all (measured, not the default: docs/decisions.md).
 
 Where the raw points admit no section grasp, the denoised ones (completed the same way) are tried before the
 fallback (``denoised_retry``, ``diagnostics["denoised_retry"]``): the range noise spreads a target along the view,
@@ -181,7 +180,7 @@ class GeometricConfig:
     top_cap_radius: float = 0.015  # [m] the horizontal neighbourhood of that quantile
     top_cap_scope: str = "tripod"  # where the capped top counts: "all" the rule's grasps, or only its "tripod" ones
     tripod_backoff: float | None = 0.005  # [m] how far refinement may back a tripod row's hand off (None: free)
-    refine_tripod: bool = False  # whether a refinement may move the tripod's rows at all (off: kept as placed)
+    refine_tripod: bool = True  # whether a refinement may move the tripod's rows at all (off: kept as placed)
 
     def __post_init__(self) -> None:
         if self.wall_order not in WALL_ORDERS:
