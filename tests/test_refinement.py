@@ -246,3 +246,12 @@ def test_rows_the_method_keeps_are_not_refined(refined):
     others = np.arange(len(seeds)) != first
     np.testing.assert_array_equal(out.theta[others], seeds.theta[others])
     np.testing.assert_array_equal(out.theta[first], scored.theta[first])  # as the unmasked refinement moved it
+
+
+def test_a_per_row_field_of_the_wrong_length_is_refused_by_name(refined):
+    seeds = refined[3]
+    from grasp_opt.errors import PlannerInputError
+
+    for field, value in (("max_backoff_m", np.zeros(len(seeds) + 1)), ("refinable", np.ones(1, dtype=bool))):
+        with pytest.raises(PlannerInputError, match=field):
+            refine(dataclasses.replace(seeds, **{field: value}), RefineConfig(n_seeds=1))

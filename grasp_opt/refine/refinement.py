@@ -36,6 +36,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from grasp_opt.errors import PlannerInputError
 from grasp_opt.methods.family import PlanContext, ScoredGrasps
 from grasp_opt.refine.contact import ContactSurface
 from grasp_opt.refine.neighbourhood import NeighbourhoodSizes
@@ -162,8 +163,8 @@ def _refine_rows(ctx: PlanContext, scored: ScoredGrasps, config: RefineConfig) -
     clear_m = cfg.collision_margin + cfg.octree_resolution * np.sqrt(3.0) / 2.0
     plane_m = cfg.collision_margin + cfg.octree_resolution
     reports = []
-    bounds = np.full(len(scored), np.inf) if scored.max_backoff_m is None else np.asarray(scored.max_backoff_m)
-    refinable = np.ones(len(scored), dtype=bool) if scored.refinable is None else np.asarray(scored.refinable, bool)
+    bounds = _per_row(scored, "max_backoff_m", np.inf, float)
+    refinable = _per_row(scored, "refinable", True, bool)
     for rank, i in enumerate(scored.order()[: config.n_seeds]):
         if not refinable[i]:  # the method keeps this row as it placed it
             continue
@@ -256,6 +257,20 @@ def _random_move(
         if _invalid(ctx, theta0 + step, c0, config.sizes.reach_m, back) is None:
             return _rescore(ctx, theta0 + step), step
     return None, np.zeros_like(theta0)
+
+
+def _per_row(scored: ScoredGrasps, name: str, default, dtype) -> np.ndarray:
+    """``scored``'s per-row field ``name`` as an ``(S,)`` array (``default`` everywhere where it is None)."""
+    value = getattr(scored, name)
+    if value is None:
+        return np.full(len(scored), default, dtype=dtype)
+    out = np.asarray(value, dtype=dtype)
+    if out.shape != (len(scored),) or (dtype is float and np.isnan(out).any()):
+        raise PlannerInputError(
+            f"ScoredGrasps.{name} must hold one value per row ({len(scored)} rows, no NaN); got shape {out.shape}: "
+            f"give one entry per row of theta, or None"
+        )
+    return out
 
 
 @dataclass(frozen=True)
