@@ -1,0 +1,16 @@
+"""A solve's reach 3 cm (``NeighbourhoodSizes.reach_m`` 0.03) on ``visor_validation``'s
+scenes (the visored dome), ``geometric_refined`` only: the question and the rule are
+``reach3_table1_validation``'s."""
+
+from benchmarks.runner import Spec
+
+SPEC = Spec(
+    name="reach3_visor_validation",
+    benchmark="table1",
+    split="validation",
+    robots=("wam_barrett",),
+    methods=("geometric_refined",),
+    trials_per_unit=20,
+    out="results/reach3_visor_{robot}_{method}.json",
+    options={"classes": ("visored_dome",)},
+)
