@@ -69,6 +69,15 @@ VARIANT_SPECS: dict[str, str] = {
         "tripod_kept_table2_validation",
         "tripod_kept_terrain_validation",
     )
+} | {
+    name: "NeighbourhoodSizes.reach_m 0.03 (left at 0.02)"
+    for name in (
+        "reach3_table1_validation",
+        "reach3_dome_validation",
+        "reach3_visor_validation",
+        "reach3_table2_validation",
+        "reach3_terrain_validation",
+    )
 }
 
 
