@@ -78,6 +78,15 @@ VARIANT_SPECS: dict[str, str] = {
         "reach3_table2_validation",
         "reach3_terrain_validation",
     )
+} | {
+    name: "NeighbourhoodSizes.reach_m 0.01 (left at 0.02)"
+    for name in (
+        "reach1_table1_validation",
+        "reach1_dome_validation",
+        "reach1_visor_validation",
+        "reach1_table2_validation",
+        "reach1_terrain_validation",
+    )
 }
 
 

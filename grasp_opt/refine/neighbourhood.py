@@ -32,7 +32,7 @@ class NeighbourhoodSizes:
     n_coarse: int = 192
     n_clear: int = 96
     per_sphere: int = 12
-    reach_m: float = 0.01  # [m] how far the hand centre may move from its seed
+    reach_m: float = 0.02  # [m] how far the hand centre may move from its seed
     n_contact: int = 96  # surface points the contact constraints see (the nearest to the fingers at closure)
     contact_per_sphere: int = 8
 
