@@ -660,9 +660,8 @@ class GeometricGrasps(GraspMethod):
                 poses.append(T_hand)
                 priority.append(-g.score)
                 seeds.append(ctx.seed + offset + k)
-                tripod = str(getattr(g, "preshape", "")).startswith("tripod")
-                backoff.append(cfg.tripod_backoff if tripod and cfg.tripod_backoff is not None else np.inf)
-                refinable.append(cfg.refine_tripod or not tripod)
+                backoff.append(cfg.tripod_backoff if g.tripod and cfg.tripod_backoff is not None else np.inf)
+                refinable.append(cfg.refine_tripod or not g.tripod)
 
         n_wall = 0
         walls: list = []

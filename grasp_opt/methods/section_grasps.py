@@ -83,6 +83,7 @@ PALM_WEIGHT = 0.3  # score per m between the palm face and the object's top: cag
 TRIPOD_WIDTH = 0.6  # enclosing sections wider than this fraction of the opening are taken by the tripod
 RIM_LEVEL_STEP = 0.005  # m between contact levels on an object too wide to enclose
 RIM_LEVELS = 10  # at most this many of them
+TRIPOD_PREFIX = "tripod "  # a tripod grasp's ``preshape``: "tripod open", "tripod fitted"
 OPEN_WEIGHT = 0.01  # score added to a fully open pre-shape where a fitted one exists (its fingers swing further)
 
 
@@ -101,6 +102,10 @@ class PointObject:
         p = np.asarray(points_world, dtype=np.float64).reshape(-1, 3)
         com = p.mean(0) if com_world is None else np.asarray(com_world, dtype=np.float64)
         return cls(p, com)
+
+    def moved(self, offset_world: np.ndarray) -> PointObject:
+        """The object translated by ``offset_world`` (m), points and centre of mass."""
+        return PointObject.from_points(self.points_world + offset_world, self.com_world + offset_world)
 
     @cached_property
     def tree(self) -> cKDTree:
@@ -135,6 +140,11 @@ class SectionGrasp:
     # what the antipodal excess is computed from, on first use: the object (in the rule's frame, support at z = 0),
     # each finger's contact and the mean of its touching points there, the contacts' sides, the cone's half angle
     excess_inputs: tuple = field(repr=False, compare=False)
+
+    @property
+    def tripod(self) -> bool:
+        """Whether the tripod's pre-shape takes this grasp (its ``preshape`` is prefixed ``TRIPOD_PREFIX``)."""
+        return self.preshape.startswith(TRIPOD_PREFIX)
 
     @cached_property
     def antipodal_excess(self) -> float:
@@ -519,7 +529,7 @@ def _table_candidates(
     a = np.array([0.0, 0.0, -1.0])
     out = []
     fit = _fitted_index(cap, width)
-    prefix = "tripod " if cap.tripod else ""
+    prefix = TRIPOD_PREFIX if cap.tripod else ""
     for pre_name, j0 in (("fitted", fit), ("open", 0)) if fit > 0 else (("open", 0),):
         if cap.tip_gap[j0] < width + 2 * CLEARANCE:
             continue
@@ -602,11 +612,8 @@ def section_grasps(
     report = {} if report is None else report
     if support_z != 0.0:  # the rule's support is z = 0: shift the object down, the grasps back up
         shift = np.array([0.0, 0.0, support_z])
-        moved = PointObject.from_points(obj.points_world - shift, obj.com_world - shift)
-        moved_tripod = None
-        if tripod_obj is not None:
-            moved_tripod = PointObject.from_points(tripod_obj.points_world - shift, tripod_obj.com_world - shift)
-        out = _candidates(robot, moved, hand_table(robot), friction, max_sections, report, moved_tripod)
+        moved_tripod = None if tripod_obj is None else tripod_obj.moved(-shift)
+        out = _candidates(robot, obj.moved(-shift), hand_table(robot), friction, max_sections, report, moved_tripod)
         for g in out:
             g.T[2, 3] += support_z
         return out
