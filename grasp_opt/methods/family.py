@@ -36,7 +36,10 @@ class PlanContext:
 
     ``checker``: the non-finger links (and the fingers when the config says so) against the denoised cloud
     with the clearance margin, for the grasp and the straight approach; ``path_checker``: every link against
-    the same octree, for the path from the robot's start.
+    the same octree, for the path from the robot's start. ``approach_checker``: where a method sets one, every
+    link, fingers included, against the checker's octree, for the straight approach and the grasp in place of
+    ``checker`` (a method whose ``checker`` leaves out the target's own points sets it: the fingers then keep out
+    of the neighbours); None: ``checker``.
     """
 
     robot: Robot
@@ -51,6 +54,7 @@ class PlanContext:
     budget: int
     seed: int
     timings: dict[str, float] = field(default_factory=dict)
+    approach_checker: CollisionChecker | None = None
 
 
 @dataclass

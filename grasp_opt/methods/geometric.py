@@ -181,6 +181,7 @@ class GeometricConfig:
     top_cap_scope: str = "tripod"  # where the capped top counts: "all" the rule's grasps, or only its "tripod" ones
     tripod_backoff: float | None = 0.005  # [m] how far refinement may back a tripod row's hand off (None: free)
     refine_tripod: bool = True  # whether a refinement may move the tripod's rows at all (off: kept as placed)
+    fingers_clear_on_approach: bool = True  # the open fingers kept out of the neighbours on the straight approach
 
     def __post_init__(self) -> None:
         if self.wall_order not in WALL_ORDERS:
@@ -681,8 +682,12 @@ class GeometricGrasps(GraspMethod):
             priority[n_sections:] = [p - WALL_TIER for p in priority[n_sections:]]
         ctx.timings["ik"] = time.perf_counter() - t
         n = len(thetas)
-        if n:  # the rows' straight approach is checked without the target's column; a fallback keeps the cloud
+        if n:  # the rows' straight approach is checked without the target's points; a fallback keeps the cloud
             ctx.checker = grasp_checker
+            if cfg.fingers_clear_on_approach:  # the fingers too, against the same octree: the neighbours
+                ctx.approach_checker = clearance_checker(
+                    r, None, ctx.config, include_fingers=True, obstacles_from=grasp_checker
+                )
         theta = np.array(thetas).reshape(n, r.dof)
         T = np.array(poses).reshape(n, 4, 4)
         if n:
