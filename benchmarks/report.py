@@ -72,6 +72,11 @@ VARIANT_SPECS: dict[str, str] = {
     **_variants(
         "NeighbourhoodSizes.reach_m 0.01 (left at 0.02)", "reach1", ("table1", "dome", "visor", "table2", "terrain")
     ),
+    **_variants(
+        "the fingers' approach check with the table in it (replaced by neighbour_checker)",
+        "fingers_approach",
+        ("table1", "dome", "visor", "table2", "terrain", "table3"),
+    ),
 }
 
 

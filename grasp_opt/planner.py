@@ -189,9 +189,9 @@ class GraspPlanner:
             attempts.append(approach.diagnostics)
         if not approach.ok:
             return None
-        straight = ctx.checker if ctx.approach_checker is None else ctx.approach_checker
+        checkers = [ctx.checker] if ctx.approach_checker is None else [ctx.checker, ctx.approach_checker]
         for s in np.linspace(0.0, 1.0, 5):  # the straight approach
-            if straight.check(pre + s * (theta - pre), stop_at_first=True).in_collision:
+            if any(c.check(pre + s * (theta - pre), stop_at_first=True).in_collision for c in checkers):
                 return None
         return GraspPlan(theta, pre, approach.path, T, approach.diagnostics)
 

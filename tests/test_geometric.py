@@ -14,7 +14,9 @@ from grasp_opt.methods.geometric import (
     complete_to_support,
     largest_cluster,
     near_target,
+    neighbour_checker,
 )
+from grasp_opt.perception.cloud import SUPPORT_BAND_M
 from kinematics import load_robot
 from kinematics.surface_samples import box_surface_points
 from sim.episode import Episode
@@ -343,3 +345,41 @@ def test_the_tripods_rows_are_kept_or_bound_and_the_other_rows_are_free():
     assert len(k_rows) > 0 and np.isinf(k_rows.max_backoff_m).all() and k_rows.refinable.all()
     with pytest.raises(PlannerInputError, match="tripod_backoff"):
         GeometricConfig(tripod_backoff=-0.01)
+
+
+def test_the_fingers_keep_out_of_what_the_approach_checker_holds():
+    """``GeometricConfig.fingers_clear_on_approach``: the rule's rows get a second approach checker with every link,
+    fingers included, on the cloud less the target's points and the support band (off: none, the planner keeps
+    ``checker`` alone; a cloud of the table only gives none), and the planner's straight approach checks with it: a
+    box where a fingertip passes halfway down the approach blocks the row in that checker and not in the finger-less
+    one."""
+    from grasp_opt import GraspPlanner
+    from sim.scene import make_scene
+
+    scene = make_scene("single", load_robot("wam_barrett"), seed=4, object_class="block")
+    obs, _ = scene.observe()
+    planner = GraspPlanner(scene.robot)
+    rows = planner.score(obs, seed=0, method="geometric")
+    ctx = rows.context
+    assert len(rows) > 0 and ctx.approach_checker is not None
+    assert len(ctx.approach_checker.active_geometry) > len(ctx.checker.active_geometry)  # the fingers' too
+    band = ctx.cloud.support_z + SUPPORT_BAND_M
+    others = ctx.cloud.points[ctx.cloud.points[:, 2] > band]
+    checker = neighbour_checker(scene.robot, others, ctx.cloud.support_z, None)
+    assert checker is not None and neighbour_checker(scene.robot, others[:0], ctx.cloud.support_z, None) is None
+    low = ctx.cloud.points[ctx.cloud.points[:, 2] <= band]
+    assert len(low) > 0 and neighbour_checker(scene.robot, low, ctx.cloud.support_z, None) is None  # the table
+    plans = [(th, planner.plan_path(rows, th, seed=0)) for th in rows.theta]
+    theta, plan = next((th, p) for th, p in plans if p is not None)
+    r = scene.robot
+    halfway = plan.theta_pregrasp + 0.5 * (theta - plan.theta_pregrasp)
+    tip = r.fingertip_positions(halfway)[0]
+    box = np.eye(4)
+    box[:3, 3] = tip
+    ctx.approach_checker.add_box("in_the_way", (0.004, 0.004, 0.004), box)
+    assert not ctx.checker.check(halfway).in_collision
+    assert planner.plan_path(rows, theta, seed=0) is None
+    ctx.approach_checker = None
+    assert planner.plan_path(rows, theta, seed=0) is not None
+    off = planner.score(obs, seed=0, method=GeometricGrasps(GeometricConfig(fingers_clear_on_approach=False)))
+    assert off.context.approach_checker is None

@@ -36,10 +36,10 @@ class PlanContext:
 
     ``checker``: the non-finger links (and the fingers when the config says so) against the denoised cloud
     with the clearance margin, for the grasp and the straight approach; ``path_checker``: every link against
-    the same octree, for the path from the robot's start. ``approach_checker``: where a method sets one, every
-    link, fingers included, against the checker's octree, for the straight approach and the grasp in place of
-    ``checker`` (a method whose ``checker`` leaves out the target's own points sets it: the fingers then keep out
-    of the neighbours); None: ``checker``.
+    the same octree, for the path from the robot's start. ``approach_checker``: where a method sets one, a
+    second check of the straight approach and the grasp, beside ``checker`` (``geometric``'s: every link, fingers
+    included, against the cloud less the target's own points and the support plane, so that the open fingers keep
+    out of the neighbours); None: ``checker`` alone.
     """
 
     robot: Robot

@@ -113,10 +113,10 @@ from grasp_opt.methods.paper_sampling import PaperSampling
 from grasp_opt.methods.section_grasps import PointObject, section_grasps
 from grasp_opt.methods.side_grasps import side_grasps
 from grasp_opt.methods.wall_grasps import WallGraspConfig, wall_grasps
-from grasp_opt.perception.cloud import median_depth, voxel_downsample
+from grasp_opt.perception.cloud import SUPPORT_BAND_M, median_depth, voxel_downsample
 from grasp_opt.perception.observation import project
 from grasp_opt.score.features import compute_features
-from kinematics import hand_table, solve_ik
+from kinematics import CollisionChecker, hand_table, solve_ik
 
 __all__ = [
     "GeometricConfig",
@@ -239,6 +239,18 @@ def near_target(points: np.ndarray, completed: np.ndarray, gap: float, shape: st
     else:
         near, _ = cKDTree(completed).query(points, distance_upper_bound=gap)
     return np.isfinite(near)
+
+
+def neighbour_checker(robot, points: np.ndarray, support_z: float | None, config) -> CollisionChecker | None:
+    """Every link of ``robot``, fingers included, against ``points`` (world, m: the cloud less the target's own) more
+    than :data:`~grasp_opt.perception.cloud.SUPPORT_BAND_M` above the support ``support_z``: what the open fingers
+    must keep out of on the straight approach, the neighbours and not the table the rule's fingertips reach down to.
+    None where no such point is left."""
+    if support_z is not None:
+        points = points[points[:, 2] > support_z + SUPPORT_BAND_M]
+    if len(points) == 0:
+        return None
+    return clearance_checker(robot, points, config, include_fingers=True)
 
 
 def capped_heights(points: np.ndarray, quantile: float, radius: float) -> np.ndarray:
@@ -625,12 +637,8 @@ class GeometricGrasps(GraspMethod):
             if not grasps:
                 rejected["no_section_grasp"] += 1
             pts = ctx.cloud.points
-            grasp_checker = clearance_checker(
-                r,
-                pts[~near_target(pts, completed, cfg.target_gap, cfg.target_gap_shape)],
-                ctx.config,
-                include_fingers=ctx.config.fingers_clear_at_grasp,
-            )
+            others = pts[~near_target(pts, completed, cfg.target_gap, cfg.target_gap_shape)]
+            grasp_checker = clearance_checker(r, others, ctx.config, include_fingers=ctx.config.fingers_clear_at_grasp)
         ctx.timings["section_grasps"] = time.perf_counter() - t
         t = time.perf_counter()
         tol = np.radians(cfg.rotation_tolerance_deg)
@@ -684,10 +692,8 @@ class GeometricGrasps(GraspMethod):
         n = len(thetas)
         if n:  # the rows' straight approach is checked without the target's points; a fallback keeps the cloud
             ctx.checker = grasp_checker
-            if cfg.fingers_clear_on_approach:  # the fingers too, against the same octree: the neighbours
-                ctx.approach_checker = clearance_checker(
-                    r, None, ctx.config, include_fingers=True, obstacles_from=grasp_checker
-                )
+            if cfg.fingers_clear_on_approach:  # the fingers too, against the neighbours: the table left out
+                ctx.approach_checker = neighbour_checker(r, others, ctx.cloud.support_z, ctx.config)
         theta = np.array(thetas).reshape(n, r.dof)
         T = np.array(poses).reshape(n, 4, 4)
         if n:
