@@ -77,6 +77,11 @@ VARIANT_SPECS: dict[str, str] = {
         "fingers_approach",
         ("table1", "dome", "visor", "table2", "terrain", "table3"),
     ),
+    **_variants(
+        "the fingers' approach check on every point off the target and the support (replaced: neighbours_of)",
+        "fingers_neighbours",
+        ("table1", "dome", "visor", "table2", "terrain", "table3"),
+    ),
 }
 
 

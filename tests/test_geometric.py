@@ -15,8 +15,9 @@ from grasp_opt.methods.geometric import (
     largest_cluster,
     near_target,
     neighbour_checker,
+    neighbours_of,
 )
-from grasp_opt.perception.cloud import SUPPORT_BAND_M
+from grasp_opt.perception.cloud import voxel_downsample
 from kinematics import load_robot
 from kinematics.surface_samples import box_surface_points
 from sim.episode import Episode
@@ -349,33 +350,26 @@ def test_the_tripods_rows_are_kept_or_bound_and_the_other_rows_are_free():
 
 def test_the_fingers_keep_out_of_what_the_approach_checker_holds():
     """``GeometricConfig.fingers_clear_on_approach``: the rule's rows get a second approach checker with every link,
-    fingers included, on the cloud less the target's points and the support band (off: none, the planner keeps
-    ``checker`` alone; a cloud of the table only gives none), and the planner's straight approach checks with it: a
-    box where a fingertip passes halfway down the approach blocks the row in that checker and not in the finger-less
-    one."""
+    fingers included, on the neighbours' points (off, or with no neighbour: none, the planner keeps ``checker``
+    alone), and the planner's
+    straight approach checks with it: a box where a fingertip passes halfway down the approach blocks the row in
+    that checker and not in the finger-less one."""
     from grasp_opt import GraspPlanner
     from sim.scene import make_scene
 
-    scene = make_scene("single", load_robot("wam_barrett"), seed=4, object_class="block")
+    scene = make_scene("clutter_kitchen", load_robot("wam_barrett"), seed=4)
     obs, _ = scene.observe()
     planner = GraspPlanner(scene.robot)
     rows = planner.score(obs, seed=0, method="geometric")
     ctx = rows.context
-    assert len(rows) > 0 and ctx.approach_checker is not None
+    assert len(rows) > 0 and ctx.approach_checker is not None  # the kitchen's other objects
     assert len(ctx.approach_checker.active_geometry) > len(ctx.checker.active_geometry)  # the fingers' too
-    band = ctx.cloud.support_z + SUPPORT_BAND_M
-    others = ctx.cloud.points[ctx.cloud.points[:, 2] > band]
-    checker = neighbour_checker(scene.robot, others, ctx.cloud.support_z, None)
-    assert checker is not None and neighbour_checker(scene.robot, others[:0], ctx.cloud.support_z, None) is None
-    low = ctx.cloud.points[ctx.cloud.points[:, 2] <= band]
-    assert len(low) > 0 and neighbour_checker(scene.robot, low, ctx.cloud.support_z, None) is None  # the table
     plans = [(th, planner.plan_path(rows, th, seed=0)) for th in rows.theta]
     theta, plan = next((th, p) for th, p in plans if p is not None)
     r = scene.robot
     halfway = plan.theta_pregrasp + 0.5 * (theta - plan.theta_pregrasp)
-    tip = r.fingertip_positions(halfway)[0]
     box = np.eye(4)
-    box[:3, 3] = tip
+    box[:3, 3] = r.fingertip_positions(halfway)[0]
     ctx.approach_checker.add_box("in_the_way", (0.004, 0.004, 0.004), box)
     assert not ctx.checker.check(halfway).in_collision
     assert planner.plan_path(rows, theta, seed=0) is None
@@ -383,3 +377,21 @@ def test_the_fingers_keep_out_of_what_the_approach_checker_holds():
     assert planner.plan_path(rows, theta, seed=0) is not None
     off = planner.score(obs, seed=0, method=GeometricGrasps(GeometricConfig(fingers_clear_on_approach=False)))
     assert off.context.approach_checker is None
+
+
+def test_neighbours_are_the_solid_bodies_away_from_the_target():
+    """:func:`neighbours_of`: a block's points beside the target stay, the target's own (within the gap of its
+    completion) go, and so do stray points (a body of fewer than three voxels) and points with no voxel near (the
+    support band); :func:`neighbour_checker` of none is None."""
+    target = box_surface_points(np.array([0.02, 0.02, 0.04]), 0.004) + [0.0, 0.0, 0.04]
+    block = box_surface_points(np.array([0.02, 0.02, 0.03]), 0.004) + [0.12, 0.0, 0.03]
+    strays = np.array([[0.0, 0.15, 0.05], [0.005, 0.155, 0.05], [-0.2, 0.0, 0.12]])
+    support = np.array([[0.0, -0.2, 0.002]])
+    points = np.vstack([target, block, strays, support])
+    voxels = voxel_downsample(points[points[:, 2] > 0.015], 0.01)
+    out = neighbours_of(points, voxels, target, 0.03)
+    kept = {tuple(p) for p in np.round(out, 6)}
+    assert kept <= {tuple(p) for p in np.round(block, 6)}  # the block's points only
+    assert {tuple(p) for p in np.round(block[block[:, 2] > 0.015], 6)} <= kept  # all of them above the band
+    assert len(neighbours_of(points, voxels[:0], target, 0.03)) == 0
+    assert neighbour_checker(load_robot("wam_barrett"), out[:0], None) is None

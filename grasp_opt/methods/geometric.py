@@ -113,7 +113,7 @@ from grasp_opt.methods.paper_sampling import PaperSampling
 from grasp_opt.methods.section_grasps import PointObject, section_grasps
 from grasp_opt.methods.side_grasps import side_grasps
 from grasp_opt.methods.wall_grasps import WallGraspConfig, wall_grasps
-from grasp_opt.perception.cloud import SUPPORT_BAND_M, median_depth, voxel_downsample
+from grasp_opt.perception.cloud import median_depth, voxel_downsample
 from grasp_opt.perception.observation import project
 from grasp_opt.score.features import compute_features
 from kinematics import CollisionChecker, hand_table, solve_ik
@@ -241,16 +241,38 @@ def near_target(points: np.ndarray, completed: np.ndarray, gap: float, shape: st
     return np.isfinite(near)
 
 
-def neighbour_checker(robot, points: np.ndarray, support_z: float | None, config) -> CollisionChecker | None:
-    """Every link of ``robot``, fingers included, against ``points`` (world, m: the cloud less the target's own) more
-    than :data:`~grasp_opt.perception.cloud.SUPPORT_BAND_M` above the support ``support_z``: what the open fingers
-    must keep out of on the straight approach, the neighbours and not the table the rule's fingertips reach down to.
-    None where no such point is left."""
-    if support_z is not None:
-        points = points[points[:, 2] > support_z + SUPPORT_BAND_M]
-    if len(points) == 0:
+#: Links shorter than this (m) join the feature index's 1 cm voxels into bodies for :func:`neighbours_of`.
+NEIGHBOUR_LINK_M = 0.015
+#: A body of fewer voxels than this is noise to :func:`neighbours_of` (stray and mixed pixels), not a neighbour.
+NEIGHBOUR_MIN_VOXELS = 3
+
+
+def neighbours_of(points: np.ndarray, voxels: np.ndarray, target: np.ndarray, gap: float, shape: str = "surface"):
+    """The ``points`` ``(N, 3)`` (world, m: the denoised cloud) that belong to a neighbour: not within ``gap`` of
+    the completed ``target`` (:func:`near_target`), and on a body of at least :data:`NEIGHBOUR_MIN_VOXELS` of the
+    ``voxels`` (the feature index's 1 cm voxels, the support band already out; a point belongs where its nearest
+    voxel does, and points with no voxel within :data:`NEIGHBOUR_LINK_M` are the support's). Bodies are the voxels
+    joined by links shorter than :data:`NEIGHBOUR_LINK_M`; the smaller ones are the sensor's stray and mixed pixels."""
+    points = np.asarray(points, dtype=np.float64).reshape(-1, 3)
+    voxels = np.asarray(voxels, dtype=np.float64).reshape(-1, 3)
+    if len(points) == 0 or len(voxels) == 0:
+        return points[:0]
+    pairs = cKDTree(voxels).query_pairs(NEIGHBOUR_LINK_M, output_type="ndarray")
+    n = len(voxels)
+    graph = coo_matrix((np.ones(len(pairs)), (pairs[:, 0], pairs[:, 1])), shape=(n, n))
+    labels = connected_components(graph, directed=False)[1]
+    solid = np.append(np.bincount(labels)[labels] >= NEIGHBOUR_MIN_VOXELS, False)  # the last: no voxel near
+    _, nearest = cKDTree(voxels).query(points, distance_upper_bound=NEIGHBOUR_LINK_M)
+    keep = solid[nearest] & ~near_target(points, target, gap, shape)
+    return points[keep]
+
+
+def neighbour_checker(robot, neighbours: np.ndarray, config) -> CollisionChecker | None:
+    """Every link of ``robot``, fingers included, against the ``neighbours`` (world, m; :func:`neighbours_of`):
+    what the open fingers must keep out of on the straight approach. None where there is no neighbour."""
+    if len(neighbours) == 0:
         return None
-    return clearance_checker(robot, points, config, include_fingers=True)
+    return clearance_checker(robot, neighbours, config, include_fingers=True)
 
 
 def capped_heights(points: np.ndarray, quantile: float, radius: float) -> np.ndarray:
@@ -637,8 +659,12 @@ class GeometricGrasps(GraspMethod):
             if not grasps:
                 rejected["no_section_grasp"] += 1
             pts = ctx.cloud.points
-            others = pts[~near_target(pts, completed, cfg.target_gap, cfg.target_gap_shape)]
-            grasp_checker = clearance_checker(r, others, ctx.config, include_fingers=ctx.config.fingers_clear_at_grasp)
+            grasp_checker = clearance_checker(
+                r,
+                pts[~near_target(pts, completed, cfg.target_gap, cfg.target_gap_shape)],
+                ctx.config,
+                include_fingers=ctx.config.fingers_clear_at_grasp,
+            )
         ctx.timings["section_grasps"] = time.perf_counter() - t
         t = time.perf_counter()
         tol = np.radians(cfg.rotation_tolerance_deg)
@@ -693,7 +719,8 @@ class GeometricGrasps(GraspMethod):
         if n:  # the rows' straight approach is checked without the target's points; a fallback keeps the cloud
             ctx.checker = grasp_checker
             if cfg.fingers_clear_on_approach:  # the fingers too, against the neighbours: the table left out
-                ctx.approach_checker = neighbour_checker(r, others, ctx.cloud.support_z, ctx.config)
+                near = neighbours_of(pts, ctx.cloud.index.points, completed, cfg.target_gap, cfg.target_gap_shape)
+                ctx.approach_checker = neighbour_checker(r, near, ctx.config)
         theta = np.array(thetas).reshape(n, r.dof)
         T = np.array(poses).reshape(n, 4, 4)
         if n:
