@@ -389,9 +389,9 @@ def test_neighbours_are_the_solid_bodies_away_from_the_target():
     support = np.array([[0.0, -0.2, 0.002]])
     points = np.vstack([target, block, strays, support])
     voxels = voxel_downsample(points[points[:, 2] > 0.015], 0.01)
-    out = neighbours_of(points, voxels, target, 0.03)
+    out = neighbours_of(points[~near_target(points, target, 0.03, "surface")], voxels)
     kept = {tuple(p) for p in np.round(out, 6)}
     assert kept <= {tuple(p) for p in np.round(block, 6)}  # the block's points only
     assert {tuple(p) for p in np.round(block[block[:, 2] > 0.015], 6)} <= kept  # all of them above the band
-    assert len(neighbours_of(points, voxels[:0], target, 0.03)) == 0
+    assert len(neighbours_of(points, voxels[:0])) == 0
     assert neighbour_checker(load_robot("wam_barrett"), out[:0], None) is None

@@ -247,24 +247,24 @@ NEIGHBOUR_LINK_M = 0.015
 NEIGHBOUR_MIN_VOXELS = 3
 
 
-def neighbours_of(points: np.ndarray, voxels: np.ndarray, target: np.ndarray, gap: float, shape: str = "surface"):
-    """The ``points`` ``(N, 3)`` (world, m: the denoised cloud) that belong to a neighbour: not within ``gap`` of
-    the completed ``target`` (:func:`near_target`), and on a body of at least :data:`NEIGHBOUR_MIN_VOXELS` of the
-    ``voxels`` (the feature index's 1 cm voxels, the support band already out; a point belongs where its nearest
-    voxel does, and points with no voxel within :data:`NEIGHBOUR_LINK_M` are the support's). Bodies are the voxels
-    joined by links shorter than :data:`NEIGHBOUR_LINK_M`; the smaller ones are the sensor's stray and mixed pixels."""
+def neighbours_of(points: np.ndarray, voxels: np.ndarray) -> np.ndarray:
+    """The ``points`` ``(N, 3)`` (world, m: the denoised cloud less the target's own, :func:`near_target`) that
+    belong to a neighbour: on a body of at least :data:`NEIGHBOUR_MIN_VOXELS` of the ``voxels`` (the feature index's
+    1 cm voxels, the support band already out; a point belongs where its nearest voxel does, and points with no
+    voxel within :data:`NEIGHBOUR_LINK_M` are the support's). Bodies are the voxels joined by links shorter than
+    :data:`NEIGHBOUR_LINK_M`; the smaller ones are the sensor's stray and mixed pixels."""
     points = np.asarray(points, dtype=np.float64).reshape(-1, 3)
     voxels = np.asarray(voxels, dtype=np.float64).reshape(-1, 3)
     if len(points) == 0 or len(voxels) == 0:
         return points[:0]
-    pairs = cKDTree(voxels).query_pairs(NEIGHBOUR_LINK_M, output_type="ndarray")
+    tree = cKDTree(voxels)
+    pairs = tree.query_pairs(NEIGHBOUR_LINK_M, output_type="ndarray")
     n = len(voxels)
     graph = coo_matrix((np.ones(len(pairs)), (pairs[:, 0], pairs[:, 1])), shape=(n, n))
     labels = connected_components(graph, directed=False)[1]
     solid = np.append(np.bincount(labels)[labels] >= NEIGHBOUR_MIN_VOXELS, False)  # the last: no voxel near
-    _, nearest = cKDTree(voxels).query(points, distance_upper_bound=NEIGHBOUR_LINK_M)
-    keep = solid[nearest] & ~near_target(points, target, gap, shape)
-    return points[keep]
+    _, nearest = tree.query(points, distance_upper_bound=NEIGHBOUR_LINK_M)
+    return points[solid[nearest]]
 
 
 def neighbour_checker(robot, neighbours: np.ndarray, config) -> CollisionChecker | None:
@@ -595,6 +595,7 @@ class GeometricGrasps(GraspMethod):
         rejected = {"no_target": 0, "no_section_grasp": 0, "ik": 0, "collision": 0}
         grasps = []
         grasp_checker = ctx.checker
+        others = None  # the cloud less the target's own points, once the target is completed
         silhouette = None
         mirror_choice = None
         denoised_retry = False
@@ -659,12 +660,8 @@ class GeometricGrasps(GraspMethod):
             if not grasps:
                 rejected["no_section_grasp"] += 1
             pts = ctx.cloud.points
-            grasp_checker = clearance_checker(
-                r,
-                pts[~near_target(pts, completed, cfg.target_gap, cfg.target_gap_shape)],
-                ctx.config,
-                include_fingers=ctx.config.fingers_clear_at_grasp,
-            )
+            others = pts[~near_target(pts, completed, cfg.target_gap, cfg.target_gap_shape)]
+            grasp_checker = clearance_checker(r, others, ctx.config, include_fingers=ctx.config.fingers_clear_at_grasp)
         ctx.timings["section_grasps"] = time.perf_counter() - t
         t = time.perf_counter()
         tol = np.radians(cfg.rotation_tolerance_deg)
@@ -718,8 +715,8 @@ class GeometricGrasps(GraspMethod):
         n = len(thetas)
         if n:  # the rows' straight approach is checked without the target's points; a fallback keeps the cloud
             ctx.checker = grasp_checker
-            if cfg.fingers_clear_on_approach:  # the fingers too, against the neighbours: the table left out
-                near = neighbours_of(pts, ctx.cloud.index.points, completed, cfg.target_gap, cfg.target_gap_shape)
+            if cfg.fingers_clear_on_approach and others is not None:  # the fingers too, against the neighbours
+                near = neighbours_of(others, ctx.cloud.index.points)
                 ctx.approach_checker = neighbour_checker(r, near, ctx.config)
         theta = np.array(thetas).reshape(n, r.dof)
         T = np.array(poses).reshape(n, 4, 4)
