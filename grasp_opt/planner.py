@@ -145,13 +145,19 @@ class GraspPlanner:
         return impl.propose(ctx, candidates)
 
     def plan_path(
-        self, scored: ScoredGrasps, theta: np.ndarray, seed: int, attempts: list[ApproachDiagnostics] | None = None
+        self,
+        scored: ScoredGrasps,
+        theta: np.ndarray,
+        seed: int,
+        attempts: list[ApproachDiagnostics] | None = None,
+        failures: dict[str, int] | None = None,
     ) -> GraspPlan | None:
         """A :class:`GraspPlan` for ``theta`` in the plan context of ``scored``, or None: the pre-grasp by IK
         (``seed`` seeds its restarts and the approach planner), a path home -> pre-grasp clear for every link
         (the config's ``approach_planner``: the straight joint segment where it is valid), the straight
-        approach clear for the grasp checker. ``attempts``, when given, gets the approach planner's
-        diagnostics (also when it finds no path)."""
+        approach clear for the grasp checker (and for the context's ``approach_checker`` where the method set
+        one). ``attempts``, when given, gets the approach planner's diagnostics (also when it finds no path);
+        ``failures``, when given, counts where a None came from (:data:`PATH_FAILURES`)."""
         ctx = scored.context
         r = self.robot
         theta = r.check_theta(theta, "theta")
@@ -167,6 +173,7 @@ class GraspPlanner:
             **PREGRASP_TOLERANCE.kwargs(),
         )
         if not ik.success:
+            _count(failures, "pregrasp_ik")
             return None
         pre = ik.theta
         home = r.theta_home.copy()
@@ -188,10 +195,15 @@ class GraspPlanner:
         if attempts is not None:
             attempts.append(approach.diagnostics)
         if not approach.ok:
+            _count(failures, "path")
             return None
-        checkers = [ctx.checker] if ctx.approach_checker is None else [ctx.checker, ctx.approach_checker]
         for s in np.linspace(0.0, 1.0, 5):  # the straight approach
-            if any(c.check(pre + s * (theta - pre), stop_at_first=True).in_collision for c in checkers):
+            q = pre + s * (theta - pre)
+            if ctx.checker.check(q, stop_at_first=True).in_collision:
+                _count(failures, "straight_approach")
+                return None
+            if ctx.approach_checker is not None and ctx.approach_checker.check(q, stop_at_first=True).in_collision:
+                _count(failures, "fingers_in_neighbour")
                 return None
         return GraspPlan(theta, pre, approach.path, T, approach.diagnostics)
 
@@ -227,9 +239,10 @@ class GraspPlanner:
         if scored.max_plan_attempts is not None:
             order = order[: scored.max_plan_attempts]
         attempts: list[ApproachDiagnostics] = []
+        failures: dict[str, int] = {}
         for rank, s in enumerate(order):
             path_seed = int(scored.path_seeds[s]) if scored.path_seeds is not None else seed + rank
-            plan = self.plan_path(scored, scored.theta[s], path_seed, attempts)
+            plan = self.plan_path(scored, scored.theta[s], path_seed, attempts, failures)
             if plan is not None:
                 timings["planning"] = time.perf_counter() - t
                 return GraspResult(
@@ -248,6 +261,8 @@ class GraspPlanner:
                 )
         timings["planning"] = time.perf_counter() - t
         reason = f"none of the {len(order)} best grasps has a collision-free pre-grasp and path from home"
+        if failures:
+            reason += " (" + ", ".join(f"{PATH_FAILURES[k]}: {n}" for k, n in failures.items()) + ")"
         if not attempts:  # the pre-grasp IK failed for every one: say where the best one's pre-grasp lies
             T_best = scored.transform_hand_to_world[order[0]]
             standoff = self.robot.metadata.pregrasp_standoff
@@ -263,6 +278,20 @@ class GraspPlanner:
             approach_attempts=attempts,
             **base,
         )
+
+
+#: Where :meth:`GraspPlanner.plan_path` found no plan for a grasp, as counted in a no-path reason.
+PATH_FAILURES = {
+    "pregrasp_ik": "no pre-grasp by IK",
+    "path": "no path from home to the pre-grasp",
+    "straight_approach": "the straight approach in collision",
+    "fingers_in_neighbour": "the open fingers in a neighbour on the straight approach",
+}
+
+
+def _count(failures: dict[str, int] | None, key: str) -> None:
+    if failures is not None:
+        failures[key] = failures.get(key, 0) + 1
 
 
 #: A base this close to the support plane's height (m) and this close horizontally to a point standing on it

@@ -372,7 +372,9 @@ def test_the_fingers_keep_out_of_what_the_approach_checker_holds():
     box[:3, 3] = r.fingertip_positions(halfway)[0]
     ctx.approach_checker.add_box("in_the_way", (0.004, 0.004, 0.004), box)
     assert not ctx.checker.check(halfway).in_collision
-    assert planner.plan_path(rows, theta, seed=0) is None
+    failures: dict[str, int] = {}
+    assert planner.plan_path(rows, theta, seed=0, failures=failures) is None
+    assert failures == {"fingers_in_neighbour": 1}  # what a no-path reason counts
     ctx.approach_checker = None
     assert planner.plan_path(rows, theta, seed=0) is not None
     off = planner.score(obs, seed=0, method=GeometricGrasps(GeometricConfig(fingers_clear_on_approach=False)))
