@@ -169,6 +169,16 @@ def summarise(rows: list[dict], methods, kinds=None, targets: dict | None = None
     return {"per_kind_class": per_kind_class, "per_kind": per_kind, "overall": overall, "approach": approach}
 
 
+def small_validation_meshes() -> tuple:
+    """The validation split's meshes (:data:`benchmarks.splits.VALIDATION_MESHES`) of the small size class (they fit
+    inside a hand: the cans, the fruit, the cups, the cube), loaded as :class:`sim.objects.ObjectSpec`."""
+    from benchmarks.splits import VALIDATION_MESHES, validation_dir
+    from benchmarks.table1 import MeshFile
+
+    loaded = [MeshFile(validation_dir() / m.file, m.mass_kg).load() for m in VALIDATION_MESHES]
+    return tuple(spec for spec in loaded if spec.size_class == "small")
+
+
 def failure_counts(rows: list[dict]) -> dict[str, int]:
     reasons = [str(r["failure_reason"]) for r in rows]
     return {f: reasons.count(f) for f in sorted(set(reasons))}
@@ -182,14 +192,16 @@ class Table2:
     kitchen's plates and bowls; on the terrain blocks and bowls in place of the test's tubes and rocks), at seeds
     from :data:`VALIDATION_SEED_BASES`, the other objects of :data:`VALIDATION_POOL`; the kitchen alone unless
     ``kinds`` is given. Options: ``model`` (a model JSON; None: the shipped one), ``kinds`` (the scene kinds),
-    ``max_scenes`` (per kind)."""
+    ``max_scenes`` (per kind), ``mesh_neighbours`` (validation only: the kitchen's other objects drawn from
+    :data:`VALIDATION_POOL` and the small validation meshes, :func:`small_validation_meshes`, as the test kitchen's
+    are from training classes, mugs and apples)."""
 
     name = "table2"
     key_fields = ("seed", "method")
     pair_fields = ("seed",)
     together = True
     guarded = True
-    options = {"model": None, "kinds": tuple(KINDS), "max_scenes": 80}
+    options = {"model": None, "kinds": tuple(KINDS), "max_scenes": 80, "mesh_neighbours": False}
 
     def prepare(self, spec, robot_name: str, methods, out: Path):
         from benchmarks.runner import Prepared, SpecError
@@ -221,21 +233,29 @@ class Table2:
         model = GraspModel.load(o["model"]) if o["model"] else None
         run_id = f"{robot.name}/{','.join(methods)}/{spec.judge.target}/model={o['model']}"
         if validation:
-            run_id += "/validation"
+            run_id += "/validation" + ("/mesh_neighbours" if o["mesh_neighbours"] else "")
         elif Path(out).resolve().parent == RESULTS_DIR:  # a reported test run: every seed it may draw is new
             candidates = [SEED_BASE[k] + spec.seed_offset + i for k in kinds for i in range(o["max_scenes"])]
             try:
                 check_fresh_seeds(candidates, out, "table2", run_id)
             except SplitProtocolError as e:
                 raise SpecError(str(e)) from None
+        extras = ()
+        if o["mesh_neighbours"]:
+            if not validation:
+                raise SpecError("option mesh_neighbours is for the validation split (its meshes are validation's)")
+            extras = small_validation_meshes()
         config = {"robot": robot_name, "trials_per_class": spec.trials_per_unit, "max_scenes": o["max_scenes"],
                   "methods": list(methods), "kinds": kinds, "model": o["model"], "target": spec.judge.target,
                   "seed": spec.seed_offset, "out": str(out), "targets": {k: list(targets[k]) for k in kinds},
                   "split": spec.split}  # fmt: skip
         if validation:
             config["pool"] = list(VALIDATION_POOL)
+        if extras:
+            config["mesh_neighbours"] = [e.object_class for e in extras]
         state = {"model": model, "kinds": kinds, "max_scenes": o["max_scenes"], "trials": spec.trials_per_unit,
                  "offset": spec.seed_offset, "validation": validation, "targets": targets}  # fmt: skip
+        state["extras"] = extras
         return Prepared(robot, tuple(methods), run_id, [], None, o["model"], spec.judge.target, {}, config, state)
 
     def units(self, run, log):
@@ -258,6 +278,8 @@ class Table2:
             options = {"pool": VALIDATION_POOL}
             if kind == "clutter_terrain":
                 options["targets"] = VALIDATION_KINDS[kind]
+            elif run.state["extras"]:
+                options["extras"] = run.state["extras"]
         scene_rows(run.robot, kind, seed, run.methods, log, run.state["model"], run.target, options)
 
     def describe(self, run, row: dict, log) -> str:

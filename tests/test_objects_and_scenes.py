@@ -202,3 +202,21 @@ def test_the_terrain_targets_and_pool_options_draw_from_them_and_are_checked(kat
         make_scene("clutter_terrain", katana, 1, targets=("unicorn",))
     with pytest.raises(SceneError, match="pool"):
         make_scene("clutter_terrain", katana, 1, pool=())
+
+
+def test_the_kitchen_extras_option_draws_ready_objects_beside_the_pool_and_is_checked(katana):
+    """``extras``: ready object specs (here a rock standing in for a loaded mesh) drawn alongside the pool's
+    classes, each a copy named as the scene's objects are; none given, the scene is the pool's alone."""
+    extra = make_object("rock", 7, name="anything")
+    pool = ("plate", "bowl", "block")
+    scene = make_scene("clutter_kitchen", katana, 2_060_000, pool=pool, extras=(extra,))
+    classes = [o.spec.object_class for o in scene.objects]
+    assert "rock" in classes[1:] and set(classes[1:]) <= {*pool, "rock"}
+    names = [o.spec.name for o in scene.objects]
+    assert names == [f"object_{i}" for i in range(len(names))]
+    plain = make_scene("clutter_kitchen", katana, 2_060_000, pool=pool, extras=())
+    assert [o.spec.object_class for o in plain.objects] == [
+        o.spec.object_class for o in make_scene("clutter_kitchen", katana, 2_060_000, pool=pool).objects
+    ]
+    with pytest.raises(SceneError, match="extras"):
+        make_scene("clutter_kitchen", katana, 1, extras=("mug",))
