@@ -1251,15 +1251,19 @@ def render_readme(results: list[Result]) -> str:
             ]
         )
     for r in _newest(
-        current, "table2", lambda r: (tuple(sorted(r.get("overall") or {})), str(r.get("config", "kinds")))
+        current,
+        "table2",
+        lambda r: (tuple(sorted(r.get("overall") or {})), str(r.get("config", "kinds")), _mesh_neighbours(r)),
     ):
+        split, target = _split_target(r)
         for m, o in _sorted_items(r.get("overall")):
             rows.append(
                 [
                     "Table 2 (clutter)",
                     r.robot,
                     code(m),
-                    *_split_target(r),
+                    f"{split} (mesh neighbours)" if _mesh_neighbours(r) else split,
+                    target,
                     pct(o.get("prediction_rate")),
                     agg_ci(o, "success"),
                     agg_ci(o, "robust_success"),
@@ -1311,6 +1315,12 @@ def _table1_subset(r: Result) -> tuple[str, ...]:
 
     classes = r.get("config", "classes") or []
     return tuple(classes) if isinstance(classes, list) and set(classes) <= set(VALIDATION_CLASSES) else ()
+
+
+def _mesh_neighbours(r: Result) -> bool:
+    """Whether a Table 2 run drew its kitchen's other objects from the validation meshes too (option
+    ``mesh_neighbours``): such a run is its own row, not the split's newest."""
+    return bool(r.get("config", "mesh_neighbours"))
 
 
 def _newest(results: list[Result], benchmark: str, key) -> list[Result]:
