@@ -73,12 +73,12 @@ VARIANT_SPECS: dict[str, str] = {
         "NeighbourhoodSizes.reach_m 0.01 (left at 0.02)", "reach1", ("table1", "dome", "visor", "table2", "terrain")
     ),
     **_variants(
-        "the fingers' approach check with the table in it (replaced by neighbour_checker)",
+        "the fingers' approach check on every point off the target, the table's too (replaced: neighbours_of)",
         "fingers_approach",
         ("table1", "dome", "visor", "table2", "terrain", "table3"),
     ),
     **_variants(
-        "the fingers' approach check on every point off the target and the support (replaced: neighbours_of)",
+        "the fingers' approach check on every point off the target and the support band, strays too (replaced)",
         "fingers_neighbours",
         ("table1", "dome", "visor", "table2", "terrain", "table3"),
     ),

@@ -38,8 +38,8 @@ class PlanContext:
     with the clearance margin, for the grasp and the straight approach; ``path_checker``: every link against
     the same octree, for the path from the robot's start. ``approach_checker``: where a method sets one, a
     second check of the straight approach and the grasp, beside ``checker`` (``geometric``'s: every link, fingers
-    included, against the cloud less the target's own points and the support plane, so that the open fingers keep
-    out of the neighbours); None: ``checker`` alone.
+    included, against its neighbours' points, ``grasp_opt.methods.geometric.neighbours_of``, so that the open fingers
+    keep out of them); None: ``checker`` alone.
     """
 
     robot: Robot

@@ -241,6 +241,14 @@ def near_target(points: np.ndarray, completed: np.ndarray, gap: float, shape: st
     return np.isfinite(near)
 
 
+def body_labels(tree: cKDTree, link: float) -> np.ndarray:
+    """The label of each of ``tree``'s points: the sets joined by links shorter than ``link`` (m) share one."""
+    pairs = tree.query_pairs(link, output_type="ndarray")
+    n = tree.n
+    graph = coo_matrix((np.ones(len(pairs)), (pairs[:, 0], pairs[:, 1])), shape=(n, n))
+    return connected_components(graph, directed=False)[1]
+
+
 #: Links shorter than this (m) join the feature index's 1 cm voxels into bodies for :func:`neighbours_of`.
 NEIGHBOUR_LINK_M = 0.015
 #: A body of fewer voxels than this is noise to :func:`neighbours_of` (stray and mixed pixels), not a neighbour.
@@ -258,10 +266,7 @@ def neighbours_of(points: np.ndarray, voxels: np.ndarray) -> np.ndarray:
     if len(points) == 0 or len(voxels) == 0:
         return points[:0]
     tree = cKDTree(voxels)
-    pairs = tree.query_pairs(NEIGHBOUR_LINK_M, output_type="ndarray")
-    n = len(voxels)
-    graph = coo_matrix((np.ones(len(pairs)), (pairs[:, 0], pairs[:, 1])), shape=(n, n))
-    labels = connected_components(graph, directed=False)[1]
+    labels = body_labels(tree, NEIGHBOUR_LINK_M)
     solid = np.append(np.bincount(labels)[labels] >= NEIGHBOUR_MIN_VOXELS, False)  # the last: no voxel near
     _, nearest = tree.query(points, distance_upper_bound=NEIGHBOUR_LINK_M)
     return points[solid[nearest]]
@@ -307,10 +312,7 @@ def largest_cluster(points: np.ndarray, radius: float, keep_fraction: float = 0.
     points = np.asarray(points, dtype=np.float64)
     if len(points) < 2:
         return points
-    pairs = cKDTree(points).query_pairs(radius, output_type="ndarray")
-    n = len(points)
-    graph = coo_matrix((np.ones(len(pairs)), (pairs[:, 0], pairs[:, 1])), shape=(n, n))
-    _, labels = connected_components(graph, directed=False)
+    labels = body_labels(cKDTree(points), radius)
     sizes = np.bincount(labels)
     keep = np.zeros(len(sizes), dtype=bool)
     keep[sizes.argmax()] = True
