@@ -16,7 +16,7 @@ from typing import TYPE_CHECKING, ClassVar
 import numpy as np
 
 from grasp_opt.methods.candidates import Candidates
-from grasp_opt.perception.cloud import PreparedCloud
+from grasp_opt.perception.cloud import CloudIndex, PreparedCloud
 from grasp_opt.score.features import robot_features
 from grasp_opt.score.image_features import image_feature_names
 from grasp_opt.score.image_term import ImageTerm
@@ -39,7 +39,9 @@ class PlanContext:
     the same octree, for the path from the robot's start. ``approach_checker``: where a method sets one, a
     second check of the straight approach and the grasp, beside ``checker`` (``geometric``'s: every link, fingers
     included, against its neighbours' points, ``grasp_opt.methods.geometric.neighbours_of``, so that the open fingers
-    keep out of them); None: ``checker`` alone.
+    keep out of them); None: ``checker`` alone. ``score_index``: where a method sets one, the feature index the
+    learned score reads when a refinement climbs it (``geometric``'s: the cloud less the target's neighbours, the
+    view of one object on a table the score was trained on); None: the cloud's own index.
     """
 
     robot: Robot
@@ -55,6 +57,7 @@ class PlanContext:
     seed: int
     timings: dict[str, float] = field(default_factory=dict)
     approach_checker: CollisionChecker | None = None
+    score_index: CloudIndex | None = None
 
 
 @dataclass

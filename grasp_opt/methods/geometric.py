@@ -113,7 +113,7 @@ from grasp_opt.methods.paper_sampling import PaperSampling
 from grasp_opt.methods.section_grasps import PointObject, section_grasps
 from grasp_opt.methods.side_grasps import side_grasps
 from grasp_opt.methods.wall_grasps import WallGraspConfig, wall_grasps
-from grasp_opt.perception.cloud import median_depth, voxel_downsample
+from grasp_opt.perception.cloud import CloudIndex, median_depth, voxel_downsample
 from grasp_opt.perception.observation import project
 from grasp_opt.score.features import compute_features
 from kinematics import CollisionChecker, hand_table, solve_ik
@@ -182,6 +182,7 @@ class GeometricConfig:
     tripod_backoff: float | None = 0.005  # [m] how far refinement may back a tripod row's hand off (None: free)
     refine_tripod: bool = True  # whether a refinement may move the tripod's rows at all (off: kept as placed)
     fingers_clear_on_approach: bool = True  # the open fingers kept out of the neighbours on the straight approach
+    score_without_neighbours: bool = True  # a refinement's score reads the cloud less the neighbours (score_index)
 
     def __post_init__(self) -> None:
         if self.wall_order not in WALL_ORDERS:
@@ -257,19 +258,26 @@ NEIGHBOUR_MIN_VOXELS = 3
 
 def neighbours_of(points: np.ndarray, voxels: np.ndarray) -> np.ndarray:
     """The ``points`` ``(N, 3)`` (world, m: the denoised cloud less the target's own, :func:`near_target`) that
-    belong to a neighbour: on a body of at least :data:`NEIGHBOUR_MIN_VOXELS` of the ``voxels`` (the feature index's
-    1 cm voxels, the support band already out; a point belongs where its nearest voxel does, and points with no
-    voxel within :data:`NEIGHBOUR_LINK_M` are the support's). Bodies are the voxels joined by links shorter than
+    belong to a neighbour (:func:`neighbour_mask`)."""
+    points = np.asarray(points, dtype=np.float64).reshape(-1, 3)
+    return points[neighbour_mask(points, voxels)]
+
+
+def neighbour_mask(points: np.ndarray, voxels: np.ndarray) -> np.ndarray:
+    """Which of ``points`` ``(N, 3)`` (world, m: the denoised cloud less the target's own) belong to a neighbour: on
+    a body of at least :data:`NEIGHBOUR_MIN_VOXELS` of the ``voxels`` (the feature index's 1 cm voxels, the support
+    band already out; a point belongs where its nearest voxel does, and points with no voxel within
+    :data:`NEIGHBOUR_LINK_M` are the support's). Bodies are the voxels joined by links shorter than
     :data:`NEIGHBOUR_LINK_M`; the smaller ones are the sensor's stray and mixed pixels."""
     points = np.asarray(points, dtype=np.float64).reshape(-1, 3)
     voxels = np.asarray(voxels, dtype=np.float64).reshape(-1, 3)
     if len(points) == 0 or len(voxels) == 0:
-        return points[:0]
+        return np.zeros(len(points), dtype=bool)
     tree = cKDTree(voxels)
     labels = body_labels(tree, NEIGHBOUR_LINK_M)
     solid = np.append(np.bincount(labels)[labels] >= NEIGHBOUR_MIN_VOXELS, False)  # the last: no voxel near
     _, nearest = tree.query(points, distance_upper_bound=NEIGHBOUR_LINK_M)
-    return points[solid[nearest]]
+    return solid[nearest]
 
 
 def neighbour_checker(robot, neighbours: np.ndarray, config) -> CollisionChecker | None:
@@ -662,7 +670,8 @@ class GeometricGrasps(GraspMethod):
             if not grasps:
                 rejected["no_section_grasp"] += 1
             pts = ctx.cloud.points
-            others = pts[~near_target(pts, completed, cfg.target_gap, cfg.target_gap_shape)]
+            off_target = ~near_target(pts, completed, cfg.target_gap, cfg.target_gap_shape)
+            others = pts[off_target]
             grasp_checker = clearance_checker(r, others, ctx.config, include_fingers=ctx.config.fingers_clear_at_grasp)
         ctx.timings["section_grasps"] = time.perf_counter() - t
         t = time.perf_counter()
@@ -717,9 +726,14 @@ class GeometricGrasps(GraspMethod):
         n = len(thetas)
         if n:  # the rows' straight approach is checked without the target's points; a fallback keeps the cloud
             ctx.checker = grasp_checker
-            if cfg.fingers_clear_on_approach and others is not None:  # the fingers too, against the neighbours
-                near = neighbours_of(others, ctx.cloud.index.points)
-                ctx.approach_checker = neighbour_checker(r, near, ctx.config)
+            if others is not None and (cfg.fingers_clear_on_approach or cfg.score_without_neighbours):
+                mask = neighbour_mask(others, ctx.cloud.index.points)
+                if cfg.fingers_clear_on_approach:  # the fingers too, against the neighbours
+                    ctx.approach_checker = neighbour_checker(r, others[mask], ctx.config)
+                if cfg.score_without_neighbours and mask.any():  # the score's view: the target alone on the table
+                    alone = np.ones(len(pts), dtype=bool)
+                    alone[np.flatnonzero(off_target)[mask]] = False
+                    ctx.score_index = CloudIndex(pts[alone], support_z=ctx.cloud.support_z)
         theta = np.array(thetas).reshape(n, r.dof)
         T = np.array(poses).reshape(n, 4, 4)
         if n:

@@ -172,7 +172,10 @@ def _refine_rows(ctx: PlanContext, scored: ScoredGrasps, config: RefineConfig) -
         c0 = scored.transform_hand_to_world[i][:3, 3].copy()
         back = _Backoff(scored.transform_hand_to_world[i][:3, 0].copy(), float(bounds[i]))
         score0 = float(scored.score[i])
-        setup = problem.prepare(robot, theta0, ctx.cloud.index, surface, beta, beta0)
+        if ctx.score_index is not None:  # the seed scored on the score's own view, as every step is
+            seed_scores = _rescore(ctx, theta0)
+            score0 = float(seed_scores["log_p_cloud"] + seed_scores["log_p_image"])
+        setup = problem.prepare(robot, theta0, _score_index(ctx), surface, beta, beta0)
         out = problem.solve(robot, setup, clear_m, plane_m, setup.neighbourhood.support_z is not None)
         usable = out.converged or out.status in BOUNDED_STATUSES
         step = out.theta - theta0
@@ -309,11 +312,16 @@ def _invalid(
     return None
 
 
+def _score_index(ctx: PlanContext):
+    """The feature index the learned score reads here: the method's ``score_index`` where it set one."""
+    return ctx.cloud.index if ctx.score_index is None else ctx.score_index
+
+
 def _rescore(ctx: PlanContext, theta: np.ndarray) -> dict:
     robot = ctx.robot
     T = robot.hand_pose(theta)
     F = compute_features(
-        ctx.cloud.index,
+        _score_index(ctx),
         T[None, :3, 3],
         T[None, :3, :3],
         robot.closing_directions(theta)[None],

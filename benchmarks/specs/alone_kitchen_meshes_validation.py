@@ -1,0 +1,16 @@
+"""The score's view without the neighbours (``GeometricConfig.score_without_neighbours``) on Table 2's validation
+scenes (offset 0), ``geometric_refined`` only. The rule and the controls are ``alone_table1_validation``'s."""
+
+from benchmarks.runner import Spec
+
+SPEC = Spec(
+    name="alone_kitchen_meshes_validation",
+    benchmark="table2",
+    split="validation",
+    robots=("wam_barrett",),
+    methods=("geometric_refined",),
+    trials_per_unit=20,
+    seed_offset=0,
+    out="results/alone_kitchen_meshes_validation_{robot}.json",
+    options={"max_scenes": 80, "mesh_neighbours": True},
+)
