@@ -82,6 +82,17 @@ VARIANT_SPECS: dict[str, str] = {
         "fingers_neighbours",
         ("table1", "dome", "visor", "table2", "terrain", "table3"),
     ),
+    **{
+        f"alone_{name}": "GeometricConfig.score_without_neighbours on (left off)"
+        for name in (
+            "table1_validation",
+            "table2_validation",
+            "table2_validation_100",
+            "kitchen_meshes_validation",
+            "kitchen_meshes_validation_100",
+            "terrain_validation",
+        )
+    },
 }
 
 

@@ -397,3 +397,30 @@ def test_neighbours_are_the_solid_bodies_away_from_the_target():
     assert {tuple(p) for p in np.round(block[block[:, 2] > 0.015], 6)} <= kept  # all of them above the band
     assert len(neighbours_of(points, voxels[:0])) == 0
     assert neighbour_checker(load_robot("wam_barrett"), out[:0], None) is None
+
+
+def test_the_scores_view_leaves_the_neighbours_out_and_refinement_reads_it():
+    """``GeometricConfig.score_without_neighbours`` (off by default): on, in a kitchen the rule's rows carry a
+    feature index of the cloud less the neighbours (a strict subset of the cloud's), which refinement scores its
+    seeds and steps on; off, none."""
+    from grasp_opt import GraspPlanner
+    from grasp_opt.perception.cloud import CloudIndex
+    from grasp_opt.refine.refinement import _rescore
+    from sim.scene import make_scene
+
+    scene = make_scene("clutter_kitchen", load_robot("wam_barrett"), seed=4)
+    obs, _ = scene.observe()
+    planner = GraspPlanner(scene.robot)
+    rows = planner.score(obs, seed=0, method=GeometricGrasps(GeometricConfig(score_without_neighbours=True)))
+    ctx = rows.context
+    assert ctx.score_index is not None and len(ctx.score_index.points) < len(ctx.cloud.index.points)
+    kept = {tuple(p) for p in np.round(ctx.score_index.points, 6)}
+    full = {tuple(p) for p in np.round(ctx.cloud.index.points, 6)}
+    assert kept < full
+    theta = rows.theta[0]
+    seen = _rescore(ctx, theta)["log_p_cloud"]
+    centre = rows.transform_hand_to_world[0][:3, 3]
+    far = np.linalg.norm(ctx.cloud.points - centre, axis=1) > 0.3  # nothing of the scene near the hand
+    ctx.score_index = CloudIndex(ctx.cloud.points[far], support_z=ctx.cloud.support_z)
+    assert _rescore(ctx, theta)["log_p_cloud"] != seen  # refinement scores on the context's score index
+    assert planner.score(obs, seed=0, method="geometric").context.score_index is None

@@ -182,7 +182,7 @@ class GeometricConfig:
     tripod_backoff: float | None = 0.005  # [m] how far refinement may back a tripod row's hand off (None: free)
     refine_tripod: bool = True  # whether a refinement may move the tripod's rows at all (off: kept as placed)
     fingers_clear_on_approach: bool = True  # the open fingers kept out of the neighbours on the straight approach
-    score_without_neighbours: bool = True  # a refinement's score reads the cloud less the neighbours (score_index)
+    score_without_neighbours: bool = False  # a refinement's score reads the cloud less the neighbours (score_index)
 
     def __post_init__(self) -> None:
         if self.wall_order not in WALL_ORDERS:
