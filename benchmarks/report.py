@@ -1267,10 +1267,12 @@ def render_readme(results: list[Result]) -> str:
         lambda r: (tuple(sorted(r.get("overall") or {})), str(r.get("config", "kinds")), _mesh_neighbours(r)),
     ):
         split, target = _split_target(r)
+        kinds = ", ".join(k.removeprefix("clutter_") for k in r.get("config", "kinds") or [])
+        label = f"Table 2 (clutter: {kinds})" if kinds else "Table 2 (clutter)"
         for m, o in _sorted_items(r.get("overall")):
             rows.append(
                 [
-                    "Table 2 (clutter)",
+                    label,
                     r.robot,
                     code(m),
                     f"{split} (mesh neighbours)" if _mesh_neighbours(r) else split,

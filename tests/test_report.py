@@ -271,7 +271,7 @@ def test_every_known_benchmark_renders(tmp_path):
     assert "| wam_barrett | stiff (judge) | 10 | 80.0% (50.0-95.0) |" in text and "1.20 mm" in text
     assert text.index("| wam_barrett | 24 |") < text.index("| wam_barrett | unlimited |")
     block = report.render_readme(report.load_results(res))
-    assert "Table 2 (clutter)" in block and "Table 3 (dishwasher)" in block
+    assert "Table 2 (clutter" in block and "Table 3 (dishwasher)" in block
 
 
 def test_grasp_families_per_class_in_tables_1_and_3(repo):
