@@ -10,6 +10,7 @@ path (:meth:`grasp_opt.planner.GraspPlanner.plan_path`); labelling executes them
 from __future__ import annotations
 
 from abc import ABC, abstractmethod
+from collections.abc import Callable
 from dataclasses import dataclass, field
 from typing import TYPE_CHECKING, ClassVar
 
@@ -73,7 +74,9 @@ class ScoredGrasps:
     ``"paper"``). ``diagnostics``: what the method reports about how it got the rows. ``max_backoff_m``: how far
     (m) a later refinement may move each row's hand centre back along its approach axis (the hand frame's x), inf
     where it is free (None: every row free). ``refinable``: which rows a later refinement may move at all (None:
-    every row).
+    every row). ``moved_row_check``: the method's own test of a moved row, ``(row, theta) -> str | None`` (why the
+    configuration ``theta`` no longer passes it, or None), which a later refinement applies to every step it
+    takes (None: no such test).
     """
 
     method: str
@@ -96,6 +99,7 @@ class ScoredGrasps:
     fallback: str | None = None  # the method that answered in place of ``method``
     max_backoff_m: np.ndarray | None = None  # (S,) refinement's bound on each row's back-off along its approach (m)
     refinable: np.ndarray | None = None  # (S,) bool: the rows a later refinement may move (None: every row)
+    moved_row_check: Callable[[int, np.ndarray], str | None] | None = field(default=None, repr=False)
 
     @classmethod
     def empty(cls, method: str, ctx: PlanContext, reason: str, cause: str | None = None) -> ScoredGrasps:

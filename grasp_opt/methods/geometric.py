@@ -110,7 +110,7 @@ from grasp_opt.methods.candidates import Candidates, mask_proposals
 from grasp_opt.methods.clearance import clearance_checker
 from grasp_opt.methods.family import GraspMethod, PlanContext, ScoredGrasps
 from grasp_opt.methods.paper_sampling import PaperSampling
-from grasp_opt.methods.section_grasps import PointObject, section_grasps
+from grasp_opt.methods.section_grasps import PointObject, recheck_at, section_grasps
 from grasp_opt.methods.side_grasps import side_grasps
 from grasp_opt.methods.wall_grasps import WallGraspConfig, wall_grasps
 from grasp_opt.perception.cloud import CloudIndex, median_depth, voxel_downsample
@@ -183,6 +183,10 @@ class GeometricConfig:
     refine_tripod: bool = True  # whether a refinement may move the tripod's rows at all (off: kept as placed)
     fingers_clear_on_approach: bool = True  # the open fingers kept out of the neighbours on the straight approach
     score_without_neighbours: bool = False  # a refinement's score reads the cloud less the neighbours (score_index)
+    # a refinement's step re-checked by the rule at the moved pose (``recheck_at``; off by default):
+    rule_arm_slack: float | None = None  # [m] the rule's torque arm may grow by at most this (None: not checked)
+    rule_closure_required: bool = False  # the rule's sweep and closure must find contacts on both sides
+    rule_lift_recheck: bool = False  # and those contacts must pass the lift test (``lift_test``'s capacity)
 
     def __post_init__(self) -> None:
         if self.wall_order not in WALL_ORDERS:
@@ -601,7 +605,7 @@ class GeometricGrasps(GraspMethod):
             cfg.above_support
         )
         target = target[target[:, 2] > floor] if len(target) else target
-        thetas, poses, priority, seeds, backoff, refinable = [], [], [], [], [], []
+        thetas, poses, priority, seeds, backoff, refinable, row_grasps = [], [], [], [], [], [], []
         rejected = {"no_target": 0, "no_section_grasp": 0, "ik": 0, "collision": 0}
         grasps = []
         grasp_checker = ctx.checker
@@ -705,6 +709,7 @@ class GeometricGrasps(GraspMethod):
                 seeds.append(ctx.seed + offset + k)
                 backoff.append(cfg.tripod_backoff if g.tripod and cfg.tripod_backoff is not None else np.inf)
                 refinable.append(cfg.refine_tripod or not g.tripod)
+                row_grasps.append(g)
 
         n_wall = 0
         walls: list = []
@@ -797,7 +802,27 @@ class GeometricGrasps(GraspMethod):
             max_backoff_m=np.array(backoff, dtype=float),
             refinable=np.array(refinable, dtype=bool),
             cause="no_target" if rejected["no_target"] and not n else None,
+            moved_row_check=self._rule_recheck(r, row_grasps, base) if self._rechecks() and n else None,
         )
+
+    def _rechecks(self) -> bool:
+        cfg = self.config
+        return cfg.rule_arm_slack is not None or cfg.rule_closure_required or cfg.rule_lift_recheck
+
+    def _rule_recheck(self, robot, row_grasps: list, base: float):
+        """The rows' own test of a moved configuration: the rule's checks of the row's grasp at the moved hand pose
+        (:func:`~grasp_opt.methods.section_grasps.recheck_at`): its torque arm within ``rule_arm_slack`` of the
+        grasp's, its closure (``rule_closure_required``), its lift test (``rule_lift_recheck``; not for the wall
+        pinches, which the rule does not lift-test)."""
+        cfg = self.config
+
+        def check(row: int, theta: np.ndarray) -> str | None:
+            g = row_grasps[row]
+            lift = cfg.min_lift_capacity if cfg.rule_lift_recheck and g.kind != "wall" else None
+            T = robot.hand_pose(theta)
+            return recheck_at(robot, g, T, base, cfg.friction, lift, cfg.rule_arm_slack, cfg.rule_closure_required)
+
+        return check
 
 
 class GeometricSide(GeometricGrasps):

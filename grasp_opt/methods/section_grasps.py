@@ -640,3 +640,48 @@ def pinch_contacts(cap: HandTable, geo: PointObject, T: np.ndarray, j0: int, sta
         return None
     mid = (contacts[side > 0].mean(0) + contacts[side < 0].mean(0)) / 2
     return contacts, touching, side, mid
+
+
+def recheck_at(
+    robot: Robot,
+    grasp: SectionGrasp,
+    transform_hand_to_world: np.ndarray,
+    support_z: float,
+    friction: float,
+    min_lift_capacity: float | None,
+    arm_slack_m: float | None = None,
+    closure_required: bool = True,
+) -> str | None:
+    """The rule's checks of ``grasp``'s pre-shape at another hand pose (world, m; the object as the rule saw it, on
+    a support at ``support_z``): the approach sweep and the closure (:func:`evaluate_pose`: every finger touches the
+    object before the support, the sweep clear), contacts on both sides of the closing axis, where
+    ``min_lift_capacity`` is given a lift capacity (:func:`lift_capacity` at ``friction``) above it, and where
+    ``arm_slack_m`` is given a torque arm (the horizontal distance of the contacts' middle from the object's centre of
+    mass, the rule's ``torque_arm``) at most that much (m) above the grasp's own. With ``closure_required`` off, a
+    pose where the closure finds no contacts on both sides passes (the other tests need contacts). Returns why the
+    pose fails, or None where it passes. The hand is taken at the grasp's own pre-shape (the table row nearest its
+    ``hand_values``), whatever the fingers of the moved configuration are."""
+    cap = hand_table(robot, tripod=grasp.tripod)
+    if cap is None:
+        return "the grasp's hand table is missing"
+    j0 = int(np.argmin(np.linalg.norm(cap.values - grasp.hand_values, axis=1)))
+    geo = grasp.excess_inputs[0]  # the rule's frame: support at z = 0
+    T = np.array(transform_hand_to_world, dtype=np.float64, copy=True)
+    T[2, 3] -= support_z
+    found = _evaluate(cap, geo, T, j0, robot.metadata.pregrasp_standoff)
+    if found is None:
+        return "the rule's sweep or closure fails at the moved pose" if closure_required else None
+    contacts, touching = found
+    side = (contacts - T[:3, 3]) @ T[:3, 1]
+    if not (side.max() > 0 and side.min() < 0):
+        return "the rule's contacts at the moved pose are all on one side" if closure_required else None
+    if arm_slack_m is not None:
+        mid = contacts.mean(0) if grasp.tripod else (contacts[side > 0].mean(0) + contacts[side < 0].mean(0)) / 2
+        arm = float(np.linalg.norm((mid - geo.com_world)[:2]))
+        if arm > grasp.torque_arm + arm_slack_m:
+            return f"the rule's torque arm at the moved pose grew by more than {arm_slack_m * 1000:.0f} mm"
+    if min_lift_capacity is not None:
+        normals = np.array([lift_normal(geo, h, f) for h, f in zip(contacts, touching, strict=True)])
+        if lift_capacity(normals, friction) <= min_lift_capacity:
+            return "the rule's contacts at the moved pose cannot lift the object"
+    return None

@@ -10,7 +10,8 @@ returns them with their best rows refined (docs/math.md; the NLP is :mod:`grasp_
 3. Every end point of a converged solve, or of one stopped by its iteration budget, is re-checked exactly: joint
    limits, the hand centre within reach of the seed's and backed off along the seed's approach axis by no more than
    the row's ``ScoredGrasps.max_backoff_m`` (where the method sets one), the sampler's support and gap tests, the
-   planner's clearance checker (coal, the non-finger links with margin) and self-collision; then its exact features
+   planner's clearance checker (coal, the non-finger links with margin) and self-collision, and the method's own test
+   of a moved row where it gives one (``ScoredGrasps.moved_row_check``); then its exact features
    and image term give its score. It replaces its row only if it is valid and scores higher; where the full step
    fails, half and a quarter of it are tried (:data:`STEP_FRACTIONS`). A failed solve (infeasible, restoration
    failed, an invalid number, an evaluation error) keeps the row.
@@ -183,7 +184,7 @@ def _refine_rows(ctx: PlanContext, scored: ScoredGrasps, config: RefineConfig) -
         accepted, new, applied = None, None, np.zeros_like(theta0)
         for alpha in STEP_FRACTIONS if usable else ():
             theta = theta0 + alpha * step
-            why = _invalid(ctx, theta, c0, config.sizes.reach_m, back)
+            why = _invalid(ctx, theta, c0, config.sizes.reach_m, back, _row_check(scored, i))
             if why is None:
                 new = _rescore(ctx, theta)
                 score = float(new["log_p_cloud"] + new["log_p_image"])
@@ -196,7 +197,7 @@ def _refine_rows(ctx: PlanContext, scored: ScoredGrasps, config: RefineConfig) -
             if why == "accepted":
                 break
         if accepted is not None and config.step == "random":
-            new, applied = _random_move(ctx, theta0, c0, applied, config, rank, back)
+            new, applied = _random_move(ctx, theta0, c0, applied, config, rank, back, _row_check(scored, i))
             if new is None:
                 accepted = None
                 reasons = [f"no random step passed the re-check in {config.random_draws} draws", *reasons]
@@ -246,6 +247,7 @@ def _random_move(
     config: RefineConfig,
     rank: int,
     back: _Backoff | None = None,
+    row_check=None,
 ) -> tuple[dict | None, np.ndarray]:
     """The control's move: the first of ``config.random_draws`` steps of ``applied``'s Euclidean length, each in a
     uniformly random direction, whose end passes the exact re-check, rescored (its score is not compared with
@@ -257,7 +259,7 @@ def _random_move(
     for _ in range(config.random_draws):
         direction = rng.standard_normal(theta0.shape)
         step = direction / np.linalg.norm(direction) * norm
-        if _invalid(ctx, theta0 + step, c0, config.sizes.reach_m, back) is None:
+        if _invalid(ctx, theta0 + step, c0, config.sizes.reach_m, back, row_check) is None:
             return _rescore(ctx, theta0 + step), step
     return None, np.zeros_like(theta0)
 
@@ -288,10 +290,22 @@ class _Backoff:
         return bool(-(c - c_seed) @ self.approach > self.bound_m + 1e-6)
 
 
+def _row_check(scored: ScoredGrasps, i: int):
+    """Row ``i``'s own test of a moved configuration, ``theta -> str | None`` (None: the method has none)."""
+    check = scored.moved_row_check
+    return None if check is None else (lambda theta: check(i, theta))
+
+
 def _invalid(
-    ctx: PlanContext, theta: np.ndarray, c_seed: np.ndarray, reach_m: float, back: _Backoff | None = None
+    ctx: PlanContext,
+    theta: np.ndarray,
+    c_seed: np.ndarray,
+    reach_m: float,
+    back: _Backoff | None = None,
+    row_check=None,
 ) -> str | None:
-    """Why ``theta`` fails the exact checks, or None when it passes them."""
+    """Why ``theta`` fails the exact checks (and then the row's own test, ``row_check``), or None when it passes
+    them."""
     robot, meta, cfg = ctx.robot, ctx.robot.metadata, ctx.config.sampler
     if not np.all(np.isfinite(theta)) or not robot.limits.contains(theta, tol=1e-6):
         return "outside the joint limits"
@@ -309,7 +323,7 @@ def _invalid(
         return "finger gap above the bound"
     if ctx.checker.check(theta, stop_at_first=True).in_collision or ctx.checker.check_self(theta).in_collision:
         return "in collision (exact check)"
-    return None
+    return None if row_check is None else row_check(theta)
 
 
 def _score_index(ctx: PlanContext):

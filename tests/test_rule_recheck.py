@@ -1,0 +1,66 @@
+"""The rule's re-check of a moved grasp (``section_grasps.recheck_at``) and its use as a refinement's row test."""
+
+import numpy as np
+import pytest
+
+from grasp_opt.methods.geometric import GeometricConfig, GeometricGrasps
+from grasp_opt.methods.section_grasps import PointObject, recheck_at, section_grasps
+from kinematics import load_robot
+
+
+def _cylinder_points(radius: float, height: float, step: float = 0.003) -> np.ndarray:
+    pts = []
+    for z in np.arange(0.0, height + 1e-9, step):
+        n = max(8, int(2 * np.pi * radius / step))
+        a = np.linspace(0.0, 2 * np.pi, n, endpoint=False)
+        pts.append(np.stack([radius * np.cos(a), radius * np.sin(a), np.full(n, z)], axis=1))
+    for r in np.arange(0.0, radius + 1e-9, step):
+        n = max(1, int(2 * np.pi * r / step))
+        a = np.linspace(0.0, 2 * np.pi, n, endpoint=False)
+        pts.append(np.stack([r * np.cos(a), r * np.sin(a), np.full(n, height)], axis=1))
+    return np.vstack(pts) + [0.5, 0.0, 0.0]
+
+
+@pytest.fixture(scope="module")
+def grasp():
+    robot = load_robot("wam_barrett")
+    grasps = section_grasps(robot, PointObject.from_points(_cylinder_points(0.035, 0.08)), 0.5)
+    pinches = [g for g in grasps if not g.tripod]
+    assert pinches
+    return robot, pinches[0]
+
+
+def test_the_grasp_at_its_own_pose_passes_every_check(grasp):
+    robot, g = grasp
+    assert recheck_at(robot, g, g.T, 0.0, 0.5, 0.0, arm_slack_m=0.0, closure_required=True) is None
+
+
+def test_a_move_across_the_closing_axis_grows_the_arm_and_fails_its_slack(grasp):
+    robot, g = grasp
+    T = g.T.copy()
+    T[:3, 3] += 0.015 * T[:3, 2]  # across the closing axis, level: the contacts' middle leaves the centre of mass
+    why = recheck_at(robot, g, T, 0.0, 0.5, None, arm_slack_m=0.004)
+    assert why is not None and "torque arm" in why
+    assert recheck_at(robot, g, T, 0.0, 0.5, None, arm_slack_m=0.05) is None
+
+
+def test_a_support_offset_is_undone_before_the_check(grasp):
+    robot, g = grasp
+    T = g.T.copy()
+    T[2, 3] += 0.3  # the same grasp of the same object on a support 30 cm up
+    assert recheck_at(robot, g, T, 0.3, 0.5, 0.0, arm_slack_m=0.0, closure_required=True) is None
+
+
+def test_a_pose_off_the_object_fails_the_closure_only_where_it_is_required(grasp):
+    robot, g = grasp
+    T = g.T.copy()
+    T[:3, 3] += [0.0, 0.3, 0.0]  # 30 cm aside: the fingers close on nothing
+    why = recheck_at(robot, g, T, 0.0, 0.5, None, arm_slack_m=0.004, closure_required=True)
+    assert why is not None and "closure" in why
+    assert recheck_at(robot, g, T, 0.0, 0.5, None, arm_slack_m=0.004, closure_required=False) is None
+
+
+def test_the_method_gives_refinement_the_check_only_when_asked():
+    assert not GeometricGrasps()._rechecks()
+    assert GeometricGrasps(GeometricConfig(rule_arm_slack=0.004))._rechecks()
+    assert GeometricGrasps(GeometricConfig(rule_closure_required=True))._rechecks()
