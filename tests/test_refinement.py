@@ -255,3 +255,24 @@ def test_a_per_row_field_of_the_wrong_length_is_refused_by_name(refined):
     for field, value in (("max_backoff_m", np.zeros(len(seeds) + 1)), ("refinable", np.ones(1, dtype=bool))):
         with pytest.raises(PlannerInputError, match=field):
             refine(dataclasses.replace(seeds, **{field: value}), RefineConfig(n_seeds=1))
+
+
+def test_a_fixed_hand_keeps_its_preshape_and_the_arm_still_moves(refined):
+    """``RefineOptions(hand="fixed")``: every solve ends with the hand's dofs at the seed's; the arm's may move, and the
+    random control moves the arm's only too."""
+    from grasp_opt.refine import RefineOptions
+
+    robot, planner, obs, seeds, scored = refined
+    n = robot.n_arm
+    options = RefineOptions(hand="fixed")
+    fixed = refine(seeds, RefineConfig(n_seeds=N_SEEDS, options=options))
+    control = refine(seeds, RefineConfig(n_seeds=N_SEEDS, options=options, step="random"))
+    moved = 0
+    for out in (fixed, control):
+        for e in out.diagnostics["refinement"]:
+            i = e["row"]
+            np.testing.assert_array_equal(out.theta[i][n:], seeds.theta[i][n:])
+            moved += e["decision"] == "accepted" and not np.allclose(out.theta[i][:n], seeds.theta[i][:n])
+    assert moved > 0
+    with pytest.raises(ValueError, match="RefineOptions.hand"):
+        RefineOptions(hand="loose").validate()

@@ -153,7 +153,10 @@ class RefineOptions:
     from the surface at its closure, either side; ``contact_temperature_m``: the soft-min width of the contact
     distance; ``friction_cone_deg``: the half angle within which each contact's inward normal must point at the
     opposite side's contacts; ``penalty_contact`` (per cm) and ``penalty_opposition`` (per unit of cosine): the
-    weights of the elastic slacks of those constraints (an exact penalty: zero slack where they can be met)."""
+    weights of the elastic slacks of those constraints (an exact penalty: zero slack where they can be met).
+    ``hand``: ``"free"``, the hand's dofs move with the arm's within the trust region and their pre-shape ranges, or
+    ``"fixed"``, they keep the seed's pre-shape (the arm alone moves the hand; the closure fractions still model
+    the closing)."""
 
     temperature: float = 1.0
     w_reg: float = 0.5
@@ -172,8 +175,11 @@ class RefineOptions:
     friction_cone_deg: float = 36.0
     penalty_contact: float = 2.0
     penalty_opposition: float = 2.0
+    hand: str = "free"
 
     def validate(self) -> RefineOptions:
+        if self.hand not in HAND_MODES:
+            raise ValueError(f"RefineOptions.hand must be one of {HAND_MODES}; got {self.hand!r}")
         if self.max_iter < 1:
             raise ValueError(f"RefineOptions.max_iter must be >= 1; got {self.max_iter}")
         if self.hessian not in ("limited-memory", "exact"):
@@ -183,6 +189,9 @@ class RefineOptions:
                 raise ValueError(f"RefineOptions.{name} must be positive; got {getattr(self, name)}")
         return self
 
+
+#: What a solve may do with the hand's dofs (``RefineOptions.hand``).
+HAND_MODES = ("free", "fixed")
 
 #: IPOPT's statuses that count as converged.
 CONVERGED_STATUSES = ("Solve_Succeeded", "Solved_To_Acceptable_Level")
@@ -545,6 +554,8 @@ class RefinementProblem:
         n = self.n_arm
         lo[n:] = np.maximum(lo[n:], np.minimum(self.hand_lo, theta_seed[n:]))
         hi[n:] = np.minimum(hi[n:], np.maximum(self.hand_hi, theta_seed[n:]))
+        if self.options.hand == "fixed":
+            lo[n:] = hi[n:] = theta_seed[n:]
         lo, hi = np.minimum(lo, theta_seed), np.maximum(hi, theta_seed)
         K2 = 2 * self.n_fingers
         lbz = np.concatenate([(lo - theta_seed) / step, np.zeros(self.n_closing), np.zeros(K2)])

@@ -256,8 +256,11 @@ def _random_move(
     norm = float(np.linalg.norm(applied))
     key = int.from_bytes(hashlib.sha256(np.ascontiguousarray(theta0, dtype=float).tobytes()).digest()[:8], "little")
     rng = np.random.default_rng([int(config.random_seed), int(rank), key])
+    moving = np.ones(theta0.shape)
+    if config.options.hand == "fixed":  # the same dofs as the solve moves: the arm's
+        moving[ctx.robot.n_arm :] = 0.0
     for _ in range(config.random_draws):
-        direction = rng.standard_normal(theta0.shape)
+        direction = rng.standard_normal(theta0.shape) * moving
         step = direction / np.linalg.norm(direction) * norm
         if _invalid(ctx, theta0 + step, c0, config.sizes.reach_m, back, row_check) is None:
             return _rescore(ctx, theta0 + step), step
