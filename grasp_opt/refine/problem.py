@@ -154,9 +154,9 @@ class RefineOptions:
     distance; ``friction_cone_deg``: the half angle within which each contact's inward normal must point at the
     opposite side's contacts; ``penalty_contact`` (per cm) and ``penalty_opposition`` (per unit of cosine): the
     weights of the elastic slacks of those constraints (an exact penalty: zero slack where they can be met).
-    ``hand``: ``"fixed"`` (the default), the hand's dofs keep the seed's pre-shape (the arm alone moves the hand; the
-    closure fractions still model the closing), or ``"free"``, they move with the arm's within the trust region and
-    their pre-shape ranges."""
+    ``hand``: ``"free"`` (the default), the hand's dofs move with the arm's within the trust region and their
+    pre-shape ranges, or ``"fixed"``, they keep the seed's pre-shape (the arm alone moves the hand; the closure
+    fractions still model the closing)."""
 
     temperature: float = 1.0
     w_reg: float = 0.5
@@ -175,7 +175,7 @@ class RefineOptions:
     friction_cone_deg: float = 36.0
     penalty_contact: float = 2.0
     penalty_opposition: float = 2.0
-    hand: str = "fixed"
+    hand: str = "free"
 
     def validate(self) -> RefineOptions:
         if self.hand not in HAND_MODES:
