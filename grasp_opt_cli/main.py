@@ -74,6 +74,8 @@ def cmd_dataset(args: argparse.Namespace) -> int:
         source=args.source,
         model=args.model,
         top_k=args.top_k,
+        kind=args.kind,
+        method=args.method,
     )
     summary = generate_dataset(cfg, args.out, engine=args.engine, address=args.address or None)
     print(
@@ -365,6 +367,18 @@ def build_parser() -> argparse.ArgumentParser:
     )
     s.add_argument("--model", default="", help="with --source planner: the model JSON whose choices are labelled")
     s.add_argument("--top-k", type=int, default=3, help="with --source planner: best rows executed and refined")
+    s.add_argument(
+        "--kind",
+        default="single",
+        choices=["single", "clutter_kitchen"],
+        help="scenes: one object on the table, or a kitchen of training classes (with --source planner)",
+    )
+    s.add_argument(
+        "--method",
+        default="paper",
+        choices=["paper", "geometric"],
+        help="with --source planner: whose rows are labelled and refined (the sampler's, or the rule's grasps)",
+    )
     s.add_argument("--classes", default="", help="comma-separated training classes (empty: plate,bowl,block)")
     s.add_argument(
         "--validation",

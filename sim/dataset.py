@@ -10,11 +10,18 @@ by default) is ``source``:
 - ``"random"``: ``per_scene`` of them, picked at random among those the planner can plan a path for
   (``source`` ``random`` in the shard);
 - ``"planner"``, the planner-choice rounds: where the planner with ``model`` goes. The configurations are
-  scored by ``model`` (the planner's own configuration: image candidates and term), and the ``top_k`` best
-  that have a path are executed (``score_top``, planned as :meth:`~grasp_opt.GraspPlanner.plan` plans them),
-  then the ``top_k`` best rows are refined (:func:`grasp_opt.refine.refine`, as ``paper_refined`` does) and each
-  accepted refinement that has a path is executed (``refined``). So the labels land where the score's argmax
-  and the refiner's land, and a model trained on them is corrected there.
+  those of ``method`` (``"paper"``: the sampler's, scored by ``model`` with the planner's own configuration, image
+  candidates and term; ``"geometric"``: the rule's grasps, in the rule's order), and the ``top_k`` first (by
+  :meth:`~grasp_opt.methods.family.ScoredGrasps.order`) that have a path are executed (``score_top``, planned as
+  :meth:`~grasp_opt.GraspPlanner.plan` plans them), then the ``top_k`` first rows are refined
+  (:func:`grasp_opt.refine.refine`, as ``paper_refined`` and ``geometric_refined`` do) and each accepted
+  refinement that has a path is executed (``refined``). So the labels land where the method's choice and the
+  refiner's land, and a model trained on them is corrected there.
+
+The scenes are ``kind``: ``"single"``, one object of a training class on the table, or ``"clutter_kitchen"``,
+the kitchen scene kind with its other objects drawn from the training classes only (its target a plate or a
+bowl, found by the planner's segmenter), labelled with ``source`` ``"planner"`` only; a clutter dataset refuses
+scene seeds of Table 2's test scenes (:data:`TEST_CLUTTER_SEEDS`).
 
 Around each success
 (the random ones first, then the perturbed copies that succeed, up to ``explore_successes`` in all),
@@ -56,6 +63,13 @@ __all__ = ["DatasetConfig", "generate_dataset", "label_scene"]
 
 #: How the grasps of a scene are chosen (see the module docstring).
 SOURCES = ("random", "planner")
+#: The scene kinds a dataset labels (see the module docstring).
+KINDS = ("single", "clutter_kitchen")
+#: The methods whose rows source "planner" labels: the paper's sampler ranked by the model, or the rule's grasps.
+PLANNER_METHODS = ("paper", "geometric")
+#: Scene seeds a clutter dataset may not use: Table 2's test scenes (``benchmarks.table2.SEED_BASE``, 50,000 and
+#: 60,000, with their offsets).
+TEST_CLUTTER_SEEDS = range(50_000, 70_000)
 PLAN_ATTEMPTS_PER_PICK = 4  # source "planner": the best top_k * this many rows are tried for the top_k paths
 SCENES_PER_SEED = 100_000  # scene seeds of --seed s: base + s * SCENES_PER_SEED + k
 SEED_BLOCKS = 10  # seeds 0..9 keep the training scenes below 1,000,000 and the validation ones below 2,000,000
@@ -81,6 +95,8 @@ class DatasetConfig:
     source: str = "random"  # "random" | "planner" (module docstring)
     model: str = ""  # source "planner": the model JSON whose choices are labelled (from grasp-opt train)
     top_k: int = 3  # source "planner": the best rows with a path executed, and the best rows refined
+    kind: str = "single"  # the scene kind (KINDS): one object on the table, or a kitchen of training classes
+    method: str = "paper"  # source "planner": the method whose rows are labelled and refined (PLANNER_METHODS)
 
     def validate(self) -> DatasetConfig:
         bad = [c for c in self.classes if c not in TRAINING_CLASSES + NOVEL_CLASSES]
@@ -118,6 +134,21 @@ class DatasetConfig:
             self._check_model()
         if self.top_k < 1:
             raise SimError(f"top_k must be >= 1; got {self.top_k}")
+        if self.kind not in KINDS:
+            raise SimError(f"kind must be one of {', '.join(KINDS)}; got {self.kind!r}")
+        if self.method not in PLANNER_METHODS:
+            raise SimError(f"method must be one of {', '.join(PLANNER_METHODS)}; got {self.method!r}")
+        if self.method != "paper" and self.source != "planner":
+            raise SimError(f"--method {self.method} chooses the rows of --source planner; add --source planner")
+        if self.kind != "single":
+            if self.source == "random":
+                raise SimError(f"a {self.kind} dataset labels the planner's choices: add --source planner")
+            hit = [s for s in self.scene_seeds() if s in TEST_CLUTTER_SEEDS]
+            if hit:
+                raise SimError(
+                    f"scene seeds {hit[0]}..{hit[-1]} are Table 2's test scenes (50,000-69,999): use another --seed "
+                    "(its scenes are seed * 100,000 + k)"
+                )
         return self
 
     def _check_model(self) -> None:
@@ -142,16 +173,22 @@ class DatasetConfig:
         return [base + self.seed * SCENES_PER_SEED + k for k in range(self.scenes)]
 
 
-def scene_episode(robot: str, seed: int, classes, scene_seed: int):
-    """The episode of labelled scene ``scene_seed`` of a dataset of ``robot``, ``seed`` and ``classes`` (its
-    ``DatasetConfig`` fields), as labelling builds it: the object class drawn from ``[seed, scene_seed]``, the
-    sensors seeded by the scene seed. Returns ``(episode, class, rng)``, the rng as the draw left it."""
+def scene_episode(robot: str, seed: int, classes, scene_seed: int, kind: str = "single"):
+    """The episode of labelled scene ``scene_seed`` of a dataset of ``robot``, ``seed``, ``classes`` and ``kind``
+    (its ``DatasetConfig`` fields), as labelling builds it, the sensors seeded by the scene seed: for ``single``, the
+    object class drawn from ``[seed, scene_seed]``; for ``clutter_kitchen``, the kitchen of ``scene_seed`` with its
+    other objects drawn from ``classes`` (its target a plate or a bowl, found by the segmenter). Returns
+    ``(episode, target class, rng)``, the rng as the class draw left it."""
     from sim.episode import Episode
 
     rng = np.random.default_rng([int(seed), int(scene_seed)])
     cls = classes[int(rng.integers(len(classes)))]
-    ep = Episode.start(robot, "single", seed=scene_seed, object_class=cls, observe_seed=scene_seed)
-    return ep, cls, rng
+    if kind == "single":
+        ep = Episode.start(robot, "single", seed=scene_seed, object_class=cls, observe_seed=scene_seed)
+        return ep, cls, rng
+    pool = tuple(c for c in classes if c in TRAINING_CLASSES)
+    ep = Episode.start(robot, kind, seed=scene_seed, observe_seed=scene_seed, pool=pool)
+    return ep, ep.target.object_class, rng
 
 
 def label_scene(cfg: DatasetConfig, scene_seed: int, out_dir) -> dict:
@@ -159,12 +196,12 @@ def label_scene(cfg: DatasetConfig, scene_seed: int, out_dir) -> dict:
     from grasp_opt import SHARD_VERSION, PlannerConfig, reduced_rgb, write_shard
     from sim.trial import JUDGE_VERSION
 
-    ep, cls, rng = scene_episode(cfg.robot, cfg.seed, cfg.classes, scene_seed)
+    ep, cls, rng = scene_episode(cfg.robot, cfg.seed, cfg.classes, scene_seed, cfg.kind)
     robot = ep.scene.robot
     if cfg.source == "planner":  # the planner's own configuration, with the round's model
         planner_cfg = PlannerConfig(n_candidates=cfg.n_candidates)
         scored = ep.score(
-            seed=scene_seed, budget=cfg.sample_attempts, method="paper", config=planner_cfg, model=cfg.model
+            seed=scene_seed, budget=cfg.sample_attempts, method=cfg.method, config=planner_cfg, model=cfg.model
         )
         plans, sources = _planner_choices(ep, scored, scene_seed, cfg.top_k)
     else:
@@ -305,6 +342,12 @@ def generate_dataset(
         old = json.loads(meta_path.read_text())
         if old["config"]["robot"] != cfg.robot or old["split"] != meta["split"]:
             raise SimError(f"{out} holds a {old['split']} dataset for {old['config']['robot']}: use another folder")
+        if (old["config"].get("kind", "single"), old["config"].get("method", "paper")) != (cfg.kind, cfg.method):
+            raise SimError(
+                f"{out} holds {old['config'].get('kind', 'single')} scenes of the "
+                f"{old['config'].get('method', 'paper')} method's rows: use another folder for {cfg.kind} and "
+                f"{cfg.method}"
+            )
         was = (old["config"].get("source", "random"), old.get("model_sha256"))
         if was != (cfg.source, meta.get("model_sha256")):
             what = "random grasps" if was[0] == "random" else f"the choices of the model with sha256 {was[1]}"

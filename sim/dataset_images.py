@@ -49,7 +49,9 @@ def add_images(folder, progress: Callable[[str], None] | None = print, every: in
             counts["had_image"] += 1
             continue
         scene_seed = int(path.stem.split("_")[1])
-        ep, cls, _ = scene_episode(cfg["robot"], cfg.get("seed", 0), tuple(cfg["classes"]), scene_seed)
+        ep, cls, _ = scene_episode(
+            cfg["robot"], cfg.get("seed", 0), tuple(cfg["classes"]), scene_seed, cfg.get("kind", "single")
+        )
         stored = shard.get("object_class")
         if stored is not None and len(stored) and str(stored[0]) != cls:
             raise SimError(f"{path}: labelled with class {stored[0]!r}, the scene seed now draws {cls!r}; relabel")
