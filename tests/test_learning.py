@@ -374,6 +374,60 @@ def test_planner_round_labels_the_scores_top_rows_and_refinements_and_resumes(tm
         generate_dataset(DatasetConfig(robot="wam_barrett", scenes=1, workers=1), out)
 
 
+def test_a_kitchen_round_labels_the_rules_rows_in_clutter_of_training_classes(tmp_path):
+    """``kind="clutter_kitchen"``, ``method="geometric"``: the scene is the kitchen of its seed with training-class
+    neighbours only, its target a plate or a bowl; the top rows are the rule's first rows with a path, in its order;
+    the folder refuses another kind or method."""
+    from sim.dataset import scene_episode
+
+    model = str(MODELS / "wam_barrett.json")
+    cfg = DatasetConfig(
+        robot="wam_barrett",
+        scenes=1,
+        seed=3,
+        workers=1,
+        source="planner",
+        model=model,
+        top_k=2,
+        explore_per_success=0,
+        kind="clutter_kitchen",
+        method="geometric",
+    )
+    out = tmp_path / "kitchen"
+    generate_dataset(cfg, out)
+    (shard,) = sorted(out.glob("shard_*.npz"))
+    d = dict(np.load(shard))
+    assert int(d["scene_seed"][0]) == 300_000 and str(d["object_class"][0]) in ("plate", "bowl")
+    src = list(d["source"])
+    assert src.count("score_top") == 2 and set(src) <= {"score_top", "refined"}
+    ep, cls, _ = scene_episode("wam_barrett", 3, cfg.classes, 300_000, "clutter_kitchen")
+    assert cls == str(d["object_class"][0])
+    assert {o.spec.object_class for o in ep.scene.objects} <= {"plate", "bowl", "block"}
+    scored = ep.score(seed=300_000, method="geometric", model=model)
+    ranked = [scored.theta[i] for i in scored.order()]
+    top = d["theta"][d["source"] == "score_top"]
+    picks = [next(r for r, th in enumerate(ranked) if np.allclose(th, t)) for t in top]
+    assert picks == sorted(picks)
+    with pytest.raises(SimError, match="holds clutter_kitchen scenes of the geometric method's rows"):
+        generate_dataset(DatasetConfig(robot="wam_barrett", scenes=1, seed=3, workers=1, source="planner",
+                                       model=model), out)  # fmt: skip
+
+
+def test_clutter_dataset_refusals():
+    model = str(MODELS / "wam_barrett.json")
+    kw = dict(robot="wam_barrett", scenes=1, source="planner", model=model, kind="clutter_kitchen")
+    with pytest.raises(SimError, match="Table 2's test scenes"):
+        DatasetConfig(**{**kw, "scenes": 60_001}).validate()
+    with pytest.raises(SimError, match="labels the planner's choices: add --source planner"):
+        DatasetConfig(robot="wam_barrett", scenes=1, kind="clutter_kitchen").validate()
+    with pytest.raises(SimError, match="kind must be one of"):
+        DatasetConfig(**{**kw, "kind": "dishwasher"}).validate()
+    with pytest.raises(SimError, match="method must be one of"):
+        DatasetConfig(**{**kw, "method": "oracle"}).validate()
+    with pytest.raises(SimError, match="chooses the rows of --source planner"):
+        DatasetConfig(robot="wam_barrett", scenes=1, method="geometric").validate()
+
+
 def test_planner_round_refusals(tmp_path):
     shipped = str(MODELS / "katana_gripper.json")
     with pytest.raises(SimError, match="--source planner labels a model's choices: give the model"):
