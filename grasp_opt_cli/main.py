@@ -370,8 +370,8 @@ def build_parser() -> argparse.ArgumentParser:
     s.add_argument(
         "--kind",
         default="single",
-        choices=["single", "clutter_kitchen"],
-        help="scenes: one object on the table, or a kitchen of training classes (with --source planner)",
+        choices=["single", "clutter_kitchen", "clutter_terrain"],
+        help="scenes: one object on the table, or clutter of training classes (with --source planner)",
     )
     s.add_argument(
         "--method",

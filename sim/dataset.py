@@ -18,10 +18,12 @@ by default) is ``source``:
   refinement that has a path is executed (``refined``). So the labels land where the method's choice and the
   refiner's land, and a model trained on them is corrected there.
 
-The scenes are ``kind``: ``"single"``, one object of a training class on the table, or ``"clutter_kitchen"``,
-the kitchen scene kind with its other objects drawn from the training classes only (its target a plate or a
-bowl, found by the planner's segmenter), labelled with ``source`` ``"planner"`` only; a clutter dataset refuses
-scene seeds of Table 2's test scenes (:data:`TEST_CLUTTER_SEEDS`).
+The scenes are ``kind``: ``"single"``, one object of a training class on the table; ``"clutter_kitchen"``, the
+kitchen scene kind with its other objects drawn from the training classes only (its target a plate or a bowl); or
+``"clutter_terrain"``, the uneven ground with a block or a bowl the target (:data:`CLUTTER_TARGETS`) and the
+other objects training classes. The clutter targets are found by the planner's segmenter; clutter is labelled
+with ``source`` ``"planner"`` only, and a clutter dataset refuses scene seeds of Table 2's test scenes
+(:data:`TEST_CLUTTER_SEEDS`).
 
 Around each success
 (the random ones first, then the perturbed copies that succeed, up to ``explore_successes`` in all),
@@ -64,7 +66,9 @@ __all__ = ["DatasetConfig", "generate_dataset", "label_scene"]
 #: How the grasps of a scene are chosen (see the module docstring).
 SOURCES = ("random", "planner")
 #: The scene kinds a dataset labels (see the module docstring).
-KINDS = ("single", "clutter_kitchen")
+KINDS = ("single", "clutter_kitchen", "clutter_terrain")
+#: A clutter dataset's target classes per kind: training classes only (the test terrain's tubes and rocks are not).
+CLUTTER_TARGETS = {"clutter_kitchen": None, "clutter_terrain": ("block", "bowl")}
 #: The methods whose rows source "planner" labels: the paper's sampler ranked by the model, or the rule's grasps.
 PLANNER_METHODS = ("paper", "geometric")
 #: Scene seeds a clutter dataset may not use: Table 2's test scenes (``benchmarks.table2.SEED_BASE``, 50,000 and
@@ -187,7 +191,10 @@ def scene_episode(robot: str, seed: int, classes, scene_seed: int, kind: str = "
         ep = Episode.start(robot, "single", seed=scene_seed, object_class=cls, observe_seed=scene_seed)
         return ep, cls, rng
     pool = tuple(c for c in classes if c in TRAINING_CLASSES)
-    ep = Episode.start(robot, kind, seed=scene_seed, observe_seed=scene_seed, pool=pool)
+    options = {"pool": pool}
+    if CLUTTER_TARGETS[kind] is not None:  # the kitchen's own targets, plates and bowls, are training classes
+        options["targets"] = CLUTTER_TARGETS[kind]
+    ep = Episode.start(robot, kind, seed=scene_seed, observe_seed=scene_seed, **options)
     return ep, ep.target.object_class, rng
 
 
