@@ -105,6 +105,17 @@ VARIANT_SPECS: dict[str, str] = {
         )
     },
     **{
+        f"clutter_round_{name}": "the WAM candidate models/wam_barrett_clutter1.json (not shipped)"
+        for name in (
+            "table1_validation",
+            "table2_validation_200",
+            "kitchen_meshes_validation_200",
+            "terrain_validation",
+            "dome_validation",
+            "visor_validation",
+        )
+    },
+    **{
         f"hand_fixed_{name}": "RefineOptions.hand 'fixed' (left 'free')"
         for name in (
             "table1_validation",
