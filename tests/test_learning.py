@@ -408,9 +408,9 @@ def test_a_kitchen_round_labels_the_rules_rows_in_clutter_of_training_classes(tm
     top = d["theta"][d["source"] == "score_top"]
     picks = [next(r for r, th in enumerate(ranked) if np.allclose(th, t)) for t in top]
     assert picks == sorted(picks)
+    single = DatasetConfig(robot="wam_barrett", scenes=1, seed=3, workers=1, source="planner", model=model)
     with pytest.raises(SimError, match="holds clutter_kitchen scenes of the geometric method's rows"):
-        generate_dataset(DatasetConfig(robot="wam_barrett", scenes=1, seed=3, workers=1, source="planner",
-                                       model=model), out)  # fmt: skip
+        generate_dataset(single, out)
 
 
 def test_clutter_dataset_refusals():
