@@ -41,7 +41,9 @@ trial-log mechanism, :class:`sim.trial_log.TrialLog`), and a rerun skips the sce
 have their shard, so an interrupted run loses only the scenes in flight. A Ctrl-C stops the workers at once
 (:meth:`sim.dataset_engines.DatasetEngine.abort`), removes any shard left half-written (``shard_*.tmp.npz``, also
 at the start of a run), prints one line saying how many scenes are labelled and how to resume, and raises
-the KeyboardInterrupt on (``grasp-opt dataset`` exits with 130). Scenes run in parallel over local processes
+the KeyboardInterrupt on (``grasp-opt dataset`` exits with 130). A folder takes one run at a time: the run holds
+``labelling.lock`` in it, a second run into the folder is refused while the first lives, and the lock of a run
+that was killed outright is taken over. Scenes run in parallel over local processes
 (the default) or on Ray (:mod:`sim.dataset_engines`).
 """
 
@@ -50,6 +52,7 @@ from __future__ import annotations
 import hashlib
 import json
 import os
+import socket
 import sys
 import time
 from dataclasses import asdict, dataclass, replace
@@ -331,16 +334,63 @@ def generate_dataset(
     """Label ``cfg.scenes`` scenes into ``out_dir`` (resumable); returns a summary. Progress goes to
     ``progress`` (default: standard error). ``engine`` runs the scenes (:mod:`sim.dataset_engines`: ``local``
     processes, or ``ray`` on a local Ray instance or the cluster at ``address``); the shards, the log and the
-    labels are the same whatever the engine."""
-    from grasp_opt import shard_path
-    from sim.trial_log import TrialLog
-
+    labels are the same whatever the engine. A folder is labelled by one run at a time (``labelling.lock`` in it,
+    :data:`LOCK_NAME`): a second run into it is refused while the first lives."""
     cfg = cfg.validate()
     if cfg.model:  # every worker (a Ray node too) reads it by this path
         cfg = replace(cfg, model=str(Path(cfg.model).resolve()))
     progress = progress or sys.stderr
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
+    lock = _acquire_lock(out)
+    try:
+        return _label_folder(cfg, out, progress, engine, address)
+    finally:
+        lock.unlink(missing_ok=True)
+
+
+#: The file that marks a folder as being labelled (the labelling process's host and pid).
+LOCK_NAME = "labelling.lock"
+
+
+def _acquire_lock(out: Path) -> Path:
+    """Mark ``out`` as being labelled by this process, or refuse where another live run holds it. A lock whose
+    process is gone (on this host) is taken over; one from another host is refused with how to clear it."""
+    path = out / LOCK_NAME
+    me = f"{socket.gethostname()} {os.getpid()}"
+    for _ in range(2):
+        try:
+            fd = os.open(path, os.O_CREAT | os.O_EXCL | os.O_WRONLY)
+        except FileExistsError:
+            host, _, pid = path.read_text().strip().partition(" ")
+            if host == socket.gethostname() and pid.isdigit() and not _alive(int(pid)):
+                path.unlink(missing_ok=True)  # a run that was killed: its lock is stale
+                continue
+            raise SimError(
+                f"{out} is being labelled by process {pid or '?'} on {host or '?'} (lock {path}): wait for that run "
+                "or stop it; two runs into one folder would label the same scenes twice. If that run is gone, "
+                f"delete {path}"
+            ) from None
+        with os.fdopen(fd, "w") as f:
+            f.write(me)
+        return path
+    raise SimError(f"could not take the lock {path}: another run took it first")
+
+
+def _alive(pid: int) -> bool:
+    try:
+        os.kill(pid, 0)
+    except ProcessLookupError:
+        return False
+    except PermissionError:  # another user's live process
+        return True
+    return True
+
+
+def _label_folder(cfg: DatasetConfig, out: Path, progress, engine: str, address: str | None) -> dict:
+    from grasp_opt import shard_path
+    from sim.trial_log import TrialLog
+
     meta_path = out / "dataset.json"
     meta = {"config": asdict(cfg), "split": "validation" if cfg.validation else "training"}
     if cfg.model:

@@ -480,3 +480,24 @@ def test_planner_rounds_reads_the_first_choice_of_each_scene(tmp_path):
     _write_box_dataset(tmp_path / "random", "validation", robust=True)
     with pytest.raises(SystemExit):  # random labels hold no planner choice
         planner_rounds(["--data", str(tmp_path / "random"), "--out", str(out)])
+
+
+def test_a_folder_takes_one_labelling_run_at_a_time(tmp_path):
+    """A live run's lock refuses a second run into its folder; a dead run's lock is taken over, and released."""
+    import os
+    import socket
+
+    from sim.dataset import LOCK_NAME
+
+    out = tmp_path / "data"
+    out.mkdir()
+    lock = out / LOCK_NAME
+    cfg = DatasetConfig(robot="wam_barrett", scenes=1, per_scene=1, explore_per_success=0, workers=1)
+    lock.write_text(f"{socket.gethostname()} {os.getppid()}")  # a live process: this test's parent
+    with pytest.raises(SimError, match="is being labelled by process"):
+        generate_dataset(cfg, out)
+    assert not list(out.glob("shard_*.npz"))
+    dead = subprocess.run([sys.executable, "-c", "import os; print(os.getpid())"], capture_output=True, text=True)
+    lock.write_text(f"{socket.gethostname()} {dead.stdout.strip()}")  # that process has exited
+    assert generate_dataset(cfg, out)["scenes"] == 1
+    assert not lock.exists()
