@@ -55,6 +55,16 @@ def _variants(setting: str, prefix: str, kinds: tuple[str, ...]) -> dict[str, st
     return {f"{prefix}_{kind}_validation": setting for kind in kinds}
 
 
+#: The specs of a rule measured on Table 1 validation, the fresh kitchens (offset 200), the terrain and the domes.
+_FRESH_KITCHEN_RULE_SPECS = (
+    "table1_validation",
+    "table2_validation_200",
+    "kitchen_meshes_validation_200",
+    "terrain_validation",
+    "dome_validation",
+    "visor_validation",
+)
+
 #: Specs that ran a setting the code does not ship (a variant measured and left off; docs/decisions.md): their
 #: results are listed in docs/results.md, but never stand for their method in the README's table.
 VARIANT_SPECS: dict[str, str] = {
@@ -95,37 +105,13 @@ VARIANT_SPECS: dict[str, str] = {
     },
     **{
         f"kitchen_round_{name}": "the WAM candidate models/wam_barrett_kitchen1.json (not shipped)"
-        for name in (
-            "table1_validation",
-            "table2_validation_200",
-            "kitchen_meshes_validation_200",
-            "terrain_validation",
-            "dome_validation",
-            "visor_validation",
-        )
+        for name in _FRESH_KITCHEN_RULE_SPECS
     },
     **{
         f"clutter_round_{name}": "the WAM candidate models/wam_barrett_clutter1.json (not shipped)"
-        for name in (
-            "table1_validation",
-            "table2_validation_200",
-            "kitchen_meshes_validation_200",
-            "terrain_validation",
-            "dome_validation",
-            "visor_validation",
-        )
+        for name in _FRESH_KITCHEN_RULE_SPECS
     },
-    **{
-        f"hand_fixed_{name}": "RefineOptions.hand 'fixed' (left 'free')"
-        for name in (
-            "table1_validation",
-            "table2_validation_200",
-            "kitchen_meshes_validation_200",
-            "terrain_validation",
-            "dome_validation",
-            "visor_validation",
-        )
-    },
+    **{f"hand_fixed_{name}": "RefineOptions.hand 'fixed' (left 'free')" for name in _FRESH_KITCHEN_RULE_SPECS},
 }
 
 
