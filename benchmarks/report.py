@@ -65,6 +65,16 @@ _FRESH_KITCHEN_RULE_SPECS = (
     "visor_validation",
 )
 
+#: The specs of the single round's rule: fresh validation scenes, each beside a control of the shipped model.
+_FRESH_SINGLE_ROUND_SPECS = (
+    "table1_validation",
+    "table2_validation_300",
+    "kitchen_meshes_validation_300",
+    "terrain_validation_100",
+    "dome_validation_100",
+    "visor_validation_100",
+)
+
 #: Specs that ran a setting the code does not ship (a variant measured and left off; docs/decisions.md): their
 #: results are listed in docs/results.md, but never stand for their method in the README's table.
 VARIANT_SPECS: dict[str, str] = {
@@ -106,6 +116,10 @@ VARIANT_SPECS: dict[str, str] = {
     **{
         f"kitchen_round_{name}": "the WAM candidate models/wam_barrett_kitchen1.json (not shipped)"
         for name in _FRESH_KITCHEN_RULE_SPECS
+    },
+    **{
+        f"single_round_{name}": "the WAM candidate models/wam_barrett_single1.json (not shipped)"
+        for name in _FRESH_SINGLE_ROUND_SPECS
     },
     **{
         f"clutter_round_{name}": "the WAM candidate models/wam_barrett_clutter1.json (not shipped)"
