@@ -1294,29 +1294,26 @@ def render_readme(results: list[Result]) -> str:
                 _link(r),
             ]
         )
-    for r in _newest(
-        current,
-        "table2",
-        lambda r: (tuple(sorted(r.get("overall") or {})), str(r.get("config", "kinds")), _mesh_neighbours(r)),
+    for r, m, o in _newest_per_method(
+        current, "table2", lambda r: (str(r.get("config", "kinds")), _mesh_neighbours(r))
     ):
         split, target = _split_target(r)
         kinds = ", ".join(k.removeprefix("clutter_") for k in r.get("config", "kinds") or [])
         label = f"Table 2 (clutter: {kinds})" if kinds else "Table 2 (clutter)"
-        for m, o in _sorted_items(r.get("overall")):
-            rows.append(
-                [
-                    label,
-                    r.robot,
-                    code(m),
-                    f"{split} (mesh neighbours)" if _mesh_neighbours(r) else split,
-                    target,
-                    pct(o.get("prediction_rate")),
-                    agg_ci(o, "success"),
-                    agg_ci(o, "robust_success"),
-                    o.get("trials", "-"),
-                    _link(r),
-                ]
-            )
+        rows.append(
+            [
+                label,
+                r.robot,
+                code(m),
+                f"{split} (mesh neighbours)" if _mesh_neighbours(r) else split,
+                target,
+                pct(o.get("prediction_rate")),
+                agg_ci(o, "success"),
+                agg_ci(o, "robust_success"),
+                o.get("trials", "-"),
+                _link(r),
+            ]
+        )
     for r in _newest(current, "table3", lambda r: (method_label(r),)):
         rows.append(
             [
@@ -1375,12 +1372,26 @@ def _newest(results: list[Result], benchmark: str, key) -> list[Result]:
     newest: dict[tuple, Result] = {}
     for r in (r for r in results if r.benchmark == benchmark):
         k = (r.robot, *_split_target(r), *key(r))
-        if k not in newest or (str(r.get("date", default="")), r.name) > (
-            str(newest[k].get("date", default="")),
-            newest[k].name,
-        ):
+        if k not in newest or _run_order(r) > _run_order(newest[k]):
             newest[k] = r
     return sorted(newest.values(), key=lambda r: (r.robot, r.name))
+
+
+def _newest_per_method(results: list[Result], benchmark: str, key) -> list[tuple[Result, str, dict]]:
+    """``benchmark``'s ``(result, method, its overall figures)``, from only the newest run (by date, then file name)
+    that ran the method, per robot, split, target and ``key(r)`` (e.g. the scene kinds), sorted by robot, file and
+    method: a file that runs several methods stands for each of them only until a newer run of that method."""
+    newest: dict[tuple, tuple[Result, str, dict]] = {}
+    for r in (r for r in results if r.benchmark == benchmark):
+        for m, o in _sorted_items(r.get("overall")):
+            k = (r.robot, *_split_target(r), *key(r), m)
+            if k not in newest or _run_order(r) > _run_order(newest[k][0]):
+                newest[k] = (r, m, o)
+    return sorted(newest.values(), key=lambda t: (t[0].robot, t[0].name, str(t[1])))
+
+
+def _run_order(r: Result) -> tuple[str, str]:
+    return str(r.get("date", default="")), r.name
 
 
 def _link(r: Result) -> str:
