@@ -75,6 +75,16 @@ _FRESH_SINGLE_ROUND_SPECS = (
     "visor_validation_100",
 )
 
+#: The specs of the terrain-share rule: fresh validation scenes, each beside a control of the shipped model.
+_FRESH_TERRAIN_SHARE_SPECS = (
+    "table1_validation",
+    "table2_validation_400",
+    "kitchen_meshes_validation_400",
+    "terrain_validation_200",
+    "dome_validation_200",
+    "visor_validation_200",
+)
+
 #: Specs that ran a setting the code does not ship (a variant measured and left off; docs/decisions.md): their
 #: results are listed in docs/results.md, but never stand for their method in the README's table.
 VARIANT_SPECS: dict[str, str] = {
@@ -120,6 +130,10 @@ VARIANT_SPECS: dict[str, str] = {
     **{
         f"single_round_{name}": "the WAM candidate models/wam_barrett_single1.json (not shipped)"
         for name in _FRESH_SINGLE_ROUND_SPECS
+    },
+    **{
+        f"terrain_share_{name}": "the WAM candidate models/wam_barrett_terrain_share.json (not shipped)"
+        for name in _FRESH_TERRAIN_SHARE_SPECS
     },
     **{
         f"clutter_round_{name}": "the WAM candidate models/wam_barrett_clutter1.json (not shipped)"

@@ -1,0 +1,16 @@
+"""The control of ``terrain_share_kitchen_meshes_validation_400``: the shipped WAM model on the same scenes,
+``geometric_refined`` only. The rule is ``terrain_share_table1_validation``'s."""
+
+from benchmarks.runner import Spec
+
+SPEC = Spec(
+    name="terrain_share_control_kitchen_meshes_validation_400",
+    benchmark="table2",
+    split="validation",
+    robots=("wam_barrett",),
+    methods=("geometric_refined",),
+    trials_per_unit=20,
+    seed_offset=400,
+    out="results/terrain_share_control_kitchen_meshes_validation_400_{robot}.json",
+    options={"max_scenes": 80, "mesh_neighbours": True, "model": None},
+)

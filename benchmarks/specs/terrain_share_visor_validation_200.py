@@ -1,0 +1,17 @@
+"""The terrain-share candidate WAM model (``models/wam_barrett_terrain_share.json``), ``geometric_refined`` only, on
+the scenes of ``terrain_share_control_visor_validation_200``. The rule and the controls are
+``terrain_share_table1_validation``'s."""
+
+from benchmarks.runner import Spec
+
+SPEC = Spec(
+    name="terrain_share_visor_validation_200",
+    benchmark="table1",
+    split="validation",
+    robots=("wam_barrett",),
+    methods=("geometric_refined",),
+    trials_per_unit=20,
+    seed_offset=200,
+    out="results/terrain_share_visor_200_{robot}_{method}.json",
+    options={"classes": ("visored_dome",), "model": "models/wam_barrett_terrain_share.json"},
+)
