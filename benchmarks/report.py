@@ -85,6 +85,16 @@ _FRESH_TERRAIN_SHARE_SPECS = (
     "visor_validation_200",
 )
 
+#: The specs of the second single-object round's rule: fresh validation scenes, each beside a control.
+_FRESH_SINGLE_ROUND2_SPECS = (
+    "table1_validation",
+    "table2_validation_500",
+    "kitchen_meshes_validation_500",
+    "terrain_validation_300",
+    "dome_validation_300",
+    "visor_validation_300",
+)
+
 #: Specs that ran a setting the code does not ship (a variant measured and left off; docs/decisions.md): their
 #: results are listed in docs/results.md, but never stand for their method in the README's table.
 VARIANT_SPECS: dict[str, str] = {
@@ -134,6 +144,10 @@ VARIANT_SPECS: dict[str, str] = {
     **{
         f"terrain_share_{name}": "the WAM candidate models/wam_barrett_terrain_share.json (not shipped)"
         for name in _FRESH_TERRAIN_SHARE_SPECS
+    },
+    **{
+        f"single_round2_{name}": "the WAM candidate models/wam_barrett_single2.json (not shipped)"
+        for name in _FRESH_SINGLE_ROUND2_SPECS
     },
     **{
         f"clutter_round_{name}": "the WAM candidate models/wam_barrett_clutter1.json (not shipped)"

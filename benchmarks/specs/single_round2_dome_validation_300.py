@@ -1,0 +1,17 @@
+"""The second round's candidate WAM model (``models/wam_barrett_single2.json``), ``geometric_refined`` only, on
+the scenes of ``single_round2_control_dome_validation_300``. The rule and the controls are
+``single_round2_table1_validation``'s."""
+
+from benchmarks.runner import Spec
+
+SPEC = Spec(
+    name="single_round2_dome_validation_300",
+    benchmark="table1",
+    split="validation",
+    robots=("wam_barrett",),
+    methods=("geometric_refined",),
+    trials_per_unit=20,
+    seed_offset=300,
+    out="results/single_round2_dome_300_{robot}_{method}.json",
+    options={"classes": ("upturned_bowl",), "model": "models/wam_barrett_single2.json"},
+)
