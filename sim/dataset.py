@@ -52,7 +52,6 @@ from __future__ import annotations
 import hashlib
 import json
 import os
-import socket
 import sys
 import time
 from dataclasses import asdict, dataclass, replace
@@ -63,6 +62,7 @@ import numpy as np
 from sim.dataset_engines import make_engine
 from sim.errors import SimError
 from sim.objects import NOVEL_CLASSES, TRAINING_CLASSES
+from sim.run_lock import hold_run_lock
 
 __all__ = ["DatasetConfig", "generate_dataset", "label_scene"]
 
@@ -342,49 +342,13 @@ def generate_dataset(
     progress = progress or sys.stderr
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
-    lock = _acquire_lock(out)
-    try:
+    busy = f"{out} is being labelled (two runs into one folder would label the same scenes twice)"
+    with hold_run_lock(out / LOCK_NAME, busy):
         return _label_folder(cfg, out, progress, engine, address)
-    finally:
-        lock.unlink(missing_ok=True)
 
 
-#: The file that marks a folder as being labelled (the labelling process's host and pid).
+#: The file that marks a folder as being labelled (the labelling process's host and pid, :mod:`sim.run_lock`).
 LOCK_NAME = "labelling.lock"
-
-
-def _acquire_lock(out: Path) -> Path:
-    """Mark ``out`` as being labelled by this process, or refuse where another live run holds it. A lock whose
-    process is gone (on this host) is taken over; one from another host is refused with how to clear it."""
-    path = out / LOCK_NAME
-    me = f"{socket.gethostname()} {os.getpid()}"
-    for _ in range(2):
-        try:
-            fd = os.open(path, os.O_CREAT | os.O_EXCL | os.O_WRONLY)
-        except FileExistsError:
-            host, _, pid = path.read_text().strip().partition(" ")
-            if host == socket.gethostname() and pid.isdigit() and not _alive(int(pid)):
-                path.unlink(missing_ok=True)  # a run that was killed: its lock is stale
-                continue
-            raise SimError(
-                f"{out} is being labelled by process {pid or '?'} on {host or '?'} (lock {path}): wait for that run "
-                "or stop it; two runs into one folder would label the same scenes twice. If that run is gone, "
-                f"delete {path}"
-            ) from None
-        with os.fdopen(fd, "w") as f:
-            f.write(me)
-        return path
-    raise SimError(f"could not take the lock {path}: another run took it first")
-
-
-def _alive(pid: int) -> bool:
-    try:
-        os.kill(pid, 0)
-    except ProcessLookupError:
-        return False
-    except PermissionError:  # another user's live process
-        return True
-    return True
 
 
 def _label_folder(cfg: DatasetConfig, out: Path, progress, engine: str, address: str | None) -> dict:

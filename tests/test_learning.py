@@ -494,7 +494,7 @@ def test_a_folder_takes_one_labelling_run_at_a_time(tmp_path):
     lock = out / LOCK_NAME
     cfg = DatasetConfig(robot="wam_barrett", scenes=1, per_scene=1, explore_per_success=0, workers=1)
     lock.write_text(f"{socket.gethostname()} {os.getppid()}")  # a live process: this test's parent
-    with pytest.raises(SimError, match="is being labelled by process"):
+    with pytest.raises(SimError, match=r"is being labelled .*: process \d+ on .* holds the lock"):
         generate_dataset(cfg, out)
     assert not list(out.glob("shard_*.npz"))
     dead = subprocess.run([sys.executable, "-c", "import os; print(os.getpid())"], capture_output=True, text=True)

@@ -90,6 +90,27 @@ def test_a_spec_that_cannot_run_is_refused_before_it_starts(tmp_path):
     assert not list(tmp_path.iterdir())
 
 
+def test_an_output_takes_one_run_at_a_time(tmp_path):
+    """A live run's lock on an output refuses a second run before its first trial; a dead run's lock is taken
+    over, and released when the run ends."""
+    import os
+    import socket
+    import subprocess
+    import sys
+
+    spec = tiny(tmp_path, methods=("geometric",), comparison=None)
+    out = tmp_path / "t1_wam_barrett_geometric.json"
+    lock = out.with_suffix(".lock")
+    lock.write_text(f"{socket.gethostname()} {os.getppid()}")  # a live process: this test's parent
+    with pytest.raises(SpecError, match=r"is being run .*: process \d+ on .* holds the lock"):
+        run_spec(spec, limit=1, stream=io.StringIO())
+    assert sorted(p.name for p in tmp_path.iterdir()) == [lock.name]  # nothing ran, nothing written
+    dead = subprocess.run([sys.executable, "-c", "import os; print(os.getpid())"], capture_output=True, text=True)
+    lock.write_text(f"{socket.gethostname()} {dead.stdout.strip()}")  # that process has exited
+    (result,) = run_spec(spec, limit=0, stream=io.StringIO())
+    assert result.new_units == 0 and out.is_file() and not lock.exists()
+
+
 def test_the_sign_test_is_the_exact_binomial_tail():
     assert sign_test_p(0, 0) == 1.0
     assert sign_test_p(3, 3) == 1.0

@@ -15,6 +15,7 @@ import json
 import sys
 import time
 from collections.abc import Iterable, Sequence
+from contextlib import ExitStack
 from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Any, Protocol
@@ -151,9 +152,12 @@ def run_spec(
     arms of a comparison then run the same first units).
     ``out`` replaces the spec's output template and ``seed_offset`` its seed offset. Raises
     :class:`~benchmarks.runner.spec.SpecError` for a spec that cannot run and
-    :class:`benchmarks.splits.SplitProtocolError` for a test run the protocol refuses (before any trial)."""
+    :class:`benchmarks.splits.SplitProtocolError` for a test run the protocol refuses (before any trial). An output is
+    written by one run at a time (``<out>.lock``, :mod:`sim.run_lock`): a second run of it is refused while the first
+    lives."""
     from benchmarks._common import environment, file_sha256, provenance
     from benchmarks.splits import check_test_run
+    from sim.run_lock import RunLockError, hold_run_lock
     from sim.trial_log import TrialLog
 
     stream = stream or sys.stderr
@@ -192,34 +196,41 @@ def run_spec(
         if bench.guarded:
             check_test_run(prov, path, bench.name)
         prepared.append((path, run, prov))
-    results = []
-    for path, run, prov in prepared:
-        log = TrialLog(path.with_suffix(".trials.jsonl"), bench.key_fields)
-        new, complete, t0 = 0, True, time.time()
-        units = iter(bench.units(run, log))
-        while True:
-            if limit is not None and new >= limit:  # before drawing the next unit (a draw may pick a scene)
-                complete = False
-                break
-            unit = next(units, _END)
-            if unit is _END:
-                break
-            before = len(log.rows)
-            bench.run_unit(run, unit, log)
-            new += len(log.rows) > before
-            for row in log.rows[before:]:
-                count = f"{len(log.rows)}" + (f"/{run.total}" if run.total is not None else "")
-                print(
-                    f"[{bench.name}] {count} {bench.describe(run, row, log)}; {time.time() - t0:.0f} s",
-                    file=stream,
-                    flush=True,
-                )
-        prov["seeds"] = [int(s) for s in run.seeds]
-        payload = bench.payload(run, log, prov)
-        payload.update(spec=spec.as_dict(), complete=complete, **environment())
-        _write(payload, path)
-        print(json.dumps(bench.finish(payload, path), indent=2, default=float))
-        results.append(RunResult(path, run.robot.name, run.methods, new, complete))
+    with ExitStack() as held:  # one run at a time per output: two would run and log the same trials twice
+        for path, _, _ in prepared:
+            busy = f"{path} is being run (a second run of it now would run and log the same trials twice)"
+            try:
+                held.enter_context(hold_run_lock(path.with_suffix(".lock"), busy))
+            except RunLockError as e:
+                raise SpecError(str(e)) from None
+        results = []
+        for path, run, prov in prepared:
+            log = TrialLog(path.with_suffix(".trials.jsonl"), bench.key_fields)
+            new, complete, t0 = 0, True, time.time()
+            units = iter(bench.units(run, log))
+            while True:
+                if limit is not None and new >= limit:  # before drawing the next unit (a draw may pick a scene)
+                    complete = False
+                    break
+                unit = next(units, _END)
+                if unit is _END:
+                    break
+                before = len(log.rows)
+                bench.run_unit(run, unit, log)
+                new += len(log.rows) > before
+                for row in log.rows[before:]:
+                    count = f"{len(log.rows)}" + (f"/{run.total}" if run.total is not None else "")
+                    print(
+                        f"[{bench.name}] {count} {bench.describe(run, row, log)}; {time.time() - t0:.0f} s",
+                        file=stream,
+                        flush=True,
+                    )
+            prov["seeds"] = [int(s) for s in run.seeds]
+            payload = bench.payload(run, log, prov)
+            payload.update(spec=spec.as_dict(), complete=complete, **environment())
+            _write(payload, path)
+            print(json.dumps(bench.finish(payload, path), indent=2, default=float))
+            results.append(RunResult(path, run.robot.name, run.methods, new, complete))
     if spec.comparison is not None:
         _compare(spec, bench, results, out)
     return results
