@@ -323,8 +323,9 @@ def test_the_tripods_rows_are_kept_or_bound_and_the_other_rows_are_free():
     """``GeometricConfig.refine_tripod`` and ``tripod_backoff``: each row of the rule says whether a refinement may
     move it (``ScoredGrasps.refinable``: every row, or with ``refine_tripod`` off not the tripod's) and how far it may
     back its hand off (``ScoredGrasps.max_backoff_m``): the tripod's rows the bound, every other row free; a hand
-    without a tripod has no kept or bounded row; ``None`` frees every row."""
+    without a tripod has no kept or bounded row; ``None`` frees every row; ``backoff_scope`` "all" bounds every row."""
     from grasp_opt import GraspPlanner
+    from sim.episode import Episode
     from sim.scene import make_scene
 
     scene = make_scene("single", load_robot("wam_barrett"), seed=2080013, object_class="upturned_bowl")
@@ -341,11 +342,19 @@ def test_the_tripods_rows_are_kept_or_bound_and_the_other_rows_are_free():
     unbounded = planner.score(obs, seed=0, method=free)
     assert np.isinf(unbounded.max_backoff_m).all()
     np.testing.assert_array_equal(unbounded.theta, rows.theta)
+    mixed = Episode.start("wam_barrett", "single", seed=2080206, object_class="upturned_bowl", target="segmented")
+    m_rows = mixed.score(seed=0, method="geometric")
+    assert np.isinf(m_rows.max_backoff_m).any() and (m_rows.max_backoff_m == 0.005).any()  # tripod and others
+    everywhere = mixed.score(seed=0, method=GeometricGrasps(GeometricConfig(backoff_scope="all")))
+    assert (everywhere.max_backoff_m == 0.005).all()  # every row bounded, and the same rows
+    np.testing.assert_array_equal(everywhere.theta, m_rows.theta)
     katana = make_scene("single", load_robot("katana_gripper"), seed=4, object_class="block")
     k_rows = GraspPlanner(katana.robot).score(katana.observe()[0], seed=0, method="geometric")
     assert len(k_rows) > 0 and np.isinf(k_rows.max_backoff_m).all() and k_rows.refinable.all()
     with pytest.raises(PlannerInputError, match="tripod_backoff"):
         GeometricConfig(tripod_backoff=-0.01)
+    with pytest.raises(PlannerInputError, match="backoff_scope"):
+        GeometricConfig(backoff_scope="section")
 
 
 def test_the_fingers_keep_out_of_what_the_approach_checker_holds():

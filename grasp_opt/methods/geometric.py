@@ -55,10 +55,11 @@ the range noise lifts a target's highest points 3-4 cm above its top, and the pa
 pinches keep the seen heights, which hold a rim or an edge the cap would flatten.
 
 A refinement that ends this method (``geometric_refined``) may back a tripod row's hand off along its approach by at
-most ``tripod_backoff`` (``ScoredGrasps.max_backoff_m``; the other rows are free): the tripod closes round a wide body
-low under its capped top, and a hand backed off closes its fingers higher up the body's shoulder, where a dome's
-surface faces up more steeply than the friction holds. With ``refine_tripod`` off (``ScoredGrasps.refinable``) the
-tripod's rows are kept as the rule placed them, not refined at all (measured, not the default: docs/decisions.md).
+most ``tripod_backoff`` (``ScoredGrasps.max_backoff_m``; the other rows are free, unless ``backoff_scope`` is "all":
+then every row is bounded): the tripod closes round a wide body low under its capped top, and a hand backed off closes
+its fingers higher up the body's shoulder, where a dome's surface faces up more steeply than the friction holds. With
+``refine_tripod`` off (``ScoredGrasps.refinable``) the tripod's rows are kept as the rule placed them, not refined at
+all (measured, not the default: docs/decisions.md).
 
 Where the raw points admit no section grasp, the denoised ones (completed the same way) are tried before the
 fallback (``denoised_retry``, ``diagnostics["denoised_retry"]``): the range noise spreads a target along the view,
@@ -142,6 +143,8 @@ TARGET_GAP_SHAPES = ("column", "surface")
 #: Where :attr:`GeometricConfig.top_cap_quantile` applies: every grasp of the rule, or only the tripod's (the wide
 #: enclosures from above; the pinches of rims, edges and narrow sections keep the seen heights).
 TOP_CAP_SCOPES = ("all", "tripod")
+#: The rows whose back-off ``GeometricConfig.tripod_backoff`` bounds (``GeometricConfig.backoff_scope``).
+BACKOFF_SCOPES = ("all", "tripod")
 
 
 @dataclass(frozen=True)
@@ -180,6 +183,7 @@ class GeometricConfig:
     top_cap_radius: float = 0.015  # [m] the horizontal neighbourhood of that quantile
     top_cap_scope: str = "tripod"  # where the capped top counts: "all" the rule's grasps, or only its "tripod" ones
     tripod_backoff: float | None = 0.005  # [m] how far refinement may back a tripod row's hand off (None: free)
+    backoff_scope: str = "tripod"  # the rows that bound holds: the "tripod" ones, or "all" the rule's rows
     refine_tripod: bool = True  # whether a refinement may move the tripod's rows at all (off: kept as placed)
     fingers_clear_on_approach: bool = True  # the open fingers kept out of the neighbours on the straight approach
     score_without_neighbours: bool = False  # a refinement's score reads the cloud less the neighbours (score_index)
@@ -212,6 +216,10 @@ class GeometricConfig:
         if not (np.isfinite(self.top_cap_radius) and self.top_cap_radius > 0):
             raise PlannerInputError(
                 f"GeometricConfig.top_cap_radius must be a positive distance in metres; got {self.top_cap_radius!r}"
+            )
+        if self.backoff_scope not in BACKOFF_SCOPES:
+            raise PlannerInputError(
+                f"GeometricConfig.backoff_scope is {self.backoff_scope!r}; use one of {', '.join(BACKOFF_SCOPES)}"
             )
         b = self.tripod_backoff
         if b is not None and not (isinstance(b, (int, float)) and np.isfinite(b) and b >= 0):
@@ -707,7 +715,8 @@ class GeometricGrasps(GraspMethod):
                 poses.append(T_hand)
                 priority.append(-g.score)
                 seeds.append(ctx.seed + offset + k)
-                backoff.append(cfg.tripod_backoff if g.tripod and cfg.tripod_backoff is not None else np.inf)
+                bounded = g.tripod or cfg.backoff_scope == "all"
+                backoff.append(cfg.tripod_backoff if bounded and cfg.tripod_backoff is not None else np.inf)
                 refinable.append(cfg.refine_tripod or not g.tripod)
                 row_grasps.append(g)
 
