@@ -1,0 +1,17 @@
+"""``GeometricConfig.backoff_scope`` "all" (run at the commit that makes it the default), ``geometric_refined``
+only, on the scenes of ``backoff_all_control_dome_validation_400``. The rule and the controls are
+``backoff_all_table1_validation``'s."""
+
+from benchmarks.runner import Spec
+
+SPEC = Spec(
+    name="backoff_all_dome_validation_400",
+    benchmark="table1",
+    split="validation",
+    robots=("wam_barrett",),
+    methods=("geometric_refined",),
+    trials_per_unit=30,
+    seed_offset=400,
+    out="results/backoff_all_dome_400_{robot}_{method}.json",
+    options={"classes": ("upturned_bowl",), "model": None},
+)
