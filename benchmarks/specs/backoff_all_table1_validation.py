@@ -11,7 +11,9 @@ without the mesh neighbours) at offset 600 and the terrain at offset 400, each b
 setting on the same scenes (``backoff_all_control_*``, run at the commit before the flip). Pre-registered before
 either ran: for ``geometric_refined``, "all" replaces "tripod" as the default if (1) the two domes together gain
 more robust successes than they lose; (2) Table 1 validation loses no more robust successes than it gains; (3) the
-kitchens and the terrain together lose no more robust successes than they gain."""
+kitchens and the terrain together lose no more robust successes than they gain; (4), added before any run had
+ended, the Katana's Table 1 validation (``backoff_all_katana_table1_validation``, whose rows "all" bounds where
+"tripod" bounded none) loses no more robust successes than it gains."""
 
 from benchmarks.runner import Spec
 
