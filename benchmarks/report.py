@@ -146,6 +146,18 @@ VARIANT_SPECS: dict[str, str] = {
         for name in _FRESH_TERRAIN_SHARE_SPECS
     },
     **{
+        f"backoff_all_{name}": "GeometricConfig.backoff_scope 'all' (left 'tripod')"
+        for name in (
+            "table1_validation",
+            "katana_table1_validation",
+            "table2_validation_600",
+            "kitchen_meshes_validation_600",
+            "terrain_validation_400",
+            "dome_validation_400",
+            "visor_validation_400",
+        )
+    },
+    **{
         f"single_round2_{name}": "the WAM candidate models/wam_barrett_single2.json (not shipped)"
         for name in _FRESH_SINGLE_ROUND2_SPECS
     },

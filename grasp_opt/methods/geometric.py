@@ -183,7 +183,7 @@ class GeometricConfig:
     top_cap_radius: float = 0.015  # [m] the horizontal neighbourhood of that quantile
     top_cap_scope: str = "tripod"  # where the capped top counts: "all" the rule's grasps, or only its "tripod" ones
     tripod_backoff: float | None = 0.005  # [m] how far refinement may back a tripod row's hand off (None: free)
-    backoff_scope: str = "all"  # the rows that bound holds: the "tripod" ones, or "all" the rule's rows
+    backoff_scope: str = "tripod"  # the rows that bound holds: the "tripod" ones, or "all" the rule's rows
     refine_tripod: bool = True  # whether a refinement may move the tripod's rows at all (off: kept as placed)
     fingers_clear_on_approach: bool = True  # the open fingers kept out of the neighbours on the straight approach
     score_without_neighbours: bool = False  # a refinement's score reads the cloud less the neighbours (score_index)
