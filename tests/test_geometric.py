@@ -323,7 +323,8 @@ def test_the_tripods_rows_are_kept_or_bound_and_the_other_rows_are_free():
     """``GeometricConfig.refine_tripod`` and ``tripod_backoff``: each row of the rule says whether a refinement may
     move it (``ScoredGrasps.refinable``: every row, or with ``refine_tripod`` off not the tripod's) and how far it may
     back its hand off (``ScoredGrasps.max_backoff_m``): the tripod's rows the bound, every other row free; a hand
-    without a tripod has no kept or bounded row; ``None`` frees every row; ``backoff_scope`` "all" bounds every row."""
+    without a tripod has no kept or bounded row; ``None`` frees every row; ``backoff_scope`` "all" bounds every row,
+    "cradle" the tripod's and the section grasps whose contacts do not cradle the body from below."""
     from grasp_opt import GraspPlanner
     from sim.episode import Episode
     from sim.scene import make_scene
@@ -348,6 +349,10 @@ def test_the_tripods_rows_are_kept_or_bound_and_the_other_rows_are_free():
     everywhere = mixed.score(seed=0, method=GeometricGrasps(GeometricConfig(backoff_scope="all")))
     assert (everywhere.max_backoff_m == 0.005).all()  # every row bounded, and the same rows
     np.testing.assert_array_equal(everywhere.theta, m_rows.theta)
+    cradle = mixed.score(seed=0, method=GeometricGrasps(GeometricConfig(backoff_scope="cradle")))
+    tripod_bound, cradle_bound = m_rows.max_backoff_m == 0.005, cradle.max_backoff_m == 0.005
+    assert (cradle_bound >= tripod_bound).all() and (cradle_bound > tripod_bound).any() and not cradle_bound.all()
+    np.testing.assert_array_equal(cradle.theta, m_rows.theta)  # the tripod's, and some enclosures on the dome
     katana = make_scene("single", load_robot("katana_gripper"), seed=4, object_class="block")
     k_rows = GraspPlanner(katana.robot).score(katana.observe()[0], seed=0, method="geometric")
     assert len(k_rows) > 0 and np.isinf(k_rows.max_backoff_m).all() and k_rows.refinable.all()

@@ -55,11 +55,12 @@ the range noise lifts a target's highest points 3-4 cm above its top, and the pa
 pinches keep the seen heights, which hold a rim or an edge the cap would flatten.
 
 A refinement that ends this method (``geometric_refined``) may back a tripod row's hand off along its approach by at
-most ``tripod_backoff`` (``ScoredGrasps.max_backoff_m``; the other rows are free, unless ``backoff_scope`` is "all":
-then every row is bounded): the tripod closes round a wide body low under its capped top, and a hand backed off closes
-its fingers higher up the body's shoulder, where a dome's surface faces up more steeply than the friction holds. With
-``refine_tripod`` off (``ScoredGrasps.refinable``) the tripod's rows are kept as the rule placed them, not refined at
-all (measured, not the default: docs/decisions.md).
+most ``tripod_backoff`` (``ScoredGrasps.max_backoff_m``; the other rows are free, unless ``backoff_scope`` is
+"cradle": then also every section grasp whose contacts do not cradle the body from below, or "all": every row): the
+tripod closes round a wide body low under its capped top, and a hand backed off closes its fingers higher up the
+body's shoulder, where a dome's surface faces up more steeply than the friction holds. With ``refine_tripod`` off
+(``ScoredGrasps.refinable``) the tripod's rows are kept as the rule placed them, not refined at all (measured, not the
+default: docs/decisions.md).
 
 Where the raw points admit no section grasp, the denoised ones (completed the same way) are tried before the
 fallback (``denoised_retry``, ``diagnostics["denoised_retry"]``): the range noise spreads a target along the view,
@@ -144,7 +145,7 @@ TARGET_GAP_SHAPES = ("column", "surface")
 #: enclosures from above; the pinches of rims, edges and narrow sections keep the seen heights).
 TOP_CAP_SCOPES = ("all", "tripod")
 #: The rows whose back-off ``GeometricConfig.tripod_backoff`` bounds (``GeometricConfig.backoff_scope``).
-BACKOFF_SCOPES = ("all", "tripod")
+BACKOFF_SCOPES = ("all", "cradle", "tripod")
 
 
 @dataclass(frozen=True)
@@ -183,7 +184,9 @@ class GeometricConfig:
     top_cap_radius: float = 0.015  # [m] the horizontal neighbourhood of that quantile
     top_cap_scope: str = "tripod"  # where the capped top counts: "all" the rule's grasps, or only its "tripod" ones
     tripod_backoff: float | None = 0.005  # [m] how far refinement may back a tripod row's hand off (None: free)
-    backoff_scope: str = "tripod"  # the rows that bound holds: the "tripod" ones, or "all" the rule's rows
+    # the rows that bound holds: the "tripod" ones; those and every section grasp whose contacts do not cradle the
+    # body from below ("cradle": no lift capacity without friction, ``lift_capacity(0)`` <= 0); or "all" the rows
+    backoff_scope: str = "tripod"
     refine_tripod: bool = True  # whether a refinement may move the tripod's rows at all (off: kept as placed)
     fingers_clear_on_approach: bool = True  # the open fingers kept out of the neighbours on the straight approach
     score_without_neighbours: bool = False  # a refinement's score reads the cloud less the neighbours (score_index)
@@ -231,6 +234,14 @@ class GeometricConfig:
                 f"GeometricConfig.min_lift_capacity must be a finite force per unit of squeeze (N per N, 0 by "
                 f"default); got {self.min_lift_capacity!r}"
             )
+
+
+def _no_cradle(g) -> bool:
+    """Whether section grasp ``g``'s contacts carry nothing up without friction (their outward normals, summed, do
+    not face down: a wall, a shoulder above the widest section; ``lift_capacity`` at friction 0). A hand
+    backed off from such contacts closes higher up a body that narrows or ends there; from contacts that cradle the
+    body from below, it closes nearer the widest section. The wall pinches are not lift-tested: never bounded here."""
+    return g.kind != "wall" and not g.lift_capacity(0.0) > 0.0
 
 
 def near_target(points: np.ndarray, completed: np.ndarray, gap: float, shape: str = "column") -> np.ndarray:
@@ -715,7 +726,7 @@ class GeometricGrasps(GraspMethod):
                 poses.append(T_hand)
                 priority.append(-g.score)
                 seeds.append(ctx.seed + offset + k)
-                bounded = g.tripod or cfg.backoff_scope == "all"
+                bounded = g.tripod or cfg.backoff_scope == "all" or (cfg.backoff_scope == "cradle" and _no_cradle(g))
                 backoff.append(cfg.tripod_backoff if bounded and cfg.tripod_backoff is not None else np.inf)
                 refinable.append(cfg.refine_tripod or not g.tripod)
                 row_grasps.append(g)
