@@ -158,6 +158,18 @@ VARIANT_SPECS: dict[str, str] = {
         )
     },
     **{
+        f"backoff_cradle_{name}": "GeometricConfig.backoff_scope 'cradle' (left 'tripod')"
+        for name in (
+            "table1_validation",
+            "katana_table1_validation",
+            "table2_validation_700",
+            "kitchen_meshes_validation_700",
+            "terrain_validation_500",
+            "dome_validation_500",
+            "visor_validation_500",
+        )
+    },
+    **{
         f"single_round2_{name}": "the WAM candidate models/wam_barrett_single2.json (not shipped)"
         for name in _FRESH_SINGLE_ROUND2_SPECS
     },

@@ -186,7 +186,7 @@ class GeometricConfig:
     tripod_backoff: float | None = 0.005  # [m] how far refinement may back a tripod row's hand off (None: free)
     # the rows that bound holds: the "tripod" ones; those and every section grasp whose contacts do not cradle the
     # body from below ("cradle": no lift capacity without friction, ``lift_capacity(0)`` <= 0); or "all" the rows
-    backoff_scope: str = "cradle"
+    backoff_scope: str = "tripod"
     refine_tripod: bool = True  # whether a refinement may move the tripod's rows at all (off: kept as placed)
     fingers_clear_on_approach: bool = True  # the open fingers kept out of the neighbours on the straight approach
     score_without_neighbours: bool = False  # a refinement's score reads the cloud less the neighbours (score_index)
