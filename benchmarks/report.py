@@ -55,45 +55,21 @@ def _variants(setting: str, prefix: str, kinds: tuple[str, ...]) -> dict[str, st
     return {f"{prefix}_{kind}_validation": setting for kind in kinds}
 
 
-#: The specs of a rule measured on Table 1 validation, the fresh kitchens (offset 200), the terrain and the domes.
-_FRESH_KITCHEN_RULE_SPECS = (
-    "table1_validation",
-    "table2_validation_200",
-    "kitchen_meshes_validation_200",
-    "terrain_validation",
-    "dome_validation",
-    "visor_validation",
-)
+def _fresh_rule_specs(prefix: str, setting: str, kitchens: int, others: int | None, katana: bool = False) -> dict:
+    """The specs of one pre-registered rule measured on fresh validation scenes, each named ``<prefix>_<set>``:
+    Table 1 validation, the two kitchens at seed offset ``kitchens``, the terrain and the two domes at offset
+    ``others`` (None: their first scenes, named without an offset), and with ``katana`` the Katana's Table 1."""
+    at = "" if others is None else f"_{others}"
+    names = [
+        "table1_validation",
+        f"table2_validation_{kitchens}",
+        f"kitchen_meshes_validation_{kitchens}",
+        f"terrain_validation{at}",
+        f"dome_validation{at}",
+        f"visor_validation{at}",
+    ]
+    return {f"{prefix}_{name}": setting for name in names + ["katana_table1_validation"] * katana}
 
-#: The specs of the single round's rule: fresh validation scenes, each beside a control of the shipped model.
-_FRESH_SINGLE_ROUND_SPECS = (
-    "table1_validation",
-    "table2_validation_300",
-    "kitchen_meshes_validation_300",
-    "terrain_validation_100",
-    "dome_validation_100",
-    "visor_validation_100",
-)
-
-#: The specs of the terrain-share rule: fresh validation scenes, each beside a control of the shipped model.
-_FRESH_TERRAIN_SHARE_SPECS = (
-    "table1_validation",
-    "table2_validation_400",
-    "kitchen_meshes_validation_400",
-    "terrain_validation_200",
-    "dome_validation_200",
-    "visor_validation_200",
-)
-
-#: The specs of the second single-object round's rule: fresh validation scenes, each beside a control.
-_FRESH_SINGLE_ROUND2_SPECS = (
-    "table1_validation",
-    "table2_validation_500",
-    "kitchen_meshes_validation_500",
-    "terrain_validation_300",
-    "dome_validation_300",
-    "visor_validation_300",
-)
 
 #: Specs that ran a setting the code does not ship (a variant measured and left off; docs/decisions.md): their
 #: results are listed in docs/results.md, but never stand for their method in the README's table.
@@ -133,51 +109,18 @@ VARIANT_SPECS: dict[str, str] = {
             "terrain_validation",
         )
     },
-    **{
-        f"kitchen_round_{name}": "the WAM candidate models/wam_barrett_kitchen1.json (not shipped)"
-        for name in _FRESH_KITCHEN_RULE_SPECS
-    },
-    **{
-        f"single_round_{name}": "the WAM candidate models/wam_barrett_single1.json (not shipped)"
-        for name in _FRESH_SINGLE_ROUND_SPECS
-    },
-    **{
-        f"terrain_share_{name}": "the WAM candidate models/wam_barrett_terrain_share.json (not shipped)"
-        for name in _FRESH_TERRAIN_SHARE_SPECS
-    },
-    **{
-        f"backoff_all_{name}": "GeometricConfig.backoff_scope 'all' (left 'tripod')"
-        for name in (
-            "table1_validation",
-            "katana_table1_validation",
-            "table2_validation_600",
-            "kitchen_meshes_validation_600",
-            "terrain_validation_400",
-            "dome_validation_400",
-            "visor_validation_400",
-        )
-    },
-    **{
-        f"backoff_cradle_{name}": "GeometricConfig.backoff_scope 'cradle' (left 'tripod')"
-        for name in (
-            "table1_validation",
-            "katana_table1_validation",
-            "table2_validation_700",
-            "kitchen_meshes_validation_700",
-            "terrain_validation_500",
-            "dome_validation_500",
-            "visor_validation_500",
-        )
-    },
-    **{
-        f"single_round2_{name}": "the WAM candidate models/wam_barrett_single2.json (not shipped)"
-        for name in _FRESH_SINGLE_ROUND2_SPECS
-    },
-    **{
-        f"clutter_round_{name}": "the WAM candidate models/wam_barrett_clutter1.json (not shipped)"
-        for name in _FRESH_KITCHEN_RULE_SPECS
-    },
-    **{f"hand_fixed_{name}": "RefineOptions.hand 'fixed' (left 'free')" for name in _FRESH_KITCHEN_RULE_SPECS},
+    **_fresh_rule_specs("kitchen_round", "the WAM candidate models/wam_barrett_kitchen1.json (not shipped)", 200, None),
+    **_fresh_rule_specs("single_round", "the WAM candidate models/wam_barrett_single1.json (not shipped)", 300, 100),
+    **_fresh_rule_specs(
+        "terrain_share", "the WAM candidate models/wam_barrett_terrain_share.json (not shipped)", 400, 200
+    ),
+    **_fresh_rule_specs("backoff_all", "GeometricConfig.backoff_scope 'all' (left 'tripod')", 600, 400, katana=True),
+    **_fresh_rule_specs(
+        "backoff_cradle", "GeometricConfig.backoff_scope 'cradle' (left 'tripod')", 700, 500, katana=True
+    ),
+    **_fresh_rule_specs("single_round2", "the WAM candidate models/wam_barrett_single2.json (not shipped)", 500, 300),
+    **_fresh_rule_specs("clutter_round", "the WAM candidate models/wam_barrett_clutter1.json (not shipped)", 200, None),
+    **_fresh_rule_specs("hand_fixed", "RefineOptions.hand 'fixed' (left 'free')", 200, None),
 }
 
 
