@@ -812,6 +812,44 @@ def score_ranking(results: list[Result]) -> list[str]:
     )
 
 
+def image_at_fingertips(results: list[Result]) -> list[str]:
+    rows = []
+    for r in sorted(results, key=lambda r: (r.robot, r.name)):
+        for s in r.get("sets") or []:
+            product = s.get("product_within_scene_auc") or {}
+            best = max(product, key=lambda w: product[w]) if product else None
+            crossed = s.get("product_cross_fitted") or {}
+            rows.append(
+                [
+                    r.robot,
+                    s.get("features", "-"),
+                    s.get("n_features", "-"),
+                    s.get("training_grasps", "-"),
+                    fixed(s.get("cv_within_scene_auc"), 3),
+                    fixed(s.get("image_within_scene_auc"), 3),
+                    fixed(product.get("0.0"), 3),
+                    "-" if best is None else f"{fixed(product[best], 3)} (w = {best})",
+                    f"{fixed(crossed.get('within_scene'), 3)} (w = {', '.join(map(str, crossed.get('weights', [])))})",
+                    code(r.name),
+                ]
+            )
+    return table(
+        [
+            "robot",
+            "image features",
+            "features",
+            "training grasps",
+            "within-scene AUC (training CV)",
+            "image term: within-scene AUC (validation)",
+            "grasp score alone",
+            "product, best w",
+            "product, w cross-fitted",
+            "file",
+        ],
+        rows,
+    )
+
+
 def refinement_convergence(results: list[Result]) -> list[str]:
     rows = []
     for r in sorted(results, key=lambda r: (r.robot, r.name)):
@@ -904,6 +942,7 @@ SECTIONS: dict[str, tuple[str, Callable[[list[Result]], list[str]]]] = {
     "refinement_convergence": ("Refinement: convergence and plan time (validation)", refinement_convergence),
     "refinement_lift": ("Refinement: executed, against its seeds and a random move", refinement_lift),
     "score_ranking": ("The learned score's ranking: top-1 against a random choice (validation)", score_ranking),
+    "image_at_fingertips": ("The image term at the fingertips (validation; not shipped)", image_at_fingertips),
     "learning_curve": ("Learning curves", learning_curve),
     "wrench_quality": ("Wrench-space quality", wrench_quality),
 }
