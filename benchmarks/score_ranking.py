@@ -8,8 +8,9 @@ Per scene of a validation dataset (held-out training-class scenes, ``grasp-opt d
 candidates are the scene's first ``per_scene`` labelled grasps: the random draws among the planner's feasible,
 plannable configurations, before the perturbed copies of successes the labelling adds (:mod:`sim.dataset`).
 The model scores them (log P(y=1 | theta, R) + w log P(y=1 | theta, I), the planner's ranking); per scene the
-label of its best (top-1), second and third, and the mean label of the candidates (the expected label of a
-random choice among them). Reported: the rates over scenes, the top-1's gain over random with a 95% bootstrap
+label of its best (top-1), second and third, the mean label of the candidates (the expected label of a
+random choice among them), and whether any candidate holds (the best any ranking of them can do: a scene without
+a success among its candidates caps every score's top-1 and its gain over random). Reported: the rates over scenes, the top-1's gain over random with a 95% bootstrap
 interval over scenes, and the exact sign test of top-1 against rank 2 on the scenes where they differ. Labels
 are the dataset's, as labelled by the floating-hand harness, not a new execution: ``--label`` ``robust`` (held
 through the disturbance; the default where every grasp holds it) or ``lift``.
@@ -33,7 +34,7 @@ MIN_CANDIDATES = 3  # a scene needs ranks 1-3 among its candidates
 def ranking_figures(score: np.ndarray, label: np.ndarray, scene: np.ndarray, per_scene: int, seed: int = 0) -> dict:
     """The figures of the module docstring from aligned ``score`` (higher first), ``label`` (bool) and ``scene``
     (its id) arrays; a scene's candidates are its first ``per_scene`` rows in order."""
-    top, second, third, rand = [], [], [], []
+    top, second, third, rand, best = [], [], [], [], []
     for s in np.unique(scene):
         idx = np.flatnonzero(scene == s)[:per_scene]
         if len(idx) < MIN_CANDIDATES:
@@ -44,7 +45,8 @@ def ranking_figures(score: np.ndarray, label: np.ndarray, scene: np.ndarray, per
         second.append(y[order[1]])
         third.append(y[order[2]])
         rand.append(y[idx].mean())
-    top, second, third, rand = map(np.asarray, (top, second, third, rand))
+        best.append(y[idx].max())
+    top, second, third, rand, best = map(np.asarray, (top, second, third, rand, best))
     n = len(top)
     rng = np.random.default_rng(seed)
     gains = top - rand
@@ -56,6 +58,8 @@ def ranking_figures(score: np.ndarray, label: np.ndarray, scene: np.ndarray, per
         "rank2_rate": float(second.mean()) if n else None,
         "rank3_rate": float(third.mean()) if n else None,
         "random_rate": float(rand.mean()) if n else None,
+        "best_possible_rate": float(best.mean()) if n else None,
+        "best_possible_gain_over_random": float((best - rand).mean()) if n else None,
         "top1_gain_over_random": float(gains.mean()) if n else None,
         "top1_gain_over_random_ci": [float(np.percentile(boot, 2.5)), float(np.percentile(boot, 97.5))],
         "top1_vs_rank2": {"wins": wins, "losses": losses, "sign_test_p": sign_test_p(wins, losses)},

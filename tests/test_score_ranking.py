@@ -21,6 +21,10 @@ def test_ranking_figures_count_each_scene_once_from_its_first_candidates():
     assert f["rank2_rate"] == pytest.approx(1 / 3)  # 0, 1, 0
     assert f["random_rate"] == pytest.approx((2 / 4 + 1 / 4 + 1 / 6) / 3)
     assert f["top1_gain_over_random"] == pytest.approx(f["top1_rate"] - f["random_rate"])
+    assert f["best_possible_rate"] == pytest.approx(1.0)  # each scene holds a success among its six candidates
+    assert f["best_possible_gain_over_random"] == pytest.approx(f["best_possible_rate"] - f["random_rate"])
     assert f["top1_vs_rank2"]["wins"] == 1 and f["top1_vs_rank2"]["losses"] == 1
     lo, hi = f["top1_gain_over_random_ci"]
+    none_hold = ranking_figures(score, np.zeros_like(label), scene, per_scene=6)
+    assert none_hold["best_possible_rate"] == 0.0 and none_hold["top1_rate"] == 0.0  # nothing to rank: no gain
     assert lo <= f["top1_gain_over_random"] <= hi
