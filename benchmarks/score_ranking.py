@@ -8,12 +8,13 @@ Per scene of a validation dataset (held-out training-class scenes, ``grasp-opt d
 candidates are the scene's first ``per_scene`` labelled grasps: the random draws among the planner's feasible,
 plannable configurations, before the perturbed copies of successes the labelling adds (:mod:`sim.dataset`).
 The model scores them (log P(y=1 | theta, R) + w log P(y=1 | theta, I), the planner's ranking); per scene the
-label of its best (top-1), second and third, the mean label of the candidates (the expected label of a
-random choice among them), and whether any candidate holds (the best any ranking of them can do: a scene without
-a success among its candidates caps every score's top-1 and its gain over random). Reported: the rates over scenes, the top-1's gain over random with a 95% bootstrap
-interval over scenes, and the exact sign test of top-1 against rank 2 on the scenes where they differ. Labels
-are the dataset's, as labelled by the floating-hand harness, not a new execution: ``--label`` ``robust`` (held
-through the disturbance; the default where every grasp holds it) or ``lift``.
+label of its best (top-1), second and third, the mean label of the candidates (the expected label of a random
+choice among them), and whether any candidate holds (the best any ranking of them can do: a scene without a
+success among its candidates caps every score's top-1 and its gain over random). Reported: the rates over scenes,
+the top-1's gain over random with a 95% bootstrap interval over scenes, and the exact sign test of top-1 against
+rank 2 on the scenes where they differ. Labels are the dataset's, as labelled by the floating-hand harness, not a
+new execution: ``--label`` ``robust`` (held through the disturbance; the default where every grasp holds it) or
+``lift``.
 """
 
 from __future__ import annotations
