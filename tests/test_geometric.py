@@ -16,6 +16,7 @@ from grasp_opt.methods.geometric import (
     near_target,
     neighbour_checker,
     neighbours_of,
+    open_top,
 )
 from grasp_opt.perception.cloud import voxel_downsample
 from kinematics import load_robot
@@ -438,3 +439,39 @@ def test_the_scores_view_leaves_the_neighbours_out_and_refinement_reads_it():
     ctx.score_index = CloudIndex(ctx.cloud.points[far], support_z=ctx.cloud.support_z)
     assert _rescore(ctx, theta)["log_p_cloud"] != seen  # refinement scores on the context's score index
     assert planner.score(obs, seed=0, method="geometric").context.score_index is None
+
+
+def test_open_top_tells_a_bowl_and_a_plate_from_a_box_and_a_ball():
+    """:func:`open_top`: a bowl's middle (its floor) lies far below its rim, a plate's too; a box's top and a ball's
+    cap are highest over the middle; a target too low or with no points over its middle says no."""
+    phi = np.linspace(0.0, 2 * np.pi, 90, endpoint=False)
+    ring = lambda r, z: np.column_stack([r * np.cos(phi), r * np.sin(phi), np.full_like(phi, z)])  # noqa: E731
+    disc = np.array([(x, y, 0.005) for x in np.linspace(-0.02, 0.02, 9) for y in np.linspace(-0.02, 0.02, 9)])
+    bowl = np.vstack([ring(0.03 + 0.5 * z, z) for z in np.arange(0.005, 0.06, 0.005)] + [disc])
+    plate = np.vstack([ring(0.11, 0.02), ring(0.10, 0.015), disc * [4.0, 4.0, 1.0]])
+    box = np.array([(x, y, z) for x in np.linspace(-0.05, 0.05, 11) for y in np.linspace(-0.03, 0.03, 7)
+                    for z in (0.04,)])  # fmt: skip
+    ball = np.array([(0.04 * np.sin(t) * np.cos(f), 0.04 * np.sin(t) * np.sin(f), 0.04 + 0.04 * np.cos(t))
+                     for t in np.linspace(0.0, 1.2, 12) for f in phi[::6]])  # fmt: skip
+    assert open_top(bowl, 0.0) and open_top(plate, 0.0)
+    assert not open_top(box, 0.0) and not open_top(ball, 0.0)
+    assert not open_top(bowl * [1.0, 1.0, 0.2], 0.0)  # 1.2 cm high: too low to tell
+    assert not open_top(ring(0.05, 0.05), 0.0)  # nothing seen over the middle
+
+
+def test_the_rim_contact_depth_raises_the_rules_contacts_on_an_open_target_only():
+    """``GeometricConfig.rim_contact_depth``: on a bowl (:func:`open_top`) the rule's target contact height becomes
+    its top less the depth, so its best grasps close higher; on a block nothing changes; a bad depth is refused."""
+
+    def rows(object_class, seed, depth):
+        ep = Episode.start("wam_barrett", "single", seed=seed, object_class=object_class, target="segmented")
+        return ep.score(seed=0, method=GeometricGrasps(GeometricConfig(rim_contact_depth=depth)))
+
+    plain, rim = rows("bowl", 2011000, None), rows("bowl", 2011000, 0.015)
+    assert rim.diagnostics["sections"]["open_top"] and "open_top" not in plain.diagnostics["sections"]
+    assert rim.transform_hand_to_world[0, 2, 3] > plain.transform_hand_to_world[0, 2, 3] + 0.005  # the hand higher
+    block, block_rim = rows("block", 4, None), rows("block", 4, 0.015)
+    assert not block_rim.diagnostics["sections"]["open_top"]
+    np.testing.assert_array_equal(block_rim.theta, block.theta)
+    with pytest.raises(PlannerInputError, match="rim_contact_depth"):
+        GeometricConfig(rim_contact_depth=0.0)

@@ -127,6 +127,7 @@ __all__ = [
     "complete_to_support",
     "largest_cluster",
     "near_target",
+    "open_top",
     "least_violated_run",
     "by_direction",
     "mirror_about_top",
@@ -187,6 +188,9 @@ class GeometricConfig:
     # the rows that bound holds: the "tripod" ones; those and every section grasp whose contacts do not cradle the
     # body from below ("cradle": no lift capacity without friction, ``lift_capacity(0)`` <= 0); or "all" the rows
     backoff_scope: str = "tripod"
+    # where the seen target is open at the top (``open_top``: a bowl, a cup), the rule's contacts this far under
+    # its top (m; None: the rule's target height, just under the widest completed section, for every target)
+    rim_contact_depth: float | None = None
     refine_tripod: bool = True  # whether a refinement may move the tripod's rows at all (off: kept as placed)
     fingers_clear_on_approach: bool = True  # the open fingers kept out of the neighbours on the straight approach
     score_without_neighbours: bool = False  # a refinement's score reads the cloud less the neighbours (score_index)
@@ -229,6 +233,11 @@ class GeometricConfig:
             raise PlannerInputError(
                 f"GeometricConfig.tripod_backoff must be a distance >= 0 in metres or None; got {b!r}"
             )
+        d = self.rim_contact_depth
+        if d is not None and not (isinstance(d, (int, float)) and np.isfinite(d) and d > 0):
+            raise PlannerInputError(
+                f"GeometricConfig.rim_contact_depth must be a positive distance in metres or None; got {d!r}"
+            )
         if not np.isfinite(self.min_lift_capacity):
             raise PlannerInputError(
                 f"GeometricConfig.min_lift_capacity must be a finite force per unit of squeeze (N per N, 0 by "
@@ -242,6 +251,35 @@ def _no_cradle(g) -> bool:
     backed off from such contacts closes higher up a body that narrows or ends there; from contacts that cradle the
     body from below, it closes nearer the widest section. The wall pinches are not lift-tested: never bounded here."""
     return g.kind != "wall" and not g.lift_capacity(0.0) > 0.0
+
+
+#: :func:`open_top`: the middle of the footprint is this fraction of its half extent around its centre; the middle lies
+#: lower than the top by more than this fraction of the height; the least height (m) and middle points for an answer.
+OPEN_TOP_MIDDLE = 0.35
+OPEN_TOP_DEPTH = 0.4
+OPEN_TOP_MIN_HEIGHT_M = 0.02
+OPEN_TOP_MIN_POINTS = 5
+
+
+def open_top(points: np.ndarray, support_z: float) -> bool:
+    """Whether the seen target ``points`` (world, m; as seen, with their mirror image where the method made one) are
+    open at the top, as a bowl or a cup: the points over the middle of its footprint (within
+    :data:`OPEN_TOP_MIDDLE` of the footprint's half extent, per horizontal axis, from its centre) have a median
+    height lower than its top (the 90% height quantile) by more than :data:`OPEN_TOP_DEPTH` of its height above
+    ``support_z``. A box, a ball or a can seen from above is highest over its middle. False for a target lower
+    than :data:`OPEN_TOP_MIN_HEIGHT_M` or with fewer than :data:`OPEN_TOP_MIN_POINTS` points over its middle."""
+    P = np.asarray(points, dtype=np.float64).reshape(-1, 3)
+    if len(P) < OPEN_TOP_MIN_POINTS:
+        return False
+    top = float(np.quantile(P[:, 2], 0.9))
+    height = top - float(support_z)
+    if height < OPEN_TOP_MIN_HEIGHT_M:
+        return False
+    lo, hi = P[:, :2].min(0), P[:, :2].max(0)
+    middle = np.all(np.abs(P[:, :2] - (lo + hi) / 2) <= OPEN_TOP_MIDDLE * (hi - lo) / 2, axis=1)
+    if middle.sum() < OPEN_TOP_MIN_POINTS:
+        return False
+    return bool(top - float(np.median(P[middle, 2])) > OPEN_TOP_DEPTH * height)
 
 
 def near_target(points: np.ndarray, completed: np.ndarray, gap: float, shape: str = "column") -> np.ndarray:
@@ -593,6 +631,15 @@ class GeometricGrasps(GraspMethod):
         report[key] = len(grasps) - len(kept)
         return kept
 
+    def _rim_depth(self, seen: np.ndarray, base: float, report: dict) -> float | None:
+        """``rim_contact_depth`` where it is set and the ``seen`` points are :func:`open_top` over the support at
+        ``base``, else None; ``report["open_top"]`` says which."""
+        depth = self.config.rim_contact_depth
+        if depth is None:
+            return None
+        report["open_top"] = open_top(seen, base)
+        return depth if report["open_top"] else None
+
     def _rule_objects(
         self, robot, seen: np.ndarray, completed: np.ndarray, base: float
     ) -> tuple[PointObject, PointObject | None]:
@@ -672,7 +719,8 @@ class GeometricGrasps(GraspMethod):
                 obj, mirror_choice = mirrored(obj)
             completed = complete_to_support(obj, base, cfg.extrude_step, cfg.voxel)
             rule_obj, tripod_obj = self._rule_objects(r, obj, completed, base)
-            grasps = section_grasps(r, rule_obj, cfg.friction, base, cfg.max_sections, sections, tripod_obj)
+            rim = self._rim_depth(obj, base, sections)
+            grasps = section_grasps(r, rule_obj, cfg.friction, base, cfg.max_sections, sections, tripod_obj, rim)
             if not grasps and cfg.denoised_retry and cfg.raw_points and silhouette is None and len(denoised) >= 10:
                 # the raw range noise spreads a target along the view; its denoised points are thinner
                 if probe is None:
@@ -681,7 +729,10 @@ class GeometricGrasps(GraspMethod):
                 retry = complete_to_support(den, base, cfg.extrude_step, cfg.voxel)
                 retry_sections: dict = {}
                 rule_obj, tripod_obj = self._rule_objects(r, den, retry, base)
-                grasps = section_grasps(r, rule_obj, cfg.friction, base, cfg.max_sections, retry_sections, tripod_obj)
+                rim = self._rim_depth(den, base, retry_sections)
+                grasps = section_grasps(
+                    r, rule_obj, cfg.friction, base, cfg.max_sections, retry_sections, tripod_obj, rim
+                )
                 sections["retry"] = retry_sections
                 if grasps:
                     completed, denoised_retry = retry, True

@@ -463,6 +463,7 @@ def _candidates(
     max_sections: int | None,
     report: dict,
     tripod_geo: PointObject | None = None,
+    rim_contact_depth: float | None = None,
 ) -> list[SectionGrasp]:
     cone = np.arctan(friction) + np.radians(CONE_SLACK_DEG)
     meta = robot.metadata
@@ -492,6 +493,8 @@ def _candidates(
         wide = levels[w_lv >= 0.98 * w_lv.max()]
         z_wide = float(np.mean(wide))
         z_target = max(z_floor, min(z_wide - 0.01, 0.5 * (z_bottom + z_top)))
+        if rim_contact_depth is not None:
+            z_target = max(z_floor, z_top - rim_contact_depth)
         centre_xy = geo.com_world + c * (lo + hi) / 2
         # a wide section is enclosed by the tripod (the pinch where the tripod finds nothing); the rest pinched
         wide_span = kind == "enclose" and width > TRIPOD_WIDTH * cap.max_opening
@@ -596,8 +599,13 @@ def section_grasps(
     max_sections: int | None = None,
     report: dict | None = None,
     tripod_obj: PointObject | None = None,
+    rim_contact_depth: float | None = None,
 ) -> list[SectionGrasp]:
     """Every top-down grasp of ``obj`` that passes the hand's checks (module docstring), best first.
+
+    ``rim_contact_depth`` (m), where given, replaces the target contact height by the object's top less it (never
+    below the fingertip clearance): contacts just under the rim of an object open at the top, whose completion down
+    to the support hides the flare of its wall.
 
     ``tripod_obj``, where given, is the object the tripod's poses are checked and scored on (the sections, their
     spans and every pinch stay ``obj``'s): e.g. ``obj`` with a robust top, for a hand that encloses from above.
@@ -613,11 +621,13 @@ def section_grasps(
     if support_z != 0.0:  # the rule's support is z = 0: shift the object down, the grasps back up
         shift = np.array([0.0, 0.0, support_z])
         moved_tripod = None if tripod_obj is None else tripod_obj.moved(-shift)
-        out = _candidates(robot, obj.moved(-shift), hand_table(robot), friction, max_sections, report, moved_tripod)
+        out = _candidates(
+            robot, obj.moved(-shift), hand_table(robot), friction, max_sections, report, moved_tripod, rim_contact_depth
+        )
         for g in out:
             g.T[2, 3] += support_z
         return out
-    return _candidates(robot, obj, hand_table(robot), friction, max_sections, report, tripod_obj)
+    return _candidates(robot, obj, hand_table(robot), friction, max_sections, report, tripod_obj, rim_contact_depth)
 
 
 #: The hand checks of one pose (:func:`_evaluate`) and the fitted pre-shape's row (:func:`_fitted_index`), for the
