@@ -190,7 +190,7 @@ class GeometricConfig:
     backoff_scope: str = "tripod"
     # where the seen target is open at the top (``open_top``: a bowl, a cup), the rule's contacts this far under
     # its top (m; None: the rule's target height, just under the widest completed section, for every target)
-    rim_contact_depth: float | None = 0.015
+    rim_contact_depth: float | None = None
     refine_tripod: bool = True  # whether a refinement may move the tripod's rows at all (off: kept as placed)
     fingers_clear_on_approach: bool = True  # the open fingers kept out of the neighbours on the straight approach
     score_without_neighbours: bool = False  # a refinement's score reads the cloud less the neighbours (score_index)
