@@ -121,6 +121,7 @@ VARIANT_SPECS: dict[str, str] = {
     **_fresh_rule_specs("single_round2", "the WAM candidate models/wam_barrett_single2.json (not shipped)", 500, 300),
     **_fresh_rule_specs("clutter_round", "the WAM candidate models/wam_barrett_clutter1.json (not shipped)", 200, None),
     **_fresh_rule_specs("hand_fixed", "RefineOptions.hand 'fixed' (left 'free')", 200, None),
+    **_fresh_rule_specs("rim_contact", "GeometricConfig.rim_contact_depth 0.015 (left None)", 800, 600, katana=True),
 }
 
 

@@ -2,8 +2,8 @@
 targets ``open_top`` finds: a bowl, a plate, a cup). The completion down to the support fills the space under a
 bowl's flared wall, so the rule's contacts, just under the widest completed section, sit 1-1.5 cm above the table
 where the real wall is 2-3 cm further in: the closing fingers wedge under it and tip a small bowl onto its side
-(the execution strips of validation bowls, Table 1 and kitchens). Replayed on 9 validation bowls that failed,
-``geometric`` lifted 7 with contacts 1.5 cm under the top (robust 2) against 2 (robust 1).
+(the execution strips of validation bowls, Table 1 and kitchens). Replayed with ``geometric`` on 9 validation bowls
+that ``geometric_refined`` had failed to lift, contacts 1.5 cm under the top lifted 7 (robust 2).
 
 This spec runs the variant (the default flipped to 0.015 in the commit that runs it) on fresh validation scenes:
 Table 1 validation at seed offset 11000 (both robots), the kitchens (with and without the mesh neighbours) at
