@@ -449,10 +449,10 @@ def test_open_top_tells_a_bowl_and_a_plate_from_a_box_and_a_ball():
     disc = np.array([(x, y, 0.005) for x in np.linspace(-0.02, 0.02, 9) for y in np.linspace(-0.02, 0.02, 9)])
     bowl = np.vstack([ring(0.03 + 0.5 * z, z) for z in np.arange(0.005, 0.06, 0.005)] + [disc])
     plate = np.vstack([ring(0.11, 0.02), ring(0.10, 0.015), disc * [4.0, 4.0, 1.0]])
-    box = np.array([(x, y, z) for x in np.linspace(-0.05, 0.05, 11) for y in np.linspace(-0.03, 0.03, 7)
-                    for z in (0.04,)])  # fmt: skip
-    ball = np.array([(0.04 * np.sin(t) * np.cos(f), 0.04 * np.sin(t) * np.sin(f), 0.04 + 0.04 * np.cos(t))
-                     for t in np.linspace(0.0, 1.2, 12) for f in phi[::6]])  # fmt: skip
+    x, y = np.meshgrid(np.linspace(-0.05, 0.05, 11), np.linspace(-0.03, 0.03, 7))
+    box = np.column_stack([x.ravel(), y.ravel(), np.full(x.size, 0.04)])  # its top face
+    t, f = (a.ravel() for a in np.meshgrid(np.linspace(0.0, 1.2, 12), phi[::6]))
+    ball = np.column_stack([0.04 * np.sin(t) * np.cos(f), 0.04 * np.sin(t) * np.sin(f), 0.04 + 0.04 * np.cos(t)])
     assert open_top(bowl, 0.0) and open_top(plate, 0.0)
     assert not open_top(box, 0.0) and not open_top(ball, 0.0)
     assert not open_top(bowl * [1.0, 1.0, 0.2], 0.0)  # 1.2 cm high: too low to tell
