@@ -66,21 +66,13 @@ def pose_image_features(robot, shard: dict) -> dict[str, np.ndarray]:
     """The blocks of :data:`FEATURE_SETS` for one shard (one scene; needs its stored colour image): ``centre``
     (every image feature at the hand centre, as the planner's image term reads them), the context maps' fingertip
     statistics (:func:`fingertip_statistics`) and ``closing_point`` (the context maps at :func:`closing_points`)."""
-    from grasp_opt.perception.observation import Observation
+    from grasp_opt.score.datasets import shard_observation
     from grasp_opt.score.image_features import image_feature_names
     from grasp_opt.score.image_term import ImageTerm
 
     context = slice(len(image_feature_names("filterbank-v1")), len(image_feature_names()))
     robot.set_base(shard["transform_base_to_world"])
-    obs = Observation.from_depth(
-        shard["depth"].astype(np.float64),
-        shard["K"],
-        shard["transform_camera_to_world"],
-        rgb=shard["rgb"],
-        rgb_K=shard["rgb_K"],
-        transform_rgb_camera_to_world=shard["transform_rgb_camera_to_world"],
-    )
-    term = ImageTerm(obs, None)
+    term = ImageTerm(shard_observation(shard), None)
     T = shard["transform_hand_to_world"]
     tips = np.array([robot.fingertip_positions(theta) for theta in shard["theta"]])
     n, k, _ = tips.shape

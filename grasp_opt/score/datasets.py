@@ -46,6 +46,7 @@ __all__ = [
     "grasp_labels",
     "load_dataset",
     "load_datasets",
+    "shard_observation",
     "shard_path",
     "write_shard",
 ]
@@ -122,6 +123,21 @@ def dataset_info(folder) -> dict:
     return info
 
 
+def shard_observation(shard: dict) -> Observation:
+    """The observation a shard's scene was labelled from: its depth image, intrinsics and camera pose, with its
+    stored (reduced) colour image, intrinsics and pose where the shard holds one."""
+    rgb = {}
+    if "rgb" in shard:
+        rgb = {
+            "rgb": shard["rgb"],
+            "rgb_K": shard["rgb_K"],
+            "transform_rgb_camera_to_world": shard["transform_rgb_camera_to_world"],
+        }
+    return Observation.from_depth(
+        shard["depth"].astype(np.float64), shard["K"], shard["transform_camera_to_world"], **rgb
+    )
+
+
 def load_dataset(folder, recompute_features: bool = True) -> dict:
     """Concatenate every shard of a dataset folder into arrays (plus ``split``).
 
@@ -165,16 +181,9 @@ def load_dataset(folder, recompute_features: bool = True) -> dict:
             if len(p["theta"]) == 0:
                 continue
             robot.set_base(p["transform_base_to_world"])
-            rgb = {}
-            if "rgb" in p:  # the image features too, from the stored image (reduced: its own intrinsics)
-                rgb = {
-                    "rgb": p["rgb"],
-                    "rgb_K": p["rgb_K"],
-                    "transform_rgb_camera_to_world": p["transform_rgb_camera_to_world"],
-                }
-            obs = Observation.from_depth(p["depth"].astype(np.float64), p["K"], p["transform_camera_to_world"], **rgb)
+            obs = shard_observation(p)  # with the stored image, the image features too (reduced: its own intrinsics)
             p["features"] = robot_features(robot, PreparedCloud.from_observation(obs).index, p["theta"])
-            if rgb:
+            if obs.rgb is not None:
                 p["image_features"] = ImageTerm(obs, None).features(p["transform_hand_to_world"][:, :3, 3])
     for p in parts:  # shards of an older image feature version without an image: its columns, the rest NaN
         width = p["image_features"].shape[1] if p["image_features"].ndim == 2 else 0
