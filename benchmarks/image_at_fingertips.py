@@ -87,8 +87,10 @@ def pose_image_features(robot, shard: dict) -> dict[str, np.ndarray]:
 def load_blocks(folder, robot, label: str) -> dict[str, np.ndarray]:
     """:func:`pose_image_features` of every shard of a dataset folder with a stored image and a grasp, rows
     concatenated, with ``y`` (the ``label``: ``robust`` or ``success``) and ``scene`` (each row's scene seed)."""
+    from grasp_opt.score.datasets import shard_files
+
     parts = []
-    for path in sorted(p for p in Path(folder).glob("shard_*.npz") if ".tmp" not in p.name):
+    for path in shard_files(folder):
         shard = dict(np.load(path))
         if len(shard["theta"]) == 0 or "rgb" not in shard:
             continue

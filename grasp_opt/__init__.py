@@ -30,6 +30,7 @@ from grasp_opt.score.datasets import (
     load_dataset,
     load_datasets,
     reduced_rgb,
+    shard_files,
     shard_path,
     write_shard,
 )
@@ -75,6 +76,7 @@ __all__ = [
     "register_method",
     "section_grasps",
     "segment",
+    "shard_files",
     "shard_path",
     "with_target",
     "write_shard",

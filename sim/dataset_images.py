@@ -29,7 +29,7 @@ def add_images(folder, progress: Callable[[str], None] | None = print, every: in
     Raises :class:`SimError` naming the shard when its scene no longer renders the stored depth image (the
     simulator or the scene generator changed since it was labelled: relabel that folder instead).
     """
-    from grasp_opt import reduced_rgb, write_shard
+    from grasp_opt import reduced_rgb, shard_files, write_shard
     from sim.dataset import scene_episode
 
     folder = Path(folder)
@@ -39,7 +39,7 @@ def add_images(folder, progress: Callable[[str], None] | None = print, every: in
         cfg["robot"], cfg["classes"]
     except (OSError, json.JSONDecodeError, KeyError, TypeError) as exc:
         raise SimError(f"{meta}: not a dataset description written by grasp-opt dataset ({exc!r})") from exc
-    shards = sorted(s for s in folder.glob("shard_*.npz") if ".tmp" not in s.name)
+    shards = shard_files(folder)
     if not shards:
         raise SimError(f"{folder}: no shard_*.npz files (nothing to add images to)")
     counts = {"added": 0, "had_image": 0, "empty": 0}

@@ -490,10 +490,10 @@ def _candidates(
         # width of the section per height: the widest section and the target contact height
         levels = np.arange(z_bottom, z_top + 1e-9, 0.005)
         w_lv = _level_widths(us, zs, levels, 0.004, 0.005)
-        wide = levels[w_lv >= 0.98 * w_lv.max()]
-        z_wide = float(np.mean(wide))
-        z_target = max(z_floor, min(z_wide - 0.01, 0.5 * (z_bottom + z_top)))
-        if rim_contact_depth is not None:
+        if rim_contact_depth is None:
+            wide = levels[w_lv >= 0.98 * w_lv.max()]
+            z_target = max(z_floor, min(float(np.mean(wide)) - 0.01, 0.5 * (z_bottom + z_top)))
+        else:
             z_target = max(z_floor, z_top - rim_contact_depth)
         centre_xy = geo.com_world + c * (lo + hi) / 2
         # a wide section is enclosed by the tripod (the pinch where the tripod finds nothing); the rest pinched

@@ -46,6 +46,7 @@ __all__ = [
     "grasp_labels",
     "load_dataset",
     "load_datasets",
+    "shard_files",
     "shard_observation",
     "shard_path",
     "write_shard",
@@ -123,6 +124,11 @@ def dataset_info(folder) -> dict:
     return info
 
 
+def shard_files(folder) -> list[Path]:
+    """The finished shards of a dataset folder, in scene order (a labelling's ``.tmp`` files left out)."""
+    return sorted(s for s in Path(folder).glob("shard_*.npz") if ".tmp" not in s.name)
+
+
 def shard_observation(shard: dict) -> Observation:
     """The observation a shard's scene was labelled from: its depth image, intrinsics and camera pose, with its
     stored (reduced) colour image, intrinsics and pose where the shard holds one."""
@@ -150,7 +156,7 @@ def load_dataset(folder, recompute_features: bool = True) -> dict:
     """
     folder = Path(folder)
     info = dataset_info(folder)
-    shards = sorted(s for s in folder.glob("shard_*.npz") if ".tmp" not in s.name)
+    shards = shard_files(folder)
     if not shards:
         raise DatasetError(f"{folder}: no shard_*.npz files (run grasp-opt dataset first)")
     parts = []
