@@ -1,5 +1,5 @@
-"""Does the image say more about a grasp where its fingertips land than where its hand centre does? The image
-classifier refitted on the image at the projected fingertips too, measured within scenes on validation.
+"""Does the image say more about a grasp where its fingertips land, and about the object's image around it, than
+where its hand centre does? The image classifier refitted on them too, measured within scenes on validation.
 
     python -m benchmarks.image_at_fingertips --data data/wam_barrett_train --validation data/wam_barrett_val \\
         --out results/image_at_fingertips_wam_barrett.json
@@ -9,7 +9,11 @@ the pixel of the hand centre alone, so it cannot tell two grasps about one centr
 (theta and its hand pose, from the dataset's shards; their stored colour image) also gets the version's context
 maps (the 15 after the filter bank: distances to edges, foreground and gradient at several scales) at the
 pixels of its fingertips (world positions by forward kinematics at theta; their mean, least and largest over
-the fingertips) and of its closing point (on the approach axis, at the fingertips' mean depth along it). Each
+the fingertips) and of its closing point (on the approach axis, at the fingertips' mean depth along it); and the
+moments of the foreground about the hand centre's pixel in the frame of the hand's closing axis as the image
+shows it (:func:`object_moments`, in windows of :data:`MOMENT_RADII_PX`), with the fingertips' separation in
+the image (:func:`pose_image_features`): where the object's image lies from the centre, and whether the fingers
+close across its narrow extent or along its long one. Each
 feature set (:data:`FEATURE_SETS`) is fitted as the shipped classifier is
 (:func:`grasp_opt.score.training.fit_logistic`, within scenes, C by scene-grouped cross-validation on the
 training data) and measured on the validation scenes: its own within-scene AUC, and that of the product with the
@@ -21,19 +25,42 @@ where every grasp holds it). Nothing is shipped: the planner keeps its model.
 from __future__ import annotations
 
 import argparse
+import warnings
 from pathlib import Path
 
 import numpy as np
 
 from benchmarks._common import environment, git_state, model_hashes, write_json
 
-__all__ = ["FEATURE_SETS", "WEIGHTS", "closing_points", "fingertip_statistics", "main", "pose_image_features"]
+__all__ = [
+    "FEATURE_SETS",
+    "MOMENT_RADII_PX",
+    "WEIGHTS",
+    "closing_points",
+    "fingertip_statistics",
+    "main",
+    "object_moments",
+    "pose_image_features",
+]
 
 #: The feature sets compared: each a tuple of the blocks :func:`pose_image_features` returns.
 FEATURE_SETS = {
     "hand centre (shipped)": ("centre",),
     "hand centre + fingertips + closing point": ("centre", "tips_mean", "tips_min", "tips_max", "closing_point"),
+    "hand centre + object moments": ("centre", "object_moments"),
+    "hand centre + fingertips + closing point + object moments": (
+        "centre",
+        "tips_mean",
+        "tips_min",
+        "tips_max",
+        "closing_point",
+        "object_moments",
+    ),
 }
+#: The window radii (base pixels, :data:`grasp_opt.score.image_features.BASE_WIDTH` wide) of :func:`object_moments`.
+MOMENT_RADII_PX = (6, 12, 24)
+#: The context map the moments weigh: ``fg_g1``, the colour distance from the border's median colour, sigma 1 px.
+FOREGROUND_MAP = "fg_g1"
 #: The image weights of the product log P_R + w log P_I measured.
 WEIGHTS = (0.0, 0.1, 0.2, 0.3, 0.5, 1.0)
 
@@ -62,10 +89,94 @@ def fingertip_statistics(features: np.ndarray) -> dict[str, np.ndarray]:
     return out
 
 
+def object_moments(
+    foreground: np.ndarray, centre_px: np.ndarray, direction_px: np.ndarray, radius: float, level: float
+) -> np.ndarray:
+    """The moments of a foreground map ``(h, w)`` about a pixel: 8 values, in the frame of a unit image direction.
+
+    ``centre_px`` is ``(column, row)`` on the map's grid; ``direction_px`` a unit ``(column, row)`` direction (the
+    hand's closing axis as the image shows it). The pixels within ``radius`` (a square window) weigh
+    ``max(foreground - level, 0)``. Returned: log(1 + the total weight); the weighted centroid's offset along
+    and across the direction and their absolute values (in ``radius`` units); the weighted standard deviations
+    along and across it (``radius`` units); and cos^2 of the angle from the direction to the weights' major axis
+    (1: the object's image is long along the closing axis; 0: the fingers close across its narrow extent).
+    Zeros where nothing in the window weighs; NaN where the window misses the map."""
+    h, w = foreground.shape
+    cu, cv = float(centre_px[0]), float(centre_px[1])
+    u0, u1 = int(max(0, np.floor(cu - radius))), int(min(w, np.ceil(cu + radius) + 1))
+    v0, v1 = int(max(0, np.floor(cv - radius))), int(min(h, np.ceil(cv + radius) + 1))
+    if u1 <= u0 or v1 <= v0:
+        return np.full(8, np.nan)
+    vv, uu = np.mgrid[v0:v1, u0:u1]
+    weight = np.clip(foreground[v0:v1, u0:u1] - level, 0.0, None)
+    mass = float(weight.sum())
+    if mass <= 1e-12:
+        return np.zeros(8)
+    du, dv = uu - cu, vv - cv
+    along = du * direction_px[0] + dv * direction_px[1]
+    across = -du * direction_px[1] + dv * direction_px[0]
+    m_a, m_b = float((weight * along).sum() / mass), float((weight * across).sum() / mass)
+    var_a = float((weight * (along - m_a) ** 2).sum() / mass)
+    var_b = float((weight * (across - m_b) ** 2).sum() / mass)
+    cov = float((weight * (along - m_a) * (across - m_b)).sum() / mass)
+    angle = 0.5 * np.arctan2(2.0 * cov, var_a - var_b)  # the major axis, from the direction
+    return np.array(
+        [
+            np.log1p(mass),
+            m_a / radius,
+            m_b / radius,
+            abs(m_a) / radius,
+            abs(m_b) / radius,
+            np.sqrt(var_a) / radius,
+            np.sqrt(var_b) / radius,
+            np.cos(angle) ** 2,
+        ]
+    )
+
+
+def _moment_block(term, T: np.ndarray, tips: np.ndarray) -> np.ndarray:
+    """``(N, 1 + 9 len(MOMENT_RADII_PX))``: log(1 + the fingertips' separation in base pixels: the mean of each
+    side's fingertips along the closing axis), then per radius :func:`object_moments` and the separation over
+    ``radius`` x the std along the closing axis; NaN rows for a centre outside the image."""
+    from grasp_opt.score.image_features import image_feature_names
+
+    foreground = term.maps[image_feature_names().index(FOREGROUND_MAP)]
+    level = float(np.median(foreground))
+    h, w = foreground.shape
+    scale = np.array([w / term.shape[1], h / term.shape[0]])
+    centre, closing = T[:, :3, 3], T[:, :3, 1]
+    side = np.einsum("nkj,nj->nk", tips - centre[:, None], closing)
+    pos = np.where(side[..., None] > 0, tips, np.nan)
+    neg = np.where(side[..., None] <= 0, tips, np.nan)
+    with warnings.catch_warnings():  # a side without a fingertip: its mean is NaN, replaced below
+        warnings.simplefilter("ignore", RuntimeWarning)
+        a, b = np.nanmean(pos, 1), np.nanmean(neg, 1)
+    one_sided = ~(np.isfinite(a).all(1) & np.isfinite(b).all(1))
+    a[one_sided], b[one_sided] = tips[one_sided, 0], tips[one_sided, -1]
+    uv_c, ok = term.pixels(centre)
+    uv_e, _ = term.pixels(centre + 0.03 * closing)
+    uv_a, _ = term.pixels(a)
+    uv_b, _ = term.pixels(b)
+    out = np.full((len(T), 1 + 9 * len(MOMENT_RADII_PX)), np.nan)
+    for i in np.flatnonzero(ok):
+        d = (uv_e[i] - uv_c[i]) * scale
+        if np.linalg.norm(d) < 1e-9:
+            continue
+        d /= np.linalg.norm(d)
+        separation = float(np.linalg.norm((uv_a[i] - uv_b[i]) * scale))
+        out[i, 0] = np.log1p(separation)
+        for j, radius in enumerate(MOMENT_RADII_PX):
+            m = object_moments(foreground, uv_c[i] * scale, d, radius, level)
+            out[i, 1 + 9 * j : 9 + 9 * j] = m
+            out[i, 9 + 9 * j] = separation / radius / max(m[5], 1e-3)
+    return out
+
+
 def pose_image_features(robot, shard: dict) -> dict[str, np.ndarray]:
     """The blocks of :data:`FEATURE_SETS` for one shard (one scene; needs its stored colour image): ``centre``
     (every image feature at the hand centre, as the planner's image term reads them), the context maps' fingertip
-    statistics (:func:`fingertip_statistics`) and ``closing_point`` (the context maps at :func:`closing_points`)."""
+    statistics (:func:`fingertip_statistics`), ``closing_point`` (the context maps at :func:`closing_points`) and
+    ``object_moments`` (the foreground's moments about the hand centre along its closing axis, module docstring)."""
     from grasp_opt.score.datasets import shard_observation
     from grasp_opt.score.image_features import image_feature_names
     from grasp_opt.score.image_term import ImageTerm
@@ -81,6 +192,7 @@ def pose_image_features(robot, shard: dict) -> dict[str, np.ndarray]:
         "centre": term.features(T[:, :3, 3]),
         **fingertip_statistics(at_tips),
         "closing_point": term.features(closing_points(T, tips))[:, context],
+        "object_moments": _moment_block(term, T, tips),
     }
 
 
