@@ -115,7 +115,7 @@ from grasp_opt.methods.paper_sampling import PaperSampling
 from grasp_opt.methods.section_grasps import PointObject, recheck_at, section_grasps
 from grasp_opt.methods.side_grasps import side_grasps
 from grasp_opt.methods.wall_grasps import WallGraspConfig, wall_grasps
-from grasp_opt.perception.cloud import CloudIndex, masked_median_points, median_depth, voxel_downsample
+from grasp_opt.perception.cloud import CloudIndex, median_depth, voxel_downsample
 from grasp_opt.perception.observation import project
 from grasp_opt.score.features import compute_features
 from kinematics import CollisionChecker, hand_table, solve_ik
@@ -152,9 +152,6 @@ BACKOFF_SCOPES = ("all", "cradle", "tripod")
 @dataclass(frozen=True)
 class GeometricConfig:
     raw_points: bool = True  # the sensor's points of the target, not the denoised ones (see the docstring)
-    # with ``raw_points``, each target point at the median depth of the mask's own pixels about it (5x5;
-    # ``masked_median_points``): the range noise filtered without the background pulling the silhouette down
-    masked_median: bool = False
     above_support: float = 0.004  # [m] target points at least this far above the support plane
     cluster_radius: float = 0.015  # [m] points this close are one cluster
     cluster_keep_fraction: float = 0.2  # clusters at least this fraction of the largest's size are kept with it
@@ -670,8 +667,6 @@ class GeometricGrasps(GraspMethod):
         obs = ctx.cloud.observation
         if cfg.raw_points:
             target = obs.points if obs.point_mask is None else obs.points[obs.point_mask]
-            filtered = masked_median_points(obs) if cfg.masked_median else None
-            target = target if filtered is None else filtered
         floor = (support if support is not None else float(target[:, 2].min() if len(target) else 0.0)) + (
             cfg.above_support
         )
