@@ -459,6 +459,29 @@ def test_open_top_tells_a_bowl_and_a_plate_from_a_box_and_a_ball():
     assert not open_top(ring(0.05, 0.05), 0.0)  # nothing seen over the middle
 
 
+def test_the_width_slack_keeps_a_pinch_off_sections_its_open_fingers_barely_clear():
+    """``section_grasps`` ``width_slack``: the Katana's open fingertips (10.5 cm apart) clear a 9.4 cm section by
+    5.5 mm each side: taken with no slack, not with 4.5 mm (the 20 cm side never fits); a 5 cm section keeps every
+    grasp; the tripod's enclosures of a wide section are not affected; a negative slack is refused."""
+    katana = load_robot("katana_gripper")
+    wide = PointObject.from_points(box_surface_points([0.047, 0.1, 0.02], 0.003) + [0.0, 0.0, 0.02])
+    plain, slack = section_grasps(katana, wide), section_grasps(katana, wide, width_slack=0.0045)
+    assert plain and all(g.width > 0.09 for g in plain[:3])
+    assert not [g for g in slack if g.width > 0.09]
+    narrow = PointObject.from_points(box_surface_points([0.025, 0.035, 0.04], 0.003) + [0.0, 0.0, 0.04])
+    a, b = section_grasps(katana, narrow), section_grasps(katana, narrow, width_slack=0.0045)
+    assert a and [g.score for g in a] == [g.score for g in b]
+    wam = load_robot("wam_barrett")
+    big = PointObject.from_points(box_surface_points([0.1, 0.1, 0.03], 0.004) + [0.0, 0.0, 0.03])
+    t0, t1 = section_grasps(wam, big), section_grasps(wam, big, width_slack=0.04)
+    tripods = [g.score for g in t0 if g.tripod]
+    assert tripods and tripods == [g.score for g in t1 if g.tripod]
+    with pytest.raises(ValueError, match="width_slack"):
+        section_grasps(katana, narrow, width_slack=-0.001)
+    with pytest.raises(PlannerInputError, match="pinch_width_slack"):
+        GeometricConfig(pinch_width_slack=-0.001)
+
+
 def test_the_rim_contact_depth_raises_the_rules_contacts_on_an_open_target_only():
     """``GeometricConfig.rim_contact_depth``: on a bowl (:func:`open_top`) the rule's target contact height becomes
     its top less the depth, so its best grasps close higher; on a block nothing changes; a bad depth is refused."""

@@ -191,6 +191,9 @@ class GeometricConfig:
     # where the seen target is open at the top (``open_top``: a bowl, a cup), the rule's contacts this far under
     # its top (m; None: the rule's target height, just under the widest completed section, for every target)
     rim_contact_depth: float | None = None
+    # kept free each side of a pinched section beyond the approach clearance (m; ``section_grasps`` ``width_slack``):
+    # a pinch whose open fingertips clear the seen section by less does not take it (the tripod's are not affected)
+    pinch_width_slack: float = 0.0
     refine_tripod: bool = True  # whether a refinement may move the tripod's rows at all (off: kept as placed)
     fingers_clear_on_approach: bool = True  # the open fingers kept out of the neighbours on the straight approach
     score_without_neighbours: bool = False  # a refinement's score reads the cloud less the neighbours (score_index)
@@ -232,6 +235,11 @@ class GeometricConfig:
         if b is not None and not (isinstance(b, (int, float)) and np.isfinite(b) and b >= 0):
             raise PlannerInputError(
                 f"GeometricConfig.tripod_backoff must be a distance >= 0 in metres or None; got {b!r}"
+            )
+        w = self.pinch_width_slack
+        if not (isinstance(w, (int, float)) and not isinstance(w, bool) and np.isfinite(w) and 0.0 <= w < 0.05):
+            raise PlannerInputError(
+                f"GeometricConfig.pinch_width_slack must be a distance in metres, 0 to 0.05; got {w!r}"
             )
         d = self.rim_contact_depth
         if d is not None and not (isinstance(d, (int, float)) and np.isfinite(d) and d > 0):
@@ -720,7 +728,9 @@ class GeometricGrasps(GraspMethod):
             completed = complete_to_support(obj, base, cfg.extrude_step, cfg.voxel)
             rule_obj, tripod_obj = self._rule_objects(r, obj, completed, base)
             rim = self._rim_depth(obj, base, sections)
-            grasps = section_grasps(r, rule_obj, cfg.friction, base, cfg.max_sections, sections, tripod_obj, rim)
+            grasps = section_grasps(
+                r, rule_obj, cfg.friction, base, cfg.max_sections, sections, tripod_obj, rim, cfg.pinch_width_slack
+            )
             if not grasps and cfg.denoised_retry and cfg.raw_points and silhouette is None and len(denoised) >= 10:
                 # the raw range noise spreads a target along the view; its denoised points are thinner
                 if probe is None:
@@ -731,7 +741,15 @@ class GeometricGrasps(GraspMethod):
                 rule_obj, tripod_obj = self._rule_objects(r, den, retry, base)
                 rim = self._rim_depth(den, base, retry_sections)
                 grasps = section_grasps(
-                    r, rule_obj, cfg.friction, base, cfg.max_sections, retry_sections, tripod_obj, rim
+                    r,
+                    rule_obj,
+                    cfg.friction,
+                    base,
+                    cfg.max_sections,
+                    retry_sections,
+                    tripod_obj,
+                    rim,
+                    cfg.pinch_width_slack,
                 )
                 sections["retry"] = retry_sections
                 if grasps:

@@ -464,6 +464,7 @@ def _candidates(
     report: dict,
     tripod_geo: PointObject | None = None,
     rim_contact_depth: float | None = None,
+    width_slack: float = 0.0,
 ) -> list[SectionGrasp]:
     cone = np.arctan(friction) + np.radians(CONE_SLACK_DEG)
     meta = robot.metadata
@@ -504,8 +505,21 @@ def _candidates(
             if width > tab.max_opening:
                 continue
             on = tripod_geo if tab.tripod and tripod_geo is not None else geo
+            slack = 0.0 if tab.tripod else width_slack
             found = _table_candidates(
-                tab, on, c, kind, width, centre_xy, z_floor, z_top, z_bottom, z_target, cone, meta.pregrasp_standoff
+                tab,
+                on,
+                c,
+                kind,
+                width,
+                centre_xy,
+                z_floor,
+                z_top,
+                z_bottom,
+                z_target,
+                cone,
+                meta.pregrasp_standoff,
+                slack,
             )
             out += found
             if found:
@@ -527,14 +541,16 @@ def _table_candidates(
     z_target,
     cone,
     standoff,
+    width_slack: float = 0.0,
 ) -> list[SectionGrasp]:
-    """The valid hand heights over one span with the pre-shapes of one hand table (pinch or tripod)."""
+    """The valid hand heights over one span with the pre-shapes of one hand table (pinch or tripod); a pre-shape whose
+    fingertips open less than the span's width plus the clearance and ``width_slack`` (m) each side is not tried."""
     a = np.array([0.0, 0.0, -1.0])
     out = []
     fit = _fitted_index(cap, width)
     prefix = TRIPOD_PREFIX if cap.tripod else ""
     for pre_name, j0 in (("fitted", fit), ("open", 0)) if fit > 0 else (("open", 0),):
-        if cap.tip_gap[j0] < width + 2 * CLEARANCE:
+        if cap.tip_gap[j0] < width + 2 * (CLEARANCE + width_slack):
             continue
         reach = float(cap.tip_depth[j0:].max())  # deepest the fingertips go while closing from j0
         # hand centre heights: the fingertips' deepest reach from 3 cm below the table clearance to 2 cm above
@@ -600,8 +616,14 @@ def section_grasps(
     report: dict | None = None,
     tripod_obj: PointObject | None = None,
     rim_contact_depth: float | None = None,
+    width_slack: float = 0.0,
 ) -> list[SectionGrasp]:
     """Every top-down grasp of ``obj`` that passes the hand's checks (module docstring), best first.
+
+    ``width_slack`` (m, >= 0) is kept free each side of a pinched section beyond the approach clearance: a pinch
+    pre-shape whose fingertips open less than the section's width plus twice the clearance and the slack does not
+    take it (the tripod's enclosures are not affected). An observed section is only as wide as the sensor saw it; the
+    harness's ideal grasps on the true surface keep 0.
 
     ``rim_contact_depth`` (m), where given, replaces the target contact height by the object's top less it (never
     below the fingertip clearance): contacts just under the rim of an object open at the top, whose completion down
@@ -617,17 +639,29 @@ def section_grasps(
     ``sections_searched``. Empty when no section fits the hand or every pose fails a check."""
     if max_sections is not None and (isinstance(max_sections, bool) or int(max_sections) < 1):
         raise ValueError(f"max_sections must be a positive count of sections or None; got {max_sections!r}")
+    if not (np.isfinite(width_slack) and width_slack >= 0.0):
+        raise ValueError(f"width_slack must be a distance >= 0 in metres; got {width_slack!r}")
     report = {} if report is None else report
     if support_z != 0.0:  # the rule's support is z = 0: shift the object down, the grasps back up
         shift = np.array([0.0, 0.0, support_z])
         moved_tripod = None if tripod_obj is None else tripod_obj.moved(-shift)
         out = _candidates(
-            robot, obj.moved(-shift), hand_table(robot), friction, max_sections, report, moved_tripod, rim_contact_depth
+            robot,
+            obj.moved(-shift),
+            hand_table(robot),
+            friction,
+            max_sections,
+            report,
+            moved_tripod,
+            rim_contact_depth,
+            width_slack,
         )
         for g in out:
             g.T[2, 3] += support_z
         return out
-    return _candidates(robot, obj, hand_table(robot), friction, max_sections, report, tripod_obj, rim_contact_depth)
+    return _candidates(
+        robot, obj, hand_table(robot), friction, max_sections, report, tripod_obj, rim_contact_depth, width_slack
+    )
 
 
 #: The hand checks of one pose (:func:`_evaluate`) and the fitted pre-shape's row (:func:`_fitted_index`), for the
