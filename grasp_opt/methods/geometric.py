@@ -193,7 +193,7 @@ class GeometricConfig:
     rim_contact_depth: float | None = None
     # kept free each side of a pinched section beyond the approach clearance (m; ``section_grasps`` ``width_slack``):
     # a pinch whose open fingertips clear the seen section by less does not take it (the tripod's are not affected)
-    pinch_width_slack: float = 0.0
+    pinch_width_slack: float = 0.0045
     refine_tripod: bool = True  # whether a refinement may move the tripod's rows at all (off: kept as placed)
     fingers_clear_on_approach: bool = True  # the open fingers kept out of the neighbours on the straight approach
     score_without_neighbours: bool = False  # a refinement's score reads the cloud less the neighbours (score_index)
