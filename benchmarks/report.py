@@ -122,6 +122,10 @@ VARIANT_SPECS: dict[str, str] = {
     **_fresh_rule_specs("clutter_round", "the WAM candidate models/wam_barrett_clutter1.json (not shipped)", 200, None),
     **_fresh_rule_specs("hand_fixed", "RefineOptions.hand 'fixed' (left 'free')", 200, None),
     **_fresh_rule_specs("rim_contact", "GeometricConfig.rim_contact_depth 0.015 (left None)", 800, 600, katana=True),
+    **{
+        f"width_slack_control_{name}": "GeometricConfig.pinch_width_slack 0 (replaced by 0.0045)"
+        for name in ("table1_validation", "table3_validation")
+    },
 }
 
 
