@@ -318,6 +318,10 @@ def test_capped_heights_equal_each_points_own_quantile_of_its_neighbours():
         expected = p.copy()
         expected[:, 2] = np.minimum(p[:, 2], [np.quantile(p[k, 2], q) for k in near])
         assert np.array_equal(capped_heights(p, q, 0.015), expected)
+        for chunk in (1, 7, n - 1 if n > 1 else 1):  # gathered a few points at a time: the same heights
+            assert np.array_equal(capped_heights(p, q, 0.015, chunk=chunk), expected)
+    with pytest.raises(ValueError, match="chunk"):
+        capped_heights(p, 0.75, 0.015, chunk=0)
 
 
 def test_the_tripods_rows_are_kept_or_bound_and_the_other_rows_are_free():

@@ -357,28 +357,38 @@ def neighbour_checker(robot, neighbours: np.ndarray, config) -> CollisionChecker
     return clearance_checker(robot, neighbours, config, include_fingers=True)
 
 
-def capped_heights(points: np.ndarray, quantile: float, radius: float) -> np.ndarray:
+def capped_heights(points: np.ndarray, quantile: float, radius: float, chunk: int = 4096) -> np.ndarray:
     """``points`` (world, m) with each height lowered to at most the ``quantile`` of the heights of the points within
     ``radius`` (m) of it horizontally (itself included): the range noise's highest points brought down to a robust
-    local top, the rest unchanged."""
+    local top, the rest unchanged. The neighbourhoods are gathered ``chunk`` points at a time, so memory stays bounded
+    where every point has thousands of neighbours (a large target seen close up: 176,000 points with 1,300 each
+    took 24 GB at once); the result does not depend on ``chunk``."""
     p = np.array(points, dtype=np.float64).reshape(-1, 3)
     if len(p) == 0:
         return p
-    neighbours = cKDTree(p[:, :2]).query_ball_point(p[:, :2], radius)
-    lengths = np.fromiter(map(len, neighbours), dtype=np.int64, count=len(p))
-    flat = np.concatenate(neighbours).astype(np.int64)
-    rows = np.repeat(np.arange(len(p)), lengths)
-    cols = np.arange(len(flat)) - np.repeat(np.cumsum(lengths) - lengths, lengths)
-    heights = np.full((len(p), int(lengths.max())), np.inf)  # each point's neighbours' heights, padded after them
-    heights[rows, cols] = p[flat, 2]
-    heights.sort(axis=1)
-    at = quantile * (lengths - 1)  # NumPy's "linear" quantile of each row's first ``lengths`` entries
-    lo = np.floor(at).astype(np.int64)
-    hi = np.minimum(lo + 1, lengths - 1)
-    i = np.arange(len(p))
-    a, b, t = heights[i, lo], heights[i, hi], at - lo
-    cap = np.where(t >= 0.5, b - (b - a) * (1 - t), a + (b - a) * t)  # as NumPy interpolates
-    p[:, 2] = np.minimum(p[:, 2], cap)
+    if isinstance(chunk, bool) or int(chunk) < 1:
+        raise ValueError(f"chunk must be a positive count of points; got {chunk!r}")
+    tree = cKDTree(p[:, :2])
+    z = p[:, 2].copy()
+    cap = np.empty(len(p))
+    for start in range(0, len(p), int(chunk)):
+        stop = min(start + int(chunk), len(p))
+        neighbours = tree.query_ball_point(p[start:stop, :2], radius)
+        n = stop - start
+        lengths = np.fromiter(map(len, neighbours), dtype=np.int64, count=n)
+        flat = np.concatenate(neighbours).astype(np.int64)
+        rows = np.repeat(np.arange(n), lengths)
+        cols = np.arange(len(flat)) - np.repeat(np.cumsum(lengths) - lengths, lengths)
+        heights = np.full((n, int(lengths.max())), np.inf)  # each point's neighbours' heights, padded after them
+        heights[rows, cols] = z[flat]
+        heights.sort(axis=1)
+        at = quantile * (lengths - 1)  # NumPy's "linear" quantile of each row's first ``lengths`` entries
+        lo = np.floor(at).astype(np.int64)
+        hi = np.minimum(lo + 1, lengths - 1)
+        i = np.arange(n)
+        a, b, t = heights[i, lo], heights[i, hi], at - lo
+        cap[start:stop] = np.where(t >= 0.5, b - (b - a) * (1 - t), a + (b - a) * t)  # as NumPy interpolates
+    p[:, 2] = np.minimum(z, cap)
     return p
 
 
