@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from grasp_opt.methods.geometric import complete_to_support
+from grasp_opt.methods.geometric import capped_heights, complete_to_support
 from grasp_opt.methods.section_grasps import _band_intervals, _least_width, _level_widths
 from grasp_opt.methods.section_profile import opening_test, section_edges, section_profile
 from grasp_opt.perception.cloud import median_depth
@@ -47,4 +47,5 @@ def warm_up() -> None:
     median_depth(np.ones((3, 4)))
     _zoom_linear(np.ones((2, 3)), (2.0, 2.0))
     complete_to_support(pts, -0.01, 0.004, 0.003)
+    capped_heights(pts, 0.75, 0.015)
     _WARM = True

@@ -307,6 +307,20 @@ def test_the_top_cap_scope_is_checked():
         GeometricConfig(top_cap_scope="pinch")
 
 
+def test_the_compiled_selection_finds_the_kth_smallest_with_ties_and_orders_around_it():
+    from grasp_opt.methods.geometric import _select
+
+    rng = np.random.default_rng(9)
+    for _ in range(300):
+        m = int(rng.integers(1, 40))
+        values = rng.integers(0, 5, m).astype(float) if rng.random() < 0.5 else rng.normal(size=m)
+        buf = np.concatenate([values, rng.normal(size=3)])  # entries past m are not read
+        k = int(rng.integers(0, m))
+        assert _select(buf, m, k) == np.sort(values)[k]
+        assert buf[:k].max(initial=-np.inf) <= buf[k] <= buf[k + 1 : m].min(initial=np.inf)
+        assert sorted(buf[:m]) == sorted(values)
+
+
 def test_capped_heights_equal_each_points_own_quantile_of_its_neighbours():
     from scipy.spatial import cKDTree
 
@@ -318,10 +332,12 @@ def test_capped_heights_equal_each_points_own_quantile_of_its_neighbours():
         expected = p.copy()
         expected[:, 2] = np.minimum(p[:, 2], [np.quantile(p[k, 2], q) for k in near])
         assert np.array_equal(capped_heights(p, q, 0.015), expected)
-        for chunk in (1, 7, n - 1 if n > 1 else 1):  # gathered a few points at a time: the same heights
-            assert np.array_equal(capped_heights(p, q, 0.015, chunk=chunk), expected)
-    with pytest.raises(ValueError, match="chunk"):
-        capped_heights(p, 0.75, 0.015, chunk=0)
+    on_edges = np.array([[0.0, 0.0, 0.1], [0.015, 0.0, 0.2], [0.0, -0.015, 0.3], [0.03, 0.0, 0.4]])  # radius apart
+    near = cKDTree(on_edges[:, :2]).query_ball_point(on_edges[:, :2], 0.015)
+    expected = [min(z, np.quantile(on_edges[k, 2], 0.5)) for z, k in zip(on_edges[:, 2], near, strict=True)]
+    assert np.array_equal(capped_heights(on_edges, 0.5, 0.015)[:, 2], expected)
+    with pytest.raises(ValueError, match="radius"):
+        capped_heights(on_edges, 0.75, 0.0)
 
 
 def test_the_tripods_rows_are_kept_or_bound_and_the_other_rows_are_free():

@@ -357,39 +357,90 @@ def neighbour_checker(robot, neighbours: np.ndarray, config) -> CollisionChecker
     return clearance_checker(robot, neighbours, config, include_fingers=True)
 
 
-def capped_heights(points: np.ndarray, quantile: float, radius: float, chunk: int = 4096) -> np.ndarray:
+def capped_heights(points: np.ndarray, quantile: float, radius: float) -> np.ndarray:
     """``points`` (world, m) with each height lowered to at most the ``quantile`` of the heights of the points within
-    ``radius`` (m) of it horizontally (itself included): the range noise's highest points brought down to a robust
-    local top, the rest unchanged. The neighbourhoods are gathered ``chunk`` points at a time, so memory stays bounded
-    where every point has thousands of neighbours (a large target seen close up: 176,000 points with 1,300 each
-    took 24 GB at once); the result does not depend on ``chunk``."""
+    ``radius`` (m) of it horizontally (itself included; within: ``dx^2 + dy^2 <= radius^2``, as
+    ``scipy.spatial.cKDTree.query_ball_point``): the range noise's highest points brought down to a robust local top,
+    the rest unchanged. The quantile interpolates as ``numpy.quantile``'s default. Compiled, over a grid of
+    ``radius`` cells, one point's neighbourhood at a time: time and memory stay bounded where every point has
+    thousands of neighbours (a large target seen close up: 176,000 points with 1,300 each)."""
     p = np.array(points, dtype=np.float64).reshape(-1, 3)
     if len(p) == 0:
         return p
-    if isinstance(chunk, bool) or int(chunk) < 1:
-        raise ValueError(f"chunk must be a positive count of points; got {chunk!r}")
-    tree = cKDTree(p[:, :2])
-    z = p[:, 2].copy()
-    cap = np.empty(len(p))
-    for start in range(0, len(p), int(chunk)):
-        stop = min(start + int(chunk), len(p))
-        neighbours = tree.query_ball_point(p[start:stop, :2], radius)
-        n = stop - start
-        lengths = np.fromiter(map(len, neighbours), dtype=np.int64, count=n)
-        flat = np.concatenate(neighbours).astype(np.int64)
-        rows = np.repeat(np.arange(n), lengths)
-        cols = np.arange(len(flat)) - np.repeat(np.cumsum(lengths) - lengths, lengths)
-        heights = np.full((n, int(lengths.max())), np.inf)  # each point's neighbours' heights, padded after them
-        heights[rows, cols] = z[flat]
-        heights.sort(axis=1)
-        at = quantile * (lengths - 1)  # NumPy's "linear" quantile of each row's first ``lengths`` entries
-        lo = np.floor(at).astype(np.int64)
-        hi = np.minimum(lo + 1, lengths - 1)
-        i = np.arange(n)
-        a, b, t = heights[i, lo], heights[i, hi], at - lo
-        cap[start:stop] = np.where(t >= 0.5, b - (b - a) * (1 - t), a + (b - a) * t)  # as NumPy interpolates
-    p[:, 2] = np.minimum(z, cap)
+    if not (np.isfinite(radius) and radius > 0.0):
+        raise ValueError(f"radius must be a positive distance in metres; got {radius!r}")
+    cell = np.floor((p[:, :2] - p[:, :2].min(axis=0)) / radius).astype(np.int64)
+    n_cols = int(cell[:, 1].max()) + 1
+    key = cell[:, 0] * n_cols + cell[:, 1]
+    order = np.argsort(key, kind="stable")
+    starts = np.searchsorted(key[order], np.arange(int(key.max()) + 2))
+    cap = _local_quantiles(p, float(quantile), float(radius), cell, n_cols, order, starts)
+    p[:, 2] = np.minimum(p[:, 2], cap)
     return p
+
+
+@compiled
+def _select(buf, m, k):
+    """The ``k``-th smallest of ``buf[:m]`` (0-based), ``buf`` reordered in place so that it stands at ``k`` with
+    nothing larger before it and nothing smaller after it (Hoare's selection, the middle element as pivot)."""
+    lo, hi = 0, m - 1
+    while lo < hi:
+        pivot = buf[(lo + hi) // 2]
+        i, j = lo, hi
+        while i <= j:
+            while buf[i] < pivot:
+                i += 1
+            while buf[j] > pivot:
+                j -= 1
+            if i <= j:
+                buf[i], buf[j] = buf[j], buf[i]
+                i += 1
+                j -= 1
+        if k <= j:
+            hi = j
+        elif k >= i:
+            lo = i
+        else:
+            break
+    return buf[k]
+
+
+@compiled
+def _local_quantiles(p, quantile, radius, cell, n_cols, order, starts):
+    """Per point of ``p``, the ``quantile`` of the heights of the points within ``radius`` horizontally (the cells
+    ``cell`` (N, 2) of side ``radius``: the 3 x 3 around its own hold them; ``order`` sorts the points by cell key
+    ``row * n_cols + col``, ``starts`` each key's first place in it)."""
+    n = p.shape[0]
+    r2 = radius * radius
+    n_rows = (starts.shape[0] - 1 + n_cols - 1) // n_cols
+    out = np.empty(n)
+    buf = np.empty(n)
+    for i in range(n):
+        xi, yi = p[i, 0], p[i, 1]
+        m = 0
+        for a in range(max(cell[i, 0] - 1, 0), min(cell[i, 0] + 2, n_rows)):
+            for b in range(max(cell[i, 1] - 1, 0), min(cell[i, 1] + 2, n_cols)):
+                k = a * n_cols + b
+                if k + 1 >= starts.shape[0]:
+                    continue
+                for q in range(starts[k], starts[k + 1]):
+                    j = order[q]
+                    dx = p[j, 0] - xi
+                    dy = p[j, 1] - yi
+                    if dx * dx + dy * dy <= r2:
+                        buf[m] = p[j, 2]
+                        m += 1
+        at = quantile * (m - 1)
+        lo = int(np.floor(at))
+        lo_v = _select(buf, m, lo)  # buf[:lo] <= lo_v <= buf[lo + 1 : m] after it
+        hi_v = lo_v
+        if lo + 1 < m:
+            hi_v = buf[lo + 1]
+            for q in range(lo + 2, m):
+                hi_v = min(hi_v, buf[q])
+        t = at - lo
+        out[i] = hi_v - (hi_v - lo_v) * (1 - t) if t >= 0.5 else lo_v + (hi_v - lo_v) * t  # as NumPy interpolates
+    return out
 
 
 def largest_cluster(points: np.ndarray, radius: float, keep_fraction: float = 0.0) -> np.ndarray:
