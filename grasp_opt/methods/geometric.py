@@ -363,7 +363,7 @@ def capped_heights(points: np.ndarray, quantile: float, radius: float) -> np.nda
     ``scipy.spatial.cKDTree.query_ball_point``): the range noise's highest points brought down to a robust local top,
     the rest unchanged. The quantile interpolates as ``numpy.quantile``'s default. Compiled, over a grid of
     ``radius`` cells, one point's neighbourhood at a time: time and memory stay bounded where every point has
-    thousands of neighbours (a large target seen close up: 176,000 points with 1,300 each)."""
+    thousands of neighbours (a large target seen close up)."""
     p = np.array(points, dtype=np.float64).reshape(-1, 3)
     if len(p) == 0:
         return p
