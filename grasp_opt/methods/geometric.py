@@ -116,6 +116,7 @@ from grasp_opt.methods.section_grasps import PointObject, recheck_at, section_gr
 from grasp_opt.methods.side_grasps import side_grasps
 from grasp_opt.methods.wall_grasps import WallGraspConfig, wall_grasps
 from grasp_opt.perception.cloud import CloudIndex, median_depth, voxel_downsample
+from grasp_opt.perception.grid import Grid
 from grasp_opt.perception.observation import project
 from grasp_opt.score.features import compute_features
 from kinematics import CollisionChecker, hand_table, solve_ik
@@ -369,12 +370,8 @@ def capped_heights(points: np.ndarray, quantile: float, radius: float) -> np.nda
         return p
     if not (np.isfinite(radius) and radius > 0.0):
         raise ValueError(f"radius must be a positive distance in metres; got {radius!r}")
-    cell = np.floor((p[:, :2] - p[:, :2].min(axis=0)) / radius).astype(np.int64)
-    n_cols = int(cell[:, 1].max()) + 1
-    key = cell[:, 0] * n_cols + cell[:, 1]
-    order = np.argsort(key, kind="stable")
-    starts = np.searchsorted(key[order], np.arange(int(key.max()) + 2))
-    cap = _local_quantiles(p, float(quantile), float(radius), cell, n_cols, order, starts)
+    grid = Grid.build(p, float(radius))
+    cap = _local_quantiles(p, float(quantile), grid.points, grid.keys, grid.origin, grid.dims, grid.cell)
     p[:, 2] = np.minimum(p[:, 2], cap)
     return p
 
@@ -406,29 +403,29 @@ def _select(buf, m, k):
 
 
 @compiled
-def _local_quantiles(p, quantile, radius, cell, n_cols, order, starts):
-    """Per point of ``p``, the ``quantile`` of the heights of the points within ``radius`` horizontally (the cells
-    ``cell`` (N, 2) of side ``radius``: the 3 x 3 around its own hold them; ``order`` sorts the points by cell key
-    ``row * n_cols + col``, ``starts`` each key's first place in it)."""
+def _local_quantiles(p, quantile, points, keys, origin, dims, cell):
+    """Per point of ``p``, the ``quantile`` of the heights of the points within ``cell`` horizontally: a
+    :class:`~grasp_opt.perception.grid.Grid` of side ``cell`` over ``p`` (its sorted ``points`` and ``keys``), every
+    height of the 3 x 3 columns of cells around the point's own."""
     n = p.shape[0]
-    r2 = radius * radius
-    n_rows = (starts.shape[0] - 1 + n_cols - 1) // n_cols
+    r2 = cell * cell
     out = np.empty(n)
     buf = np.empty(n)
     for i in range(n):
         xi, yi = p[i, 0], p[i, 1]
+        i0 = int(np.floor((xi - origin[0]) / cell))
+        j0 = int(np.floor((yi - origin[1]) / cell))
         m = 0
-        for a in range(max(cell[i, 0] - 1, 0), min(cell[i, 0] + 2, n_rows)):
-            for b in range(max(cell[i, 1] - 1, 0), min(cell[i, 1] + 2, n_cols)):
-                k = a * n_cols + b
-                if k + 1 >= starts.shape[0]:
-                    continue
-                for q in range(starts[k], starts[k + 1]):
-                    j = order[q]
-                    dx = p[j, 0] - xi
-                    dy = p[j, 1] - yi
+        for a in range(max(i0 - 1, 0), min(i0 + 2, dims[0])):
+            for b in range(max(j0 - 1, 0), min(j0 + 2, dims[1])):
+                base = (a * dims[1] + b) * dims[2]  # the column's cells along z: one run of keys
+                start = np.searchsorted(keys, base, side="left")
+                stop = np.searchsorted(keys, base + dims[2] - 1, side="right")
+                for q in range(start, stop):
+                    dx = points[q, 0] - xi
+                    dy = points[q, 1] - yi
                     if dx * dx + dy * dy <= r2:
-                        buf[m] = p[j, 2]
+                        buf[m] = points[q, 2]
                         m += 1
         at = quantile * (m - 1)
         lo = int(np.floor(at))
