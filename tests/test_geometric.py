@@ -18,7 +18,7 @@ from grasp_opt.methods.geometric import (
     neighbours_of,
     open_top,
 )
-from grasp_opt.perception.cloud import voxel_downsample
+from grasp_opt.perception.cloud import masked_median_points, voxel_downsample
 from kinematics import load_robot
 from kinematics.surface_samples import box_surface_points
 from sim.episode import Episode
@@ -518,3 +518,28 @@ def test_the_rim_contact_depth_raises_the_rules_contacts_on_an_open_target_only(
     np.testing.assert_array_equal(block_rim.theta, block.theta)
     with pytest.raises(PlannerInputError, match="rim_contact_depth"):
         GeometricConfig(rim_contact_depth=0.0)
+
+
+def test_the_masked_median_filters_a_closed_targets_points_and_leaves_an_open_ones_raw():
+    """``GeometricConfig.masked_median_px``: on a block seen by the Katana the rule works on the mask's median depths
+    (the diagnostics say so), whose seen top stands nearer the true one than the raw points' do, and its hand comes
+    lower (the raw range noise lifts the seen top 2 cm); on a bowl (:func:`open_top` on the raw points) the raw points
+    stay, so its grasps are the default's; bad windows are refused."""
+
+    def score(robot, object_class, seed, px):
+        ep = Episode.start(robot, "single", seed=seed, object_class=object_class, target="segmented")
+        return ep.score(seed=0, method=GeometricGrasps(GeometricConfig(masked_median_px=px)))
+
+    raw, med = score("katana_gripper", "block", 2014001, None), score("katana_gripper", "block", 2014001, 9)
+    assert med.diagnostics["sections"]["masked_median"] and not raw.diagnostics["sections"]["masked_median"]
+    assert med.transform_hand_to_world[0, 2, 3] < raw.transform_hand_to_world[0, 2, 3] - 0.01
+    ep = Episode.start("katana_gripper", "single", seed=2014001, object_class="block", target="segmented")
+    top = ep.truth.transform_object_to_world[ep.truth.target][2, 3] + ep.target.extents[2] / 2
+    seen = [np.quantile(p[:, 2], 0.95) for p in (ep.observation.target_points(), masked_median_points(ep.observation))]
+    assert abs(seen[1] - top) < abs(seen[0] - top) - 0.005
+    bowl, bowl_med = score("wam_barrett", "bowl", 2011000, None), score("wam_barrett", "bowl", 2011000, 9)
+    assert not bowl_med.diagnostics["sections"]["masked_median"]
+    np.testing.assert_array_equal(bowl_med.theta, bowl.theta)
+    for bad in (4, 1, True, 9.0):
+        with pytest.raises(PlannerInputError, match="masked_median_px"):
+            GeometricConfig(masked_median_px=bad)

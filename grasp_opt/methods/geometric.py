@@ -115,7 +115,7 @@ from grasp_opt.methods.paper_sampling import PaperSampling
 from grasp_opt.methods.section_grasps import PointObject, recheck_at, section_grasps
 from grasp_opt.methods.side_grasps import side_grasps
 from grasp_opt.methods.wall_grasps import WallGraspConfig, wall_grasps
-from grasp_opt.perception.cloud import CloudIndex, median_depth, voxel_downsample
+from grasp_opt.perception.cloud import CloudIndex, masked_median_points, median_depth, voxel_downsample
 from grasp_opt.perception.grid import Grid
 from grasp_opt.perception.observation import project
 from grasp_opt.score.features import compute_features
@@ -153,6 +153,9 @@ BACKOFF_SCOPES = ("all", "cradle", "tripod")
 @dataclass(frozen=True)
 class GeometricConfig:
     raw_points: bool = True  # the sensor's points of the target, not the denoised ones (see the docstring)
+    # with ``raw_points``, each target point at the median depth of the mask's own pixels in a window of this many
+    # pixels a side (``masked_median_points``; odd, >= 3; None: the raw depths)
+    masked_median_px: int | None = None
     above_support: float = 0.004  # [m] target points at least this far above the support plane
     cluster_radius: float = 0.015  # [m] points this close are one cluster
     cluster_keep_fraction: float = 0.2  # clusters at least this fraction of the largest's size are kept with it
@@ -236,6 +239,12 @@ class GeometricConfig:
         if b is not None and not (isinstance(b, (int, float)) and np.isfinite(b) and b >= 0):
             raise PlannerInputError(
                 f"GeometricConfig.tripod_backoff must be a distance >= 0 in metres or None; got {b!r}"
+            )
+        px = self.masked_median_px
+        if px is not None and not (isinstance(px, int) and not isinstance(px, bool) and px >= 3 and px % 2 == 1):
+            raise PlannerInputError(
+                f"GeometricConfig.masked_median_px must be an odd window side in pixels, at least 3, or None; "
+                f"got {px!r}"
             )
         w = self.pinch_width_slack
         if not (isinstance(w, (int, float)) and not isinstance(w, bool) and np.isfinite(w) and 0.0 <= w < 0.05):
@@ -731,12 +740,18 @@ class GeometricGrasps(GraspMethod):
         names = ctx.model.grasp_score.feature_names
         target = ctx.cloud.target_points
         obs = ctx.cloud.observation
+        filtered = None
         if cfg.raw_points:
             target = obs.points if obs.point_mask is None else obs.points[obs.point_mask]
+            if cfg.masked_median_px is not None:
+                filtered = masked_median_points(obs, cfg.masked_median_px)
         floor = (support if support is not None else float(target[:, 2].min() if len(target) else 0.0)) + (
             cfg.above_support
         )
         target = target[target[:, 2] > floor] if len(target) else target
+        median_used = False  # the filtered points, unless the raw ones show a thin wall the median would erase
+        if filtered is not None and not open_top(target, floor - cfg.above_support):
+            target, median_used = filtered[filtered[:, 2] > floor], True
         thetas, poses, priority, seeds, backoff, refinable, row_grasps = [], [], [], [], [], [], []
         rejected = {"no_target": 0, "no_section_grasp": 0, "ik": 0, "collision": 0}
         grasps = []
@@ -745,7 +760,7 @@ class GeometricGrasps(GraspMethod):
         silhouette = None
         mirror_choice = None
         denoised_retry = False
-        sections: dict = {}
+        sections: dict = {"masked_median": median_used}
         completed = seen_points = None
         base = floor - cfg.above_support
         if len(target) < 10 and cfg.dark_targets and support is not None:

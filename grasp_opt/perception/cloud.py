@@ -23,7 +23,7 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.spatial import cKDTree
 
-from grasp_opt.errors import ImplausibleInputWarning
+from grasp_opt.errors import ImplausibleInputWarning, ObservationError
 from grasp_opt.jit import compiled
 from grasp_opt.perception.grid import Grid
 from grasp_opt.perception.observation import Observation, backproject
@@ -56,6 +56,7 @@ __all__ = [
     "check_scene",
     "denoised_points",
     "dominant_plane",
+    "masked_median_points",
     "median_depth",
     "prepare_cloud",
     "knn_mean",
@@ -222,6 +223,26 @@ def _median_depth(valid, r):
             lo, hi = buf[(n - 1) // 2], buf[n // 2]
             out[i, j] = (lo + hi) / 2  # the middle one twice for an odd count (exact)
     return out
+
+
+def masked_median_points(obs: Observation, size: int = 9) -> np.ndarray | None:
+    """The target mask's points ``(M, 3)`` (world, m; row-aligned with ``obs.points[obs.point_mask]``), each moved
+    along its own pixel's ray to the median depth of the valid pixels *of the mask* in its ``size`` x ``size`` window
+    (pixels; odd): the range noise filtered as in :func:`denoised_points`, but a window at the target's silhouette
+    reads none of the background behind it, so the target keeps its visible top and sides. None without a depth
+    image, intrinsics or a mask."""
+    if not (isinstance(size, (int, np.integer)) and size >= 1 and size % 2 == 1):
+        raise ObservationError(f"masked_median_points: size must be an odd window side in pixels; got {size!r}")
+    if obs.depth is None or obs.K is None or obs.pixel_index is None or obs.mask is None:
+        return None
+    mask = np.asarray(obs.mask, dtype=bool).reshape(obs.depth.shape)
+    valid = np.where(mask & (obs.depth > 0), obs.depth, np.nan)
+    d = median_depth(np.where(np.isfinite(valid), valid, 0.0), int(size))
+    index = obs.pixel_index[obs.point_mask]
+    cam = backproject(d, obs.K)[index]
+    T = obs.transform_camera_to_world
+    world = cam @ T[:3, :3].T + T[:3, 3]
+    return np.where((cam[:, 2] > 0)[:, None], world, obs.points[obs.point_mask])
 
 
 def _median_depth_numpy(depth: np.ndarray, size: int = 5) -> np.ndarray:
