@@ -524,11 +524,13 @@ def test_the_masked_median_filters_a_closed_targets_points_and_leaves_an_open_on
     """``GeometricConfig.masked_median_px``: on a block seen by the Katana the rule works on the mask's median depths
     (the diagnostics say so), whose seen top stands nearer the true one than the raw points' do, and its hand comes
     lower (the raw range noise lifts the seen top 2 cm); on a bowl (:func:`open_top` on the raw points) the raw points
-    stay, so its grasps are the default's; bad windows are refused."""
+    stay, so its grasps are the default's; with the default scope a hand with a tripod (the WAM's) keeps its raw
+    points; bad settings are refused."""
 
-    def score(robot, object_class, seed, px):
+    def score(robot, object_class, seed, px, scope="pinch"):
         ep = Episode.start(robot, "single", seed=seed, object_class=object_class, target="segmented")
-        return ep.score(seed=0, method=GeometricGrasps(GeometricConfig(masked_median_px=px)))
+        cfg = GeometricConfig(masked_median_px=px, masked_median_scope=scope)
+        return ep.score(seed=0, method=GeometricGrasps(cfg))
 
     raw, med = score("katana_gripper", "block", 2014001, None), score("katana_gripper", "block", 2014001, 9)
     assert med.diagnostics["sections"]["masked_median"] and not raw.diagnostics["sections"]["masked_median"]
@@ -537,9 +539,13 @@ def test_the_masked_median_filters_a_closed_targets_points_and_leaves_an_open_on
     top = ep.truth.transform_object_to_world[ep.truth.target][2, 3] + ep.target.extents[2] / 2
     seen = [np.quantile(p[:, 2], 0.95) for p in (ep.observation.target_points(), masked_median_points(ep.observation))]
     assert abs(seen[1] - top) < abs(seen[0] - top) - 0.005
-    bowl, bowl_med = score("wam_barrett", "bowl", 2011000, None), score("wam_barrett", "bowl", 2011000, 9)
+    bowl, bowl_med = score("wam_barrett", "bowl", 2011000, None), score("wam_barrett", "bowl", 2011000, 9, "all")
     assert not bowl_med.diagnostics["sections"]["masked_median"]
     np.testing.assert_array_equal(bowl_med.theta, bowl.theta)
+    assert not score("wam_barrett", "block", 2014001, 9).diagnostics["sections"]["masked_median"]
+    assert score("wam_barrett", "block", 2014001, 9, "all").diagnostics["sections"]["masked_median"]
     for bad in (4, 1, True, 9.0):
         with pytest.raises(PlannerInputError, match="masked_median_px"):
             GeometricConfig(masked_median_px=bad)
+    with pytest.raises(PlannerInputError, match="masked_median_scope"):
+        GeometricConfig(masked_median_scope="tripod")

@@ -146,6 +146,9 @@ TARGET_GAP_SHAPES = ("column", "surface")
 #: Where :attr:`GeometricConfig.top_cap_quantile` applies: every grasp of the rule, or only the tripod's (the wide
 #: enclosures from above; the pinches of rims, edges and narrow sections keep the seen heights).
 TOP_CAP_SCOPES = ("all", "tripod")
+#: Which hands :attr:`GeometricConfig.masked_median_px` applies to: "all", or only a "pinch" hand (one without a
+#: tripod table, every grasp of its rule a pinch: a parallel jaw; a tripod hand's wide enclosures read capped heights).
+MASKED_MEDIAN_SCOPES = ("all", "pinch")
 #: The rows whose back-off ``GeometricConfig.tripod_backoff`` bounds (``GeometricConfig.backoff_scope``).
 BACKOFF_SCOPES = ("all", "cradle", "tripod")
 
@@ -156,6 +159,7 @@ class GeometricConfig:
     # with ``raw_points``, each target point at the median depth of the mask's own pixels in a window of this many
     # pixels a side (``masked_median_points``; odd, >= 3; None: the raw depths)
     masked_median_px: int | None = None
+    masked_median_scope: str = "pinch"  # the hands it applies to (``MASKED_MEDIAN_SCOPES``)
     above_support: float = 0.004  # [m] target points at least this far above the support plane
     cluster_radius: float = 0.015  # [m] points this close are one cluster
     cluster_keep_fraction: float = 0.2  # clusters at least this fraction of the largest's size are kept with it
@@ -245,6 +249,11 @@ class GeometricConfig:
             raise PlannerInputError(
                 f"GeometricConfig.masked_median_px must be an odd window side in pixels, at least 3, or None; "
                 f"got {px!r}"
+            )
+        if self.masked_median_scope not in MASKED_MEDIAN_SCOPES:
+            raise PlannerInputError(
+                f"GeometricConfig.masked_median_scope is {self.masked_median_scope!r}; use one of "
+                f"{', '.join(MASKED_MEDIAN_SCOPES)}"
             )
         w = self.pinch_width_slack
         if not (isinstance(w, (int, float)) and not isinstance(w, bool) and np.isfinite(w) and 0.0 <= w < 0.05):
@@ -743,7 +752,8 @@ class GeometricGrasps(GraspMethod):
         filtered = None
         if cfg.raw_points:
             target = obs.points if obs.point_mask is None else obs.points[obs.point_mask]
-            if cfg.masked_median_px is not None:
+            pinch_hand = hand_table(r, tripod=True) is None
+            if cfg.masked_median_px is not None and (cfg.masked_median_scope == "all" or pinch_hand):
                 filtered = masked_median_points(obs, cfg.masked_median_px)
         floor = (support if support is not None else float(target[:, 2].min() if len(target) else 0.0)) + (
             cfg.above_support
