@@ -181,14 +181,19 @@ def test_a_fallback_after_unreachable_section_grasps_checks_the_whole_cloud():
 def test_denoised_points_are_tried_where_the_raw_ones_admit_no_section_grasp():
     """A box seen end-on by the Katana: the raw range noise spreads it wider than the jaws open, so the rule
     finds nothing on the raw points and the paper's sampler answers; with the retry, the denoised points give
-    a top-down grasp (and the diagnostics say so)."""
+    a top-down grasp (and the diagnostics say so). On the mask's median depths (the Katana's default) the rule needs
+    no retry."""
     ep = Episode.start("katana_gripper", "single", 80001, object_class="box")
-    off = ep.planner().score(ep.observation, seed=1, method=GeometricGrasps(GeometricConfig(denoised_retry=False)))
+    raw = {"masked_median_px": None}  # the raw depths themselves, not their masked median
+    no_retry = GeometricGrasps(GeometricConfig(denoised_retry=False, **raw))
+    off = ep.planner().score(ep.observation, seed=1, method=no_retry)
     assert "fallback" in off.diagnostics and off.diagnostics["fallback"]["rejected"]["no_section_grasp"] == 1
-    on = ep.planner().score(ep.observation, seed=1, method=GeometricGrasps(GeometricConfig()))
+    on = ep.planner().score(ep.observation, seed=1, method=GeometricGrasps(GeometricConfig(**raw)))
     assert on.diagnostics.get("denoised_retry") is True and "fallback" not in on.diagnostics
     assert len(on) > 0
     assert np.all(on.transform_hand_to_world[:, 2, 0] < -0.98)  # top-down (IK within 10 degrees of the rule)
+    median = ep.planner().score(ep.observation, seed=1, method=GeometricGrasps(GeometricConfig(denoised_retry=False)))
+    assert median.diagnostics["sections"]["masked_median"] and "fallback" not in median.diagnostics  # no retry needed
 
 
 def test_the_compiled_completion_equals_extruding_every_copy_and_downsampling():
