@@ -181,8 +181,8 @@ def test_a_fallback_after_unreachable_section_grasps_checks_the_whole_cloud():
 def test_denoised_points_are_tried_where_the_raw_ones_admit_no_section_grasp():
     """A box seen end-on by the Katana: the raw range noise spreads it wider than the jaws open, so the rule
     finds nothing on the raw points and the paper's sampler answers; with the retry, the denoised points give
-    a top-down grasp (and the diagnostics say so). On the mask's median depths (the Katana's default) the rule needs
-    no retry."""
+    a top-down grasp (and the diagnostics say so). On the mask's median depths (``masked_median_px`` 9) the rule
+    needs no retry."""
     ep = Episode.start("katana_gripper", "single", 80001, object_class="box")
     raw = {"masked_median_px": None}  # the raw depths themselves, not their masked median
     no_retry = GeometricGrasps(GeometricConfig(denoised_retry=False, **raw))
@@ -192,7 +192,8 @@ def test_denoised_points_are_tried_where_the_raw_ones_admit_no_section_grasp():
     assert on.diagnostics.get("denoised_retry") is True and "fallback" not in on.diagnostics
     assert len(on) > 0
     assert np.all(on.transform_hand_to_world[:, 2, 0] < -0.98)  # top-down (IK within 10 degrees of the rule)
-    median = ep.planner().score(ep.observation, seed=1, method=GeometricGrasps(GeometricConfig(denoised_retry=False)))
+    median = GeometricGrasps(GeometricConfig(denoised_retry=False, masked_median_px=9))
+    median = ep.planner().score(ep.observation, seed=1, method=median)
     assert median.diagnostics["sections"]["masked_median"] and "fallback" not in median.diagnostics  # no retry needed
 
 
