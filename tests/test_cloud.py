@@ -6,13 +6,7 @@ import numpy as np
 import pytest
 
 from grasp_opt import Observation, ObservationError
-from grasp_opt.perception.cloud import (
-    denoised_points,
-    masked_median_points,
-    masked_plane_points,
-    prepare_cloud,
-    support_height,
-)
+from grasp_opt.perception.cloud import denoised_points, masked_median_points, prepare_cloud, support_height
 from sim.layout import look_at
 from sim.sensors import DepthCameraConfig
 
@@ -58,35 +52,11 @@ def test_the_masked_median_filters_a_targets_noise_without_pulling_its_silhouett
     assert masked_median_points(Observation.from_depth(noisy, K, DOWN), size) is None  # no mask: nothing to filter by
 
 
-@pytest.mark.parametrize("size", [4, 0, 2.5, "9", True])
-@pytest.mark.parametrize("masked", [masked_median_points, masked_plane_points])
-def test_the_masked_filters_refuse_a_window_that_is_not_an_odd_pixel_count(size, masked):
+@pytest.mark.parametrize("size", [4, 0, 2.5, "9"])
+def test_the_masked_median_refuses_a_window_that_is_not_an_odd_pixel_count(size):
     obs = Observation.from_depth(np.full((144, 176), 1.0), K, DOWN, mask=np.ones((144, 176), dtype=bool))
     with pytest.raises(ObservationError, match="odd window side"):
-        masked(obs, size)
-
-
-def test_the_masked_plane_keeps_a_sloped_surface_at_its_silhouette_where_the_median_does_not():
-    """A face sloping in depth (a plate leaning away): noise-free, the plane fit returns every depth exactly, the
-    silhouette's one-sided windows too, while the median there lies towards the inside; under 2 cm noise the plane's
-    points spread under 5 mm about the true face, each moved along its own ray."""
-    rows, cols = np.mgrid[0:144, 0:176]
-    mask = (rows > 50) & (rows < 90) & (cols > 60) & (cols < 120)
-    depth = np.where(mask, 0.9 + 0.004 * (rows - 50), 1.0)  # 4 mm deeper per pixel row down the face
-    obs = Observation.from_depth(depth, K, DOWN, mask=mask)
-    true = obs.points[obs.point_mask]
-    plane, median = masked_plane_points(obs, 9), masked_median_points(obs, 9)
-    np.testing.assert_allclose(plane, true, atol=1e-9)
-    assert np.abs(median - true).max() > 0.005  # the top and bottom rows' windows are one-sided
-    noisy = Observation.from_depth(
-        depth + np.random.default_rng(3).normal(scale=0.02, size=depth.shape), K, DOWN, mask=mask
-    )
-    fitted, raw = masked_plane_points(noisy, 9), noisy.points[noisy.point_mask]
-    assert np.std(fitted[:, 2] - true[:, 2]) < 0.005 < 0.015 < np.std(raw[:, 2] - true[:, 2])
-    rays = [
-        (p - noisy.camera_position) / np.linalg.norm(p - noisy.camera_position, axis=1)[:, None] for p in (fitted, raw)
-    ]
-    np.testing.assert_allclose(rays[0], rays[1], atol=1e-9)
+        masked_median_points(obs, size)
 
 
 def test_support_plane_found_despite_the_noise():

@@ -555,5 +555,3 @@ def test_the_masked_median_filters_a_closed_targets_points_and_leaves_an_open_on
             GeometricConfig(masked_median_px=bad)
     with pytest.raises(PlannerInputError, match="masked_median_scope"):
         GeometricConfig(masked_median_scope="tripod")
-    with pytest.raises(PlannerInputError, match="masked_filter"):
-        GeometricConfig(masked_filter="mean")

@@ -115,13 +115,7 @@ from grasp_opt.methods.paper_sampling import PaperSampling
 from grasp_opt.methods.section_grasps import PointObject, recheck_at, section_grasps
 from grasp_opt.methods.side_grasps import side_grasps
 from grasp_opt.methods.wall_grasps import WallGraspConfig, wall_grasps
-from grasp_opt.perception.cloud import (
-    CloudIndex,
-    masked_median_points,
-    masked_plane_points,
-    median_depth,
-    voxel_downsample,
-)
+from grasp_opt.perception.cloud import CloudIndex, masked_median_points, median_depth, voxel_downsample
 from grasp_opt.perception.grid import Grid
 from grasp_opt.perception.observation import project
 from grasp_opt.score.features import compute_features
@@ -155,9 +149,6 @@ TOP_CAP_SCOPES = ("all", "tripod")
 #: Which hands :attr:`GeometricConfig.masked_median_px` applies to: "all", or only a "pinch" hand (one without a
 #: tripod table, every grasp of its rule a pinch: a parallel jaw; a tripod hand's wide enclosures read capped heights).
 MASKED_MEDIAN_SCOPES = ("all", "pinch")
-#: What :attr:`GeometricConfig.masked_median_px`'s window fits to the mask's depths: their "median"
-#: (``masked_median_points``) or a least-squares "plane" (``masked_plane_points``).
-MASKED_FILTERS = ("median", "plane")
 #: The rows whose back-off ``GeometricConfig.tripod_backoff`` bounds (``GeometricConfig.backoff_scope``).
 BACKOFF_SCOPES = ("all", "cradle", "tripod")
 
@@ -169,7 +160,6 @@ class GeometricConfig:
     # pixels a side (``masked_median_points``; odd, >= 3; None: the raw depths)
     masked_median_px: int | None = None
     masked_median_scope: str = "pinch"  # the hands it applies to (``MASKED_MEDIAN_SCOPES``)
-    masked_filter: str = "median"  # what the window fits to the mask's depths (``MASKED_FILTERS``)
     above_support: float = 0.004  # [m] target points at least this far above the support plane
     cluster_radius: float = 0.015  # [m] points this close are one cluster
     cluster_keep_fraction: float = 0.2  # clusters at least this fraction of the largest's size are kept with it
@@ -264,10 +254,6 @@ class GeometricConfig:
             raise PlannerInputError(
                 f"GeometricConfig.masked_median_scope is {self.masked_median_scope!r}; use one of "
                 f"{', '.join(MASKED_MEDIAN_SCOPES)}"
-            )
-        if self.masked_filter not in MASKED_FILTERS:
-            raise PlannerInputError(
-                f"GeometricConfig.masked_filter is {self.masked_filter!r}; use one of {', '.join(MASKED_FILTERS)}"
             )
         w = self.pinch_width_slack
         if not (isinstance(w, (int, float)) and not isinstance(w, bool) and np.isfinite(w) and 0.0 <= w < 0.05):
@@ -768,8 +754,7 @@ class GeometricGrasps(GraspMethod):
             target = obs.points if obs.point_mask is None else obs.points[obs.point_mask]
             pinch_hand = hand_table(r, tripod=True) is None
             if cfg.masked_median_px is not None and (cfg.masked_median_scope == "all" or pinch_hand):
-                masked = masked_median_points if cfg.masked_filter == "median" else masked_plane_points
-                filtered = masked(obs, cfg.masked_median_px)
+                filtered = masked_median_points(obs, cfg.masked_median_px)
         floor = (support if support is not None else float(target[:, 2].min() if len(target) else 0.0)) + (
             cfg.above_support
         )

@@ -57,7 +57,6 @@ __all__ = [
     "denoised_points",
     "dominant_plane",
     "masked_median_points",
-    "masked_plane_points",
     "median_depth",
     "prepare_cloud",
     "knn_mean",
@@ -230,72 +229,20 @@ def masked_median_points(obs: Observation, size: int = 9) -> np.ndarray | None:
     """The target mask's points ``(M, 3)`` (world, m; row-aligned with ``obs.points[obs.point_mask]``), each moved
     along its own pixel's ray to the median depth of the valid pixels *of the mask* in its ``size`` x ``size`` window
     (pixels; odd): the range noise filtered as in :func:`denoised_points`, but a window at the target's silhouette
-    reads none of the background behind it, so the target keeps its visible top and sides. A window cut by the
-    silhouette is one-sided, so on a surface sloping in depth the median there lies towards the inside's depths
-    (:func:`masked_plane_points` does not). None without a depth image, intrinsics or a mask."""
-    return _masked_points(obs, size, "masked_median_points", median_depth)
-
-
-def masked_plane_points(obs: Observation, size: int = 9) -> np.ndarray | None:
-    """As :func:`masked_median_points`, each point at the depth, at its own pixel, of the least-squares plane
-    ``depth = a + b du + c dv`` through the valid pixels of the mask in its ``size`` x ``size`` window (``du``,
-    ``dv`` the pixel offsets): a plane sloping in depth is kept at the silhouette, where the window is one-sided,
-    as inside. A window whose pixels do not span a plane (fewer than three, or in one line) gives their mean."""
-    return _masked_points(obs, size, "masked_plane_points", _plane_depth)
-
-
-def _masked_points(obs: Observation, size, name: str, filt) -> np.ndarray | None:
-    if not (isinstance(size, (int, np.integer)) and not isinstance(size, bool) and size >= 1 and size % 2 == 1):
-        raise ObservationError(f"{name}: size must be an odd window side in pixels; got {size!r}")
+    reads none of the background behind it, so the target keeps its visible top and sides. None without a depth
+    image, intrinsics or a mask."""
+    if not (isinstance(size, (int, np.integer)) and size >= 1 and size % 2 == 1):
+        raise ObservationError(f"masked_median_points: size must be an odd window side in pixels; got {size!r}")
     if obs.depth is None or obs.K is None or obs.pixel_index is None or obs.mask is None:
         return None
     mask = np.asarray(obs.mask, dtype=bool).reshape(obs.depth.shape)
     valid = np.where(mask & (obs.depth > 0), obs.depth, np.nan)
-    d = filt(np.where(np.isfinite(valid), valid, 0.0), int(size))
+    d = median_depth(np.where(np.isfinite(valid), valid, 0.0), int(size))
     index = obs.pixel_index[obs.point_mask]
     cam = backproject(d, obs.K)[index]
     T = obs.transform_camera_to_world
     world = cam @ T[:3, :3].T + T[:3, 3]
     return np.where((cam[:, 2] > 0)[:, None], world, obs.points[obs.point_mask])
-
-
-def _plane_depth(depth: np.ndarray, size: int) -> np.ndarray:
-    """Per valid (> 0) pixel of ``depth``, the least-squares plane through the valid pixels of its ``size`` x ``size``
-    window, at the pixel (0 where the pixel was a hole)."""
-    return _plane_depth_compiled(np.ascontiguousarray(depth, dtype=np.float64), size // 2)
-
-
-@compiled
-def _plane_depth_compiled(depth, r):
-    h, w = depth.shape
-    out = np.zeros_like(depth)
-    for i in range(h):
-        for j in range(w):
-            if not depth[i, j] > 0.0:
-                continue
-            n = su = sv = suu = suv = svv = sd = sud = svd = 0.0
-            for a in range(max(i - r, 0), min(i + r + 1, h)):
-                for b in range(max(j - r, 0), min(j + r + 1, w)):
-                    z = depth[a, b]
-                    if z > 0.0:
-                        u, v = float(b - j), float(a - i)
-                        n += 1.0
-                        su += u
-                        sv += v
-                        suu += u * u
-                        suv += u * v
-                        svv += v * v
-                        sd += z
-                        sud += u * z
-                        svd += v * z
-            # the plane's value at (0, 0): Cramer's rule on the normal equations
-            det = n * (suu * svv - suv * suv) - su * (su * svv - suv * sv) + sv * (su * suv - suu * sv)
-            if n < 3.0 or abs(det) < 1e-9 * max(n, 1.0) ** 3:
-                out[i, j] = sd / n
-            else:
-                num = sd * (suu * svv - suv * suv) - su * (sud * svv - suv * svd) + sv * (sud * suv - suu * svd)
-                out[i, j] = num / det
-    return out
 
 
 def _median_depth_numpy(depth: np.ndarray, size: int = 5) -> np.ndarray:
