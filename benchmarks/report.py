@@ -126,6 +126,10 @@ VARIANT_SPECS: dict[str, str] = {
         f"width_slack_control_{name}": "GeometricConfig.pinch_width_slack 0 (replaced by 0.0045)"
         for name in ("table1_validation", "table3_validation")
     },
+    **{
+        f"masked_median_{name}": "GeometricConfig.masked_median_px 9, scope 'pinch' (left None)"
+        for name in ("table1_validation", "table3_validation")
+    },
 }
 
 
