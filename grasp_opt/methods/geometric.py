@@ -114,7 +114,7 @@ from grasp_opt.methods.family import GraspMethod, PlanContext, ScoredGrasps
 from grasp_opt.methods.paper_sampling import PaperSampling
 from grasp_opt.methods.section_grasps import PointObject, recheck_at, section_grasps
 from grasp_opt.methods.side_grasps import side_grasps
-from grasp_opt.methods.wall_grasps import WallGraspConfig, wall_grasps
+from grasp_opt.methods.wall_grasps import WallGraspConfig, wall_grasps, wall_normal
 from grasp_opt.perception.cloud import CloudIndex, masked_median_points, median_depth, voxel_downsample
 from grasp_opt.perception.grid import Grid
 from grasp_opt.perception.observation import project
@@ -149,6 +149,8 @@ TOP_CAP_SCOPES = ("all", "tripod")
 #: Which hands :attr:`GeometricConfig.masked_median_px` applies to: "all", or only a "pinch" hand (one without a
 #: tripod table, every grasp of its rule a pinch: a parallel jaw; a tripod hand's wide enclosures read capped heights).
 MASKED_MEDIAN_SCOPES = ("all", "pinch")
+#: A wall whose normal lies within this of level stands (a plate in a rack): its raw points are kept (``_wall``).
+STANDING_WALL_DEG = 30.0
 #: The rows whose back-off ``GeometricConfig.tripod_backoff`` bounds (``GeometricConfig.backoff_scope``).
 BACKOFF_SCOPES = ("all", "cradle", "tripod")
 
@@ -157,7 +159,8 @@ BACKOFF_SCOPES = ("all", "cradle", "tripod")
 class GeometricConfig:
     raw_points: bool = True  # the sensor's points of the target, not the denoised ones (see the docstring)
     # with ``raw_points``, each target point at the median depth of the mask's own pixels in a window of this many
-    # pixels a side (``masked_median_points``; odd, >= 3; None: the raw depths)
+    # pixels a side (``masked_median_points``; odd, >= 3; None: the raw depths), but where the raw points are open at
+    # the top (``open_top``) or a wall the wall pinches take (a standing plate)
     masked_median_px: int | None = None
     masked_median_scope: str = "pinch"  # the hands it applies to (``MASKED_MEDIAN_SCOPES``)
     above_support: float = 0.004  # [m] target points at least this far above the support plane
@@ -715,6 +718,16 @@ class GeometricGrasps(GraspMethod):
         report[key] = len(grasps) - len(kept)
         return kept
 
+    def _wall(self, seen: np.ndarray) -> bool:
+        """Whether the ``seen`` points are a standing wall the wall pinches take (``wall_grasps`` on, ``wall_normal``'s
+        thickness within ``wall.max_thickness`` and its normal within :data:`STANDING_WALL_DEG` of level): a plate
+        standing in a rack, whose rim a median window would move; a block lying low is not."""
+        cfg = self.config
+        if not (cfg.wall_grasps and len(seen) >= 10):
+            return False
+        n, thickness = wall_normal(seen)
+        return bool(thickness <= cfg.wall.max_thickness and abs(n[2]) < np.sin(np.radians(STANDING_WALL_DEG)))
+
     def _rim_depth(self, seen: np.ndarray, base: float, report: dict) -> float | None:
         """``rim_contact_depth`` where it is set and the ``seen`` points are :func:`open_top` over the support at
         ``base``, else None; ``report["open_top"]`` says which."""
@@ -760,7 +773,7 @@ class GeometricGrasps(GraspMethod):
         )
         target = target[target[:, 2] > floor] if len(target) else target
         median_used = False  # the filtered points, unless the raw ones show a thin wall the median would erase
-        if filtered is not None and not open_top(target, floor - cfg.above_support):
+        if filtered is not None and not open_top(target, floor - cfg.above_support) and not self._wall(target):
             target, median_used = filtered[filtered[:, 2] > floor], True
         thetas, poses, priority, seeds, backoff, refinable, row_grasps = [], [], [], [], [], [], []
         rejected = {"no_target": 0, "no_section_grasp": 0, "ik": 0, "collision": 0}
