@@ -555,3 +555,19 @@ def test_the_masked_median_filters_a_closed_targets_points_and_leaves_an_open_on
             GeometricConfig(masked_median_px=bad)
     with pytest.raises(PlannerInputError, match="masked_median_scope"):
         GeometricConfig(masked_median_scope="tripod")
+
+
+def test_a_standing_wall_keeps_its_raw_points_and_a_low_block_does_not():
+    """The masked median's second exemption (``GeometricGrasps._wall``): a plate standing 15 degrees off vertical is a
+    wall the wall pinches take, a 3 cm block lying on the table (thin only vertically) and a 10 cm cube are not."""
+    rng = np.random.default_rng(0)
+    r, a = np.sqrt(rng.uniform(0, 0.11**2, 3000)), rng.uniform(0, 2 * np.pi, 3000)
+    disc = np.c_[r * np.cos(a), np.zeros(3000), r * np.sin(a)] + rng.normal(scale=0.004, size=(3000, 3))
+    tilt = np.radians(15.0)  # about x: the disc's normal (y) leaves level by 15 degrees
+    rot = np.array([[1, 0, 0], [0, np.cos(tilt), -np.sin(tilt)], [0, np.sin(tilt), np.cos(tilt)]])
+    plate = disc @ rot.T + [0.0, 0.0, 0.12]
+    method = GeometricGrasps(GeometricConfig())
+    assert method._wall(plate)
+    assert not method._wall(box_surface_points([0.04, 0.03, 0.015], 0.003) + [0.0, 0.0, 0.015])
+    assert not method._wall(box_surface_points([0.05, 0.05, 0.05], 0.003) + [0.0, 0.0, 0.05])
+    assert not GeometricGrasps(GeometricConfig(wall_grasps=False))._wall(plate)
