@@ -161,7 +161,7 @@ class GeometricConfig:
     # with ``raw_points``, each target point at the median depth of the mask's own pixels in a window of this many
     # pixels a side (``masked_median_points``; odd, >= 3; None: the raw depths), but where the raw points are open at
     # the top (``open_top``) or a wall the wall pinches take (a standing plate)
-    masked_median_px: int | None = None
+    masked_median_px: int | None = 9
     masked_median_scope: str = "pinch"  # the hands it applies to (``MASKED_MEDIAN_SCOPES``)
     above_support: float = 0.004  # [m] target points at least this far above the support plane
     cluster_radius: float = 0.015  # [m] points this close are one cluster
