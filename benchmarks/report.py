@@ -127,8 +127,13 @@ VARIANT_SPECS: dict[str, str] = {
         for name in ("table1_validation", "table3_validation")
     },
     **{
-        f"masked_median_{name}": "GeometricConfig.masked_median_px 9, scope 'pinch' (left None)"
+        f"masked_median_{name}": "GeometricConfig.masked_median_px 9 without the standing-wall exemption (replaced)"
         for name in ("table1_validation", "table3_validation")
+    },
+    **{
+        f"masked_median{run}_control_{name}": "GeometricConfig.masked_median_px None (replaced by 9)"
+        for run in ("", "2")
+        for name in ("table1_validation", "table3_validation", "table1_test")
     },
 }
 

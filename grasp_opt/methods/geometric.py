@@ -62,6 +62,16 @@ body's shoulder, where a dome's surface faces up more steeply than the friction 
 (``ScoredGrasps.refinable``) the tripod's rows are kept as the rule placed them, not refined at all (measured, not the
 default: docs/decisions.md).
 
+For a hand without a tripod table (a parallel jaw; ``masked_median_scope`` "pinch"), each raw target point is first
+moved along its own pixel's ray to the median depth of the target mask's own pixels in a ``masked_median_px`` x
+``masked_median_px`` window (9; :func:`grasp_opt.perception.cloud.masked_median_points`): a window at the silhouette
+reads none of the background, so the target keeps its top and sides while the range noise, which lifts a seen top
+2 cm and widens a seen section 1-2 cm, falls to a few millimetres. The raw points are kept where they are open at the
+top (:func:`open_top`: a bowl, a cup, whose thin wall a window wider than it would erase) or a standing wall the wall
+pinches take (a plate in a rack, whose rim the silhouette's one-sided windows would move);
+``diagnostics["sections"]["masked_median"]`` says which. A hand with a tripod keeps its raw points: its wide
+enclosures already read capped heights (below). Measured in docs/decisions.md.
+
 Where the raw points admit no section grasp, the denoised ones (completed the same way) are tried before the
 fallback (``denoised_retry``, ``diagnostics["denoised_retry"]``): the range noise spreads a target along the view,
 and a 5 cm box seen end-on looks wider than the Katana's 10.5 cm fingers open (4 of 5 Table 1 boxes fell back to the
@@ -160,7 +170,7 @@ class GeometricConfig:
     raw_points: bool = True  # the sensor's points of the target, not the denoised ones (see the docstring)
     # with ``raw_points``, each target point at the median depth of the mask's own pixels in a window of this many
     # pixels a side (``masked_median_points``; odd, >= 3; None: the raw depths), but where the raw points are open at
-    # the top (``open_top``) or a wall the wall pinches take (a standing plate)
+    # the top (``open_top``) or a standing wall the wall pinches take (a plate in a rack); see the docstring
     masked_median_px: int | None = 9
     masked_median_scope: str = "pinch"  # the hands it applies to (``MASKED_MEDIAN_SCOPES``)
     above_support: float = 0.004  # [m] target points at least this far above the support plane
