@@ -738,6 +738,17 @@ class GeometricGrasps(GraspMethod):
         n, thickness = wall_normal(seen)
         return bool(thickness <= cfg.wall.max_thickness and abs(n[2]) < np.sin(np.radians(STANDING_WALL_DEG)))
 
+    def _section_search(self, robot, seen: np.ndarray, completed: np.ndarray, base: float, report: dict) -> list:
+        """The rule's section grasps of the ``seen`` points completed to ``completed`` over the support at ``base``
+        (:func:`section_grasps` on :meth:`_rule_objects`, with :meth:`_rim_depth`); ``report`` receives the search's
+        counts."""
+        cfg = self.config
+        rule_obj, tripod_obj = self._rule_objects(robot, seen, completed, base)
+        rim = self._rim_depth(seen, base, report)
+        return section_grasps(
+            robot, rule_obj, cfg.friction, base, cfg.max_sections, report, tripod_obj, rim, cfg.pinch_width_slack
+        )
+
     def _rim_depth(self, seen: np.ndarray, base: float, report: dict) -> float | None:
         """``rim_contact_depth`` where it is set and the ``seen`` points are :func:`open_top` over the support at
         ``base``, else None; ``report["open_top"]`` says which."""
@@ -772,19 +783,19 @@ class GeometricGrasps(GraspMethod):
         names = ctx.model.grasp_score.feature_names
         target = ctx.cloud.target_points
         obs = ctx.cloud.observation
-        filtered = None
         if cfg.raw_points:
             target = obs.points if obs.point_mask is None else obs.points[obs.point_mask]
-            pinch_hand = hand_table(r, tripod=True) is None
-            if cfg.masked_median_px is not None and (cfg.masked_median_scope == "all" or pinch_hand):
-                filtered = masked_median_points(obs, cfg.masked_median_px)
         floor = (support if support is not None else float(target[:, 2].min() if len(target) else 0.0)) + (
             cfg.above_support
         )
         target = target[target[:, 2] > floor] if len(target) else target
         median_used = False  # the filtered points, unless the raw ones show a thin wall the median would erase
-        if filtered is not None and not open_top(target, floor - cfg.above_support) and not self._wall(target):
-            target, median_used = filtered[filtered[:, 2] > floor], True
+        scoped = cfg.masked_median_scope == "all" or hand_table(r, tripod=True) is None
+        if cfg.raw_points and cfg.masked_median_px is not None and scoped:
+            if not open_top(target, floor - cfg.above_support) and not self._wall(target):
+                filtered = masked_median_points(obs, cfg.masked_median_px)
+                if filtered is not None:
+                    target, median_used = filtered[filtered[:, 2] > floor], True
         thetas, poses, priority, seeds, backoff, refinable, row_grasps = [], [], [], [], [], [], []
         rejected = {"no_target": 0, "no_section_grasp": 0, "ik": 0, "collision": 0}
         grasps = []
@@ -832,11 +843,7 @@ class GeometricGrasps(GraspMethod):
                 probe = largest_cluster(denoised, cfg.cluster_radius, cfg.cluster_keep_fraction)
                 obj, mirror_choice = mirrored(obj)
             completed = complete_to_support(obj, base, cfg.extrude_step, cfg.voxel)
-            rule_obj, tripod_obj = self._rule_objects(r, obj, completed, base)
-            rim = self._rim_depth(obj, base, sections)
-            grasps = section_grasps(
-                r, rule_obj, cfg.friction, base, cfg.max_sections, sections, tripod_obj, rim, cfg.pinch_width_slack
-            )
+            grasps = self._section_search(r, obj, completed, base, sections)
             if not grasps and cfg.denoised_retry and cfg.raw_points and silhouette is None and len(denoised) >= 10:
                 # the raw range noise spreads a target along the view; its denoised points are thinner
                 if probe is None:
@@ -844,19 +851,7 @@ class GeometricGrasps(GraspMethod):
                 den = mirrored(probe)[0] if vmirror else probe
                 retry = complete_to_support(den, base, cfg.extrude_step, cfg.voxel)
                 retry_sections: dict = {}
-                rule_obj, tripod_obj = self._rule_objects(r, den, retry, base)
-                rim = self._rim_depth(den, base, retry_sections)
-                grasps = section_grasps(
-                    r,
-                    rule_obj,
-                    cfg.friction,
-                    base,
-                    cfg.max_sections,
-                    retry_sections,
-                    tripod_obj,
-                    rim,
-                    cfg.pinch_width_slack,
-                )
+                grasps = self._section_search(r, den, retry, base, retry_sections)
                 sections["retry"] = retry_sections
                 if grasps:
                     completed, denoised_retry = retry, True
