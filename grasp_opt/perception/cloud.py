@@ -236,8 +236,7 @@ def masked_median_points(obs: Observation, size: int = 9) -> np.ndarray | None:
     if obs.depth is None or obs.K is None or obs.pixel_index is None or obs.mask is None:
         return None
     mask = np.asarray(obs.mask, dtype=bool).reshape(obs.depth.shape)
-    valid = np.where(mask & (obs.depth > 0), obs.depth, np.nan)
-    d = median_depth(np.where(np.isfinite(valid), valid, 0.0), int(size))
+    d = median_depth(np.where(mask & np.isfinite(obs.depth) & (obs.depth > 0), obs.depth, 0.0), int(size))
     index = obs.pixel_index[obs.point_mask]
     cam = backproject(d, obs.K)[index]
     T = obs.transform_camera_to_world
