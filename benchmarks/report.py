@@ -833,6 +833,7 @@ def score_ranking(results: list[Result]) -> list[str]:
 def image_at_fingertips(results: list[Result]) -> list[str]:
     rows = []
     for r in sorted(results, key=lambda r: (r.robot, r.name)):
+        folder = ((r.provenance or {}).get("dataset") or {}).get("folder", "-")
         for s in r.get("sets") or []:
             product = s.get("product_within_scene_auc") or {}
             best = max(product, key=lambda w: product[w]) if product else None
@@ -843,6 +844,8 @@ def image_at_fingertips(results: list[Result]) -> list[str]:
                     s.get("features", "-"),
                     s.get("n_features", "-"),
                     s.get("training_grasps", "-"),
+                    code(folder),
+                    s.get("validation_grasps", "-"),
                     fixed(s.get("cv_within_scene_auc"), 3),
                     fixed(s.get("image_within_scene_auc"), 3),
                     fixed(product.get("0.0"), 3),
@@ -857,6 +860,8 @@ def image_at_fingertips(results: list[Result]) -> list[str]:
             "image features",
             "features",
             "training grasps",
+            "validation data",
+            "validation grasps",
             "within-scene AUC (training CV)",
             "image term: within-scene AUC (validation)",
             "grasp score alone",
