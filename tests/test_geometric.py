@@ -571,3 +571,63 @@ def test_a_standing_wall_keeps_its_raw_points_and_a_low_block_does_not():
     assert not method._wall(box_surface_points([0.04, 0.03, 0.015], 0.003) + [0.0, 0.0, 0.015])
     assert not method._wall(box_surface_points([0.05, 0.05, 0.05], 0.003) + [0.0, 0.0, 0.05])
     assert not GeometricGrasps(GeometricConfig(wall_grasps=False))._wall(plate)
+
+
+def _yawed(points: np.ndarray, yaw_deg: float) -> np.ndarray:
+    c, s = np.cos(np.radians(yaw_deg)), np.sin(np.radians(yaw_deg))
+    return points @ np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]]).T
+
+
+def test_footprint_axes_and_face_misalignment_read_a_yawed_box():
+    """The principal axes of a 6 x 12 cm box turned 20 degrees about z are its sides' directions (the short side's
+    first); a closing axis along either side, either sense, is 0 off, one at 45 degrees from both is pi/4 off, one
+    10 degrees from the short side 10 degrees; a vertical axis counts 0; fewer than 3 points give the identity."""
+    from grasp_opt.methods.section_grasps import face_misalignment, footprint_axes
+
+    box = _yawed(box_surface_points([0.03, 0.06, 0.025], 0.003) + [0.0, 0.0, 0.025], 20.0)
+    axes = footprint_axes(box)
+    short, long_ = np.radians(20.0), np.radians(110.0)
+    assert abs(abs(axes[:, 0] @ [np.cos(short), np.sin(short)]) - 1.0) < 1e-6
+    assert abs(abs(axes[:, 1] @ [np.cos(long_), np.sin(long_)]) - 1.0) < 1e-6
+    for yaw, off in ((20.0, 0.0), (200.0, 0.0), (110.0, 0.0), (65.0, 45.0), (30.0, 10.0), (10.0, 10.0)):
+        c = [np.cos(np.radians(yaw)), np.sin(np.radians(yaw)), 0.0]
+        assert abs(face_misalignment(c, axes) - np.radians(off)) < 1e-6, yaw
+    assert face_misalignment([0.0, 0.0, 1.0], axes) == 0.0
+    assert np.array_equal(footprint_axes(np.zeros((2, 3))), np.eye(2))
+
+
+def test_the_face_weight_adds_its_cost_to_the_pinches_only():
+    """``section_grasps`` ``face_weight``: each of the Katana's pinches of a box turned 20 degrees scores exactly
+    its unweighted score plus the weight times its closing axis's angle off the box's sides, so the best closes
+    within the 15 degree grid's 5 degrees of a side; the WAM's tripod enclosures keep their scores; a negative
+    weight is refused, and GeometricConfig refuses one out of 0..1."""
+    from grasp_opt.methods.section_grasps import face_misalignment, footprint_axes
+
+    katana = load_robot("katana_gripper")
+    points = _yawed(box_surface_points([0.03, 0.05, 0.025], 0.003) + [0.0, 0.0, 0.025], 20.0)
+    box = PointObject.from_points(points)
+    axes = footprint_axes(points)
+    plain, weighted = section_grasps(katana, box), section_grasps(katana, box, face_weight=0.5)
+    assert plain and len(plain) == len(weighted)
+
+    def key(g):
+        return round(float(np.degrees(np.arctan2(g.T[1, 1], g.T[0, 1])))), round(float(g.T[2, 3]), 4), g.preshape
+
+    base = {key(g): g.score for g in plain}
+    offs = []
+    for g in weighted:
+        off = face_misalignment(g.T[:3, 1], axes)
+        offs.append(off)
+        assert abs(g.score - (base[key(g)] + 0.5 * off)) < 1e-9
+    assert max(offs) > np.radians(10.0)  # the grid holds axes well off the sides
+    assert face_misalignment(weighted[0].T[:3, 1], axes) <= np.radians(5.0) + 1e-9
+    wam = load_robot("wam_barrett")
+    big = PointObject.from_points(_yawed(box_surface_points([0.1, 0.1, 0.03], 0.004) + [0.0, 0.0, 0.03], 20.0))
+    t0, t1 = section_grasps(wam, big), section_grasps(wam, big, face_weight=0.5)
+    tripods = [g.score for g in t0 if g.tripod]
+    assert tripods and tripods == [g.score for g in t1 if g.tripod]
+    with pytest.raises(ValueError, match="face_weight"):
+        section_grasps(katana, box, face_weight=-0.1)
+    for bad in (-0.01, 1.5, float("nan"), True):
+        with pytest.raises(PlannerInputError, match="pinch_face_weight"):
+            GeometricConfig(pinch_face_weight=bad)

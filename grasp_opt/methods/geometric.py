@@ -215,6 +215,10 @@ class GeometricConfig:
     # kept free each side of a pinched section beyond the approach clearance (m; ``section_grasps`` ``width_slack``):
     # a pinch whose open fingertips clear the seen section by less does not take it (the tripod's are not affected)
     pinch_width_slack: float = 0.0045
+    # score per rad by which a pinch's closing axis turns from the nearer horizontal principal axis of the completed
+    # target (``section_grasps`` ``face_weight``: a parallel jaw's pads on a box's faces), for a hand without a
+    # tripod table only (a parallel jaw); 0: off
+    pinch_face_weight: float = 0.0
     refine_tripod: bool = True  # whether a refinement may move the tripod's rows at all (off: kept as placed)
     fingers_clear_on_approach: bool = True  # the open fingers kept out of the neighbours on the straight approach
     score_without_neighbours: bool = False  # a refinement's score reads the cloud less the neighbours (score_index)
@@ -273,6 +277,9 @@ class GeometricConfig:
             raise PlannerInputError(
                 f"GeometricConfig.pinch_width_slack must be a distance in metres, 0 to 0.05; got {w!r}"
             )
+        f = self.pinch_face_weight
+        if not (isinstance(f, (int, float)) and not isinstance(f, bool) and np.isfinite(f) and 0.0 <= f <= 1.0):
+            raise PlannerInputError(f"GeometricConfig.pinch_face_weight must be a score per radian, 0 to 1; got {f!r}")
         d = self.rim_contact_depth
         if d is not None and not (isinstance(d, (int, float)) and np.isfinite(d) and d > 0):
             raise PlannerInputError(
@@ -745,8 +752,9 @@ class GeometricGrasps(GraspMethod):
         cfg = self.config
         rule_obj, tripod_obj = self._rule_objects(robot, seen, completed, base)
         rim = self._rim_depth(seen, base, report)
+        face = cfg.pinch_face_weight if hand_table(robot, tripod=True) is None else 0.0
         return section_grasps(
-            robot, rule_obj, cfg.friction, base, cfg.max_sections, report, tripod_obj, rim, cfg.pinch_width_slack
+            robot, rule_obj, cfg.friction, base, cfg.max_sections, report, tripod_obj, rim, cfg.pinch_width_slack, face
         )
 
     def _rim_depth(self, seen: np.ndarray, base: float, report: dict) -> float | None:

@@ -33,7 +33,10 @@ completed down to the support); the gap between the two is what perception costs
    distance of the contact height from its target (just below the widest section and at most mid-height,
    never lower than the fingertip radius + 4 mm above the support), plus a quarter of the gripped width
    and 0.3 x the gap between the palm and the object's top (the palm close to the object cages it), plus
-   0.01 for a fully open pre-shape where a fitted one exists. The antipodal excess (rad, summed over the
+   0.01 for a fully open pre-shape where a fitted one exists, plus, where the caller gives a ``face_weight``, that
+   weight times the angle (rad) by which a pinch's closing axis turns from the nearer of the horizontal principal
+   axes of the object's points (:func:`footprint_axes`, :func:`face_misalignment`: a box's faces; 0 by default and
+   for the tripod). The antipodal excess (rad, summed over the
    contacts, by which each contact's inward surface normal leaves atan(friction) + 5 deg of the line to the
    other side's contacts) is reported but weighted 0: weighted 0.2 it lost 3 of 6 ski boots for 1 of 6
    bowls (wam_barrett, floating). :meth:`SectionGrasp.lift_capacity` (:func:`lift_capacity`) says whether the
@@ -60,7 +63,9 @@ __all__ = [
     "PointObject",
     "SectionGrasp",
     "evaluate_pose",
+    "face_misalignment",
     "fitted_index",
+    "footprint_axes",
     "least_width",
     "lift_capacity",
     "lift_normal",
@@ -326,6 +331,27 @@ def lift_capacity(normals_outward: np.ndarray, friction: float) -> float:
     return float(np.sum(friction * np.sqrt(1.0 - nz**2) - nz))
 
 
+def footprint_axes(points_world: np.ndarray) -> np.ndarray:
+    """``(2, 2)``: the horizontal principal axes of world points (columns, unit, in the xy plane; the axis of least
+    spread first): the directions of a box's faces seen from above. Identity for fewer than 3 points."""
+    xy = np.asarray(points_world, dtype=np.float64).reshape(-1, 3)[:, :2]
+    if len(xy) < 3:
+        return np.eye(2)
+    xy = xy - xy.mean(0)
+    return np.linalg.eigh(xy.T @ xy)[1]
+
+
+def face_misalignment(closing_world: np.ndarray, axes: np.ndarray) -> float:
+    """The angle (rad, 0 to pi/4) from a closing axis (world; its horizontal part) to the nearer of the two
+    ``axes`` (:func:`footprint_axes`), either sense; 0 for a vertical closing axis."""
+    c = np.asarray(closing_world, dtype=np.float64)[:2]
+    n = float(np.linalg.norm(c))
+    if n < 1e-9:
+        return 0.0
+    cos = np.abs(np.asarray(axes, dtype=np.float64).T @ (c / n))
+    return float(np.arccos(min(1.0, float(cos.max()))))
+
+
 def least_width(points: np.ndarray) -> float:
     """Least horizontal caliper width of world points (m), over directions 2 degrees apart."""
     angles = np.radians(np.arange(0.0, 180.0, 2.0))
@@ -465,6 +491,7 @@ def _candidates(
     tripod_geo: PointObject | None = None,
     rim_contact_depth: float | None = None,
     width_slack: float = 0.0,
+    face_weight: float = 0.0,
 ) -> list[SectionGrasp]:
     cone = np.arctan(friction) + np.radians(CONE_SLACK_DEG)
     meta = robot.metadata
@@ -479,6 +506,7 @@ def _candidates(
     tables = [cap] if tripod is None else [cap, tripod]
     out = []
     spans = [s for s in _spans(geo, cap, band, z_floor) if s[3] - s[2] <= cap.max_opening]
+    axes = footprint_axes(P)
     # level by level over every closing axis, so that a budget cut keeps every direction's low sections
     spans.sort(key=lambda s: s[0])
     report["sections"] = len(spans)
@@ -506,6 +534,7 @@ def _candidates(
                 continue
             on = tripod_geo if tab.tripod and tripod_geo is not None else geo
             slack = 0.0 if tab.tripod else width_slack
+            face = 0.0 if tab.tripod or face_weight == 0.0 else face_weight * face_misalignment(c, axes)
             found = _table_candidates(
                 tab,
                 on,
@@ -520,6 +549,7 @@ def _candidates(
                 cone,
                 meta.pregrasp_standoff,
                 slack,
+                face,
             )
             out += found
             if found:
@@ -542,9 +572,11 @@ def _table_candidates(
     cone,
     standoff,
     width_slack: float = 0.0,
+    face_cost: float = 0.0,
 ) -> list[SectionGrasp]:
     """The valid hand heights over one span with the pre-shapes of one hand table (pinch or tripod); a pre-shape whose
-    fingertips open less than the span's width plus the clearance and ``width_slack`` (m) each side is not tried."""
+    fingertips open less than the span's width plus the clearance and ``width_slack`` (m) each side is not tried.
+    ``face_cost`` is added to every score (the span's closing axis off the object's faces)."""
     a = np.array([0.0, 0.0, -1.0])
     out = []
     fit = _fitted_index(cap, width)
@@ -575,7 +607,7 @@ def _table_candidates(
             arm = float(np.linalg.norm((mid - geo.com_world)[:2]))
             zc = float(mid[2])
             palm_gap = max(0.0, float(zh - cap.palm_face) - z_top)  # palm face above the object's top
-            score = arm + 0.5 * abs(zc - z_target) + WIDTH_WEIGHT * width + PALM_WEIGHT * palm_gap
+            score = arm + 0.5 * abs(zc - z_target) + WIDTH_WEIGHT * width + PALM_WEIGHT * palm_gap + face_cost
             excess_inputs = (geo, contacts, touching, side, cone)
             if ANTIPODAL_WEIGHT != 0.0:  # weighted 0, the excess is computed only where it is asked for
                 score += ANTIPODAL_WEIGHT * _excess_of(*excess_inputs)
@@ -617,6 +649,7 @@ def section_grasps(
     tripod_obj: PointObject | None = None,
     rim_contact_depth: float | None = None,
     width_slack: float = 0.0,
+    face_weight: float = 0.0,
 ) -> list[SectionGrasp]:
     """Every top-down grasp of ``obj`` that passes the hand's checks (module docstring), best first.
 
@@ -624,6 +657,10 @@ def section_grasps(
     pre-shape whose fingertips open less than the section's width plus twice the clearance and the slack does not
     take it (the tripod's enclosures are not affected). An observed section is only as wide as the sensor saw it; the
     harness's ideal grasps on the true surface keep 0.
+
+    ``face_weight`` (score per rad, >= 0) is added to a pinch's score for each radian its closing axis turns from the
+    nearer horizontal principal axis of ``obj``'s points (:func:`face_misalignment`): a parallel jaw's pads on a box's
+    faces rather than across a corner (the tripod's enclosures are not affected; 0, the default, leaves the order).
 
     ``rim_contact_depth`` (m), where given, replaces the target contact height by the object's top less it (never
     below the fingertip clearance): contacts just under the rim of an object open at the top, whose completion down
@@ -641,6 +678,8 @@ def section_grasps(
         raise ValueError(f"max_sections must be a positive count of sections or None; got {max_sections!r}")
     if not (np.isfinite(width_slack) and width_slack >= 0.0):
         raise ValueError(f"width_slack must be a distance >= 0 in metres; got {width_slack!r}")
+    if not (np.isfinite(face_weight) and face_weight >= 0.0):
+        raise ValueError(f"face_weight must be a score per radian >= 0; got {face_weight!r}")
     report = {} if report is None else report
     if support_z != 0.0:  # the rule's support is z = 0: shift the object down, the grasps back up
         shift = np.array([0.0, 0.0, support_z])
@@ -655,12 +694,22 @@ def section_grasps(
             moved_tripod,
             rim_contact_depth,
             width_slack,
+            face_weight,
         )
         for g in out:
             g.T[2, 3] += support_z
         return out
     return _candidates(
-        robot, obj, hand_table(robot), friction, max_sections, report, tripod_obj, rim_contact_depth, width_slack
+        robot,
+        obj,
+        hand_table(robot),
+        friction,
+        max_sections,
+        report,
+        tripod_obj,
+        rim_contact_depth,
+        width_slack,
+        face_weight,
     )
 
 
