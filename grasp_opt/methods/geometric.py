@@ -218,7 +218,7 @@ class GeometricConfig:
     # score per rad by which a pinch's closing axis turns from the nearer horizontal principal axis of the completed
     # target (``section_grasps`` ``face_weight``: a parallel jaw's pads on a box's faces), for a hand without a
     # tripod table only (a parallel jaw); 0: off
-    pinch_face_weight: float = 0.0
+    pinch_face_weight: float = 0.05
     refine_tripod: bool = True  # whether a refinement may move the tripod's rows at all (off: kept as placed)
     fingers_clear_on_approach: bool = True  # the open fingers kept out of the neighbours on the straight approach
     score_without_neighbours: bool = False  # a refinement's score reads the cloud less the neighbours (score_index)
