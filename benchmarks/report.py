@@ -131,6 +131,10 @@ VARIANT_SPECS: dict[str, str] = {
         for name in ("table1_validation", "table3_validation")
     },
     **{
+        f"face_weight_control_{name}": "GeometricConfig.pinch_face_weight 0 (replaced by 0.05)"
+        for name in ("table1_validation", "table3_validation", "table1_test")
+    },
+    **{
         f"masked_median{run}_control_{name}": "GeometricConfig.masked_median_px None (replaced by 9)"
         for run in ("", "2")
         for name in ("table1_validation", "table3_validation", "table1_test")
