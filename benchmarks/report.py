@@ -950,6 +950,33 @@ def geometric_speed(results: list[Result]) -> list[str]:
     return table(["robot", "inputs", "plans", "plan time, median", "p90", "fallbacks to paper", "file"], rows)
 
 
+def _mean_cm(stats: dict | None) -> str:
+    """A :mod:`benchmarks.completion_error` statistic's mean in cm (one decimal); "-" where it has no values."""
+    return fixed(None if not (stats or {}).get("n") else stats["mean"] * 100, 1)
+
+
+def completion_error(results: list[Result]) -> list[str]:
+    """Per file, robot and class: the rule's completion against the true shape (cm, means), and where the file
+    joined a trial log, the top error over the robust successes and over the failures."""
+    rows = []
+    errors = ("top_m", "top_q90_m", "near_m", "far_m", "across_m", "com_view_m")
+    for r in sorted(results, key=lambda r: r.name):
+        for robot, per in _sorted_items(r.get("summary") or {}):
+            for cls, e in (per or {}).items():
+                top = (e.get("by_outcome") or {}).get("top_m")
+                by = "-" if not top else f"{_mean_cm(top.get('robust'))} / {_mean_cm(top.get('failed'))}"
+                rows.append(
+                    [robot, cls, f"{e.get('completed', '-')} / {e.get('scenes', '-')}",
+                     *(_mean_cm(e.get(k)) for k in errors), fixed((e.get("coverage") or {}).get("mean"), 2), by,
+                     code(r.name)]
+                )  # fmt: skip
+    return table(
+        ["robot", "class", "completed / scenes", "top (cm)", "seen 90% top", "near", "far", "width across",
+         "centre along view", "coverage (1 cm)", "top: robust / failed", "file"],
+        rows,
+    )  # fmt: skip
+
+
 #: benchmark name -> (title, renderer of that benchmark's results), in the report's order.
 SECTIONS: dict[str, tuple[str, Callable[[list[Result]], list[str]]]] = {
     "table1": ("Table 1: single novel objects", table1),
@@ -961,6 +988,7 @@ SECTIONS: dict[str, tuple[str, Callable[[list[Result]], list[str]]]] = {
     "refinement": ("Sampling against refinement, equal budgets", refinement),
     "refinement_same_samples": ("Refinement on the same samples", refinement_same_samples),
     "geometric_speed": ("`geometric`'s plan time (validation; wall clock, shared machine)", geometric_speed),
+    "completion_error": ("`geometric`'s completed target against the true shape (validation)", completion_error),
     "planner_speed": ("Planner speed", planner_speed),
     "planner_speed.scaling": ("Planner scaling", planner_scaling),
     "planner_speed.approach": ("Approach planning", approach_speed),

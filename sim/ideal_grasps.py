@@ -41,7 +41,15 @@ from sim.errors import SimError
 from sim.objects import ObjectSpec, Primitive
 from sim.scene import Scene
 
-__all__ = ["HandCapacity", "IdealGrasp", "ObjectLimits", "hand_capacity", "ideal_grasp", "object_limits"]
+__all__ = [
+    "HandCapacity",
+    "IdealGrasp",
+    "ObjectLimits",
+    "hand_capacity",
+    "ideal_grasp",
+    "object_limits",
+    "object_surface",
+]
 
 GRAVITY = 9.81  # m/s^2
 OBJECT_SPACING = 0.003  # m between object surface samples
@@ -96,6 +104,14 @@ def _object_geometry(spec: ObjectSpec, T: np.ndarray) -> _ObjectGeometry:
     com = (np.array([_part_centroid(p) for p in spec.parts]) * vols[:, None]).sum(0) / vols.sum()
     hulls = [primitive_points(p, 0.01) for p in spec.parts]
     return _ObjectGeometry(PointObject.from_points(world, T[:3, :3] @ com + T[:3, 3]), hulls)
+
+
+def object_surface(scene: Scene, index: int | None = None) -> PointObject:
+    """The true surface of the scene's object ``index`` (default: the target) at its settled pose: samples about
+    3 mm apart (world, m) and its centre of mass (each piece's centroid weighted by its volume). Ground truth: for
+    the harness and the benchmarks, never the planner."""
+    obj = scene.objects[scene.target if index is None else index]
+    return _object_geometry(obj.spec, obj.transform_object_to_world).points
 
 
 # ---------------------------------------------------------------------------- the hand

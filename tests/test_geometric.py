@@ -11,12 +11,14 @@ from grasp_opt.methods.geometric import (
     GeometricConfig,
     GeometricGrasps,
     capped_heights,
+    complete_target,
     complete_to_support,
     largest_cluster,
     near_target,
     neighbour_checker,
     neighbours_of,
     open_top,
+    standing_wall,
 )
 from grasp_opt.perception.cloud import masked_median_points, voxel_downsample
 from kinematics import load_robot
@@ -558,7 +560,7 @@ def test_the_masked_median_filters_a_closed_targets_points_and_leaves_an_open_on
 
 
 def test_a_standing_wall_keeps_its_raw_points_and_a_low_block_does_not():
-    """The masked median's second exemption (``GeometricGrasps._wall``): a plate standing 15 degrees off vertical is a
+    """The masked median's second exemption (:func:`standing_wall`): a plate standing 15 degrees off vertical is a
     wall the wall pinches take, a 3 cm block lying on the table (thin only vertically) and a 10 cm cube are not."""
     rng = np.random.default_rng(0)
     r, a = np.sqrt(rng.uniform(0, 0.11**2, 3000)), rng.uniform(0, 2 * np.pi, 3000)
@@ -566,11 +568,11 @@ def test_a_standing_wall_keeps_its_raw_points_and_a_low_block_does_not():
     tilt = np.radians(15.0)  # about x: the disc's normal (y) leaves level by 15 degrees
     rot = np.array([[1, 0, 0], [0, np.cos(tilt), -np.sin(tilt)], [0, np.sin(tilt), np.cos(tilt)]])
     plate = disc @ rot.T + [0.0, 0.0, 0.12]
-    method = GeometricGrasps(GeometricConfig())
-    assert method._wall(plate)
-    assert not method._wall(box_surface_points([0.04, 0.03, 0.015], 0.003) + [0.0, 0.0, 0.015])
-    assert not method._wall(box_surface_points([0.05, 0.05, 0.05], 0.003) + [0.0, 0.0, 0.05])
-    assert not GeometricGrasps(GeometricConfig(wall_grasps=False))._wall(plate)
+    cfg = GeometricConfig()
+    assert standing_wall(plate, cfg)
+    assert not standing_wall(box_surface_points([0.04, 0.03, 0.015], 0.003) + [0.0, 0.0, 0.015], cfg)
+    assert not standing_wall(box_surface_points([0.05, 0.05, 0.05], 0.003) + [0.0, 0.0, 0.05], cfg)
+    assert not standing_wall(plate, GeometricConfig(wall_grasps=False))
 
 
 def _yawed(points: np.ndarray, yaw_deg: float) -> np.ndarray:
@@ -631,3 +633,42 @@ def test_the_face_weight_adds_its_cost_to_the_pinches_only():
     for bad in (-0.01, 1.5, float("nan"), True):
         with pytest.raises(PlannerInputError, match="pinch_face_weight"):
             GeometricConfig(pinch_face_weight=bad)
+
+
+def test_open_top_takes_a_least_height():
+    """``open_top(..., min_height=...)``: a bowl squashed to 1.2 cm is too low to tell by default, open at any."""
+    phi = np.linspace(0.0, 2 * np.pi, 90, endpoint=False)
+    ring = lambda r, z: np.column_stack([r * np.cos(phi), r * np.sin(phi), np.full_like(phi, z)])  # noqa: E731
+    disc = np.array([(x, y, 0.005) for x in np.linspace(-0.02, 0.02, 9) for y in np.linspace(-0.02, 0.02, 9)])
+    low = np.vstack([ring(0.03 + 0.5 * z, z) for z in np.arange(0.005, 0.06, 0.005)] + [disc]) * [1.0, 1.0, 0.2]
+    assert not open_top(low, 0.0) and open_top(low, 0.0, min_height=0.0)
+
+
+def test_complete_target_is_the_completion_the_rule_searches():
+    """:func:`complete_target` gives the completion ``geometric`` plans on: the same masked-median choice and mirror
+    plane as the plan's diagnostics, a completion standing on the support, the seen points among the rule's."""
+    ep = Episode.start("katana_gripper", "single", 2002001, object_class="block")
+    scored = ep.score(method="geometric")
+    view = complete_target(scored.context.cloud, ep.scene.robot, GeometricConfig())
+    assert view.masked_median == scored.diagnostics["sections"]["masked_median"]
+    assert view.mirror is not None and view.mirror.offset == scored.diagnostics["mirror"]["offset_m"]
+    assert view.completed[:, 2].min() >= view.base and len(view.rule_points) >= len(view.seen)
+    assert view.silhouette is None and view.mirrored
+
+
+def test_open_top_filtered_keeps_the_median_on_a_low_box_whose_raw_noise_looks_open():
+    """A Katana validation block whose raw range noise reads as an open top (its seen top spreads over 2 cm): by
+    default its raw points are kept, with ``open_top_filtered`` the masked median's points are used (they are not
+    open), and the completion's top comes down towards the true one; a bowl keeps its raw points either way."""
+    from sim.ideal_grasps import object_surface
+
+    ep = Episode.start("katana_gripper", "single", 2017002, object_class="block")
+    cloud = ep.score(method="geometric").context.cloud
+    raw = complete_target(cloud, ep.scene.robot, GeometricConfig())
+    filtered = complete_target(cloud, ep.scene.robot, GeometricConfig(open_top_filtered=True))
+    assert not raw.masked_median and filtered.masked_median
+    top = object_surface(ep.scene).points_world[:, 2].max()
+    assert abs(filtered.completed[:, 2].max() - top) < abs(raw.completed[:, 2].max() - top) - 0.005
+    bowl = Episode.start("katana_gripper", "single", 2016000, object_class="bowl")
+    cloud = bowl.score(method="geometric").context.cloud
+    assert not complete_target(cloud, bowl.scene.robot, GeometricConfig(open_top_filtered=True)).masked_median

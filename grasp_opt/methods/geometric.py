@@ -69,8 +69,10 @@ reads none of the background, so the target keeps its top and sides while the ra
 2 cm and widens a seen section 1-2 cm, falls to a few millimetres. The raw points are kept where they are open at the
 top (:func:`open_top`: a bowl, a cup, whose thin wall a window wider than it would erase) or a standing wall the wall
 pinches take (a plate in a rack, whose rim the silhouette's one-sided windows would move);
-``diagnostics["sections"]["masked_median"]`` says which. A hand with a tripod keeps its raw points: its wide
-enclosures already read capped heights (below). Measured in docs/decisions.md.
+``diagnostics["sections"]["masked_median"]`` says which. The raw range noise alone can make a low closed target look
+open (its seen top spreads over 1-2 cm); with ``open_top_filtered`` the raw points are kept only where the filtered
+points are open at the top as well (:func:`open_top` of them, at any height). A hand with a tripod keeps its raw
+points: its wide enclosures already read capped heights (below). Measured in docs/decisions.md.
 
 Where the raw points admit no section grasp, the denoised ones (completed the same way) are tried before the
 fallback (``denoised_retry``, ``diagnostics["denoised_retry"]``): the range noise spreads a target along the view,
@@ -125,14 +127,23 @@ from grasp_opt.methods.paper_sampling import PaperSampling
 from grasp_opt.methods.section_grasps import PointObject, recheck_at, section_grasps
 from grasp_opt.methods.side_grasps import side_grasps
 from grasp_opt.methods.wall_grasps import WallGraspConfig, wall_grasps, wall_normal
-from grasp_opt.perception.cloud import CloudIndex, masked_median_points, median_depth, voxel_downsample
+from grasp_opt.perception.cloud import (
+    CloudIndex,
+    PreparedCloud,
+    masked_median_points,
+    median_depth,
+    voxel_downsample,
+)
 from grasp_opt.perception.grid import Grid
 from grasp_opt.perception.observation import project
 from grasp_opt.score.features import compute_features
-from kinematics import CollisionChecker, hand_table, solve_ik
+from kinematics import CollisionChecker, Robot, hand_table, solve_ik
 
 __all__ = [
     "GeometricConfig",
+    "TargetCompletion",
+    "complete_target",
+    "standing_wall",
     "GeometricGrasps",
     "GeometricSide",
     "complete_to_support",
@@ -173,6 +184,7 @@ class GeometricConfig:
     # the top (``open_top``) or a standing wall the wall pinches take (a plate in a rack); see the docstring
     masked_median_px: int | None = 9
     masked_median_scope: str = "pinch"  # the hands it applies to (``MASKED_MEDIAN_SCOPES``)
+    open_top_filtered: bool = False  # the raw points kept only where the filtered ones are open at the top too
     above_support: float = 0.004  # [m] target points at least this far above the support plane
     cluster_radius: float = 0.015  # [m] points this close are one cluster
     cluster_keep_fraction: float = 0.2  # clusters at least this fraction of the largest's size are kept with it
@@ -308,19 +320,20 @@ OPEN_TOP_MIN_HEIGHT_M = 0.02
 OPEN_TOP_MIN_POINTS = 5
 
 
-def open_top(points: np.ndarray, support_z: float) -> bool:
+def open_top(points: np.ndarray, support_z: float, min_height: float = OPEN_TOP_MIN_HEIGHT_M) -> bool:
     """Whether the seen target ``points`` (world, m; as seen, with their mirror image where the method made one) are
     open at the top, as a bowl or a cup: the points over the middle of its footprint (within
     :data:`OPEN_TOP_MIDDLE` of the footprint's half extent, per horizontal axis, from its centre) have a median
     height lower than its top (the 90% height quantile) by more than :data:`OPEN_TOP_DEPTH` of its height above
     ``support_z``. A box, a ball or a can seen from above is highest over its middle. False for a target lower
-    than :data:`OPEN_TOP_MIN_HEIGHT_M` or with fewer than :data:`OPEN_TOP_MIN_POINTS` points over its middle."""
+    than ``min_height`` (m, default :data:`OPEN_TOP_MIN_HEIGHT_M`) or with fewer than :data:`OPEN_TOP_MIN_POINTS`
+    points over its middle."""
     P = np.asarray(points, dtype=np.float64).reshape(-1, 3)
     if len(P) < OPEN_TOP_MIN_POINTS:
         return False
     top = float(np.quantile(P[:, 2], 0.9))
     height = top - float(support_z)
-    if height < OPEN_TOP_MIN_HEIGHT_M:
+    if height < min_height:
         return False
     lo, hi = P[:, :2].min(0), P[:, :2].max(0)
     middle = np.all(np.abs(P[:, :2] - (lo + hi) / 2) <= OPEN_TOP_MIDDLE * (hi - lo) / 2, axis=1)
@@ -716,6 +729,118 @@ def by_direction(grasps: list) -> list:
     return [g for _, _, g in sorted(keyed, key=lambda x: (x[0], x[1]))]
 
 
+def standing_wall(seen: np.ndarray, config: GeometricConfig) -> bool:
+    """Whether the ``seen`` points (world, m) are a standing wall the wall pinches take (``wall_grasps`` on,
+    ``wall_normal``'s thickness within ``wall.max_thickness`` and its normal within :data:`STANDING_WALL_DEG` of level):
+    a plate standing in a rack, whose rim a median window would move; a block lying low is not."""
+    if not (config.wall_grasps and len(seen) >= 10):
+        return False
+    n, thickness = wall_normal(seen)
+    return bool(thickness <= config.wall.max_thickness and abs(n[2]) < np.sin(np.radians(STANDING_WALL_DEG)))
+
+
+@dataclass(frozen=True)
+class TargetCompletion:
+    """The target as ``geometric``'s rule sees it (world frame, m), before any grasp: :func:`complete_target`.
+
+    - ``target``: the target's points above the support the rule starts from (raw or denoised per ``raw_points``,
+      masked-median filtered where ``masked_median`` is True; the silhouette prism's where ``silhouette`` is set);
+    - ``seen``: their largest cluster (and the clusters kept with it), None where fewer than 10 points are left;
+    - ``rule_points``: ``seen`` with the mirrored back half where a mirror plane was found (``mirror``);
+    - ``completed``: ``rule_points`` extruded down to the support, on the ``voxel`` grid (None: no target);
+    - ``base``: the support plane's height (z, m) the completion stands on; ``masked_median``: the filter was used;
+    - ``silhouette``: ``(points, assumed depth in m)`` where the target had no depth (:func:`silhouette_prism`);
+    - ``mirror``: the :class:`MirrorChoice` of :func:`visibility_mirror` (None where it did not run);
+    - ``mirrored``: whether the visibility mirror applies to this observation (the denoised retry mirrors too);
+    - ``denoised``: the denoised target points above the support; ``probe``: their largest cluster, where the
+      mirror probed with it (None otherwise).
+    """
+
+    target: np.ndarray
+    seen: np.ndarray | None
+    rule_points: np.ndarray | None
+    completed: np.ndarray | None
+    base: float
+    masked_median: bool
+    silhouette: tuple[np.ndarray, float] | None
+    mirror: MirrorChoice | None
+    mirrored: bool
+    denoised: np.ndarray
+    probe: np.ndarray | None
+
+
+def _mirror(points: np.ndarray, cloud: PreparedCloud, probe: np.ndarray | None, cfg: GeometricConfig):
+    """:func:`visibility_mirror` of ``points`` in ``cloud``'s depth image with ``cfg``'s settings."""
+    obs = cloud.observation
+    return visibility_mirror(
+        points,
+        obs.depth,
+        obs.K,
+        obs.transform_camera_to_world,
+        probe,
+        cfg.mirror_tolerance,
+        cfg.mirror_max_violation,
+        plane=cfg.mirror_plane,
+        depth_median=cloud.depth_median,
+    )
+
+
+def complete_target(cloud: PreparedCloud, robot: Robot, config: GeometricConfig | None = None) -> TargetCompletion:
+    """The target of a prepared observation (:class:`~grasp_opt.perception.cloud.PreparedCloud`) as ``geometric``'s
+    rule completes it for ``robot``'s hand (the masked median applies per ``masked_median_scope``): the points it
+    starts from, the cluster it keeps, the mirrored back half and the completion down to the support
+    (:class:`TargetCompletion`). :class:`GeometricGrasps` searches its sections on it; a benchmark can set it
+    against the true shape. Uses the observation only."""
+    cfg = config or GeometricConfig()
+    support = cloud.support_z
+    target = cloud.target_points
+    obs = cloud.observation
+    if cfg.raw_points:
+        target = obs.points if obs.point_mask is None else obs.points[obs.point_mask]
+    floor = (support if support is not None else float(target[:, 2].min() if len(target) else 0.0)) + (
+        cfg.above_support
+    )
+    target = target[target[:, 2] > floor] if len(target) else target
+    median_used = False  # the filtered points, unless the raw ones show a thin wall the median would erase
+    scoped = cfg.masked_median_scope == "all" or hand_table(robot, tripod=True) is None
+    if cfg.raw_points and cfg.masked_median_px is not None and scoped:
+        filtered = None
+        opened = open_top(target, floor - cfg.above_support)
+        if opened and cfg.open_top_filtered:  # the filtered points must be open at the top too
+            filtered = masked_median_points(obs, cfg.masked_median_px)
+            if filtered is not None:
+                opened = open_top(filtered[filtered[:, 2] > floor], floor - cfg.above_support, min_height=0.0)
+        if not opened and not standing_wall(target, cfg):
+            filtered = masked_median_points(obs, cfg.masked_median_px) if filtered is None else filtered
+            if filtered is not None:
+                target, median_used = filtered[filtered[:, 2] > floor], True
+    base = floor - cfg.above_support
+    silhouette = None
+    if len(target) < 10 and cfg.dark_targets and support is not None:
+        silhouette = silhouette_prism(cloud, cfg.extrude_step)  # no depth on the target: its silhouette
+        if silhouette is not None:
+            target = silhouette[0]
+    denoised = cloud.target_points  # the denoised target above the support: a steadier surface
+    denoised = denoised[denoised[:, 2] > floor] if len(denoised) else denoised
+    vmirror = cfg.visibility_mirror and not cfg.mirror and silhouette is None
+    vmirror = bool(vmirror and obs.depth is not None and obs.K is not None)
+    if len(target) < 10:
+        return TargetCompletion(target, None, None, None, base, median_used, silhouette, None, vmirror, denoised, None)
+    obj = largest_cluster(target, cfg.cluster_radius, cfg.cluster_keep_fraction) if silhouette is None else target
+    seen = obj
+    probe = None  # the denoised points' largest cluster, made once: it probes the mirror planes
+    mirror_choice = None
+    if cfg.mirror and silhouette is None:
+        obj = mirror_about_top(obj, cloud.camera_position, cfg.top_quantile, denoised)
+    if vmirror:  # one completion at a time: ``mirror`` (off by default) replaces this one when set
+        probe = largest_cluster(denoised, cfg.cluster_radius, cfg.cluster_keep_fraction)
+        obj, mirror_choice = _mirror(obj, cloud, probe, cfg)
+    completed = complete_to_support(obj, base, cfg.extrude_step, cfg.voxel)
+    return TargetCompletion(
+        target, seen, obj, completed, base, median_used, silhouette, mirror_choice, vmirror, denoised, probe
+    )
+
+
 class GeometricGrasps(GraspMethod):
     name = "geometric"
     summary = "top-down pinch/tripod grasps of the observed target completed to the support, by a geometric rule"
@@ -734,16 +859,6 @@ class GeometricGrasps(GraspMethod):
         kept = [g for g in grasps if g.lift_capacity(cfg.friction) > cfg.min_lift_capacity]
         report[key] = len(grasps) - len(kept)
         return kept
-
-    def _wall(self, seen: np.ndarray) -> bool:
-        """Whether the ``seen`` points are a standing wall the wall pinches take (``wall_grasps`` on, ``wall_normal``'s
-        thickness within ``wall.max_thickness`` and its normal within :data:`STANDING_WALL_DEG` of level): a plate
-        standing in a rack, whose rim a median window would move; a block lying low is not."""
-        cfg = self.config
-        if not (cfg.wall_grasps and len(seen) >= 10):
-            return False
-        n, thickness = wall_normal(seen)
-        return bool(thickness <= cfg.wall.max_thickness and abs(n[2]) < np.sin(np.radians(STANDING_WALL_DEG)))
 
     def _section_search(self, robot, seen: np.ndarray, completed: np.ndarray, base: float, report: dict) -> list:
         """The rule's section grasps of the ``seen`` points completed to ``completed`` over the support at ``base``
@@ -787,70 +902,26 @@ class GeometricGrasps(GraspMethod):
         t = time.perf_counter()
         cfg = self.config
         r = ctx.robot
-        support = ctx.cloud.support_z
         names = ctx.model.grasp_score.feature_names
-        target = ctx.cloud.target_points
-        obs = ctx.cloud.observation
-        if cfg.raw_points:
-            target = obs.points if obs.point_mask is None else obs.points[obs.point_mask]
-        floor = (support if support is not None else float(target[:, 2].min() if len(target) else 0.0)) + (
-            cfg.above_support
-        )
-        target = target[target[:, 2] > floor] if len(target) else target
-        median_used = False  # the filtered points, unless the raw ones show a thin wall the median would erase
-        scoped = cfg.masked_median_scope == "all" or hand_table(r, tripod=True) is None
-        if cfg.raw_points and cfg.masked_median_px is not None and scoped:
-            if not open_top(target, floor - cfg.above_support) and not self._wall(target):
-                filtered = masked_median_points(obs, cfg.masked_median_px)
-                if filtered is not None:
-                    target, median_used = filtered[filtered[:, 2] > floor], True
+        view = complete_target(ctx.cloud, r, cfg)
+        silhouette, mirror_choice, base = view.silhouette, view.mirror, view.base
         thetas, poses, priority, seeds, backoff, refinable, row_grasps = [], [], [], [], [], [], []
         rejected = {"no_target": 0, "no_section_grasp": 0, "ik": 0, "collision": 0}
         grasps = []
         grasp_checker = ctx.checker
         others = None  # the cloud less the target's own points, once the target is completed
-        silhouette = None
-        mirror_choice = None
         denoised_retry = False
-        sections: dict = {"masked_median": median_used}
-        completed = seen_points = None
-        base = floor - cfg.above_support
-        if len(target) < 10 and cfg.dark_targets and support is not None:
-            silhouette = silhouette_prism(ctx.cloud, cfg.extrude_step)  # no depth on the target: its silhouette
-            if silhouette is not None:
-                target = silhouette[0]
-        if len(target) < 10:
+        sections: dict = {"masked_median": view.masked_median}
+        completed, seen_points = view.completed, view.seen
+        if view.completed is None:
             rejected["no_target"] += 1
         else:
-            obj = (
-                largest_cluster(target, cfg.cluster_radius, cfg.cluster_keep_fraction) if silhouette is None else target
-            )
-            denoised = ctx.cloud.target_points  # the denoised target above the support: a steadier surface
-            denoised = denoised[denoised[:, 2] > floor] if len(denoised) else denoised
-            probe = None  # its largest cluster, made once: it probes the mirror planes and is the retry's target
-            vmirror = cfg.visibility_mirror and not cfg.mirror and silhouette is None
-            vmirror = vmirror and obs.depth is not None and obs.K is not None
+            obj, denoised, probe = view.rule_points, view.denoised, view.probe
+            vmirror = view.mirrored
 
             def mirrored(points):
-                return visibility_mirror(
-                    points,
-                    obs.depth,
-                    obs.K,
-                    obs.transform_camera_to_world,
-                    probe,
-                    cfg.mirror_tolerance,
-                    cfg.mirror_max_violation,
-                    plane=cfg.mirror_plane,
-                    depth_median=ctx.cloud.depth_median,
-                )
+                return _mirror(points, ctx.cloud, probe, cfg)
 
-            seen_points = obj
-            if cfg.mirror and silhouette is None:
-                obj = mirror_about_top(obj, ctx.cloud.camera_position, cfg.top_quantile, denoised)
-            if vmirror:  # one completion at a time: ``mirror`` (off by default) replaces this one when set
-                probe = largest_cluster(denoised, cfg.cluster_radius, cfg.cluster_keep_fraction)
-                obj, mirror_choice = mirrored(obj)
-            completed = complete_to_support(obj, base, cfg.extrude_step, cfg.voxel)
             grasps = self._section_search(r, obj, completed, base, sections)
             if not grasps and cfg.denoised_retry and cfg.raw_points and silhouette is None and len(denoised) >= 10:
                 # the raw range noise spreads a target along the view; its denoised points are thinner
