@@ -657,14 +657,14 @@ def test_complete_target_is_the_completion_the_rule_searches():
 
 
 def test_open_top_filtered_keeps_the_median_on_a_low_box_whose_raw_noise_looks_open():
-    """A Katana validation block whose raw range noise reads as an open top (its seen top spreads over 2 cm): by
-    default its raw points are kept, with ``open_top_filtered`` the masked median's points are used (they are not
+    """A Katana validation block whose raw range noise reads as an open top (its seen top spreads over 2 cm): with
+    ``open_top_filtered`` off its raw points are kept, with it on the masked median's points are used (they are not
     open), and the completion's top comes down towards the true one; a bowl keeps its raw points either way."""
     from sim.ideal_grasps import object_surface
 
     ep = Episode.start("katana_gripper", "single", 2017002, object_class="block")
     cloud = ep.score(method="geometric").context.cloud
-    raw = complete_target(cloud, ep.scene.robot, GeometricConfig())
+    raw = complete_target(cloud, ep.scene.robot, GeometricConfig(open_top_filtered=False))
     filtered = complete_target(cloud, ep.scene.robot, GeometricConfig(open_top_filtered=True))
     assert not raw.masked_median and filtered.masked_median
     top = object_surface(ep.scene).points_world[:, 2].max()

@@ -184,7 +184,7 @@ class GeometricConfig:
     # the top (``open_top``) or a standing wall the wall pinches take (a plate in a rack); see the docstring
     masked_median_px: int | None = 9
     masked_median_scope: str = "pinch"  # the hands it applies to (``MASKED_MEDIAN_SCOPES``)
-    open_top_filtered: bool = False  # the raw points kept only where the filtered ones are open at the top too
+    open_top_filtered: bool = True  # the raw points kept only where the filtered ones are open at the top too
     above_support: float = 0.004  # [m] target points at least this far above the support plane
     cluster_radius: float = 0.015  # [m] points this close are one cluster
     cluster_keep_fraction: float = 0.2  # clusters at least this fraction of the largest's size are kept with it
