@@ -135,6 +135,10 @@ VARIANT_SPECS: dict[str, str] = {
         for name in ("table1_validation", "table3_validation", "table1_test")
     },
     **{
+        f"open_top_filtered_{name}": "GeometricConfig.open_top_filtered on (left off)"
+        for name in ("table1_validation", "table3_validation")
+    },
+    **{
         f"masked_median{run}_control_{name}": "GeometricConfig.masked_median_px None (replaced by 9)"
         for run in ("", "2")
         for name in ("table1_validation", "table3_validation", "table1_test")

@@ -70,9 +70,10 @@ reads none of the background, so the target keeps its top and sides while the ra
 top (:func:`open_top`: a bowl, a cup, whose thin wall a window wider than it would erase) or a standing wall the wall
 pinches take (a plate in a rack, whose rim the silhouette's one-sided windows would move);
 ``diagnostics["sections"]["masked_median"]`` says which. The raw range noise alone can make a low closed target look
-open (its seen top spreads over 1-2 cm); with ``open_top_filtered`` the raw points are kept only where the filtered
-points are open at the top as well (:func:`open_top` of them, at any height). A hand with a tripod keeps its raw
-points: its wide enclosures already read capped heights (below). Measured in docs/decisions.md.
+open (its seen top spreads over 1-2 cm); with ``open_top_filtered`` (off by default; measured in docs/decisions.md)
+the raw points are kept only where the filtered points are open at the top as well (:func:`open_top` of them, at any
+height). A hand with a tripod keeps its raw points: its wide enclosures already read capped heights (below).
+Measured in docs/decisions.md.
 
 Where the raw points admit no section grasp, the denoised ones (completed the same way) are tried before the
 fallback (``denoised_retry``, ``diagnostics["denoised_retry"]``): the range noise spreads a target along the view,
@@ -184,7 +185,7 @@ class GeometricConfig:
     # the top (``open_top``) or a standing wall the wall pinches take (a plate in a rack); see the docstring
     masked_median_px: int | None = 9
     masked_median_scope: str = "pinch"  # the hands it applies to (``MASKED_MEDIAN_SCOPES``)
-    open_top_filtered: bool = True  # the raw points kept only where the filtered ones are open at the top too
+    open_top_filtered: bool = False  # the raw points kept only where the filtered ones are open at the top too
     above_support: float = 0.004  # [m] target points at least this far above the support plane
     cluster_radius: float = 0.015  # [m] points this close are one cluster
     cluster_keep_fraction: float = 0.2  # clusters at least this fraction of the largest's size are kept with it
