@@ -196,18 +196,16 @@ def main(argv: list[str] | None = None) -> int:
         robots=robots,
         run=f"completion_error/{args.robots}",
     )
-    loaded: dict = {}
     rows = []
     for robot in robots:
         for k, (cls, mesh_file, seed) in enumerate(trials):
-            mesh = None
-            if mesh_file is not None:
-                mesh = loaded.setdefault(mesh_file.path, mesh_file.load())
+            mesh = None if mesh_file is None else mesh_file.load()  # loaded once per process
             row = scene_row(robot, cls, mesh, seed, args.target)
             rows.append(row)
             tail = f"top {row['top_m'] * 100:+.1f} cm, far {row['far_m'] * 100:+.1f} cm" if row["completed"] else "none"
-            print(f"[completion_error] {robot} {k + 1}/{len(trials)} {row['class']} seed {seed}: {tail}",
-                  file=sys.stderr, flush=True)  # fmt: skip
+            print(
+                f"[completion_error] {robot} {k + 1}/{len(trials)} {row['class']} seed {seed}: {tail}", file=sys.stderr
+            )
     matched = join_outcomes(rows, Path(args.outcomes)) if args.outcomes else None
     payload = {
         "benchmark": "completion_error",

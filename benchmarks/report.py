@@ -969,16 +969,12 @@ def completion_error(results: list[Result]) -> list[str]:
             for cls, e in (per or {}).items():
                 top = (e.get("by_outcome") or {}).get("top_m")
                 by = "-" if not top else f"{_mean_cm(top.get('robust'))} / {_mean_cm(top.get('failed'))}"
-                rows.append(
-                    [robot, cls, f"{e.get('completed', '-')} / {e.get('scenes', '-')}",
-                     *(_mean_cm(e.get(k)) for k in errors), fixed((e.get("coverage") or {}).get("mean"), 2), by,
-                     code(r.name)]
-                )  # fmt: skip
-    return table(
-        ["robot", "class", "completed / scenes", "top (cm)", "seen 90% top", "near", "far", "width across",
-         "centre along view", "coverage (1 cm)", "top: robust / failed", "file"],
-        rows,
-    )  # fmt: skip
+                done = f"{e.get('completed', '-')} / {e.get('scenes', '-')}"
+                coverage = fixed((e.get("coverage") or {}).get("mean"), 2)
+                rows.append([robot, cls, done, *(_mean_cm(e.get(k)) for k in errors), coverage, by, code(r.name)])
+    header = ["robot", "class", "completed / scenes", "top (cm)", "seen 90% top", "near", "far", "width across"]
+    header += ["centre along view", "coverage (1 cm)", "top: robust / failed", "file"]
+    return table(header, rows)
 
 
 #: benchmark name -> (title, renderer of that benchmark's results), in the report's order.

@@ -59,8 +59,8 @@ def test_the_summary_splits_each_error_by_the_trials_outcome():
 
 def test_the_benchmark_measures_real_scenes_and_joins_a_trial_log(tmp_path):
     log = tmp_path / "trials.jsonl"
-    log.write_text(json.dumps({"robot": "katana_gripper", "class": "block", "seed": 2002000, "success": True,
-                               "robust_success": False}) + "\n")  # fmt: skip
+    trial = {"robot": "katana_gripper", "class": "block", "seed": 2002000, "success": True, "robust_success": False}
+    log.write_text(json.dumps(trial) + "\n")
     out = tmp_path / "ce.json"
     argv = ["--robots", "katana_gripper", "--trials-per-class", "1", "--no-meshes", "--outcomes", str(log)]
     assert main([*argv, "--out", str(out)]) == 0
