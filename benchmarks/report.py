@@ -977,6 +977,23 @@ def completion_error(results: list[Result]) -> list[str]:
     return table(header, rows)
 
 
+def validation_ceiling(results: list[Result]) -> list[str]:
+    """Per file and class: the rule's grasps on the true shapes against the method's trials on the same scenes."""
+    rows = []
+    for r in sorted(results, key=lambda r: r.name):
+        for cls, e in (r.get("summary") or {}).items():
+            n = e.get("scenes", 0)
+            method = "-"
+            if "compared" in e:
+                method = f"{e['method_lifts']} / {e['method_robust']} of {e['compared']}"
+            discordant = f"{e['ideal_only']} : {e['method_only']}" if "compared" in e else "-"
+            ideal = f"{e.get('ideal_lifts', '-')} / {e.get('ideal_robust', '-')} of {n}"
+            rows.append([r.robot, cls, ideal, r.get("method") or "-", method, discordant, code(r.name)])
+    header = ["robot", "class", "ideal grasps: lifts / robust", "method", "method: lifts / robust"]
+    header += ["robust, ideal only : method only", "file"]
+    return table(header, rows)
+
+
 #: benchmark name -> (title, renderer of that benchmark's results), in the report's order.
 SECTIONS: dict[str, tuple[str, Callable[[list[Result]], list[str]]]] = {
     "table1": ("Table 1: single novel objects", table1),
@@ -989,6 +1006,7 @@ SECTIONS: dict[str, tuple[str, Callable[[list[Result]], list[str]]]] = {
     "refinement_same_samples": ("Refinement on the same samples", refinement_same_samples),
     "geometric_speed": ("`geometric`'s plan time (validation; wall clock, shared machine)", geometric_speed),
     "completion_error": ("`geometric`'s completed target against the true shape (validation)", completion_error),
+    "validation_ceiling": ("The rule's grasps on the true shapes of the validation scenes", validation_ceiling),
     "planner_speed": ("Planner speed", planner_speed),
     "planner_speed.scaling": ("Planner scaling", planner_scaling),
     "planner_speed.approach": ("Approach planning", approach_speed),
