@@ -3,6 +3,7 @@ model hashes, judge version, target source); the JSON writer."""
 
 from __future__ import annotations
 
+import argparse
 import hashlib
 import json
 import os
@@ -83,6 +84,29 @@ def provenance(split: str, seed_offset: int, seeds, robot: str, model=None, targ
         "target": target,
         **extra,
     }
+
+
+def add_validation_scene_arguments(parser) -> None:
+    """``--trials-per-class``, ``--seed`` (the offset) and ``--meshes``: the Table 1 validation scenes a benchmark reads
+    (:func:`benchmarks.table1.trial_plan`); :func:`validation_trials` turns the parsed arguments into them."""
+    parser.add_argument(
+        "--trials-per-class", type=int, default=6, help="scenes per class and mesh (default %(default)s)"
+    )
+    parser.add_argument("--seed", type=int, default=0, help="validation seed offset, as benchmarks.table1's --seed")
+    parser.add_argument(
+        "--meshes", action=argparse.BooleanOptionalAction, default=True, help="the validation meshes too"
+    )
+
+
+def validation_trials(parser, args) -> list[tuple]:
+    """The ``(class or None, mesh file or None, seed)`` trials of :func:`add_validation_scene_arguments`' arguments
+    (``parser.error`` for fewer than one per class)."""
+    if args.trials_per_class < 1:
+        parser.error("--trials-per-class must be at least 1")
+    import sim  # noqa: F401  (registers the simulated objects)
+    from benchmarks.table1 import trial_plan
+
+    return trial_plan("validation", args.trials_per_class, args.seed, meshes=args.meshes)[0]
 
 
 def add_judge_arguments(parser, grip_force: bool = True) -> None:

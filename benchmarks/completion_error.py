@@ -40,7 +40,7 @@ from pathlib import Path
 import numpy as np
 from scipy.spatial import cKDTree
 
-from benchmarks._common import environment, provenance, write_json
+from benchmarks._common import add_validation_scene_arguments, environment, provenance, validation_trials, write_json
 
 #: The signed errors of a row (m) that the summaries aggregate.
 ERRORS = ("top_m", "top_q90_m", "near_m", "far_m", "across_m", "com_view_m", "com_across_m", "com_z_m")
@@ -172,20 +172,14 @@ def join_outcomes(rows: list[dict], log: Path) -> int:
 def main(argv: list[str] | None = None) -> int:
     p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("--robots", default="katana_gripper", help="comma-separated robots (default %(default)s)")
-    p.add_argument("--trials-per-class", type=int, default=6, help="scenes per class and mesh (default %(default)s)")
-    p.add_argument("--seed", type=int, default=0, help="validation seed offset, as benchmarks.table1's --seed")
+    add_validation_scene_arguments(p)
     p.add_argument("--target", choices=("segmented", "oracle"), default="segmented")
-    p.add_argument("--meshes", action=argparse.BooleanOptionalAction, default=True, help="the validation meshes too")
     p.add_argument("--outcomes", default=None, help="a Table 1 validation .trials.jsonl of the same scenes to join")
     p.add_argument("--out", default="results/completion_error.json")
     args = p.parse_args(argv)
-    if args.trials_per_class < 1:
-        p.error("--trials-per-class must be at least 1")
-    import sim  # noqa: F401  (registers the simulated objects)
-    from benchmarks.table1 import trial_plan
+    trials = validation_trials(p, args)
 
     robots = args.robots.split(",")
-    trials, _ = trial_plan("validation", args.trials_per_class, args.seed, meshes=args.meshes)
     prov = provenance(
         "validation",
         args.seed,

@@ -26,7 +26,7 @@ import sys
 import time
 from pathlib import Path
 
-from benchmarks._common import environment, provenance, write_json
+from benchmarks._common import add_validation_scene_arguments, environment, provenance, validation_trials, write_json
 
 
 def scene_row(robot, cls: str | None, mesh, seed: int) -> dict:
@@ -100,21 +100,15 @@ def read_planner_log(path: Path, robot: str) -> tuple[dict, str | None]:
 def main(argv: list[str] | None = None) -> int:
     p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("--robot", default="katana_gripper")
-    p.add_argument("--trials-per-class", type=int, default=6, help="scenes per class and mesh (default %(default)s)")
-    p.add_argument("--seed", type=int, default=0, help="validation seed offset, as benchmarks.table1's --seed")
-    p.add_argument("--meshes", action=argparse.BooleanOptionalAction, default=True, help="the validation meshes too")
+    add_validation_scene_arguments(p)
     p.add_argument("--planner", default=None, help="a Table 1 validation .trials.jsonl of the same scenes to compare")
     p.add_argument("--out", default="results/validation_ceiling.json")
     args = p.parse_args(argv)
-    if args.trials_per_class < 1:
-        p.error("--trials-per-class must be at least 1")
-    import sim  # noqa: F401  (registers the simulated objects)
-    from benchmarks.table1 import trial_plan
+    trials = validation_trials(p, args)
     from kinematics import load_robot
     from sim.trial_log import TrialLog
 
     robot = load_robot(args.robot)
-    trials, _ = trial_plan("validation", args.trials_per_class, args.seed, meshes=args.meshes)
     out = Path(args.out)
     log = TrialLog(out.with_suffix(".trials.jsonl"), ("class", "seed"))
     for k, (cls, mesh_file, seed) in enumerate(trials):
