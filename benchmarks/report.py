@@ -134,6 +134,7 @@ VARIANT_SPECS: dict[str, str] = {
         f"face_weight_control_{name}": "GeometricConfig.pinch_face_weight 0 (replaced by 0.05)"
         for name in ("table1_validation", "table3_validation", "table1_test")
     },
+    "depth_noise0_table1_validation": "the depth camera without range noise (an ablation of the sensor, not a setting)",
     **{
         f"open_top_filtered_{name}": "GeometricConfig.open_top_filtered on (left off)"
         for name in ("table1_validation", "table3_validation")
@@ -994,6 +995,33 @@ def validation_ceiling(results: list[Result]) -> list[str]:
     return table(header, rows)
 
 
+def grasp_tolerance(results: list[Result]) -> list[str]:
+    """Per file and class: the rule's grasps on the true shapes moved off them, per axis the tolerance (mm, median
+    and least over the robustly held scenes) and the robust success rate at each signed offset."""
+    rows = []
+    for r in sorted(results, key=lambda r: r.name):
+        for cls, e in (r.get("summary") or {}).items():
+            cells = []
+            for axis in ("closing", "across", "up"):
+                a = (e.get("axes") or {}).get(axis) or {}
+                rates = " ".join("-" if v is None else f"{v:.0%}" for v in (a.get("robust_rate") or {}).values())
+                med, least = a.get("tolerance_mm_median"), a.get("tolerance_mm_least")
+                tol = "-" if med is None else f"{med:g} / {least:g}"
+                cells.append(f"{tol} ({rates})" if rates.strip("- ") else tol)
+            ideal = f"{e.get('ideal_robust', '-')} of {e.get('scenes', '-')}"
+            rows.append([r.robot, cls, ideal, *cells, code(r.name)])
+    offsets = ""
+    for r in results:
+        off = (r.get("config") or {}).get("offsets_mm")
+        if off:
+            offsets = ", ".join(f"-{d:g}" for d in reversed(off)) + ", " + ", ".join(f"+{d:g}" for d in off)
+            break
+    rate = f"robust at {offsets} mm" if offsets else "robust rates"
+    header = ["robot", "class", "ideal robust of scenes", f"closing: tolerance mm median / least ({rate})"]
+    header += ["across", "up", "file"]
+    return table(header, rows)
+
+
 #: benchmark name -> (title, renderer of that benchmark's results), in the report's order.
 SECTIONS: dict[str, tuple[str, Callable[[list[Result]], list[str]]]] = {
     "table1": ("Table 1: single novel objects", table1),
@@ -1007,6 +1035,7 @@ SECTIONS: dict[str, tuple[str, Callable[[list[Result]], list[str]]]] = {
     "geometric_speed": ("`geometric`'s plan time (validation; wall clock, shared machine)", geometric_speed),
     "completion_error": ("`geometric`'s completed target against the true shape (validation)", completion_error),
     "validation_ceiling": ("The rule's grasps on the true shapes of the validation scenes", validation_ceiling),
+    "grasp_tolerance": ("How far the hand may miss: the rule's grasps on the true shapes, moved", grasp_tolerance),
     "planner_speed": ("Planner speed", planner_speed),
     "planner_speed.scaling": ("Planner scaling", planner_scaling),
     "planner_speed.approach": ("Approach planning", approach_speed),

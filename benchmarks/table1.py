@@ -54,10 +54,12 @@ def trial_row(
     oracle: int = 0,
     target: str = "segmented",
     trial_config=None,
+    depth_config=None,
 ) -> dict:
     """One trial: the episode on a ``single`` scene, arm mode, its record; with ``oracle`` K also the
     outcomes of the next K ranked plannable configurations (``oracle_successes``) and the score of each of the
-    K + 1 (``oracle_scores``: the planner's choice first; the learned log-score for every method that has one)."""
+    K + 1 (``oracle_scores``: the planner's choice first; the learned log-score for every method that has one).
+    ``depth_config``: the scene's depth camera (:class:`sim.sensors.DepthCameraConfig`; None: its default)."""
     from sim.episode import run_episode
 
     t0 = time.perf_counter()
@@ -73,6 +75,7 @@ def trial_row(
         mesh_object=mesh,
         target=target,
         trial_config=trial_config,
+        **({} if depth_config is None else {"depth_config": depth_config}),
     )
     row = ep.record()
     if oracle > 0:
@@ -236,7 +239,9 @@ class Table1:
     ``oracle`` (K: also execute the next K ranked plannable grasps), ``meshes`` (validation: False leaves the
     scanned meshes out, the held-out training-class scenes only), ``classes`` (validation: only these training
     classes and validation-only shapes, e.g. ``("upturned_bowl",)``), ``mesh`` (a user mesh instead of the
-    classes; split ``user``), ``mesh_scale``, ``mass`` (kg) and ``allow_open`` for it."""
+    classes; split ``user``), ``mesh_scale``, ``mass`` (kg) and ``allow_open`` for it, ``depth_noise_m`` (the
+    depth camera's range noise, the standard deviation on the z-depth in m; None: the sensor's default,
+    :class:`sim.sensors.DepthCameraConfig`): an ablation of the sensor, the same scenes otherwise."""
 
     name = "table1"
     key_fields = ("seed", "method", "class")
@@ -244,7 +249,7 @@ class Table1:
     together = False
     guarded = True
     options = {"model": None, "budget": None, "oracle": 0, "meshes": True, "mesh": None, "mesh_scale": 1.0,
-               "mass": None, "allow_open": False, "classes": None}  # fmt: skip
+               "mass": None, "allow_open": False, "classes": None, "depth_noise_m": None}  # fmt: skip
 
     def prepare(self, spec, robot_name: str, methods, out: Path):
         import sim  # noqa: F401
@@ -254,11 +259,17 @@ class Table1:
         from sim.errors import ObjectError
         from sim.harness import TrialConfig
         from sim.mesh_objects import load_mesh_object
+        from sim.sensors import DepthCameraConfig
 
         o = {**self.options, **spec.options}
         (method,) = methods
         if o["oracle"] < 0:
             raise SpecError("option oracle must be >= 0")
+        noise = o["depth_noise_m"]
+        if noise is not None and not (
+            isinstance(noise, (int, float)) and not isinstance(noise, bool) and np.isfinite(noise) and noise >= 0
+        ):
+            raise SpecError(f"option depth_noise_m must be a standard deviation >= 0 in metres or None; got {noise!r}")
         if (spec.split == "user") != (o["mesh"] is not None):
             raise SpecError("split 'user' runs a mesh (option mesh) and a mesh runs split 'user'")
         try:
@@ -283,13 +294,16 @@ class Table1:
         trials, names = trial_plan(spec.split, spec.trials_per_unit, spec.seed_offset, mesh, o["meshes"], classes)
         grip = spec.judge.grip_force
         run_id = f"{robot.name}/{method}/{spec.judge.target}/model={o['model']}/budget={o['budget']}/grip={grip}"
+        if noise is not None:  # a log of the default sensor is not continued with another
+            run_id += f"/depth_noise={float(noise):g}"
         config = {"robot": robot_name, "split": spec.split, "trials_per_class": spec.trials_per_unit, "method": method,
                   "model": o["model"], "budget": o["budget"], "target": spec.judge.target, "grip_force": grip,
                   "mesh": o["mesh"], "mesh_scale": o["mesh_scale"], "mass": o["mass"], "allow_open": o["allow_open"],
                   "seed": spec.seed_offset, "out": str(out), "oracle": o["oracle"], "classes": names,
-                  "meshes": o["meshes"]}  # fmt: skip
+                  "meshes": o["meshes"], "depth_noise_m": noise}  # fmt: skip
+        depth = None if noise is None else DepthCameraConfig(noise_sigma=float(noise)).validate()
         state = {"trials": trials, "names": names, "model": model, "budget": o["budget"], "oracle": o["oracle"],
-                 "trial_config": TrialConfig(grip_force=grip)}  # fmt: skip
+                 "trial_config": TrialConfig(grip_force=grip), "depth_config": depth}  # fmt: skip
         return Prepared(
             robot,
             tuple(methods),
@@ -327,6 +341,7 @@ class Table1:
                 st["oracle"],
                 run.target,
                 st["trial_config"],
+                st["depth_config"],
             )
         )
 
@@ -400,6 +415,12 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--mass", type=float, default=None, help="mass of --mesh in kg (default: from a density)")
     p.add_argument("--allow-open", action="store_true", help="use an open --mesh as it is (needs --mass)")
     p.add_argument("--seed", type=int, default=0, help="offset of every trial's scene seed (default %(default)s)")
+    p.add_argument(
+        "--depth-noise-m",
+        type=float,
+        default=None,
+        help="the depth camera's range noise, standard deviation on the z-depth in m (default: the sensor's, 0.02)",
+    )
     p.add_argument("--out", default=None, help="output JSON (default results/table1_<method>.json)")
     p.add_argument(
         "--oracle",
@@ -413,7 +434,8 @@ def main(argv: list[str] | None = None) -> int:
         p.error("--seed and --oracle must be >= 0 and --trials-per-class >= 1")
     check_judge_arguments(p, args)
     options = {"model": args.model, "budget": args.budget, "oracle": args.oracle, "mesh": args.mesh,
-               "mesh_scale": args.mesh_scale, "mass": args.mass, "allow_open": args.allow_open}  # fmt: skip
+               "mesh_scale": args.mesh_scale, "mass": args.mass, "allow_open": args.allow_open,
+               "depth_noise_m": args.depth_noise_m}  # fmt: skip
     try:
         spec = Spec(
             "table1",

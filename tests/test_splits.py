@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import json
 
+import numpy as np
 import pytest
 
 from benchmarks._common import git_state, model_hashes, provenance
@@ -151,3 +152,33 @@ def test_a_test_run_needs_scenes_no_earlier_run_of_its_configuration_ran(tmp_pat
         check_fresh_seeds(range(10, 20), out, "table3", "k/g")  # every seed a run may draw
     monkeypatch.setenv("GRASP_OPT_ALLOW_TEST_RERUN", "1")
     check_fresh_seeds([16], out, "table3", "k/g")
+
+
+def test_table1_takes_the_depth_cameras_noise_as_an_ablation(tmp_path):
+    """``benchmarks.table1`` option ``depth_noise_m``: the scenes' depth camera with that range noise, recorded in
+    the run's config and its log's run id (a log of the default sensor is not continued with another); a negative
+    or non-finite value is refused; a noise-free camera sees the same depth whatever the noise seed."""
+    from benchmarks.runner import Judge, Spec, SpecError
+    from benchmarks.table1 import BENCHMARK
+    from sim.episode import Episode
+    from sim.sensors import DepthCameraConfig
+
+    def prepared(noise):
+        options = {} if noise == "default" else {"depth_noise_m": noise}
+        spec = Spec("t", "table1", "validation", ("katana_gripper",), ("geometric",), 1, 0, Judge(),
+                    str(tmp_path / "t.json"), options=options)  # fmt: skip
+        return BENCHMARK.prepare(spec, "katana_gripper", ("geometric",), tmp_path / "t.json")
+
+    default, free = prepared("default"), prepared(0.0)
+    assert default.state["depth_config"] is None and default.config["depth_noise_m"] is None
+    assert free.state["depth_config"].noise_sigma == 0.0 and free.config["depth_noise_m"] == 0.0
+    assert free.run_id == default.run_id + "/depth_noise=0"
+    for bad in (-0.01, float("nan"), True, "0.02"):
+        with pytest.raises(SpecError, match="depth_noise_m"):
+            prepared(bad)
+    cam = DepthCameraConfig(noise_sigma=0.0)
+    a = Episode.start("katana_gripper", "single", 3, observe_seed=1, object_class="block", depth_config=cam)
+    b = Episode.start("katana_gripper", "single", 3, observe_seed=2, object_class="block", depth_config=cam)
+    noisy = Episode.start("katana_gripper", "single", 3, observe_seed=1, object_class="block")
+    assert np.array_equal(a.observation.depth, b.observation.depth)
+    assert not np.array_equal(a.observation.depth, noisy.observation.depth)
