@@ -3,6 +3,7 @@
 import numpy as np
 import pytest
 
+from grasp_opt.errors import PlannerInputError
 from grasp_opt.methods.geometric import GeometricConfig, GeometricGrasps
 from grasp_opt.methods.section_grasps import PointObject, recheck_at, section_grasps
 from kinematics import load_robot
@@ -61,6 +62,13 @@ def test_a_pose_off_the_object_fails_the_closure_only_where_it_is_required(grasp
 
 
 def test_the_method_gives_refinement_the_check_only_when_asked():
-    assert not GeometricGrasps()._rechecks()
-    assert GeometricGrasps(GeometricConfig(rule_arm_slack=0.004))._rechecks()
-    assert GeometricGrasps(GeometricConfig(rule_closure_required=True))._rechecks()
+    """Any re-check set gives refinement the rule's test of a moved row, for every hand or, with
+    ``rule_recheck_scope`` "pinch", only for a hand without a tripod table (the Katana's jaw, not the BarrettHand)."""
+    katana, wam = load_robot("katana_gripper"), load_robot("wam_barrett")
+    assert not GeometricGrasps()._rechecks(katana)
+    assert GeometricGrasps(GeometricConfig(rule_arm_slack=0.004))._rechecks(wam)
+    assert GeometricGrasps(GeometricConfig(rule_closure_required=True))._rechecks(katana)
+    pinch = GeometricGrasps(GeometricConfig(rule_closure_required=True, rule_recheck_scope="pinch"))
+    assert pinch._rechecks(katana) and not pinch._rechecks(wam)
+    with pytest.raises(PlannerInputError, match="rule_recheck_scope"):
+        GeometricConfig(rule_recheck_scope="tripod")

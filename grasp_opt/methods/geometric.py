@@ -171,6 +171,9 @@ TOP_CAP_SCOPES = ("all", "tripod")
 #: Which hands :attr:`GeometricConfig.masked_median_px` applies to: "all", or only a "pinch" hand (one without a
 #: tripod table, every grasp of its rule a pinch: a parallel jaw; a tripod hand's wide enclosures read capped heights).
 MASKED_MEDIAN_SCOPES = ("all", "pinch")
+#: Which hands the rule's re-check of a refined row applies to (:attr:`GeometricConfig.rule_recheck_scope`): "all", or
+#: only a "pinch" hand (one without a tripod table: a parallel jaw).
+RULE_RECHECK_SCOPES = ("all", "pinch")
 #: A wall whose normal lies within this of level stands (a plate in a rack): its raw points are kept (``_wall``).
 STANDING_WALL_DEG = 30.0
 #: The rows whose back-off ``GeometricConfig.tripod_backoff`` bounds (``GeometricConfig.backoff_scope``).
@@ -239,6 +242,7 @@ class GeometricConfig:
     rule_arm_slack: float | None = None  # [m] the rule's torque arm may grow by at most this (None: not checked)
     rule_closure_required: bool = False  # the rule's sweep and closure must find contacts on both sides
     rule_lift_recheck: bool = False  # and those contacts must pass the lift test (``lift_test``'s capacity)
+    rule_recheck_scope: str = "all"  # the hands those re-checks apply to (``RULE_RECHECK_SCOPES``)
 
     def __post_init__(self) -> None:
         if self.wall_order not in WALL_ORDERS:
@@ -279,6 +283,11 @@ class GeometricConfig:
             raise PlannerInputError(
                 f"GeometricConfig.masked_median_px must be an odd window side in pixels, at least 3, or None; "
                 f"got {px!r}"
+            )
+        if self.rule_recheck_scope not in RULE_RECHECK_SCOPES:
+            raise PlannerInputError(
+                f"GeometricConfig.rule_recheck_scope is {self.rule_recheck_scope!r}; use one of "
+                f"{', '.join(RULE_RECHECK_SCOPES)}"
             )
         if self.masked_median_scope not in MASKED_MEDIAN_SCOPES:
             raise PlannerInputError(
@@ -1072,11 +1081,15 @@ class GeometricGrasps(GraspMethod):
             max_backoff_m=np.array(backoff, dtype=float),
             refinable=np.array(refinable, dtype=bool),
             cause="no_target" if rejected["no_target"] and not n else None,
-            moved_row_check=self._rule_recheck(r, row_grasps, base) if self._rechecks() and n else None,
+            moved_row_check=self._rule_recheck(r, row_grasps, base) if self._rechecks(r) and n else None,
         )
 
-    def _rechecks(self) -> bool:
+    def _rechecks(self, robot) -> bool:
+        """Whether a refinement's steps are re-checked by the rule for ``robot``'s hand (any of the re-checks set,
+        within ``rule_recheck_scope``)."""
         cfg = self.config
+        if cfg.rule_recheck_scope == "pinch" and hand_table(robot, tripod=True) is not None:
+            return False
         return cfg.rule_arm_slack is not None or cfg.rule_closure_required or cfg.rule_lift_recheck
 
     def _rule_recheck(self, robot, row_grasps: list, base: float):
