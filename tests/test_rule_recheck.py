@@ -63,9 +63,11 @@ def test_a_pose_off_the_object_fails_the_closure_only_where_it_is_required(grasp
 
 def test_the_method_gives_refinement_the_check_only_when_asked():
     """Any re-check set gives refinement the rule's test of a moved row, for every hand or, with
-    ``rule_recheck_scope`` "pinch", only for a hand without a tripod table (the Katana's jaw, not the BarrettHand)."""
+    ``rule_recheck_scope`` "pinch" (the default, with ``rule_closure_required``), only for a hand without a tripod
+    table (the Katana's jaw, not the BarrettHand)."""
     katana, wam = load_robot("katana_gripper"), load_robot("wam_barrett")
-    assert not GeometricGrasps()._rechecks(katana)
+    assert GeometricGrasps()._rechecks(katana) and not GeometricGrasps()._rechecks(wam)
+    assert not GeometricGrasps(GeometricConfig(rule_closure_required=False))._rechecks(katana)
     assert GeometricGrasps(GeometricConfig(rule_arm_slack=0.004))._rechecks(wam)
     assert GeometricGrasps(GeometricConfig(rule_closure_required=True))._rechecks(katana)
     pinch = GeometricGrasps(GeometricConfig(rule_closure_required=True, rule_recheck_scope="pinch"))
