@@ -68,7 +68,7 @@ def test_the_method_gives_refinement_the_check_only_when_asked():
     katana, wam = load_robot("katana_gripper"), load_robot("wam_barrett")
     assert GeometricGrasps()._rechecks(katana) and not GeometricGrasps()._rechecks(wam)
     assert not GeometricGrasps(GeometricConfig(rule_closure_required=False))._rechecks(katana)
-    assert GeometricGrasps(GeometricConfig(rule_arm_slack=0.004))._rechecks(wam)
+    assert GeometricGrasps(GeometricConfig(rule_arm_slack=0.004, rule_recheck_scope="all"))._rechecks(wam)
     assert GeometricGrasps(GeometricConfig(rule_closure_required=True))._rechecks(katana)
     pinch = GeometricGrasps(GeometricConfig(rule_closure_required=True, rule_recheck_scope="pinch"))
     assert pinch._rechecks(katana) and not pinch._rechecks(wam)
