@@ -165,8 +165,10 @@ def test_table1_takes_the_depth_cameras_noise_as_an_ablation(tmp_path):
 
     def prepared(noise):
         options = {} if noise == "default" else {"depth_noise_m": noise}
-        spec = Spec("t", "table1", "validation", ("katana_gripper",), ("geometric",), 1, 0, Judge(),
-                    str(tmp_path / "t.json"), options=options)  # fmt: skip
+        out = str(tmp_path / "t.json")
+        spec = Spec(
+            "t", "table1", "validation", ("katana_gripper",), ("geometric",), 1, 0, Judge(), out, options=options
+        )
         return BENCHMARK.prepare(spec, "katana_gripper", ("geometric",), tmp_path / "t.json")
 
     default, free = prepared("default"), prepared(0.0)
