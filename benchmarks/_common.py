@@ -9,6 +9,7 @@ import json
 import os
 import platform
 import subprocess
+import sys
 import time
 from importlib import metadata
 from pathlib import Path
@@ -107,6 +108,22 @@ def validation_trials(parser, args) -> list[tuple]:
     from benchmarks.table1 import trial_plan
 
     return trial_plan("validation", args.trials_per_class, args.seed, meshes=args.meshes)[0]
+
+
+def run_validation_scenes(trials: list[tuple], log, row_of, describe, tag: str) -> list[dict]:
+    """Each of ``trials`` (:func:`validation_trials`) not yet in ``log`` (a :class:`sim.trial_log.TrialLog` keyed by
+    class and seed): ``row_of(cls, mesh, seed)`` (the mesh loaded) appended to the log as it finishes, with a progress
+    line ``[tag] k/n name seed S: describe(row)`` on stderr. Returns the log's rows of those trials (a rerun
+    continues where the last stopped)."""
+    for k, (cls, mesh_file, seed) in enumerate(trials):
+        name = cls or mesh_file.object_class
+        if log.done(**{"class": name, "seed": seed}):
+            continue
+        row = row_of(cls, None if mesh_file is None else mesh_file.load(), seed)
+        log.append(row)
+        print(f"[{tag}] {k + 1}/{len(trials)} {name} seed {seed}: {describe(row)}", file=sys.stderr)
+    wanted = {(cls or m.object_class, s) for cls, m, s in trials}
+    return [r for r in log.rows if (r["class"], r["seed"]) in wanted]
 
 
 def add_judge_arguments(parser, grip_force: bool = True) -> None:

@@ -32,13 +32,19 @@ from __future__ import annotations
 
 import argparse
 import json
-import sys
 import time
 from pathlib import Path
 
 import numpy as np
 
-from benchmarks._common import add_validation_scene_arguments, environment, provenance, validation_trials, write_json
+from benchmarks._common import (
+    add_validation_scene_arguments,
+    environment,
+    provenance,
+    run_validation_scenes,
+    validation_trials,
+    write_json,
+)
 
 #: The axes the hand is moved along (see the module docstring), in the order they are run and reported.
 AXES = ("closing", "across", "up")
@@ -200,17 +206,18 @@ def main(argv: list[str] | None = None) -> int:
     for r in log.rows:  # a log is continued only with the offsets it was written with
         if r.get("moves") and sorted({abs(m["offset_mm"]) for m in r["moves"]}) != args.offsets_mm:
             p.error(f"{log.path} was written with other --offsets-mm; give another --out or the same offsets")
-    for k, (cls, mesh_file, seed) in enumerate(trials):
-        name = cls or mesh_file.object_class
-        if log.done(**{"class": name, "seed": seed}):
-            continue
-        row = scene_row(robot, cls, None if mesh_file is None else mesh_file.load(), seed, offsets_m)
-        log.append(row)
+
+    def describe(row: dict) -> str:
         held = sum(m["robust_success"] for m in row["moves"])
-        what = f"robust, {held}/{len(row['moves'])} moves held" if row["robust_success"] else row["failure_reason"]
-        print(f"[grasp_tolerance] {k + 1}/{len(trials)} {name} seed {seed}: {what}", file=sys.stderr)
-    wanted = {(cls or m.object_class, s) for cls, m, s in trials}
-    rows = [r for r in log.rows if (r["class"], r["seed"]) in wanted]
+        return f"robust, {held}/{len(row['moves'])} moves held" if row["robust_success"] else row["failure_reason"]
+
+    rows = run_validation_scenes(
+        trials,
+        log,
+        lambda cls, mesh, seed: scene_row(robot, cls, mesh, seed, offsets_m),
+        describe,
+        "grasp_tolerance",
+    )
     prov = provenance(
         "validation",
         args.seed,

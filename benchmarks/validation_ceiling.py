@@ -22,11 +22,17 @@ from __future__ import annotations
 
 import argparse
 import json
-import sys
 import time
 from pathlib import Path
 
-from benchmarks._common import add_validation_scene_arguments, environment, provenance, validation_trials, write_json
+from benchmarks._common import (
+    add_validation_scene_arguments,
+    environment,
+    provenance,
+    run_validation_scenes,
+    validation_trials,
+    write_json,
+)
 
 
 def scene_row(robot, cls: str | None, mesh, seed: int) -> dict:
@@ -111,16 +117,13 @@ def main(argv: list[str] | None = None) -> int:
     robot = load_robot(args.robot)
     out = Path(args.out)
     log = TrialLog(out.with_suffix(".trials.jsonl"), ("class", "seed"))
-    for k, (cls, mesh_file, seed) in enumerate(trials):
-        name = cls or mesh_file.object_class
-        if log.done(**{"class": name, "seed": seed}):
-            continue
-        row = scene_row(robot, cls, None if mesh_file is None else mesh_file.load(), seed)
-        log.append(row)
-        what = "robust" if row["robust_success"] else "lifted" if row["success"] else row["failure_reason"]
-        print(f"[validation_ceiling] {k + 1}/{len(trials)} {name} seed {seed}: {what}", file=sys.stderr)
-    wanted = {(cls or m.object_class, s) for cls, m, s in trials}
-    rows = [r for r in log.rows if (r["class"], r["seed"]) in wanted]
+    rows = run_validation_scenes(
+        trials,
+        log,
+        lambda cls, mesh, seed: scene_row(robot, cls, mesh, seed),
+        lambda row: "robust" if row["robust_success"] else "lifted" if row["success"] else row["failure_reason"],
+        "validation_ceiling",
+    )
     planner, method = (None, None)
     if args.planner:
         planner, method = read_planner_log(Path(args.planner), robot.name)
