@@ -1,0 +1,17 @@
+"""The control of ``rule_recheck_all2_table1_validation``: the shipped setting
+(``GeometricConfig.rule_recheck_scope`` "pinch"), at the commit before the flip, on the same fresh validation scenes.
+The rule is ``rule_recheck_all2_table1_validation``'s."""
+
+from benchmarks.runner import Spec
+
+SPEC = Spec(
+    name="rule_recheck_all2_control_table1_validation",
+    benchmark="table1",
+    split="validation",
+    robots=("wam_barrett",),
+    methods=("geometric_refined",),
+    trials_per_unit=6,
+    seed_offset=19000,
+    out="results/rule_recheck_all2_control_{robot}_{method}.json",
+    options={"model": None},
+)
