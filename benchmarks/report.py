@@ -142,6 +142,10 @@ VARIANT_SPECS: dict[str, str] = {
         f"rule_recheck_all_{name}": "GeometricConfig.rule_recheck_scope 'all' (left 'pinch')"
         for name in ("table1_validation", "table2_validation_900")
     },
+    **{
+        f"rule_recheck_all2_{name}": "GeometricConfig.rule_recheck_scope 'all' (left 'pinch')"
+        for name in ("table2_validation_1000", "kitchen_meshes_validation_1000", "terrain_validation_700")
+    },
     "depth_noise0_table1_validation": "the depth camera without range noise (an ablation of the sensor, not a setting)",
     **{
         f"open_top_filtered_{name}": "GeometricConfig.open_top_filtered on (left off)"

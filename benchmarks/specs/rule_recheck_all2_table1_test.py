@@ -4,7 +4,8 @@
 ``rule_recheck_all2_control_table1_test``, at the commit before the flip) on the same scenes. To be run only if the
 validation rule of ``rule_recheck_all2_table1_validation`` held. The Katana's plans do not change, so it is not run.
 Pre-registered before the run: the robust successes against the control's (sign test on the discordant scenes), and
-#22's Table 1 targets (lift >= 85%, robust >= 76%)."""
+#22's Table 1 targets (lift >= 85%, robust >= 76%). The validation rule failed; this spec never
+ran."""
 
 from benchmarks.runner import Spec
 

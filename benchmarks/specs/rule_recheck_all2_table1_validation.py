@@ -16,7 +16,10 @@ the two domes (``rule_recheck_all2_dome_validation_600``, ``rule_recheck_all2_vi
 Pre-registered before any ran: "all" replaces "pinch" as the default if (1) the two kitchens together gain more robust
 successes than they lose, (2) Table 1 validation loses no more robust successes than it gains, and (3) the terrain and
 the two domes together lose no more than they gain. Then, and only then, ``rule_recheck_all2_table1_test`` and
-``rule_recheck_all2_table2_test`` run."""
+``rule_recheck_all2_table2_test`` run.
+
+Measured: condition (1) failed (kitchens robust 48 against 48, 3 : 3), so the runs of Table 1 and the domes were
+stopped unfinished and the test specs never ran (their offsets stay unused)."""
 
 from benchmarks.runner import Spec
 

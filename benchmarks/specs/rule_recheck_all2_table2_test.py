@@ -4,7 +4,8 @@ test run used (offset 523): the WAM in the kitchen and terrain clutter, ``geomet
 planner's segmenter, beside a control of the shipped setting ("pinch", ``rule_recheck_all2_control_table2_test``, at
 the commit before the flip) on the same scenes. To be run only if the validation rule held. Pre-registered before the
 run: the robust successes against the control's (sign test on the discordant scenes), and #23's target (at least 85%
-per scene kind, lift and robust reported)."""
+per scene kind, lift and robust reported). The validation rule failed; this spec never
+ran."""
 
 from benchmarks.runner import Spec
 
