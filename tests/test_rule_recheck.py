@@ -74,3 +74,25 @@ def test_the_method_gives_refinement_the_check_only_when_asked():
     assert pinch._rechecks(katana) and not pinch._rechecks(wam)
     with pytest.raises(PlannerInputError, match="rule_recheck_scope"):
         GeometricConfig(rule_recheck_scope="tripod")
+
+
+def test_a_rise_beyond_the_slack_fails_and_a_descent_does_not(grasp):
+    """The rise slack bounds the hand's move up from the rule's grasp; a move down is left to the other checks."""
+    robot, g = grasp
+    T = g.T.copy()
+    T[2, 3] += 0.006
+    why = recheck_at(robot, g, T, 0.0, 0.5, None, closure_required=False, rise_slack_m=0.003)
+    assert why is not None and "above the rule's" in why
+    assert recheck_at(robot, g, T, 0.0, 0.5, None, closure_required=False, rise_slack_m=0.01) is None
+    T[2, 3] -= 0.012
+    assert recheck_at(robot, g, T, 0.0, 0.5, None, closure_required=False, rise_slack_m=0.0) is None
+    assert recheck_at(robot, g, g.T, 0.0, 0.5, None, rise_slack_m=0.0) is None
+
+
+def test_the_rise_slack_alone_gives_refinement_the_check_and_is_validated():
+    katana = load_robot("katana_gripper")
+    cfg = GeometricConfig(rule_closure_required=False, rule_rise_slack=0.003)
+    assert GeometricGrasps(cfg)._rechecks(katana)
+    for bad in (-0.001, 0.2, True, "3 mm"):
+        with pytest.raises(PlannerInputError, match="rule_rise_slack"):
+            GeometricConfig(rule_rise_slack=bad)

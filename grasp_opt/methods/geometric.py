@@ -240,6 +240,7 @@ class GeometricConfig:
     score_without_neighbours: bool = False  # a refinement's score reads the cloud less the neighbours (score_index)
     # a refinement's step re-checked by the rule at the moved pose (``recheck_at``; off by default):
     rule_arm_slack: float | None = None  # [m] the rule's torque arm may grow by at most this (None: not checked)
+    rule_rise_slack: float | None = None  # [m] the hand may rise by at most this (None: not checked)
     rule_closure_required: bool = True  # the rule's sweep and closure must find contacts on both sides
     rule_lift_recheck: bool = False  # and those contacts must pass the lift test (``lift_test``'s capacity)
     rule_recheck_scope: str = "pinch"  # the hands those re-checks apply to (``RULE_RECHECK_SCOPES``)
@@ -293,6 +294,11 @@ class GeometricConfig:
             raise PlannerInputError(
                 f"GeometricConfig.masked_median_scope is {self.masked_median_scope!r}; use one of "
                 f"{', '.join(MASKED_MEDIAN_SCOPES)}"
+            )
+        h = self.rule_rise_slack
+        if h is not None and (isinstance(h, bool) or not isinstance(h, int | float) or not 0.0 <= h <= 0.05):
+            raise PlannerInputError(
+                f"GeometricConfig.rule_rise_slack must be None or a distance in metres, 0 to 0.05; got {h!r}"
             )
         w = self.pinch_width_slack
         if not (isinstance(w, (int, float)) and not isinstance(w, bool) and np.isfinite(w) and 0.0 <= w < 0.05):
@@ -1090,20 +1096,31 @@ class GeometricGrasps(GraspMethod):
         cfg = self.config
         if cfg.rule_recheck_scope == "pinch" and hand_table(robot, tripod=True) is not None:
             return False
-        return cfg.rule_arm_slack is not None or cfg.rule_closure_required or cfg.rule_lift_recheck
+        slacks = cfg.rule_arm_slack is not None or cfg.rule_rise_slack is not None
+        return slacks or cfg.rule_closure_required or cfg.rule_lift_recheck
 
     def _rule_recheck(self, robot, row_grasps: list, base: float):
         """The rows' own test of a moved configuration: the rule's checks of the row's grasp at the moved hand pose
-        (:func:`~grasp_opt.methods.section_grasps.recheck_at`): its torque arm within ``rule_arm_slack`` of the
-        grasp's, its closure (``rule_closure_required``), its lift test (``rule_lift_recheck``; not for the wall
-        pinches, which the rule does not lift-test)."""
+        (:func:`~grasp_opt.methods.section_grasps.recheck_at`): the hand at most ``rule_rise_slack`` above the
+        grasp's, its torque arm within ``rule_arm_slack`` of the grasp's, its closure (``rule_closure_required``),
+        its lift test (``rule_lift_recheck``; not for the wall pinches, which the rule does not lift-test)."""
         cfg = self.config
 
         def check(row: int, theta: np.ndarray) -> str | None:
             g = row_grasps[row]
             lift = cfg.min_lift_capacity if cfg.rule_lift_recheck and g.kind != "wall" else None
             T = robot.hand_pose(theta)
-            return recheck_at(robot, g, T, base, cfg.friction, lift, cfg.rule_arm_slack, cfg.rule_closure_required)
+            return recheck_at(
+                robot,
+                g,
+                T,
+                base,
+                cfg.friction,
+                lift,
+                cfg.rule_arm_slack,
+                cfg.rule_closure_required,
+                cfg.rule_rise_slack,
+            )
 
         return check
 

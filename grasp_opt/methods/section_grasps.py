@@ -744,19 +744,25 @@ def recheck_at(
     min_lift_capacity: float | None,
     arm_slack_m: float | None = None,
     closure_required: bool = True,
+    rise_slack_m: float | None = None,
 ) -> str | None:
     """The rule's checks of ``grasp``'s pre-shape at another hand pose (world, m; the object as the rule saw it, on
     a support at ``support_z``): the approach sweep and the closure (:func:`evaluate_pose`: every finger touches the
     object before the support, the sweep clear), contacts on both sides of the closing axis, where
     ``min_lift_capacity`` is given a lift capacity (:func:`lift_capacity` at ``friction``) above it, and where
     ``arm_slack_m`` is given a torque arm (the horizontal distance of the contacts' middle from the object's centre of
-    mass, the rule's ``torque_arm``) at most that much (m) above the grasp's own. With ``closure_required`` off, a
-    pose where the closure finds no contacts on both sides passes (the other tests need contacts). Returns why the
-    pose fails, or None where it passes. The hand is taken at the grasp's own pre-shape (the table row nearest its
-    ``hand_values``), whatever the fingers of the moved configuration are."""
+    mass, the rule's ``torque_arm``) at most that much (m) above the grasp's own. Where ``rise_slack_m`` is given, the
+    hand's origin may be at most that much (m) above the grasp's own (``grasp.T``, world; any lower). With
+    ``closure_required`` off, a pose where the closure finds no contacts on both sides passes (the other tests need
+    contacts). Returns why the pose fails, or None where it passes. The hand is taken at the grasp's own pre-shape (the
+    table row nearest its ``hand_values``), whatever the fingers of the moved configuration are."""
     cap = hand_table(robot, tripod=grasp.tripod)
     if cap is None:
         return "the grasp's hand table is missing"
+    if rise_slack_m is not None:
+        dz = float(transform_hand_to_world[2, 3] - grasp.T[2, 3])
+        if dz > rise_slack_m:
+            return f"the hand at the moved pose is {dz * 1000:.1f} mm above the rule's (slack {rise_slack_m} m)"
     j0 = int(np.argmin(np.linalg.norm(cap.values - grasp.hand_values, axis=1)))
     geo = grasp.excess_inputs[0]  # the rule's frame: support at z = 0
     T = np.array(transform_hand_to_world, dtype=np.float64, copy=True)
