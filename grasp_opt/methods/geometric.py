@@ -240,7 +240,7 @@ class GeometricConfig:
     score_without_neighbours: bool = False  # a refinement's score reads the cloud less the neighbours (score_index)
     # a refinement's step re-checked by the rule at the moved pose (``recheck_at``; off by default):
     rule_arm_slack: float | None = None  # [m] the rule's torque arm may grow by at most this (None: not checked)
-    rule_rise_slack: float | None = 0.0  # [m] the hand may rise by at most this (None: not checked)
+    rule_rise_slack: float | None = None  # [m] the hand may rise by at most this (None: not checked)
     rule_closure_required: bool = True  # the rule's sweep and closure must find contacts on both sides
     rule_lift_recheck: bool = False  # and those contacts must pass the lift test (``lift_test``'s capacity)
     rule_recheck_scope: str = "pinch"  # the hands those re-checks apply to (``RULE_RECHECK_SCOPES``)
