@@ -146,6 +146,7 @@ VARIANT_SPECS: dict[str, str] = {
         f"rule_recheck_all2_{name}": "GeometricConfig.rule_recheck_scope 'all' (left 'pinch')"
         for name in ("table2_validation_1000", "kitchen_meshes_validation_1000", "terrain_validation_700")
     },
+    "rise_slack_table1_validation": "GeometricConfig.rule_rise_slack 0 (left None)",
     "depth_noise0_table1_validation": "the depth camera without range noise (an ablation of the sensor, not a setting)",
     **{
         f"open_top_filtered_{name}": "GeometricConfig.open_top_filtered on (left off)"

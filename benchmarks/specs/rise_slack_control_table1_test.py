@@ -1,5 +1,5 @@
 """The control of ``rise_slack_table1_test`` (its docstring): the shipped setting, ``GeometricConfig.rule_rise_slack``
-None, at the commit before the flip, on the same test scenes (offset 327)."""
+None, at the commit before the flip, on the same test scenes (offset 327). The validation rule failed; it never ran."""
 
 from benchmarks.runner import Spec
 

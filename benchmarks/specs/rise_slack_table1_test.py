@@ -3,7 +3,8 @@
 control of the shipped setting (None, ``rise_slack_control_table1_test``, at the commit before the flip) on the same
 scenes. To be run only if the validation rule of ``rise_slack_table1_validation`` held. The WAM's plans do not change
 (its rows are not re-checked), so it is not run. Pre-registered before the run: the robust successes against the
-control's (sign test on the discordant scenes), and #23's target for the Katana (lift at 0.9 of its ceiling)."""
+control's (sign test on the discordant scenes), and #23's target for the Katana (lift at 0.9 of its ceiling).
+The validation rule failed; it never ran."""
 
 from benchmarks.runner import Spec
 

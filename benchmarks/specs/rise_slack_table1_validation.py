@@ -17,7 +17,10 @@ This spec runs the variant (the default flipped in the commit that runs it) on f
 validation, seed offset 20000) beside a control run of the shipped setting at the commit before the flip, same scenes
 (``rise_slack_control_table1_validation``). Pre-registered before either ran: 0 replaces None as the default if the
 Katana's Table 1 validation gains more robust successes than it loses. Then, and only then, ``rise_slack_table1_test``
-runs."""
+runs.
+
+Measured: robust 42 against the control's 43 (0 : 1), lifts 53 against 51 (2 : 0). The rule failed, the default stays
+None and the test specs never ran (offset 327 stays unused)."""
 
 from benchmarks.runner import Spec
 
