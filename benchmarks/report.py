@@ -139,12 +139,14 @@ VARIANT_SPECS: dict[str, str] = {
         for name in ("table1_validation", "table1_test")
     },
     **{
-        f"rule_recheck_all_{name}": "GeometricConfig.rule_recheck_scope 'all' (left 'pinch')"
-        for name in ("table1_validation", "table2_validation_900")
-    },
-    **{
-        f"rule_recheck_all2_{name}": "GeometricConfig.rule_recheck_scope 'all' (left 'pinch')"
-        for name in ("table2_validation_1000", "kitchen_meshes_validation_1000", "terrain_validation_700")
+        name: "GeometricConfig.rule_recheck_scope 'all' (left 'pinch')"
+        for name in (
+            "rule_recheck_all_table1_validation",
+            "rule_recheck_all_table2_validation_900",
+            "rule_recheck_all2_table2_validation_1000",
+            "rule_recheck_all2_kitchen_meshes_validation_1000",
+            "rule_recheck_all2_terrain_validation_700",
+        )
     },
     "rise_slack_table1_validation": "GeometricConfig.rule_rise_slack 0 (left None)",
     "depth_noise0_table1_validation": "the depth camera without range noise (an ablation of the sensor, not a setting)",

@@ -1096,8 +1096,8 @@ class GeometricGrasps(GraspMethod):
         cfg = self.config
         if cfg.rule_recheck_scope == "pinch" and hand_table(robot, tripod=True) is not None:
             return False
-        slacks = cfg.rule_arm_slack is not None or cfg.rule_rise_slack is not None
-        return slacks or cfg.rule_closure_required or cfg.rule_lift_recheck
+        slack_set = cfg.rule_arm_slack is not None or cfg.rule_rise_slack is not None
+        return slack_set or cfg.rule_closure_required or cfg.rule_lift_recheck
 
     def _rule_recheck(self, robot, row_grasps: list, base: float):
         """The rows' own test of a moved configuration: the rule's checks of the row's grasp at the moved hand pose
@@ -1117,9 +1117,9 @@ class GeometricGrasps(GraspMethod):
                 base,
                 cfg.friction,
                 lift,
-                cfg.rule_arm_slack,
-                cfg.rule_closure_required,
-                cfg.rule_rise_slack,
+                arm_slack_m=cfg.rule_arm_slack,
+                closure_required=cfg.rule_closure_required,
+                rise_slack_m=cfg.rule_rise_slack,
             )
 
         return check
