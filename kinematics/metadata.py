@@ -18,6 +18,8 @@ METADATA_FILE = "hand.json"
 FORMAT_VERSION = 1
 #: How an arm can orient its hand (``hand.json``'s ``arm_orientation``; see :attr:`HandMetadata.orients_freely`).
 ARM_ORIENTATIONS = ("any", "vertical_plane")
+#: Half a turn about the hand frame's x (approach) axis, on the right of a hand pose.
+HALF_TURN = np.diag([1.0, -1.0, -1.0, 1.0])
 
 
 @dataclass(frozen=True)
@@ -110,6 +112,7 @@ class HandMetadata:
     preshape: dict[str, tuple[float, float]] = field(default_factory=dict)
     drive: FingerDrive | None = None
     arm_orientation: str = "any"
+    half_turn_symmetric: bool = False  # the hand grasps the same turned half a turn about its approach axis
 
     @property
     def dof(self) -> int:
@@ -122,6 +125,12 @@ class HandMetadata:
         a 6- or 7-dof arm); False for an arm whose approach axis stays in the vertical plane through its base
         and the hand centre (``"vertical_plane"``, a 5-dof arm like the Katana's)."""
         return self.arm_orientation == "any"
+
+    def transform_half_turn(self, transform_hand_to_world) -> np.ndarray:
+        """The hand pose ``transform_hand_to_world`` (4x4) turned half a turn about its approach axis (the hand
+        frame's x): same origin and approach, closing and lateral axes reversed. For a ``half_turn_symmetric``
+        hand it is the same grasp."""
+        return np.asarray(transform_hand_to_world, dtype=np.float64) @ HALF_TURN
 
     def preshape_bounds(self) -> tuple[np.ndarray, np.ndarray]:
         """(lower, upper) of each hand dof's pre-shape, in ``hand_dofs`` order (rad or m): the ``preshape``
@@ -232,6 +241,7 @@ def load_metadata(path: Path) -> HandMetadata:
         preshape=preshape,
         drive=_drive(path, r) if "drive" in r.raw else None,
         arm_orientation=_arm_orientation(path, r),
+        half_turn_symmetric=_flag(path, r, "half_turn_symmetric"),
     )
     if len(meta.arm_actuators) != len(meta.arm_joints):
         nj, na = len(meta.arm_joints), len(meta.arm_actuators)
@@ -323,6 +333,13 @@ def _positive(path: Path, r: _Reader, key: str) -> float:
     value = r.get(key, float)
     if not value > 0:
         raise RobotModelError(f"{path}: field '{key}' must be positive (metres); got {value}")
+    return value
+
+
+def _flag(path: Path, r, key: str) -> bool:
+    value = r.raw.get(key, False)
+    if not isinstance(value, bool):
+        raise RobotModelError(f"{path}: field '{key}' must be true or false; got {value!r}")
     return value
 
 

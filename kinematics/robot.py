@@ -19,9 +19,12 @@ import pinocchio as pin
 
 from kinematics._checks import as_finite_array, as_transform, check_mjcf, mujoco_complaint
 from kinematics.errors import InputError, RobotModelError, RobotNotFoundError
-from kinematics.metadata import METADATA_FILE, HandMetadata, load_metadata
+from kinematics.metadata import HALF_TURN, METADATA_FILE, HandMetadata, load_metadata
 
 __all__ = ["JointLimits", "Robot", "load_robot"]
+
+#: How close (m) the half-turned fingertips of a ``half_turn_symmetric`` hand must come to the fingertips.
+HALF_TURN_TOLERANCE = 0.001
 
 
 @dataclass(frozen=True)
@@ -103,6 +106,8 @@ class Robot:
             self.model.frames[g.parentFrame].name for g in self.geom_model.geometryObjects
         ]
         self.finger_geometry: np.ndarray = np.array([b in finger_bodies for b in self.geometry_bodies])
+        if meta.half_turn_symmetric:
+            self._check_half_turn()
 
     # ------------------------------------------------------------------ structure
     @property
@@ -152,6 +157,23 @@ class Robot:
             for f in frames:
                 if not self.model.existFrame(f):
                     raise RobotModelError(f"{src}: field '{field_name}' names {f!r}, not a body of the model")
+
+    def _check_half_turn(self) -> None:
+        """A hand declared ``half_turn_symmetric`` must have fingertips that the half turn about the approach axis
+        maps onto each other (within ``HALF_TURN_TOLERANCE``) at its open, closed and pre-shape values."""
+        meta, src = self.metadata, self.folder / METADATA_FILE
+        lo, hi = meta.preshape_bounds()
+        rows = np.array([[d.open for d in meta.hand_dofs], [d.closed for d in meta.hand_dofs], lo, hi])
+        flip = np.diag(HALF_TURN)[:3]
+        for row, tips in zip(rows, self.fingertips_in_hand(rows), strict=True):
+            turned = tips * flip
+            gap = np.linalg.norm(tips[:, None, :] - turned[None, :, :], axis=2).min(axis=1).max()
+            if gap > HALF_TURN_TOLERANCE:
+                raise RobotModelError(
+                    f"{src}: field 'half_turn_symmetric' is true, but half a turn about the approach axis moves a "
+                    f"fingertip {gap * 1000:.1f} mm from every fingertip at hand values {row.tolist()} (tolerance "
+                    f"{HALF_TURN_TOLERANCE * 1000:.0f} mm); set it false for a hand whose fingers are not mirrored"
+                )
 
     def _build_expansion(self) -> tuple[np.ndarray, np.ndarray]:
         """(E, b) of ``q = E @ theta + b``: the couplings' scales and offsets."""

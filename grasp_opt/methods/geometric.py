@@ -11,7 +11,9 @@ two halves of 90-150 points; in 283 single-object scenes this kept a second piec
 completed down to the support plane (each observed point extruded straight down in ``extrude_step`` steps: the
 object is taken to fill the space below what the sensor sees of it, the usual assumption for objects standing
 on a table), and sampled on a ``voxel`` grid. The centre of mass is the centroid of the completed points. The
-rule's grasps are placed by inverse kinematics in the rule's order; a configuration is proposed where IK lands
+rule's grasps are placed by inverse kinematics in the rule's order (with ``half_turn_twins``, a grasp of a
+``half_turn_symmetric`` hand that IK does not reach is tried turned half a turn about its approach axis:
+:func:`kinematics.solve_grasp_ik`); a configuration is proposed where IK lands
 the hand within ``position_tolerance`` of the rule's hand pose and ``rotation_tolerance_deg`` of its rotation,
 and the non-finger links are clear of the rest of the cloud. The hand's clearance from the target itself is
 the rule's sweep and closure test on the completed points (3 mm), so the method's grasp checker (the
@@ -111,6 +113,7 @@ shows ``geometric -> paper`` and why), ``diagnostics["fallback"]`` holds the rul
 
 from __future__ import annotations
 
+import dataclasses
 import time
 from dataclasses import dataclass
 
@@ -138,7 +141,7 @@ from grasp_opt.perception.cloud import (
 from grasp_opt.perception.grid import Grid
 from grasp_opt.perception.observation import project
 from grasp_opt.score.features import compute_features
-from kinematics import CollisionChecker, Robot, hand_table, solve_ik
+from kinematics import CollisionChecker, Robot, hand_table, solve_grasp_ik
 
 __all__ = [
     "GeometricConfig",
@@ -197,6 +200,9 @@ class GeometricConfig:
     max_ik: int = 12  # the rule's best grasps tried with IK
     position_tolerance: float = 0.005  # [m]
     rotation_tolerance_deg: float = 10.0
+    # for a ``half_turn_symmetric`` hand (``hand.json``), where IK does not reach a grasp, the same grasp turned half a
+    # turn about its approach axis is tried too (a wrist roll's joint limits may leave one of the two out of reach)
+    half_turn_twins: bool = False
     friction: float = 0.5  # assumed friction coefficient (only reported: the antipodal excess)
     target_gap: float = 0.03  # [m] cloud points this close to the target leave the grasp checker (``near_target``)
     target_gap_shape: str = "surface"  # "column": close to its footprint, at any height; "surface": to its points
@@ -965,10 +971,12 @@ class GeometricGrasps(GraspMethod):
         t = time.perf_counter()
         tol = np.radians(cfg.rotation_tolerance_deg)
         seen: list[np.ndarray] = []
+        turned = 0  # rows placed as their grasp's half-turn twin (``solve_grasp_ik``)
 
         def place(grasps, offset: int, max_ik: int) -> None:
             """IK for the best ``max_ik`` of ``grasps`` (seeds from ``ctx.seed + offset``); the reachable ones
             clear of the grasp checker become rows."""
+            nonlocal turned
             tried = 0
             for k, g in enumerate(grasps):
                 if tried >= max_ik:
@@ -977,16 +985,18 @@ class GeometricGrasps(GraspMethod):
                     continue
                 seen.append(g.T)
                 tried += 1
-                ik = solve_ik(r, g.T, hand=g.hand_values, seed=ctx.seed + offset + k)
-                T_hand = r.hand_pose(ik.theta)
-                dR = T_hand[:3, :3].T @ g.T[:3, :3]
-                angle = float(np.arccos(np.clip((np.trace(dR) - 1.0) / 2.0, -1.0, 1.0)))
-                if np.linalg.norm(T_hand[:3, 3] - g.T[:3, 3]) > cfg.position_tolerance or angle > tol:
+                ik = solve_grasp_ik(
+                    r, g.T, g.hand_values, ctx.seed + offset + k, cfg.position_tolerance, tol, cfg.half_turn_twins
+                )
+                if ik is None:
                     rejected["ik"] += 1
                     continue
+                if ik.twin:  # the row's grasp is the twin: the rule's re-checks compare moved poses with it
+                    g = dataclasses.replace(g, T=ik.transform_hand_to_world)
                 if grasp_checker.check(ik.theta, stop_at_first=True).in_collision:
                     rejected["collision"] += 1
                     continue
+                T_hand = r.hand_pose(ik.theta)
                 thetas.append(ik.theta)
                 poses.append(T_hand)
                 priority.append(-g.score)
@@ -995,6 +1005,7 @@ class GeometricGrasps(GraspMethod):
                 backoff.append(cfg.tripod_backoff if bounded and cfg.tripod_backoff is not None else np.inf)
                 refinable.append(cfg.refine_tripod or not g.tripod)
                 row_grasps.append(g)
+                turned += ik.twin
 
         n_wall = 0
         walls: list = []
@@ -1063,6 +1074,8 @@ class GeometricGrasps(GraspMethod):
             diagnostics["denoised_retry"] = True
         if n_wall:
             diagnostics["wall_grasps"] = n_wall
+        if turned:
+            diagnostics["half_turn_twins"] = turned
         if mirror_choice is not None:
             v = mirror_choice.violation
             diagnostics["mirror"] = {"offset_m": mirror_choice.offset, "violation": v if np.isfinite(v) else None,
