@@ -202,7 +202,7 @@ class GeometricConfig:
     rotation_tolerance_deg: float = 10.0
     # for a ``half_turn_symmetric`` hand (``hand.json``), where IK does not reach a grasp, the same grasp turned half a
     # turn about its approach axis is tried too (a wrist roll's joint limits may leave one of the two out of reach)
-    half_turn_twins: bool = False
+    half_turn_twins: bool = True
     friction: float = 0.5  # assumed friction coefficient (only reported: the antipodal excess)
     target_gap: float = 0.03  # [m] cloud points this close to the target leave the grasp checker (``near_target``)
     target_gap_shape: str = "surface"  # "column": close to its footprint, at any height; "surface": to its points
