@@ -12,7 +12,12 @@ Pre-registered before either ran, a non-inferiority rule (the change removes a d
 for a pose the arm reaches that is the same grasp): ``half_turn_twins`` on replaces off as the default if (1) these
 racks unload at least as many items as the control's and (2) the Katana's Table 1 validation
 (``half_turn_table1_validation``, offset 21000) gains at least as many robust successes as it loses against its
-control. Then, and only then, the test specs run (``half_turn_table3_test``, ``half_turn_table1_test``)."""
+control. Then, and only then, the test specs run (``half_turn_table3_test``, ``half_turn_table1_test``).
+
+Measured: 13 items against the control's 10 (plates 10 of 25 attempts against 9 of 22, bowls 3 of 14 against 1 of 12).
+The whole gain is one rack (2070153): the control found no plan for any of its items, the variant unloaded 3; the other
+nine racks unloaded the same. Table 1: every one of the 114 trials the same (robust 43, lifts 57). The rule held: the
+default is on, and the test specs ran."""
 
 from benchmarks.runner import Spec
 
