@@ -155,6 +155,10 @@ VARIANT_SPECS: dict[str, str] = {
         for name in ("table1_validation", "table3_validation")
     },
     **{
+        f"half_turn_control_{name}": "GeometricConfig.half_turn_twins off (replaced by on)"
+        for name in ("table1_validation", "table3_validation", "table1_test", "table3_test")
+    },
+    **{
         f"masked_median{run}_control_{name}": "GeometricConfig.masked_median_px None (replaced by 9)"
         for run in ("", "2")
         for name in ("table1_validation", "table3_validation", "table1_test")
