@@ -18,6 +18,9 @@ from kinematics.robot import Robot
 
 __all__ = ["GraspIK", "grasp_poses", "solve_grasp_ik"]
 
+#: Random restarts of the twin's IK, after its start from the configuration the first IK ended at.
+TWIN_RESTARTS = 2
+
 
 @dataclass(frozen=True)
 class GraspIK:
@@ -52,11 +55,18 @@ def solve_grasp_ik(
 ) -> GraspIK | None:
     """IK (:func:`kinematics.solve_ik` from ``seed``, hand dofs ``hand``) for each of the grasp's poses in turn
     (:func:`grasp_poses`; only the pose as given where ``twins`` is off); the first whose hand lands within
-    ``position_tolerance`` (m) of it and ``rotation_tolerance`` (rad) of its rotation, or None where none does."""
+    ``position_tolerance`` (m) of it and ``rotation_tolerance`` (rad) of its rotation, or None where none does. The
+    twin's IK starts from the configuration the first ended at (where a wrist roll's limit stopped it, the arm is
+    already in place) with ``TWIN_RESTARTS`` random restarts, not the full count: most grasps IK does not reach are
+    out of the arm's reach, and their twins are too."""
     T0 = as_transform(transform_hand_to_world, "transform_hand_to_world")
     poses = grasp_poses(robot, T0) if twins else (T0,)
+    first = None
     for k, T in enumerate(poses):
-        ik = solve_ik(robot, T, hand=hand, seed=seed)
+        if first is None:
+            ik = first = solve_ik(robot, T, hand=hand, seed=seed)
+        else:  # the twin from the arm the first reached: the same place, the hand turned
+            ik = solve_ik(robot, T, hand=hand, theta_init=first.theta, seed=seed, max_restarts=TWIN_RESTARTS)
         T_hand = robot.hand_pose(ik.theta)
         dR = T_hand[:3, :3].T @ T[:3, :3]
         angle = float(np.arccos(np.clip((np.trace(dR) - 1.0) / 2.0, -1.0, 1.0)))
