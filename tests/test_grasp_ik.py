@@ -78,8 +78,9 @@ def test_a_hand_declared_symmetric_whose_fingers_are_not_is_refused(tmp_path):
 
 
 def test_geometric_reaches_a_rack_plate_only_through_the_twins(katana):
-    """A plate standing in a rack faces the arm's side: the rule's pinches across it ask a wrist roll in the gap,
-    so without the twins IK reaches none of them and ``geometric`` falls back to the paper's sampler."""
+    """A plate standing in a rack faces the arm's side: the rule's pinches across it ask a wrist roll in the gap.
+    With the twins ``geometric`` places rule rows, some of them twins whose pose as the rule oriented it IK does not
+    reach (so without the twins those rows are lost: on this plate, every row)."""
     from benchmarks.table3 import VALIDATION_KINDS, VALIDATION_RACK_SEED_BASE, rack_scene
     from grasp_opt.methods.geometric import GeometricConfig, GeometricGrasps
     from sim.episode import Episode, target_observation
@@ -91,9 +92,10 @@ def test_geometric_reaches_a_rack_plate_only_through_the_twins(katana):
     obs, truth = scene.observe(seed=0)
     obs, seg = target_observation(obs, truth, "segmented")
     ep = Episode(scene, obs, truth, target_source="segmented", segmentation=seg)
-    off = ep.planner().score(obs, seed, None, GeometricGrasps(GeometricConfig(half_turn_twins=False)))
-    assert off.fallback == "paper"
-    assert "unreachable (IK)" in off.diagnostics["fallback"]["why"]
     on = ep.planner().score(obs, seed, None, GeometricGrasps(GeometricConfig(half_turn_twins=True)))
     assert on.fallback is None and len(on) > 0
-    assert on.diagnostics["half_turn_twins"] >= 1
+    assert on.diagnostics["half_turn_twins"] == len(on)
+    robot = scene.robot
+    for T, theta in zip(on.transform_hand_to_world, on.theta, strict=True):
+        as_ruled = robot.metadata.transform_half_turn(T)  # the pose the rule asked for
+        assert solve_grasp_ik(robot, as_ruled, theta[5:], seed, POS_TOL, ROT_TOL, twins=False) is None
