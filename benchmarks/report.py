@@ -1054,6 +1054,7 @@ SECTIONS: dict[str, tuple[str, Callable[[list[Result]], list[str]]]] = {
     "geometric_speed": ("`geometric`'s plan time (validation; wall clock, shared machine)", geometric_speed),
     "completion_error": ("`geometric`'s completed target against the true shape (validation)", completion_error),
     "validation_ceiling": ("The rule's grasps on the true shapes of the validation scenes", validation_ceiling),
+    "rack_ceiling": ("The rule's families on the true shapes of the validation racks", validation_ceiling),
     "grasp_tolerance": ("How far the hand may miss: the rule's grasps on the true shapes, moved", grasp_tolerance),
     "planner_speed": ("Planner speed", planner_speed),
     "planner_speed.scaling": ("Planner scaling", planner_scaling),

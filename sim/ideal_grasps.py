@@ -30,7 +30,9 @@ import numpy as np
 from scipy.spatial.transform import Rotation
 
 from grasp_opt import PointObject, least_width, section_grasps
-from kinematics import PREGRASP_TOLERANCE, CollisionChecker, Robot, hand_table, solve_ik
+from grasp_opt.methods.geometric import by_direction
+from grasp_opt.methods.wall_grasps import wall_grasps
+from kinematics import PREGRASP_TOLERANCE, CollisionChecker, Robot, grasp_poses, hand_table, solve_ik
 from kinematics.surface_samples import (
     box_surface_points,
     cylinder_surface_points,
@@ -288,8 +290,22 @@ def _path(robot: Robot, chk: CollisionChecker, theta_pre: np.ndarray, T_pre: np.
     return None
 
 
-def ideal_grasp(scene: Scene, index: int | None = None, max_ik: int = 12) -> IdealGrasp:
+def ideal_grasp(
+    scene: Scene,
+    index: int | None = None,
+    max_ik: int = 12,
+    half_turn_twins: bool = False,
+    wall_pinches: bool = False,
+    wall_max_ik: int = 40,
+) -> IdealGrasp:
     """The best-case grasp of object ``index`` (default the target) by the rule of this module's docstring.
+
+    With ``half_turn_twins``, a candidate of a ``half_turn_symmetric`` hand that IK does not reach as given is tried
+    turned half a turn about its approach axis (:func:`kinematics.grasp_poses`). With ``wall_pinches``, where none of
+    the best ``max_ik`` section grasps passes, the wall pinches of the true surface
+    (:func:`grasp_opt.methods.wall_grasps.wall_grasps`, the family ``geometric`` ranks after its section grasps; each
+    approach line's best first) are tried the same way, the best ``wall_max_ik`` of them. Both off by default: the
+    calibration's ceiling is the section rule's.
 
     Raises :class:`SimError` naming the reason when no candidate passes (none fits the hand, or none is
     reachable and collision-free).
@@ -301,12 +317,13 @@ def ideal_grasp(scene: Scene, index: int | None = None, max_ik: int = 12) -> Ide
     geo = _object_geometry(obj.spec, obj.transform_object_to_world)
     cap = hand_capacity(robot)
     cands = section_grasps(robot, geo.points, obj.spec.friction)
-    if not cands:
+    walls = by_direction(wall_grasps(robot, geo.points, geo.points.points_world)) if wall_pinches else []
+    if not cands and not walls:
         lim = object_limits(scene, i)
         raise SimError(
             f"no ideal grasp of {obj.spec.name} ({obj.spec.object_class}): no top-down pinch passes the approach "
             f"and closure checks (object's least width {lim.min_width * 100:.1f} cm, hand's opening "
-            f"{cap.max_opening * 100:.1f} cm)"
+            f"{cap.max_opening * 100:.1f} cm)" + (", nor a wall pinch" if wall_pinches else "")
         )
     chk = _arm_checker(scene, geo.hulls_object, obj.transform_object_to_world)
     chk_nofingers = CollisionChecker(robot, margin=0.001, include_fingers=False)  # the palm may come close
@@ -314,47 +331,60 @@ def ideal_grasp(scene: Scene, index: int | None = None, max_ik: int = 12) -> Ide
     tried = 0
     reasons = []
     seen = []
-    for cand in cands:
-        if tried >= max_ik:
-            break
-        if any(np.allclose(cand.T, s, atol=1e-6) for s in seen):
-            continue
-        seen.append(cand.T)
-        tried += 1
-        ik = solve_ik(robot, cand.T, hand=cand.hand_values, seed=tried)
-        if not ik.success:
-            reasons.append("no IK")
-            continue
-        T_pre = meta.transform_pregrasp_to_world(cand.T)
-        ik_pre = solve_ik(robot, T_pre, hand=cand.hand_values, theta_init=ik.theta, seed=tried)
-        if not ik_pre.success or np.abs(ik_pre.theta - ik.theta).max() > 1.0:
-            reasons.append("no IK for the pre-grasp near the grasp")
-            continue
-        if chk_nofingers.check(ik.theta, stop_at_first=True).in_collision:
-            reasons.append("arm collides at the grasp")
-            continue
-        if chk.check(ik_pre.theta, stop_at_first=True).in_collision:
-            reasons.append("collision at the pre-grasp")
-            continue
-        path = _path(robot, chk, ik_pre.theta, T_pre, cand.hand_values)
-        if path is None:
-            reasons.append("no collision-free path from home")
-            continue
-        return IdealGrasp(
-            ik.theta,
-            ik_pre.theta,
-            path,
-            cand.T,
-            cand.kind,
-            cand.width,
-            cand.contact_height,
-            cand.torque_arm,
-            cand.preshape,
-            cand.antipodal_excess,
-            len(cands),
-            "",
-        )
+
+    def first_passing(candidates: list, budget: int) -> IdealGrasp | None:
+        nonlocal tried
+        used = 0
+        for cand in candidates:
+            if used >= budget:
+                break
+            if any(np.allclose(cand.T, s, atol=1e-6) for s in seen):
+                continue
+            seen.append(cand.T)
+            tried += 1
+            used += 1
+            for T_hand in grasp_poses(robot, cand.T) if half_turn_twins else (cand.T,):
+                ik = solve_ik(robot, T_hand, hand=cand.hand_values, seed=tried)
+                if ik.success:
+                    break
+            if not ik.success:
+                reasons.append("no IK")
+                continue
+            T_pre = meta.transform_pregrasp_to_world(T_hand)
+            ik_pre = solve_ik(robot, T_pre, hand=cand.hand_values, theta_init=ik.theta, seed=tried)
+            if not ik_pre.success or np.abs(ik_pre.theta - ik.theta).max() > 1.0:
+                reasons.append("no IK for the pre-grasp near the grasp")
+                continue
+            if chk_nofingers.check(ik.theta, stop_at_first=True).in_collision:
+                reasons.append("arm collides at the grasp")
+                continue
+            if chk.check(ik_pre.theta, stop_at_first=True).in_collision:
+                reasons.append("collision at the pre-grasp")
+                continue
+            path = _path(robot, chk, ik_pre.theta, T_pre, cand.hand_values)
+            if path is None:
+                reasons.append("no collision-free path from home")
+                continue
+            return IdealGrasp(
+                ik.theta,
+                ik_pre.theta,
+                path,
+                T_hand,
+                cand.kind,
+                cand.width,
+                cand.contact_height,
+                cand.torque_arm,
+                cand.preshape,
+                cand.antipodal_excess,
+                len(cands) + len(walls),
+                "",
+            )
+        return None
+
+    found = first_passing(cands, max_ik) or (first_passing(walls, wall_max_ik) if walls else None)
+    if found is not None:
+        return found
     raise SimError(
-        f"no ideal grasp of {obj.spec.name} ({obj.spec.object_class}): {len(cands)} candidates passed the hand "
-        f"checks; the best {tried} failed: {', '.join(sorted(set(reasons)))}"
+        f"no ideal grasp of {obj.spec.name} ({obj.spec.object_class}): {len(cands) + len(walls)} candidates passed "
+        f"the hand checks; the best {tried} failed: {', '.join(sorted(set(reasons)))}"
     )

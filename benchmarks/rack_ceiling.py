@@ -1,0 +1,110 @@
+"""The rule's grasps on the true shapes of the validation dishwasher racks: the ceiling Table 3 is measured against.
+
+    python -m benchmarks.rack_ceiling --seed 150 --racks 10 --out results/rack_ceiling_katana_gripper_offset150.json
+
+Racks: the validation racks of ``benchmarks.table3 --split validation`` (plates and bowls only, seeds from
+:data:`benchmarks.table3.VALIDATION_RACK_SEED_BASE` plus ``--seed``), the Katana at the table scenes' mount. Never the
+test racks. Each item of each rack in turn is the target, in the rack as built (every other item still in it, as in
+the first round of an unloading). Per item, arm mode: :func:`sim.ideal_grasps.ideal_grasp` on the true surface with
+the families ``geometric`` has (its section grasps, then, where none of those passes, its wall pinches) and the
+half-turn twins, executed by the harness (``failure_reason`` ``no_ideal_grasp`` where the rule finds none the arm
+reaches). So each row says whether a perfect perception would have let the rule's families take the item; the
+harness calibration's ideal grasps (the section rule alone) find none for a standing plate. Rows are appended to
+``<out>.trials.jsonl`` as items finish (a rerun continues where it stopped); progress goes to stderr. Writes JSON
+(``--out``) with the provenance: per class and overall, the items and the ideal grasps' lifts and robust successes.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+import time
+from collections import Counter
+from pathlib import Path
+
+from benchmarks._common import environment, provenance, write_json
+from benchmarks.validation_ceiling import summarise
+
+ROBOT = "katana_gripper"  # Table 3's robot
+
+
+def item_row(base, item: int) -> dict:
+    """The rule's ideal grasp (section grasps, then wall pinches; the half-turn twins) of ``item`` of the rack
+    ``base`` (every item in place), executed in arm mode: its record."""
+    from benchmarks.harness_calibration import execute
+    from benchmarks.table3 import rack_scene
+    from sim.errors import SimError
+    from sim.ideal_grasps import ideal_grasp
+
+    t0 = time.perf_counter()
+    scene = rack_scene(base, list(range(len(base.objects))), item)
+    row = {"class": scene.objects[item].spec.object_class, "item": int(item), "robot": scene.robot.name}
+    try:
+        grasp = ideal_grasp(scene, item, half_turn_twins=True, wall_pinches=True)
+    except SimError as exc:
+        failed = {"success": False, "robust_success": False, "failure_reason": "no_ideal_grasp", "detail": str(exc)}
+        return {**row, **failed, "trial_s": time.perf_counter() - t0}
+    out = execute(scene, grasp, "arm")
+    return {
+        **row,
+        "success": bool(out.success),
+        "robust_success": bool(out.robust_success),
+        "failure_reason": out.failure_reason,
+        "kind": grasp.kind,
+        "trial_s": time.perf_counter() - t0,
+    }
+
+
+def main(argv: list[str] | None = None) -> int:
+    p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    p.add_argument("--seed", type=int, default=0, help="validation rack seed offset, as benchmarks.table3's")
+    p.add_argument("--racks", type=int, default=10, help="racks from the offset (default %(default)s)")
+    p.add_argument("--max-items", type=int, default=None, help="at most this many items per rack (default: all)")
+    p.add_argument("--out", default="results/rack_ceiling.json")
+    args = p.parse_args(argv)
+    if args.racks < 1 or (args.max_items is not None and args.max_items < 1):
+        p.error("--racks and --max-items must be at least 1")
+    from benchmarks.table3 import VALIDATION_KINDS, VALIDATION_RACK_SEED_BASE
+    from kinematics import load_robot
+    from sim.scene import make_scene
+    from sim.trial_log import TrialLog
+
+    robot = load_robot(ROBOT)
+    out = Path(args.out)
+    log = TrialLog(out.with_suffix(".trials.jsonl"), ("seed", "item"))
+    seeds = [VALIDATION_RACK_SEED_BASE + args.seed + k for k in range(args.racks)]
+    wanted = set()
+    for k, seed in enumerate(seeds):
+        base = make_scene("dishwasher", robot, seed=seed, kinds=VALIDATION_KINDS, mount_raise_m=0.0)
+        items = range(len(base.objects) if args.max_items is None else min(args.max_items, len(base.objects)))
+        for item in items:
+            wanted.add((seed, item))
+            if log.done(seed=seed, item=item):
+                continue
+            row = {"seed": seed, **item_row(base, item)}
+            log.append(row)
+            said = "robust" if row["robust_success"] else "lifted" if row["success"] else row["failure_reason"]
+            print(
+                f"[rack_ceiling] rack {k + 1}/{len(seeds)} seed {seed} item {item} {row['class']}: {said}",
+                file=sys.stderr,
+            )
+    rows = [r for r in log.rows if (r["seed"], r["item"]) in wanted]
+    prov = provenance("validation", args.seed, seeds, ROBOT, None, "oracle", run=f"rack_ceiling/{ROBOT}")
+    payload = {
+        "benchmark": "rack_ceiling",
+        "config": vars(args),
+        "provenance": prov,
+        "summary": summarise(rows),
+        "kinds": dict(sorted(Counter(r.get("kind") or "none" for r in rows).items())),
+        "complete": len(rows) == len(wanted),
+        "trials": rows,
+        **environment(),
+    }
+    write_json(payload, out)
+    print(json.dumps(payload["summary"]["all"]))
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

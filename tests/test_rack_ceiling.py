@@ -1,0 +1,41 @@
+"""``benchmarks.rack_ceiling``: the rule's families on the true shape of a rack item, executed; and
+``sim.ideal_grasps.ideal_grasp``'s wall pinches, which the section rule alone does not have."""
+
+from __future__ import annotations
+
+import json
+
+from benchmarks.rack_ceiling import main
+
+
+def test_a_standing_plate_gets_an_ideal_wall_pinch_and_the_benchmark_resumes(tmp_path, capsys):
+    """Validation rack 2070157's first plate: the section rule's ideal grasps are out of the arm's reach (the
+    calibration's ceiling has none), the wall pinches on its true surface lift it."""
+    out = tmp_path / "rack_ceiling.json"
+    assert main(["--seed", "157", "--racks", "1", "--max-items", "1", "--out", str(out)]) == 0
+    data = json.loads(out.read_text())
+    (row,) = data["trials"]
+    assert row["class"] == "plate" and row["kind"] == "wall" and row["success"]
+    assert data["summary"]["all"] == {"scenes": 1, "ideal_lifts": 1, "ideal_robust": int(row["robust_success"])}
+    assert data["provenance"]["split"] == "validation" and data["complete"]
+    log = out.with_suffix(".trials.jsonl")
+    before = log.read_text()
+    assert main(["--seed", "157", "--racks", "1", "--max-items", "1", "--out", str(out)]) == 0
+    assert log.read_text() == before  # the rerun found the item done
+    capsys.readouterr()
+
+
+def test_the_section_rule_alone_finds_no_ideal_grasp_of_that_plate():
+    import pytest
+
+    from benchmarks.table3 import VALIDATION_KINDS, VALIDATION_RACK_SEED_BASE, rack_scene
+    from kinematics import load_robot
+    from sim.errors import SimError
+    from sim.ideal_grasps import ideal_grasp
+    from sim.scene import make_scene
+
+    robot = load_robot("katana_gripper")
+    base = make_scene("dishwasher", robot, seed=VALIDATION_RACK_SEED_BASE + 157, kinds=VALIDATION_KINDS)
+    scene = rack_scene(base, list(range(len(base.objects))), 0)
+    with pytest.raises(SimError, match="no IK"):
+        ideal_grasp(scene, 0)
