@@ -93,6 +93,7 @@ def main(argv: list[str] | None = None) -> int:
     prov = provenance("validation", args.seed, seeds, ROBOT, None, "oracle", run=f"rack_ceiling/{ROBOT}")
     payload = {
         "benchmark": "rack_ceiling",
+        "robot": ROBOT,
         "config": vars(args),
         "provenance": prov,
         "summary": summarise(rows),
