@@ -14,8 +14,10 @@ from grasp_opt.errors import (
     TrainingDataError,
 )
 from grasp_opt.methods import GraspMethod, PlanContext, ScoredGrasps, get_method, method_names, register_method
+from grasp_opt.methods.geometric import by_direction
 from grasp_opt.methods.sampler import SamplerConfig
 from grasp_opt.methods.section_grasps import PointObject, SectionGrasp, least_width, section_grasps
+from grasp_opt.methods.wall_grasps import WallGraspConfig, wall_grasps
 from grasp_opt.perception.camera_pose import SupportPose, pose_from_support
 from grasp_opt.perception.observation import Observation
 from grasp_opt.perception.segmentation import Segmentation, SegmenterConfig, segment, with_target
@@ -62,9 +64,11 @@ __all__ = [
     "SegmenterConfig",
     "SamplerConfig",
     "SupportPose",
+    "WallGraspConfig",
     "TrainingDataError",
     "ScoredGrasps",
     "PlanContext",
+    "by_direction",
     "get_method",
     "heuristic_model",
     "least_width",
@@ -78,6 +82,7 @@ __all__ = [
     "segment",
     "shard_files",
     "shard_path",
+    "wall_grasps",
     "with_target",
     "write_shard",
     "SHARD_VERSION",

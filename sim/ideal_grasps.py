@@ -29,9 +29,7 @@ from functools import lru_cache
 import numpy as np
 from scipy.spatial.transform import Rotation
 
-from grasp_opt import PointObject, least_width, section_grasps
-from grasp_opt.methods.geometric import by_direction
-from grasp_opt.methods.wall_grasps import wall_grasps
+from grasp_opt import PointObject, by_direction, least_width, section_grasps, wall_grasps
 from kinematics import PREGRASP_TOLERANCE, CollisionChecker, Robot, grasp_poses, hand_table, solve_ik
 from kinematics.surface_samples import (
     box_surface_points,
