@@ -13,6 +13,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from kinematics._checks import as_transform
+from kinematics.errors import InputError
 from kinematics.ik import solve_ik
 from kinematics.robot import Robot
 
@@ -60,6 +61,9 @@ def solve_grasp_ik(
     already in place) with ``TWIN_RESTARTS`` random restarts, not the full count: most grasps IK does not reach are
     out of the arm's reach, and their twins are too."""
     T0 = as_transform(transform_hand_to_world, "transform_hand_to_world")
+    for name, v in (("position_tolerance", position_tolerance), ("rotation_tolerance", rotation_tolerance)):
+        if isinstance(v, bool) or not isinstance(v, int | float) or not np.isfinite(v) or v <= 0:
+            raise InputError(f"{name} must be a positive number (m or rad); got {v!r}")
     poses = grasp_poses(robot, T0) if twins else (T0,)
     first = None
     for k, T in enumerate(poses):

@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 
 import robots
-from kinematics import RobotModelError, grasp_poses, load_robot, solve_grasp_ik
+from kinematics import InputError, RobotModelError, grasp_poses, load_robot, solve_grasp_ik
 
 POS_TOL, ROT_TOL = 0.005, np.radians(10.0)
 
@@ -60,6 +60,13 @@ def test_a_grasp_in_the_wrist_rolls_gap_is_reached_as_its_twin(katana):
     # a pose reached as given is kept as given
     kept = solve_grasp_ik(katana, T, katana.theta_home[5:], 0, POS_TOL, ROT_TOL)
     assert kept is not None and not kept.twin
+
+
+@pytest.mark.parametrize(("pos", "rot"), [(0.0, 0.1), (0.005, -1.0), (float("nan"), 0.1), (True, 0.1)], ids=str)
+def test_bad_tolerances_are_refused_by_name(katana, pos, rot):
+    T = katana.hand_pose(_wrist_at(katana, 0.4))
+    with pytest.raises(InputError, match="tolerance must be a positive number"):
+        solve_grasp_ik(katana, T, katana.theta_home[5:], 0, pos, rot)
 
 
 def test_a_hand_declared_symmetric_whose_fingers_are_not_is_refused(tmp_path):
