@@ -291,6 +291,14 @@ def test_the_top_cap_settings_are_checked(field, value):
         GeometricConfig(**{field: value})
 
 
+@pytest.mark.parametrize(
+    "field, value", [("position_tolerance", 0.0), ("rotation_tolerance_deg", -1.0), ("position_tolerance", True)]
+)
+def test_the_ik_tolerances_are_checked(field, value):
+    with pytest.raises(PlannerInputError, match=field):
+        GeometricConfig(**{field: value})
+
+
 def test_the_tripod_checks_its_poses_on_its_own_object_and_the_pinches_keep_theirs():
     robot = load_robot("wam_barrett")
     box = box_surface_points([0.1, 0.1, 0.04], 0.004) + [0.0, 0.0, 0.04]  # 20 cm wide: enclosed by the tripod

@@ -252,6 +252,10 @@ class GeometricConfig:
     rule_recheck_scope: str = "pinch"  # the hands those re-checks apply to (``RULE_RECHECK_SCOPES``)
 
     def __post_init__(self) -> None:
+        for name in ("position_tolerance", "rotation_tolerance_deg"):
+            v = getattr(self, name)
+            if isinstance(v, bool) or not isinstance(v, int | float) or not np.isfinite(v) or v <= 0:
+                raise PlannerInputError(f"GeometricConfig.{name} must be a positive number; got {v!r}")
         if self.wall_order not in WALL_ORDERS:
             raise PlannerInputError(
                 f"GeometricConfig.wall_order is {self.wall_order!r}; use one of {', '.join(WALL_ORDERS)}"
