@@ -24,7 +24,7 @@ from collections import Counter
 from pathlib import Path
 
 from benchmarks._common import environment, provenance, write_json
-from benchmarks.validation_ceiling import summarise
+from benchmarks.validation_ceiling import executed_ideal, summarise
 
 ROBOT = "katana_gripper"  # Table 3's robot
 
@@ -32,28 +32,15 @@ ROBOT = "katana_gripper"  # Table 3's robot
 def item_row(base, item: int) -> dict:
     """The rule's ideal grasp (section grasps, then wall pinches; the half-turn twins) of ``item`` of the rack
     ``base`` (every item in place), executed in arm mode: its record."""
-    from benchmarks.harness_calibration import execute
     from benchmarks.table3 import rack_scene
-    from sim.errors import SimError
-    from sim.ideal_grasps import ideal_grasp
 
     t0 = time.perf_counter()
     scene = rack_scene(base, list(range(len(base.objects))), item)
     row = {"class": scene.objects[item].spec.object_class, "item": int(item), "robot": scene.robot.name}
-    try:
-        grasp = ideal_grasp(scene, item, half_turn_twins=True, wall_pinches=True)
-    except SimError as exc:
-        failed = {"success": False, "robust_success": False, "failure_reason": "no_ideal_grasp", "detail": str(exc)}
-        return {**row, **failed, "trial_s": time.perf_counter() - t0}
-    out = execute(scene, grasp, "arm")
-    return {
-        **row,
-        "success": bool(out.success),
-        "robust_success": bool(out.robust_success),
-        "failure_reason": out.failure_reason,
-        "kind": grasp.kind,
-        "trial_s": time.perf_counter() - t0,
-    }
+    outcome, grasp = executed_ideal(scene, item, half_turn_twins=True, wall_pinches=True)
+    if grasp is not None:
+        outcome["kind"] = grasp.kind
+    return {**row, **outcome, "trial_s": time.perf_counter() - t0}
 
 
 def main(argv: list[str] | None = None) -> int:

@@ -35,30 +35,38 @@ from benchmarks._common import (
 )
 
 
-def scene_row(robot, cls: str | None, mesh, seed: int) -> dict:
-    """The rule's ideal grasp of one validation scene, executed in arm mode: its record."""
+def executed_ideal(scene, index: int | None = None, **options) -> tuple[dict, object | None]:
+    """The rule's ideal grasp of object ``index`` of ``scene`` (default the target; :func:`sim.ideal_grasps.ideal_grasp`
+    with ``options``) executed in arm mode: the record's ``success``, ``robust_success`` and ``failure_reason``
+    (``no_ideal_grasp`` with its ``detail`` where the rule finds none), and the grasp (None where none)."""
     from benchmarks.harness_calibration import execute
     from sim.errors import SimError
     from sim.ideal_grasps import ideal_grasp
+
+    try:
+        grasp = ideal_grasp(scene, index, **options)
+    except SimError as exc:
+        failed = {"success": False, "robust_success": False, "failure_reason": "no_ideal_grasp", "detail": str(exc)}
+        return failed, None
+    out = execute(scene, grasp, "arm")
+    return {
+        "success": bool(out.success),
+        "robust_success": bool(out.robust_success),
+        "failure_reason": out.failure_reason,
+    }, grasp
+
+
+def scene_row(robot, cls: str | None, mesh, seed: int) -> dict:
+    """The rule's ideal grasp of one validation scene, executed in arm mode: its record."""
     from sim.scene import make_scene
 
     t0 = time.perf_counter()
     scene = make_scene("single", robot, seed=seed, object_class=cls, mesh_object=mesh)
     row = {"class": scene.objects[scene.target].spec.object_class, "seed": int(seed), "robot": robot.name}
-    try:
-        grasp = ideal_grasp(scene)
-    except SimError as exc:
-        failed = {"success": False, "robust_success": False, "failure_reason": "no_ideal_grasp", "detail": str(exc)}
-        return {**row, **failed, "trial_s": time.perf_counter() - t0}
-    out = execute(scene, grasp, "arm")
-    return {
-        **row,
-        "success": bool(out.success),
-        "robust_success": bool(out.robust_success),
-        "failure_reason": out.failure_reason,
-        "family": grasp.as_dict().get("family"),
-        "trial_s": time.perf_counter() - t0,
-    }
+    outcome, grasp = executed_ideal(scene)
+    if grasp is not None:
+        outcome["family"] = grasp.as_dict().get("family")
+    return {**row, **outcome, "trial_s": time.perf_counter() - t0}
 
 
 def _count(rows: list[dict], key: str) -> int:
