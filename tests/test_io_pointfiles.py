@@ -191,6 +191,30 @@ def test_bad_ply_files_name_the_file(tmp_path):
             Observation.load(tmp_path / name, frame="world")
 
 
+def test_a_ply_with_an_element_before_its_vertices_reads_the_vertices(tmp_path):
+    # MeshLab writes a camera element first; its items precede the vertices in the body
+    from grasp_opt.perception.io import read_ply
+
+    pts = _camera_cloud(200)
+    head = (
+        "ply\nformat {fmt} 1.0\nelement camera 1\nproperty float view_px\nproperty uchar flag\nelement vertex 200\n"
+        "property float x\nproperty float y\nproperty float z\nelement face 0\nproperty list uchar int vertex_indices\n"
+        "end_header\n"
+    )
+    binary = head.format(fmt="binary_little_endian").encode() + struct.pack("<fB", 1.0, 7) + pts.astype("<f4").tobytes()
+    (tmp_path / "cam_first.ply").write_bytes(binary)
+    np.testing.assert_allclose(read_ply(tmp_path / "cam_first.ply"), pts, atol=1e-6)
+    text = head.format(fmt="ascii") + "1.0 7\n" + "\n".join(" ".join(f"{v:.7f}" for v in p) for p in pts) + "\n"
+    (tmp_path / "cam_first_ascii.ply").write_text(text)
+    np.testing.assert_allclose(read_ply(tmp_path / "cam_first_ascii.ply"), pts, atol=1e-6)
+    listed = binary.replace(b"property uchar flag\n", b"property list uchar int ids\n")
+    (tmp_path / "listed.ply").write_bytes(listed)
+    with pytest.raises(
+        ObservationError, match=r"listed\.ply: the element 'camera' stored before the vertices has list"
+    ):
+        read_ply(tmp_path / "listed.ply")
+
+
 def test_an_all_nan_cloud_and_a_tiny_cloud_are_refused(tmp_path):
     write_pcd(np.full((50, 3), np.nan), tmp_path / "nan.pcd")
     with pytest.raises(ObservationError, match=r"nan\.pcd: every point of the file is NaN"):

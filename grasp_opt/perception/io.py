@@ -173,7 +173,9 @@ def _read_ply(path: Path) -> np.ndarray:
     with open(path, "rb") as fh:
         if fh.readline().strip() != b"ply":
             raise ObservationError(f"{path}: not a PLY file (first line is not 'ply')")
-        fmt, props, n, in_vertex = None, [], 0, False
+        fmt, props, n = None, [], 0
+        before: list[list] = []  # the elements declared before 'vertex': [name, count, scalar types, has a list]
+        current = None  # the element whose properties the header is declaring: "vertex", "before" or None
         while True:
             line = fh.readline()
             if not line:
@@ -184,15 +186,28 @@ def _read_ply(path: Path) -> np.ndarray:
             if tok[0] == "format":
                 fmt = tok[1]
             elif tok[0] == "element":
-                in_vertex = tok[1] == "vertex"
-                if in_vertex:
-                    n = int(tok[2])
-            elif tok[0] == "property" and in_vertex:
+                if len(tok) < 3:
+                    raise ObservationError(f"{path}: malformed PLY element line {line.strip()[:80]!r}")
+                if tok[1] == "vertex":
+                    current, n = "vertex", int(tok[2])
+                elif current is None or current == "before":  # an element the file stores before the vertices
+                    current = "before"
+                    before.append([tok[1], int(tok[2]), [], False])
+                else:
+                    current = "after"  # stored after the vertices: never read
+            elif tok[0] == "property" and current == "vertex":
                 if tok[1] == "list":
                     raise ObservationError(f"{path}: list properties on vertices are not supported")
                 if tok[1] not in _PLY_TYPES:
                     raise ObservationError(f"{path}: unknown PLY property type {tok[1]!r}")
                 props.append((tok[2], _PLY_TYPES[tok[1]]))
+            elif tok[0] == "property" and current == "before":
+                if tok[1] == "list":
+                    before[-1][3] = True
+                elif tok[1] in _PLY_TYPES:
+                    before[-1][2].append(_PLY_TYPES[tok[1]])
+                else:
+                    raise ObservationError(f"{path}: unknown PLY property type {tok[1]!r}")
             elif tok[0] == "end_header":
                 break
         names = [p[0] for p in props]
@@ -201,6 +216,10 @@ def _read_ply(path: Path) -> np.ndarray:
         if n <= 0:
             raise ObservationError(f"{path}: the PLY file has no vertices (element vertex {n})")
         if fmt == "ascii":
+            for _name, count, _types, _listed in before:  # one line per item of each earlier element
+                for _ in range(count):
+                    if not fh.readline():
+                        raise ObservationError(f"{path}: truncated: the file ends before its vertices")
             head = list(itertools.islice(iter(fh.readline, b""), n))  # stops at the end of the file, whatever n says
             try:  # the fast path; the loop below names the bad vertex when it fails
                 data = np.array(b" ".join(head).split(), dtype=np.float64)
@@ -226,6 +245,15 @@ def _read_ply(path: Path) -> np.ndarray:
         if fmt not in ("binary_little_endian", "binary_big_endian"):
             raise ObservationError(f"{path}: unknown PLY format {fmt!r}")
         end = "<" if fmt == "binary_little_endian" else ">"
+        for name, count, types, listed in before:  # the earlier elements' bytes come first: skip them
+            if listed:
+                raise ObservationError(
+                    f"{path}: the element {name!r} stored before the vertices has list properties, which this "
+                    "reader cannot skip in a binary file; save the cloud with its vertices first (or as ASCII)"
+                )
+            size = int(sum(np.dtype(t).itemsize for t in types)) * count
+            if len(fh.read(size)) < size:
+                raise ObservationError(f"{path}: truncated: the file ends before its vertices")
         dtype = np.dtype([(nm, end + t) for nm, t in props])
         raw = fh.read(dtype.itemsize * n)
         if len(raw) < dtype.itemsize * n:
