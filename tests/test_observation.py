@@ -64,6 +64,21 @@ def test_mask_selects_target_points():
     assert obs.point_mask.sum() == 100 and len(obs.target_points()) == 100
 
 
+def test_a_mask_of_numbers_is_taken_only_where_it_is_zero_or_one():
+    target = np.zeros((144, 176), bool)
+    target[50:60, 70:80] = True
+    for ok in (target.astype(np.uint8), target * 255, target.astype(float), target[:, :, None]):
+        assert Observation.from_depth(_depth(), K, CAM, mask=ok).point_mask.sum() == 100
+    probability = np.where(target, 0.95, 0.02)  # a segmentation network's output, not a mask
+    labels = np.where(target, 2, 0)
+    labels[:, :30] = 1  # an instance-label image: which id is the target?
+    for bad in (probability, labels, np.full(target.shape, np.nan)):
+        with pytest.raises(ObservationError, match=r"mask holds .* distinct values .*mask=probability > 0\.5"):
+            Observation.from_depth(_depth(), K, CAM, mask=bad)
+    with pytest.raises(ObservationError, match="mask must be a boolean"):
+        Observation.from_depth(_depth(), K, CAM, mask=np.full(target.shape, "x"))
+
+
 def test_a_depth_observation_round_trips_through_npz_without_its_points(tmp_path):
     mask = np.zeros((144, 176), bool)
     mask[50:60, 70:80] = True

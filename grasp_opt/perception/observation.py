@@ -173,6 +173,36 @@ def _check_max_range(max_range) -> float | None:
     return float(max_range)
 
 
+def _check_mask(mask, shape: tuple[int, int]) -> np.ndarray:
+    """The target mask as an ``(H, W)`` bool image on the depth image's grid (``shape``). Booleans are taken as they
+    are, numbers only where every one is 0 or 1 (or 0 or 255, an 8-bit mask image); a probability map or an
+    instance-label image is refused with the fix, since casting it to bool would keep every non-zero pixel."""
+    m = np.asarray(mask)
+    if m.ndim == 3 and m.shape[2] == 1:
+        m = m[:, :, 0]
+    if m.dtype != bool:
+        if not (np.issubdtype(m.dtype, np.integer) or np.issubdtype(m.dtype, np.floating)):
+            raise ObservationError(f"mask must be a boolean (H, W) image; got dtype {m.dtype}")
+        values = np.unique(m)
+        if np.isin(values, (0, 1)).all():
+            m = m == 1
+        elif np.isin(values, (0, 255)).all():
+            m = m == 255
+        else:
+            shown = ", ".join(f"{v:g}" for v in values[:4]) + (", ..." if len(values) > 4 else "")
+            raise ObservationError(
+                f"mask holds {len(values)} distinct values ({shown}), not only 0 and 1: a probability map or an "
+                "instance-label image cast to bool would keep every non-zero pixel; pass a boolean mask of the "
+                "target, e.g. mask=probability > 0.5 or mask=labels == target_id"
+            )
+    if m.shape != shape:
+        raise ObservationError(
+            f"mask is {m.shape[::-1]} (W, H) but depth is {shape[::-1]}: the mask must be on the depth image's "
+            "pixel grid"
+        )
+    return m
+
+
 def _check_image_size(shape: tuple[int, int], K: np.ndarray, what: str, K_name: str) -> None:
     """The image (H, W) must fit the intrinsics: its principal point near the image centre, and the image
     not transposed (a (W, H) array against a K made for (H, W) is refused with the fix)."""
@@ -272,12 +302,7 @@ class Observation:
         pts_cam = backproject(np.where(finite, depth, 0.0), K)[idx]
         pts = pts_cam @ T[:3, :3].T + T[:3, 3]
         if mask is not None:
-            mask = np.asarray(mask, dtype=bool)
-            if mask.shape != depth.shape:
-                raise ObservationError(
-                    f"mask is {mask.shape[::-1]} (W, H) but depth is {depth.shape[::-1]}: the mask must be on the "
-                    "depth image's pixel grid"
-                )
+            mask = _check_mask(mask, depth.shape)
         obs = cls(
             points=pts,
             transform_camera_to_world=T,
