@@ -64,6 +64,16 @@ def test_mask_selects_target_points():
     assert obs.point_mask.sum() == 100 and len(obs.target_points()) == 100
 
 
+def test_a_skewed_K_is_refused_and_a_rounding_skew_is_taken():
+    skewed = K.copy()
+    skewed[0, 1] = 25.0  # the projections have no skew term: its points would be off by centimetres
+    with pytest.raises(ObservationError, match=r"K is not a zero-skew pinhole \(K\[0,1\] = 25 px"):
+        Observation.from_depth(_depth(), skewed, CAM)
+    rounding = K.copy()
+    rounding[0, 1] = 1e-4 * K[0, 0]
+    assert Observation.from_depth(_depth(), rounding, CAM).n_points > 0
+
+
 def test_a_mask_of_numbers_is_taken_only_where_it_is_zero_or_one():
     target = np.zeros((144, 176), bool)
     target[50:60, 70:80] = True

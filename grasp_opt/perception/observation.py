@@ -141,12 +141,22 @@ def _check_field_of_view(shape: tuple[int, int], K: np.ndarray, K_name: str) -> 
         )
 
 
+#: The largest skew term ``K[0,1]`` taken, as a fraction of ``fx`` (a calibration's rounding); a larger one is refused.
+SKEW_TOLERANCE = 1e-3
+
+
 def _check_K(K, name: str = "K") -> np.ndarray:
     K = np.asarray(K, dtype=np.float64)
     if K.shape != (3, 3) or not np.all(np.isfinite(K)):
         raise ObservationError(f"{name} must be a finite 3x3 pinhole matrix [[fx,0,cx],[0,fy,cy],[0,0,1]]")
     if K[0, 0] <= 0 or K[1, 1] <= 0 or not np.allclose(K[2], [0, 0, 1]):
         raise ObservationError(f"{name} must have positive focal lengths and last row [0, 0, 1]; got {K.tolist()}")
+    if abs(K[1, 0]) > 1e-9 or abs(K[0, 1]) > SKEW_TOLERANCE * K[0, 0]:
+        raise ObservationError(
+            f"{name} is not a zero-skew pinhole ({name}[0,1] = {K[0, 1]:g} px, {name}[1,0] = {K[1, 0]:g}): "
+            "the projections assume a pinhole without skew, as depth sensors are; undistort and rectify the image "
+            f"to a zero-skew K, or set {name}[0,1] = 0 where the skew is negligible"
+        )
     return K
 
 
