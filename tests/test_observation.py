@@ -64,6 +64,11 @@ def test_mask_selects_target_points():
     assert obs.point_mask.sum() == 100 and len(obs.target_points()) == 100
 
 
+def test_depth_a_thousand_times_too_small_is_refused_with_the_unit():
+    with pytest.raises(ObservationError, match=r"depth has median 0\.001 m, closer to the camera .*depth_unit='m'"):
+        Observation.from_depth(_depth() / 1000, K, CAM)  # metre numbers loaded as millimetres
+
+
 def test_a_skewed_K_is_refused_and_a_rounding_skew_is_taken():
     skewed = K.copy()
     skewed[0, 1] = 25.0  # the projections have no skew term: its points would be off by centimetres

@@ -53,6 +53,10 @@ __all__ = [
 #: A cloud (or depth image, or camera translation) whose median distance exceeds this many "metres" is taken
 #: for another unit: centimetres up to :data:`CENTIMETRE_LIMIT`, millimetres beyond (see :func:`unit_advice`).
 MILLIMETRE_SUSPICION_M = 30.0
+#: The least median depth (m) a depth image may have: no depth sensor measures closer than a few centimetres (the
+#: nearest, short-range stereo, about 0.1 m), so a median below this is metres divided by 1000 (metre numbers loaded
+#: as millimetres) or another unit slip.
+MIN_MEDIAN_DEPTH_M = 0.05
 #: The boundary between "looks like centimetres" and "looks like millimetres": a tabletop scene lies about
 #: 0.3 to 2.5 m from the camera or the robot, i.e. 30 to 250 in centimetres and 300 to 2500 in millimetres.
 CENTIMETRE_LIMIT = 250.0
@@ -304,6 +308,13 @@ class Observation:
             raise ObservationError(
                 f"depth has median {med:.0f}: {unit_advice(med)}; files load with Observation.load(path, "
                 "depth_unit='mm'), which converts"
+            )
+        if finite.any() and np.median(depth[finite]) < MIN_MEDIAN_DEPTH_M:
+            med = float(np.median(depth[finite]))
+            raise ObservationError(
+                f"depth has median {med:.4g} m, closer to the camera than any depth sensor measures (at least "
+                f"{MIN_MEDIAN_DEPTH_M} m): the numbers are probably metres divided by 1000 (a metre image loaded with "
+                "depth_unit='mm'?); pass depth in metres (Observation.load(path, depth_unit='m'))"
             )
         if max_range is not None:
             _warn_far(int((finite & (depth > max_range)).sum()), int(finite.sum()), max_range)
