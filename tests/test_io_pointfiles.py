@@ -70,6 +70,16 @@ def test_camera_frame_file_with_its_pose_lands_in_the_world(tmp_path, fmt):
     np.testing.assert_allclose(world.points, pts_cam, atol=1e-5)
 
 
+def test_zero_rows_of_a_camera_frame_file_are_holes_and_of_a_world_frame_file_points(tmp_path):
+    pts_cam = _camera_cloud()
+    pts_cam[::4] = 0.0  # a driver's invalid pixels, written as 0 0 0 instead of NaN
+    path = write_ply(pts_cam, tmp_path / "holes.ply")
+    obs = Observation.load(path, transform_camera_to_world=CAM)
+    assert obs.n_points == 1500 and obs.dropped_invalid == 500
+    assert not np.any(np.all(np.isclose(obs.points, CAM[:3, 3]), axis=1))  # none left at the camera's centre
+    assert Observation.load(path, frame="world").n_points == 2000  # a world point may lie at the origin
+
+
 def test_a_point_file_without_a_frame_is_refused(tmp_path):
     path = write_pcd(_camera_cloud(), tmp_path / "c.pcd")
     with pytest.raises(ObservationError, match=r"c\.pcd: which frame.*transform_camera_to_world=T.*frame='world'"):

@@ -94,6 +94,23 @@ def test_a_mask_of_numbers_is_taken_only_where_it_is_zero_or_one():
         Observation.from_depth(_depth(), K, CAM, mask=np.full(target.shape, "x"))
 
 
+def test_an_npz_takes_the_callers_pose_where_it_has_none_and_passes_the_options_on(tmp_path):
+    np.savez(tmp_path / "d.npz", depth=_depth(), K=K)  # depth and K, no pose
+    with pytest.raises(ObservationError, match=r"d\.npz: \.npz holds depth and K but no transform_camera_to_world"):
+        Observation.load(tmp_path / "d.npz")
+    obs = Observation.load(tmp_path / "d.npz", transform_camera_to_world=CAM)
+    np.testing.assert_allclose(obs.transform_camera_to_world, CAM)
+    with pytest.raises(ObservationError, match=r"d\.npz: the observation has no valid 3-D point .*max_range"):
+        Observation.load(tmp_path / "d.npz", transform_camera_to_world=CAM, max_range=0.5)  # the option applies
+    saved = obs.save(tmp_path / "s.npz")
+    other = CAM.copy()
+    other[0, 3] += 0.1
+    with pytest.raises(ObservationError, match=r"s\.npz: the file holds its own transform_camera_to_world"):
+        Observation.load(saved, transform_camera_to_world=other)
+    with pytest.raises(TypeError):
+        Observation.load(saved, bogus=1)  # an unknown option is not dropped in silence
+
+
 def test_a_depth_observation_round_trips_through_npz_without_its_points(tmp_path):
     mask = np.zeros((144, 176), bool)
     mask[50:60, 70:80] = True

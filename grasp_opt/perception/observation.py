@@ -513,25 +513,43 @@ def load_observation(
                 d = {k: z[k] for k in z.files}
         except (ValueError, OSError, EOFError) as exc:
             raise ObservationError(f"{path}: could not read the .npz ({type(exc).__name__}: {exc})") from exc
-        if "depth" in d and "K" in d:
-            return Observation.from_depth(
-                d["depth"],
-                d["K"],
-                d["transform_camera_to_world"],
-                rgb=d.get("rgb"),
-                mask=d.get("mask"),
-                rgb_K=d.get("rgb_K"),
-                transform_rgb_camera_to_world=d.get("transform_rgb_camera_to_world"),
+        T = d.get("transform_camera_to_world")
+        if T is None:
+            T = transform_camera_to_world
+        elif transform_camera_to_world is not None and not np.allclose(
+            np.asarray(transform_camera_to_world, dtype=np.float64), T, atol=1e-9
+        ):
+            raise ObservationError(
+                f"{path}: the file holds its own transform_camera_to_world, and the one passed differs; pass none "
+                "to use the file's, or re-save the observation with the new pose"
             )
-        if "points" not in d:
-            raise ObservationError(f"{path}: .npz needs a 'points' array (N, 3) or 'depth' + 'K' arrays")
-        # an .npz written by Observation.save holds world-frame points and the camera pose
-        return Observation.from_points(d["points"], d.get("transform_camera_to_world", transform_camera_to_world))
+        fields = {k: d[k] for k in ("rgb", "mask", "rgb_K", "transform_rgb_camera_to_world") if k in d}
+        try:
+            if "depth" in d and "K" in d:
+                if T is None:
+                    raise ObservationError(
+                        ".npz holds depth and K but no transform_camera_to_world: pass the camera's pose, "
+                        "Observation.load(path, transform_camera_to_world=T)"
+                    )
+                return Observation.from_depth(d["depth"], d["K"], T, **{**fields, **kwargs})
+            if "points" not in d:
+                raise ObservationError(".npz needs a 'points' array (N, 3) or 'depth' + 'K' arrays")
+            # an .npz written by Observation.save holds world-frame points and the camera pose
+            extra = {k: v for k, v in fields.items() if k != "mask"}  # a point observation has no pixel mask
+            return Observation.from_points(d["points"], T, **{**extra, **kwargs})
+        except ObservationError as exc:
+            raise ObservationError(f"{path}: {exc}") from exc
     if suffix in (".ply", ".pcd"):
         pts = read_ply(path) if suffix == ".ply" else read_pcd(path)
         pts, dropped = drop_nan_rows(pts)  # PCD/PLY from sensors mark holes as NaN
+        if frame != "world":  # in the camera frame a return at the camera's own origin is a hole some drivers write
+            origin = np.all(pts == 0.0, axis=1)
+            pts, dropped = pts[~origin], dropped + int(origin.sum())
         if len(pts) == 0:
-            raise ObservationError(f"{path}: every point of the file is NaN/inf: the cloud holds no valid point")
+            raise ObservationError(
+                f"{path}: every point of the file is NaN/inf (or, in the camera frame, at its origin): the cloud "
+                "holds no valid point"
+            )
         if frame is None and transform_camera_to_world is None:
             raise ObservationError(
                 f"{path}: which frame are these points in? A PLY/PCD file does not say. Pass "
