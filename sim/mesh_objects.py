@@ -93,7 +93,8 @@ def _read_obj(path: Path) -> tuple[np.ndarray, np.ndarray]:
     faces: list[tuple[int, int, int]] = []
     with open(path, encoding="utf-8", errors="replace") as fh:
         for lineno, line in enumerate(fh, 1):
-            if line.startswith("v "):
+            head = line.split(maxsplit=1)[0] if line.strip() else ""  # OBJ separates by any whitespace (tabs too)
+            if head == "v":
                 tok = line.split()
                 try:
                     verts.append([float(t) for t in tok[1:4]])
@@ -101,7 +102,7 @@ def _read_obj(path: Path) -> tuple[np.ndarray, np.ndarray]:
                     raise ObjectError(f"{path}: line {lineno}: a vertex is not numeric: {line.strip()[:60]!r}") from exc
                 if len(verts[-1]) != 3:
                     raise ObjectError(f"{path}: line {lineno}: a vertex needs x y z: {line.strip()[:60]!r}")
-            elif line.startswith("f "):
+            elif head == "f":
                 idx = []
                 for t in line.split()[1:]:
                     try:
@@ -364,15 +365,27 @@ def load_mesh_object(
         raise ObjectError(f"{path}: mesh files must be .obj, .stl or .ply; got {path.suffix!r}")
     if not path.is_file():
         raise ObjectError(f"{path}: no such mesh file")
-    if not (np.isfinite(scale) and scale > 0):
-        raise ObjectError(f"scale must be a positive number (metres per file unit); got {scale}")
-    if mass is not None and not (np.isfinite(mass) and 0 < mass <= 20):
-        raise ObjectError(f"mass must be in (0, 20] kg; got {mass}")
+    if (
+        isinstance(scale, bool)
+        or not isinstance(scale, int | float | np.number)
+        or not (np.isfinite(scale) and scale > 0)
+    ):
+        raise ObjectError(f"scale must be a positive number (metres per file unit, e.g. 0.001 for mm); got {scale!r}")
+    if mass is not None and (
+        isinstance(mass, bool)
+        or not isinstance(mass, int | float | np.number)
+        or not (np.isfinite(mass) and 0 < mass <= 20)
+    ):
+        raise ObjectError(f"mass must be in (0, 20] kg (a number), or None for the default; got {mass!r}")
     geo = load_mesh_geometry(path, scale)
     extent = geo.extent
     if extent > MAX_EXTENT_M:
-        mm = MIN_EXTENT_M <= extent / 1000 <= MAX_EXTENT_M
-        hint = " It looks like millimetres: pass scale=0.001." if mm else ""
+        units = [
+            f"{unit} (scale={scale * factor:g}: {extent * factor:.3g} m across)"
+            for unit, factor in (("centimetres", 0.01), ("millimetres", 0.001))
+            if MIN_EXTENT_M <= extent * factor <= MAX_EXTENT_M
+        ]
+        hint = f" It looks like {' or '.join(units)}." if units else ""
         raise ObjectError(f"{path}: the mesh is {extent:.3g} m across (largest allowed {MAX_EXTENT_M} m).{hint}")
     if extent < MIN_EXTENT_M:
         raise ObjectError(

@@ -213,6 +213,18 @@ def test_bad_meshes(tmp_path):
     with pytest.raises(ObjectError, match="millimetres"):
         load_mesh_object(mm)
     assert load_mesh_object(mm, scale=0.001, progress=None).extents[2] == pytest.approx(0.07)
+    cm = tmp_path / "cm.stl"
+    trimesh.creation.cylinder(radius=4.0, height=20.0).export(cm)  # a 20 cm mug modelled in centimetres
+    with pytest.raises(ObjectError, match=r"looks like centimetres \(scale=0\.01: 0\.2 m across\) or millimetres"):
+        load_mesh_object(cm)
+    for bad in ("0.01", None, True):
+        with pytest.raises(ObjectError, match="scale must be a positive number"):
+            load_mesh_object(cm, scale=bad)
+    with pytest.raises(ObjectError, match=r"mass must be in \(0, 20\] kg \(a number\)"):
+        load_mesh_object(cm, scale=0.01, mass="1")
+    tabs = tmp_path / "tabs.obj"  # OBJ separates its fields by any whitespace
+    tabs.write_text("v\t0 0 0\nv\t0.1 0 0\nv\t0 0.1 0\nv\t0 0 0.1\nf\t1 3 2\nf 1 2 4\nf 1 4 3\nf 2 3 4\n")
+    assert load_mesh_geometry(tabs).closed
     empty = tmp_path / "empty.obj"
     empty.write_text("# nothing\n")
     with pytest.raises(ObjectError, match=r"empty\.obj: the mesh is empty"):
