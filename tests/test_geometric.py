@@ -244,6 +244,43 @@ def test_wall_pinches_close_across_a_standing_disk_and_leave_a_thick_target_alon
     assert report["thickness_m"] > 0.05
 
 
+def _standing_dish(radius: float, depth: float, centre) -> np.ndarray:
+    """Points of a dish standing on its rim in the x-z plane, every 3 mm: a paraboloid sheet 3 mm thick whose rim is
+    at y = 0 and whose well reaches ``depth`` towards -y, so its centre of mass lies off the rim's plane."""
+    s = np.arange(-radius, radius + 1e-9, 0.003)
+    u, v = np.meshgrid(s, s)
+    inside = u**2 + v**2 <= radius**2
+    y = -depth * (1.0 - (u[inside] ** 2 + v[inside] ** 2) / radius**2)
+    sheets = [np.stack([u[inside], y + dy, v[inside]], axis=1) for dy in (-0.0015, 0.0015)]
+    return np.vstack(sheets) + centre
+
+
+def test_a_centred_wall_pinch_holds_a_dish_rim_between_its_fingers_in_the_arms_plane(katana):
+    from grasp_opt.methods.wall_grasps import WallGraspConfig, wall_grasps
+
+    dish = _standing_dish(0.1, 0.04, [0.3, 0.0, 0.102])
+    obj = PointObject.from_points(dish)
+    assert obj.com_world[1] < -0.015  # the well pulls the centre of mass 1.5 cm or more off the rim's plane
+    base = katana.transform_base_to_world[:3, 3]
+
+    def off_centre(g) -> float:  # the gripped part's middle across the closing axis, from the hand's (m)
+        close, centre = g.T[:3, 1], g.T[:3, 3]
+        under = dish[(np.abs(dish[:, 0] - centre[0]) < 0.01) & (dish[:, 2] > dish[:, 2].max() - 0.04)]
+        across = (under - centre) @ close
+        return abs(across.max() + across.min()) / 2
+
+    plain = [g for g in wall_grasps(katana, obj, dish, 0.0) if g.T[2, 0] < -0.999]  # straight down onto the rim
+    assert plain and min(off_centre(g) for g in plain[:5]) > 0.005  # centred on the line through the centre of mass
+    grasps = wall_grasps(katana, obj, dish, 0.0, WallGraspConfig(centre_on_grip=True))
+    top = [g for g in grasps if g.T[2, 0] < -0.999]
+    assert top and all(off_centre(g) < 0.001 for g in top[:5])  # the hand's middle is the gripped part's
+    for g in grasps[:20]:
+        d, centre = g.T[:3, 0], g.T[:3, 3]
+        to = (centre - base)[:2] / np.linalg.norm((centre - base)[:2])
+        m = np.array([-to[1], to[0], 0.0])  # normal of the vertical plane through the base and the hand
+        assert abs(d @ m) < 1e-3 and abs((centre - base) @ m) < 0.002  # a 5-dof arm's approach stays in its plane
+
+
 def test_the_wall_order_is_checked():
     with pytest.raises(PlannerInputError, match="wall_order"):
         GeometricConfig(wall_order="last")

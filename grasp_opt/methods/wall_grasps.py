@@ -16,8 +16,10 @@ over the top of a tall wall takes its edge from the side. It uses no class name.
    where the points in the fingers' band (the hand's lateral extent about the line, and its opening across)
    end; the entry is the farthest of them from the line's point against ``d``.
 3. **Hand poses.** Approach ``d``, closing axis ``n`` (made perpendicular to ``d``), the hand centred on the
-   line, its fingertips ``depth`` behind the entry, ``depth`` from
-   :attr:`WallGraspConfig.max_depth` to -1 cm in 1 cm steps (deepest first), with the pre-shape fitted
+   line (with :attr:`WallGraspConfig.centre_on_grip`, centred across the wall on the middle of the points within
+   :attr:`WallGraspConfig.max_depth` of the entry instead: a dish's rim lies off the plane through its centre of
+   mass, so a hand centred on that plane closes one finger on nothing), its fingertips ``depth`` behind the entry,
+   ``depth`` from :attr:`WallGraspConfig.max_depth` to -1 cm in 1 cm steps (deepest first), with the pre-shape fitted
    (:func:`grasp_opt.methods.section_grasps` ``fitted_index``: the section's width plus 2 cm each side) or
    fully open. Each pose is checked as the top-down rule checks its own
    (:mod:`grasp_opt.methods.section_grasps` 3.: the sweep from the pre-grasp keeps 3 mm from the points and the
@@ -66,6 +68,7 @@ class WallGraspConfig:
     slant_weight: float = 0.2  # score per rad between the approach and the edge's inward normal
     max_offset: float = 0.12  # [m] approach lines up to this far from the centre of mass, across the approach
     offset_step: float = 0.02  # [m] between the approach lines
+    centre_on_grip: bool = False  # the hand centred across the wall on the gripped part's middle, not on the line
 
 
 def wall_normal(points: np.ndarray) -> tuple[np.ndarray, float]:
@@ -121,38 +124,18 @@ def wall_grasps(
         for offset in np.arange(-cfg.max_offset, cfg.max_offset + 1e-9, cfg.offset_step):
             w0 = np.cross(n, d0)
             line = com + offset * w0  # the approach line's point level with the centre of mass
-            d = d0
-            if planar:
-                to = line[:2] - base_xy
-                if np.linalg.norm(to) < 1e-6:
-                    continue
-                m = np.array([-to[1], to[0], 0.0]) / np.linalg.norm(to)
-                d = d0 - (d0 @ m) * m
-                if np.linalg.norm(d) < 0.5:
-                    continue  # the approach leaves the wall's plane by more than 60 degrees
-                d /= np.linalg.norm(d)
-            c = n - (n @ d) * d
-            c /= np.linalg.norm(c)
-            lat = np.cross(d, c)
-            r_line = P - line
-            across = r_line @ c
-            inband = (np.abs(r_line @ lat) <= band) & (np.abs(across) <= cap.max_opening / 2)
-            if inband.sum() < 3:
+            found = _line_grip(P, com, n, d0, line, planar, base_xy, band, cap.max_opening, cfg)
+            if found is not None and cfg.centre_on_grip:  # the line moved across the wall onto the grip's middle
+                found = _line_grip(
+                    P, com, n, d0, line + found[-1] * found[1], planar, base_xy, band, cap.max_opening, cfg
+                )
+            if found is None:
                 continue
             tried += 1
-            outward = -(r_line[inband] @ d)  # distance from the line's point against the approach
-            entry = float(outward.max())
-            edge = P[inband][int(np.argmax(outward))] - com  # the edge's outward normal, in the wall's plane:
-            edge -= (edge @ n) * n  # from the centre of mass to the entry
-            if np.linalg.norm(edge) < 1e-6:
+            d, c, line, entry, slant, width, middle = found
+            if slant > np.radians(cfg.max_slant_deg) or width > cap.max_opening - 2 * CLEARANCE:
                 continue
-            slant = float(np.arccos(np.clip(-(edge @ d) / np.linalg.norm(edge), -1.0, 1.0)))
-            if slant > np.radians(cfg.max_slant_deg):
-                continue
-            near = outward >= entry - cfg.max_depth
-            width = float(np.ptp(across[inband][near]))
-            if width > cap.max_opening - 2 * CLEARANCE:
-                continue
+            middle = middle if cfg.centre_on_grip else 0.0
             fit = fitted_index(cap, width)
             for pre_name, j0 in (("fitted", fit), ("open", 0)) if fit > 0 else (("open", 0),):
                 if cap.tip_gap[j0] < width + 2 * CLEARANCE:
@@ -162,7 +145,7 @@ def wall_grasps(
                 for depth in np.arange(cfg.max_depth, -0.01 - 1e-9, -0.01):
                     if valid >= cfg.heights_kept:
                         break
-                    centre = line + (entry - depth + reach) * (-d)
+                    centre = line + middle * c + (entry - depth + reach) * (-d)
                     T = _hand_frame(d, c, centre)
                     found = pinch_contacts(cap, geo, T, j0, meta.pregrasp_standoff)
                     if found is None:
@@ -191,3 +174,37 @@ def wall_grasps(
     report["approaches"] = tried
     out.sort(key=lambda g: g.score)
     return out
+
+
+def _line_grip(P, com, n, d0, line, planar, base_xy, band, max_opening, cfg):
+    """Along the approach line through ``line`` (world, m; the rule's frame), direction ``d0`` projected for a
+    planar arm: ``(d, c, line, entry, slant, width, middle)`` (approach, closing axis, the line's point, the entry's
+    distance against ``d``, the slant (rad), the gripped width and its middle across the wall from the line, m), or
+    None where the line leaves the wall's plane or meets fewer than 3 points."""
+    d = d0
+    if planar:
+        to = line[:2] - base_xy
+        if np.linalg.norm(to) < 1e-6:
+            return None
+        m = np.array([-to[1], to[0], 0.0]) / np.linalg.norm(to)
+        d = d0 - (d0 @ m) * m
+        if np.linalg.norm(d) < 0.5:
+            return None  # the approach leaves the wall's plane by more than 60 degrees
+        d /= np.linalg.norm(d)
+    c = n - (n @ d) * d
+    c /= np.linalg.norm(c)
+    lat = np.cross(d, c)
+    r_line = P - line
+    across = r_line @ c
+    inband = (np.abs(r_line @ lat) <= band) & (np.abs(across) <= max_opening / 2)
+    if inband.sum() < 3:
+        return None
+    outward = -(r_line[inband] @ d)  # distance from the line's point against the approach
+    entry = float(outward.max())
+    edge = P[inband][int(np.argmax(outward))] - com  # the edge's outward normal, in the wall's plane:
+    edge -= (edge @ n) * n  # from the centre of mass to the entry
+    if np.linalg.norm(edge) < 1e-6:
+        return None
+    slant = float(np.arccos(np.clip(-(edge @ d) / np.linalg.norm(edge), -1.0, 1.0)))
+    span = across[inband][outward >= entry - cfg.max_depth]
+    return d, c, line, entry, slant, float(np.ptp(span)), float(span.max() + span.min()) / 2
