@@ -9,7 +9,10 @@ the first round of an unloading). Per item, arm mode: :func:`sim.ideal_grasps.id
 the families ``geometric`` has (its section grasps, then, where none of those passes, its wall pinches) and the
 half-turn twins, executed by the harness (``failure_reason`` ``no_ideal_grasp`` where the rule finds none the arm
 reaches). So each row says whether a perfect perception would have let the rule's families take the item; the
-harness calibration's ideal grasps (the section rule alone) find none for a standing plate. Rows are appended to
+harness calibration's ideal grasps (the section rule alone) find none for a standing plate. The first grasp that
+passes the checks is not the only one: ``--tries K`` executes up to K of them per item (the wall pinches as
+``geometric`` places them, then centred on the gripped part) and asks whether any lifts it, a bound on what
+choosing among the families' grasps could reach. Rows are appended to
 ``<out>.trials.jsonl`` as items finish (a rerun continues where it stopped); progress goes to stderr. Writes JSON
 (``--out``) with the provenance: per class and overall, the items and the ideal grasps' lifts and robust successes.
 """
@@ -29,17 +32,59 @@ from benchmarks.validation_ceiling import executed_ideal, summarise
 ROBOT = "katana_gripper"  # Table 3's robot
 
 
-def item_row(base, item: int) -> dict:
+def item_row(base, item: int, tries: int = 1) -> dict:
     """The rule's ideal grasp (section grasps, then wall pinches; the half-turn twins) of ``item`` of the rack
-    ``base`` (every item in place), executed in arm mode: its record."""
+    ``base`` (every item in place), executed in arm mode: its record. With ``tries`` > 1, up to that many of the
+    grasps that pass the ideal's checks are executed (:func:`sim.ideal_grasps.ideal_grasps`; the wall pinches as
+    ``geometric`` places them, then centred on the gripped part, ``WallGraspConfig.centre_on_grip``, every one of
+    them tried in IK): ``success`` and ``robust_success`` say whether any of them lifted (held robustly), ``tried``
+    lists each one's outcome."""
+    from benchmarks.harness_calibration import execute
     from benchmarks.table3 import rack_scene
+    from grasp_opt import WallGraspConfig
+    from sim.errors import SimError
+    from sim.ideal_grasps import ideal_grasps
 
     t0 = time.perf_counter()
     scene = rack_scene(base, list(range(len(base.objects))), item)
     row = {"class": scene.objects[item].spec.object_class, "item": int(item), "robot": scene.robot.name}
-    outcome, grasp = executed_ideal(scene, item, half_turn_twins=True, wall_pinches=True)
-    if grasp is not None:
-        outcome["kind"] = grasp.kind
+    if tries == 1:
+        outcome, grasp = executed_ideal(scene, item, half_turn_twins=True, wall_pinches=True)
+        if grasp is not None:
+            outcome["kind"] = grasp.kind
+        return {**row, **outcome, "trial_s": time.perf_counter() - t0}
+    try:
+        grasps = ideal_grasps(
+            scene,
+            item,
+            tries,
+            half_turn_twins=True,
+            wall_pinches=True,
+            wall_max_ik=None,
+            wall_config=(WallGraspConfig(), WallGraspConfig(centre_on_grip=True)),
+        )
+    except SimError as exc:
+        failed = {"success": False, "robust_success": False, "failure_reason": "no_ideal_grasp", "detail": str(exc)}
+        return {**row, **failed, "tried": [], "trial_s": time.perf_counter() - t0}
+    tried = []
+    for g in grasps:
+        out = execute(scene, g, "arm")
+        tried.append(
+            {
+                "kind": g.kind,
+                "success": bool(out.success),
+                "robust_success": bool(out.robust_success),
+                "failure_reason": out.failure_reason,
+            }  # fmt: skip
+        )
+    lifted = [t for t in tried if t["success"]]
+    outcome = {
+        "success": bool(lifted),
+        "robust_success": any(t["robust_success"] for t in tried),
+        "failure_reason": None if lifted else tried[0]["failure_reason"],
+        "kind": (lifted or tried)[0]["kind"],
+        "tried": tried,
+    }
     return {**row, **outcome, "trial_s": time.perf_counter() - t0}
 
 
@@ -48,10 +93,17 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--seed", type=int, default=0, help="validation rack seed offset, as benchmarks.table3's")
     p.add_argument("--racks", type=int, default=10, help="racks from the offset (default %(default)s)")
     p.add_argument("--max-items", type=int, default=None, help="at most this many items per rack (default: all)")
+    p.add_argument(
+        "--tries",
+        type=int,
+        default=1,
+        help="grasps executed per item (default %(default)s: the ideal grasp alone); more: whether any of the "
+        "first TRIES that pass the ideal's checks lifts it (the wall pinches also centred on the gripped part)",
+    )
     p.add_argument("--out", default="results/rack_ceiling.json")
     args = p.parse_args(argv)
-    if args.racks < 1 or (args.max_items is not None and args.max_items < 1):
-        p.error("--racks and --max-items must be at least 1")
+    if args.racks < 1 or args.tries < 1 or (args.max_items is not None and args.max_items < 1):
+        p.error("--racks, --tries and --max-items must be at least 1")
     from benchmarks.table3 import VALIDATION_KINDS, VALIDATION_RACK_SEED_BASE
     from kinematics import load_robot
     from sim.scene import make_scene
@@ -69,7 +121,7 @@ def main(argv: list[str] | None = None) -> int:
             wanted.add((seed, item))
             if log.done(seed=seed, item=item):
                 continue
-            row = {"seed": seed, **item_row(base, item)}
+            row = {"seed": seed, **item_row(base, item, args.tries)}
             log.append(row)
             said = "robust" if row["robust_success"] else "lifted" if row["success"] else row["failure_reason"]
             print(

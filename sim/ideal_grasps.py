@@ -29,7 +29,7 @@ from functools import lru_cache
 import numpy as np
 from scipy.spatial.transform import Rotation
 
-from grasp_opt import PointObject, by_direction, least_width, section_grasps, wall_grasps
+from grasp_opt import PointObject, WallGraspConfig, by_direction, least_width, section_grasps, wall_grasps
 from kinematics import PREGRASP_TOLERANCE, CollisionChecker, Robot, grasp_poses, hand_table, solve_ik
 from kinematics.surface_samples import (
     box_surface_points,
@@ -47,6 +47,7 @@ __all__ = [
     "ObjectLimits",
     "hand_capacity",
     "ideal_grasp",
+    "ideal_grasps",
     "object_limits",
     "object_surface",
 ]
@@ -294,7 +295,8 @@ def ideal_grasp(
     max_ik: int = 12,
     half_turn_twins: bool = False,
     wall_pinches: bool = False,
-    wall_max_ik: int = 40,
+    wall_max_ik: int | None = 40,
+    wall_config: WallGraspConfig | tuple[WallGraspConfig, ...] | None = None,
 ) -> IdealGrasp:
     """The best-case grasp of object ``index`` (default the target) by the rule of this module's docstring.
 
@@ -302,12 +304,32 @@ def ideal_grasp(
     turned half a turn about its approach axis (:func:`kinematics.grasp_poses`). With ``wall_pinches``, where none of
     the best ``max_ik`` section grasps passes, the wall pinches of the true surface
     (:func:`grasp_opt.methods.wall_grasps.wall_grasps`, the family ``geometric`` ranks after its section grasps; each
-    approach line's best first) are tried the same way, the best ``wall_max_ik`` of them. Both off by default: the
-    calibration's ceiling is the section rule's.
+    approach line's best first; ``wall_config``: their :class:`~grasp_opt.WallGraspConfig`, None for its defaults,
+    or several, whose pinches are tried in turn) are tried the same way, the best ``wall_max_ik`` of them (None: all).
+    Both off by default: the calibration's ceiling is the section rule's.
 
     Raises :class:`SimError` naming the reason when no candidate passes (none fits the hand, or none is
     reachable and collision-free).
     """
+    found = ideal_grasps(scene, index, 1, max_ik, half_turn_twins, wall_pinches, wall_max_ik, wall_config)
+    return found[0]
+
+
+def ideal_grasps(
+    scene: Scene,
+    index: int | None = None,
+    count: int = 1,
+    max_ik: int = 12,
+    half_turn_twins: bool = False,
+    wall_pinches: bool = False,
+    wall_max_ik: int | None = 40,
+    wall_config: WallGraspConfig | tuple[WallGraspConfig, ...] | None = None,
+) -> list[IdealGrasp]:
+    """The first ``count`` candidates that pass :func:`ideal_grasp`'s checks, in its order (its options), best
+    first: a benchmark may execute each to ask whether any grasp of the families lifts the object. Raises
+    :class:`SimError` as :func:`ideal_grasp` does where none passes."""
+    if isinstance(count, bool) or not isinstance(count, int) or count < 1:
+        raise SimError(f"count must be a whole number >= 1; got {count!r}")
     i = scene.target if index is None else index
     obj = scene.objects[i]
     robot = scene.robot
@@ -315,7 +337,11 @@ def ideal_grasp(
     geo = _object_geometry(obj.spec, obj.transform_object_to_world)
     cap = hand_capacity(robot)
     cands = section_grasps(robot, geo.points, obj.spec.friction)
-    walls = by_direction(wall_grasps(robot, geo.points, geo.points.points_world)) if wall_pinches else []
+    walls = []
+    if wall_pinches:
+        configs = wall_config if isinstance(wall_config, tuple) else (wall_config,)
+        for cfg in configs:
+            walls += by_direction(wall_grasps(robot, geo.points, geo.points.points_world, config=cfg))
     if not cands and not walls:
         lim = object_limits(scene, i)
         raise SimError(
@@ -330,11 +356,11 @@ def ideal_grasp(
     reasons = []
     seen = []
 
-    def first_passing(candidates: list, budget: int) -> IdealGrasp | None:
+    def passing(candidates: list, budget: int | None):
         nonlocal tried
         used = 0
         for cand in candidates:
-            if used >= budget:
+            if budget is not None and used >= budget:
                 break
             if any(np.allclose(cand.T, s, atol=1e-6) for s in seen):
                 continue
@@ -363,7 +389,7 @@ def ideal_grasp(
             if path is None:
                 reasons.append("no collision-free path from home")
                 continue
-            return IdealGrasp(
+            yield IdealGrasp(
                 ik.theta,
                 ik_pre.theta,
                 path,
@@ -377,11 +403,15 @@ def ideal_grasp(
                 len(cands) + len(walls),
                 "",
             )
-        return None
 
-    found = first_passing(cands, max_ik) or (first_passing(walls, wall_max_ik) if walls else None)
-    if found is not None:
-        return found
+    found: list[IdealGrasp] = []
+    for group, budget in ((cands, max_ik), (walls, wall_max_ik)):
+        for grasp in passing(group, budget):
+            found.append(grasp)
+            if len(found) >= count:
+                return found
+        if found:  # the wall pinches are tried only where no section grasp passes
+            return found
     raise SimError(
         f"no ideal grasp of {obj.spec.name} ({obj.spec.object_class}): {len(cands) + len(walls)} candidates passed "
         f"the hand checks; the best {tried} failed: {', '.join(sorted(set(reasons)))}"

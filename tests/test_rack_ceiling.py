@@ -39,3 +39,29 @@ def test_the_section_rule_alone_finds_no_ideal_grasp_of_that_plate():
     scene = rack_scene(base, list(range(len(base.objects))), 0)
     with pytest.raises(SimError, match="no IK"):
         ideal_grasp(scene, 0)
+
+
+def test_ideal_grasps_gives_the_ideal_grasp_first_then_other_passing_ones():
+    import numpy as np
+    import pytest
+
+    from benchmarks.table3 import VALIDATION_KINDS, VALIDATION_RACK_SEED_BASE, rack_scene
+    from kinematics import load_robot
+    from sim.errors import SimError
+    from sim.ideal_grasps import ideal_grasp, ideal_grasps
+    from sim.scene import make_scene
+
+    robot = load_robot("katana_gripper")
+    base = make_scene("dishwasher", robot, seed=VALIDATION_RACK_SEED_BASE + 157, kinds=VALIDATION_KINDS)
+    scene = rack_scene(base, list(range(len(base.objects))), 0)
+    options = {"half_turn_twins": True, "wall_pinches": True}
+    first = ideal_grasp(scene, 0, **options)
+    several = ideal_grasps(scene, 0, 3, **options)
+    assert len(several) == 3 and all(g.kind == "wall" for g in several)
+    np.testing.assert_array_equal(several[0].theta, first.theta)  # the same order and IK seeds
+    poses = [g.transform_hand_to_world for g in several]
+    assert not np.allclose(poses[0], poses[1]) and not np.allclose(poses[1], poses[2])
+    with pytest.raises(SimError, match="count must be a whole number"):
+        ideal_grasps(scene, 0, 0)
+    with pytest.raises(SystemExit):
+        main(["--tries", "0"])
