@@ -61,6 +61,16 @@ class GraspPlanner:
     """
 
     def __init__(self, robot: Robot, model: GraspModel | str | Path | None = None, config: PlannerConfig | None = None):
+        if not isinstance(robot, Robot):
+            hint = f" (a robot's name: pass kinematics.load_robot({robot!r}))" if isinstance(robot, str | Path) else ""
+            raise PlannerInputError(f"robot must be a kinematics.Robot; got {type(robot).__name__}{hint}")
+        if not (model is None or isinstance(model, GraspModel | str | Path)):
+            raise PlannerInputError(
+                f"model must be a GraspModel, the path of a model file, 'heuristic' or None (the robot's shipped "
+                f"model); got {type(model).__name__}"
+            )
+        if not (config is None or isinstance(config, PlannerConfig)):
+            raise PlannerInputError(f"config must be a PlannerConfig or None; got {type(config).__name__}")
         self.robot = robot
         self.config = config or PlannerConfig()
         if model is None:

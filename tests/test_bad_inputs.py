@@ -275,3 +275,17 @@ def test_the_docs_table_names_tests_that_exist():
     for test in re.findall(r"`::(test_\w+)`", table):  # "same file" references
         assert f"def {test}(" in (root / "tests" / "test_bad_inputs.py").read_text(), test
     assert last_file is not None and len(named) >= 15
+
+
+def test_the_planner_and_the_loader_name_an_argument_of_the_wrong_type():
+    from grasp_opt import PlannerInputError
+
+    with pytest.raises(PlannerInputError, match=r"robot must be a kinematics\.Robot; got str .*load_robot\('katana'\)"):
+        GraspPlanner("katana")
+    robot = load_robot("katana_gripper")
+    with pytest.raises(PlannerInputError, match="model must be a GraspModel, the path of a model file"):
+        GraspPlanner(robot, model=123)
+    with pytest.raises(PlannerInputError, match="config must be a PlannerConfig"):
+        GraspPlanner(robot, config={"approach_planner": "straight"})
+    with pytest.raises(ObservationError, match="path must be a file path"):
+        Observation.load(5)

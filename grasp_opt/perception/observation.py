@@ -423,6 +423,8 @@ class Observation:
         ``.json``: :func:`grasp_opt.perception.io.load_intrinsics`,
         :func:`grasp_opt.perception.io.load_transform_camera_to_world`).
         """
+        if not isinstance(path, str | Path):
+            raise ObservationError(f"path must be a file path (str or pathlib.Path); got {type(path).__name__}")
         return load_observation(
             Path(path),
             K=K,
