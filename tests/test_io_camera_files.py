@@ -249,6 +249,14 @@ def test_bad_intr_files_name_the_field(tmp_path):
             {"_fx": 5, "_fy": 5, "_cx": 3, "_cy": 2, "_width": 6.5, "_height": 4},
             r"size\.intr: field _width must be the image size in whole pixels",
         ),
+        "nan.intr": (  # Python's json writes NaN and Infinity
+            {"_fx": 5, "_fy": 5, "_cx": 3, "_cy": 2, "_width": float("nan"), "_height": 4},
+            r"nan\.intr: field _width must be the image size in whole pixels; got nan",
+        ),
+        "inf.intr": (
+            {"_fx": 5, "_fy": 5, "_cx": 3, "_cy": 2, "_width": 6, "_height": float("inf")},
+            r"inf\.intr: field _height must be the image size in whole pixels; got inf",
+        ),
     }
     for name, (content, pattern) in cases.items():
         with pytest.raises(ObservationError, match=pattern):

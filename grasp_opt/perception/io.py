@@ -705,7 +705,8 @@ def _sized(K, d: dict, fields: tuple[str, str], frame, fmt: str, path: Path) -> 
         if value is None or value == 0:  # ROS CameraInfo leaves 0 for "unknown"; autolab_core None
             size.append(None)
             continue
-        if isinstance(value, bool) or not isinstance(value, int | float) or value != int(value) or value < 0:
+        bad = isinstance(value, bool) or not isinstance(value, int | float) or not np.isfinite(value)
+        if bad or value != int(value) or value < 0:
             raise ObservationError(f"{path}: field {name} must be the image size in whole pixels; got {value!r}")
         size.append(int(value))
     if (size[0] is None) != (size[1] is None):
