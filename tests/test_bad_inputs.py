@@ -289,3 +289,16 @@ def test_the_planner_and_the_loader_name_an_argument_of_the_wrong_type():
         GraspPlanner(robot, config={"approach_planner": "straight"})
     with pytest.raises(ObservationError, match="path must be a file path"):
         Observation.load(5)
+
+
+def test_points_below_the_table_of_a_posed_depth_frame_are_not_called_a_frame_mistake(planner):
+    floor = (np.array([-5.0, -5.0, -0.8]), np.array([5.0, 5.0, -0.75]))  # seen past the table's edge
+    depth = depth_frame(boxes=(BOX, floor))
+    obs = Observation.from_depth(depth, K, TRANSFORM_CAMERA_TO_WORLD)
+    below = int((obs.points[:, 2] < -0.5).sum())
+    assert below > 0.05 * obs.n_points
+    mask = np.zeros(SHAPE, bool)
+    mask.flat[np.flatnonzero(np.isclose(depth, depth.max()))[:3]] = True  # a detector's mask of three pixels
+    result = planner.plan(Observation.from_depth(depth, K, TRANSFORM_CAMERA_TO_WORLD, mask=mask), seed=0, budget=40)
+    assert result.cause == "no_target" and "lie below it (the floor" in result.reason
+    assert "camera frame" not in result.reason  # the frame was posed: the hint to pass a pose would mislead

@@ -429,7 +429,11 @@ def check_scene(cloud: PreparedCloud) -> SceneProblem | None:
         f"no target: nothing stands on the support plane (z = {z:.3f} m): {above} of {what} {len(target)} points "
         f"lie more than {SUPPORT_BAND_M * 100:.1f} cm above it, at least {MIN_TARGET_POINTS} are needed"
     )
-    if below >= max(MIN_TARGET_POINTS, 0.05 * len(pts)):
+    obs = cloud.observation
+    posed = obs.depth is not None or obs.metadata.get("file_frame") == "camera"  # moved to the world by its pose
+    if below >= max(MIN_TARGET_POINTS, 0.05 * len(pts)) and posed:
+        reason += f"; {below} points lie below it (the floor, or another surface lower than the table)"
+    elif below >= max(MIN_TARGET_POINTS, 0.05 * len(pts)):
         reason += (
             f"; {below} points lie below it: if the cloud is upside down (in the camera frame the objects lie "
             "nearer the camera, below the table), " + _FRAME_FIX
