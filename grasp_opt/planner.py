@@ -114,6 +114,7 @@ class GraspPlanner:
                 f"observation must be a grasp_opt.Observation; got {type(observation).__name__} "
                 "(build one with Observation.from_depth / from_points / load)"
             )
+        observation.check()  # one built or changed by hand is checked too
         impl = get_method(method)
         n = self.config.n_samples if budget is None else budget
         if isinstance(n, bool) or not isinstance(n, int | np.integer) or n < 1:

@@ -302,3 +302,23 @@ def test_points_below_the_table_of_a_posed_depth_frame_are_not_called_a_frame_mi
     result = planner.plan(Observation.from_depth(depth, K, TRANSFORM_CAMERA_TO_WORLD, mask=mask), seed=0, budget=40)
     assert result.cause == "no_target" and "lie below it (the floor" in result.reason
     assert "camera frame" not in result.reason  # the frame was posed: the hint to pass a pose would mislead
+
+
+def test_an_observation_built_or_changed_by_hand_is_checked_before_planning(planner):
+    good = Observation.from_depth(depth_frame(), K, TRANSFORM_CAMERA_TO_WORLD)
+    nan = good.points.copy()
+    nan[5] = np.nan
+    cases = [
+        (Observation(nan, TRANSFORM_CAMERA_TO_WORLD), "observation.points must be finite"),
+        (Observation(good.points[:, :2], TRANSFORM_CAMERA_TO_WORLD), r"must be an \(N, 3\) numpy array"),
+        (Observation(good.points.tolist(), TRANSFORM_CAMERA_TO_WORLD), r"must be an \(N, 3\) numpy array"),
+        (Observation(good.points, None), "transform_camera_to_world is None"),
+        (Observation(np.empty((0, 3)), TRANSFORM_CAMERA_TO_WORLD), "no valid 3-D point"),
+    ]
+    changed = Observation.from_depth(depth_frame(), K, TRANSFORM_CAMERA_TO_WORLD)
+    changed.mask = np.zeros(SHAPE[::-1], bool)  # set after construction, transposed
+    cases.append((changed, r"observation\.mask must be a boolean image of the depth image's shape \(144, 176\)"))
+    for obs, pattern in cases:
+        with pytest.raises(ObservationError, match=pattern):
+            planner.plan(obs, seed=0, budget=40)
+    assert good.check() is good

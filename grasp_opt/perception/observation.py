@@ -455,6 +455,45 @@ class Observation:
         self.rgb, self.rgb_K = rgb, rgb_K
         self.transform_rgb_camera_to_world = _check_transform(T, "transform_rgb_camera_to_world")
 
+    def check(self) -> Observation:
+        """Check the fields of an observation built or changed by hand (the constructors check their inputs; the
+        planner calls this too): ``points`` a finite ``(N, 3)`` array in metres, ``transform_camera_to_world`` a
+        rigid transform, a depth image with ``K``, a boolean ``mask`` on its grid, ``pixel_index`` one per point.
+        Returns the observation; raises :class:`ObservationError` naming the field and the fix."""
+        pts = self.points
+        if not isinstance(pts, np.ndarray) or pts.ndim != 2 or pts.shape[1:] != (3,):
+            shape = getattr(pts, "shape", type(pts).__name__)
+            raise ObservationError(
+                f"observation.points must be an (N, 3) numpy array in metres; got {shape}: build the observation "
+                "with Observation.from_points / from_depth / load, which convert and check"
+            )
+        if not np.issubdtype(pts.dtype, np.floating) or not np.all(np.isfinite(pts)):
+            raise ObservationError(
+                "observation.points must be finite floats (no NaN or inf rows): build the observation with "
+                "Observation.from_points / from_depth / load, which drop or refuse them"
+            )
+        if self.transform_camera_to_world is None:
+            raise ObservationError("observation.transform_camera_to_world is None: the camera's 4x4 pose is needed")
+        _check_transform(self.transform_camera_to_world, "observation.transform_camera_to_world")
+        self._validate_points()
+        if self.depth is not None:
+            if self.K is None or self.pixel_index is None or len(self.pixel_index) != len(pts):
+                raise ObservationError(
+                    "observation.depth needs K and a pixel_index with one depth pixel per point: build it with "
+                    "Observation.from_depth"
+                )
+            if self.mask is not None and (
+                not isinstance(self.mask, np.ndarray) or self.mask.dtype != bool or self.mask.shape != self.depth.shape
+            ):
+                shape = getattr(self.mask, "shape", None)
+                raise ObservationError(
+                    f"observation.mask must be a boolean image of the depth image's shape {self.depth.shape}; got "
+                    f"{shape}: pass the mask to Observation.from_depth (mask=...), which checks it"
+                )
+        elif self.mask is not None:
+            raise ObservationError("observation.mask is set but the observation has no depth image to put it on")
+        return self
+
     def _validate_points(self) -> None:
         if len(self.points) == 0:
             raise ObservationError(

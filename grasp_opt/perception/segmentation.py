@@ -169,6 +169,7 @@ def segment(
     cfg = (config or SegmenterConfig()).validate()
     if not isinstance(obs, Observation):
         raise ObservationError(f"segment needs a grasp_opt.Observation; got {type(obs).__name__}")
+    obs.check()
     kind, where = _parse_target(obs, target)
     timings: dict[str, float] = {}
     t = time.perf_counter()
