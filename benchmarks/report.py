@@ -1014,6 +1014,19 @@ def validation_ceiling(results: list[Result]) -> list[str]:
     return table(header, rows)
 
 
+def rack_ceiling(results: list[Result]) -> list[str]:
+    """Per file and class: the rule's families on the true shapes of the validation racks, with how many of the
+    grasps passing the ideal's checks were executed per item (``--tries``; more than one: any of them lifted)."""
+    rows = []
+    for r in sorted(results, key=lambda r: r.name):
+        tries = (r.get("config") or {}).get("tries") or 1
+        for cls, e in (r.get("summary") or {}).items():
+            ideal = f"{e.get('ideal_lifts', '-')} / {e.get('ideal_robust', '-')} of {e.get('scenes', 0)}"
+            rows.append([r.robot, cls, str(tries), ideal, code(r.name)])
+    header = ["robot", "class", "grasps executed per item", "items lifted / held robustly (by any)", "file"]
+    return table(header, rows)
+
+
 def grasp_tolerance(results: list[Result]) -> list[str]:
     """Per file and class: the rule's grasps on the true shapes moved off them, per axis the tolerance (mm, median
     and least over the robustly held scenes) and the robust success rate at each signed offset."""
@@ -1054,7 +1067,7 @@ SECTIONS: dict[str, tuple[str, Callable[[list[Result]], list[str]]]] = {
     "geometric_speed": ("`geometric`'s plan time (validation; wall clock, shared machine)", geometric_speed),
     "completion_error": ("`geometric`'s completed target against the true shape (validation)", completion_error),
     "validation_ceiling": ("The rule's grasps on the true shapes of the validation scenes", validation_ceiling),
-    "rack_ceiling": ("The rule's families on the true shapes of the validation racks", validation_ceiling),
+    "rack_ceiling": ("The rule's families on the true shapes of the validation racks", rack_ceiling),
     "grasp_tolerance": ("How far the hand may miss: the rule's grasps on the true shapes, moved", grasp_tolerance),
     "planner_speed": ("Planner speed", planner_speed),
     "planner_speed.scaling": ("Planner scaling", planner_scaling),
