@@ -80,6 +80,16 @@ def test_zero_rows_of_a_camera_frame_file_are_holes_and_of_a_world_frame_file_po
     assert Observation.load(path, frame="world").n_points == 2000  # a world point may lie at the origin
 
 
+def test_a_camera_frame_cloud_behind_the_camera_is_refused_with_the_opengl_flip(tmp_path):
+    opengl = _camera_cloud() * [1.0, -1.0, -1.0]  # y up, looking along -z
+    path = write_ply(opengl, tmp_path / "gl.ply")
+    with pytest.raises(
+        ObservationError, match=r"gl\.ply: 2000 of the 2000 points lie behind the camera .*\[1, -1, -1\]"
+    ):
+        Observation.load(path, transform_camera_to_world=CAM)
+    assert Observation.from_camera_points(opengl * [1.0, -1.0, -1.0], CAM).n_points == 2000
+
+
 def test_a_point_file_without_a_frame_is_refused(tmp_path):
     path = write_pcd(_camera_cloud(), tmp_path / "c.pcd")
     with pytest.raises(ObservationError, match=r"c\.pcd: which frame.*transform_camera_to_world=T.*frame='world'"):

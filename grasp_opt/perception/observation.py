@@ -398,6 +398,13 @@ class Observation:
         pts = np.asarray(points_camera, dtype=np.float64)
         if pts.ndim != 2 or pts.shape[1] != 3:
             raise ObservationError(f"points must be an (N, 3) array in metres; got shape {pts.shape}")
+        behind = int((pts[:, 2] <= 0).sum())  # NaN rows are refused by from_points below
+        if len(pts) and behind > 0.5 * len(pts):
+            raise ObservationError(
+                f"{behind} of the {len(pts)} points lie behind the camera (z <= 0 in the camera frame): the camera "
+                "frame here is OpenCV's (x right, y down, z forward). A cloud in OpenGL's convention (y up, looking "
+                "along -z) needs its y and z negated: points * [1, -1, -1]"
+            )
         obs = cls.from_points(pts @ T[:3, :3].T + T[:3, 3], T, **kwargs)
         return obs
 
