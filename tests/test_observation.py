@@ -69,6 +69,15 @@ def test_depth_a_thousand_times_too_small_is_refused_with_the_unit():
         Observation.from_depth(_depth() / 1000, K, CAM)  # metre numbers loaded as millimetres
 
 
+def test_a_depth_or_K_that_is_not_numbers_is_refused_by_name():
+    with pytest.raises(ObservationError, match="depth must be a numeric .* got dtype bool"):
+        Observation.from_depth(np.ones((144, 176), bool), K, CAM)  # was read as 1 m everywhere
+    with pytest.raises(ObservationError, match="depth must be a numeric"):
+        Observation.from_depth(np.full((144, 176), "1.0"), K, CAM)
+    with pytest.raises(ObservationError, match="K must be a finite 3x3 pinhole matrix of numbers"):
+        Observation.from_depth(_depth(), [["a"] * 3] * 3, CAM)
+
+
 def test_a_skewed_K_is_refused_and_a_rounding_skew_is_taken():
     skewed = K.copy()
     skewed[0, 1] = 25.0  # the projections have no skew term: its points would be off by centimetres

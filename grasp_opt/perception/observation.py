@@ -150,7 +150,10 @@ SKEW_TOLERANCE = 1e-3
 
 
 def _check_K(K, name: str = "K") -> np.ndarray:
-    K = np.asarray(K, dtype=np.float64)
+    try:
+        K = np.asarray(K, dtype=np.float64)
+    except (TypeError, ValueError) as exc:
+        raise ObservationError(f"{name} must be a finite 3x3 pinhole matrix of numbers; got {K!r:.80}") from exc
     if K.shape != (3, 3) or not np.all(np.isfinite(K)):
         raise ObservationError(f"{name} must be a finite 3x3 pinhole matrix [[fx,0,cx],[0,fy,cy],[0,0,1]]")
     if K[0, 0] <= 0 or K[1, 1] <= 0 or not np.allclose(K[2], [0, 0, 1]):
@@ -293,7 +296,13 @@ class Observation:
         ``dropped_invalid``; pixels deeper than ``max_range`` (m, along the optical axis; None: no limit) are
         dropped and counted in ``dropped_far``.
         """
-        depth = np.asarray(depth, dtype=np.float64)
+        raw = np.asarray(depth)
+        if raw.dtype == bool or not (np.issubdtype(raw.dtype, np.integer) or np.issubdtype(raw.dtype, np.floating)):
+            raise ObservationError(
+                f"depth must be a numeric (H, W) image in metres; got dtype {raw.dtype} (a boolean or text array is "
+                "no depth image: load files with Observation.load(path, ...))"
+            )
+        depth = raw.astype(np.float64)
         if depth.ndim != 2 or depth.size == 0:
             raise ObservationError(f"depth must be a 2-D image (H, W) in metres; got shape {depth.shape}")
         K = _check_K(K)
