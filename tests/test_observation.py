@@ -109,7 +109,10 @@ def test_an_npz_takes_the_callers_pose_where_it_has_none_and_passes_the_options_
         Observation.load(tmp_path / "d.npz")
     obs = Observation.load(tmp_path / "d.npz", transform_camera_to_world=CAM)
     np.testing.assert_allclose(obs.transform_camera_to_world, CAM)
-    with pytest.raises(ObservationError, match=r"d\.npz: the observation has no valid 3-D point .*max_range"):
+    from grasp_opt import ImplausibleInputWarning
+
+    no_point = pytest.raises(ObservationError, match=r"d\.npz: the observation has no valid 3-D point .*max_range")
+    with pytest.warns(ImplausibleInputWarning, match="beyond max_range = 0.5 m"), no_point:
         Observation.load(tmp_path / "d.npz", transform_camera_to_world=CAM, max_range=0.5)  # the option applies
     saved = obs.save(tmp_path / "s.npz")
     other = CAM.copy()
