@@ -49,6 +49,19 @@ def git_state(root: str | Path | None = None) -> dict:
     return {"commit": commit.stdout.strip(), "dirty": bool(changed)}
 
 
+_STARTED: dict | None = None
+
+
+def started_state() -> dict:
+    """:func:`git_state` of this package's repository when this process first asked (``benchmarks._common`` asks at
+    import, as a benchmark starts): the commit a run's results were computed at, whatever is committed while it
+    runs."""
+    global _STARTED
+    if _STARTED is None:
+        _STARTED = git_state()
+    return _STARTED
+
+
 def file_sha256(path: str | Path) -> str:
     return hashlib.sha256(Path(path).read_bytes()).hexdigest()
 
@@ -67,7 +80,8 @@ def model_hashes(robot_name: str, model: str | Path | None) -> dict[str, str | N
 
 
 def provenance(split: str, seed_offset: int, seeds, robot: str, model=None, target: str = "segmented", **extra) -> dict:
-    """What a result needs to be trusted and reproduced: the commit and whether the tree was dirty, the split
+    """What a result needs to be trusted and reproduced: the commit and whether the tree was dirty when the run
+    started (:func:`started_state`; ``commit_at_write`` too where HEAD moved before the result was written), the split
     (:mod:`benchmarks.splits`), the seed offset and the seeds, the model files' hashes, the judge's version and
     how the target was found (``"segmented"``: the planner's segmenter; ``"oracle"``: the ground-truth mask)."""
     from benchmarks.splits import SPLITS
@@ -75,8 +89,11 @@ def provenance(split: str, seed_offset: int, seeds, robot: str, model=None, targ
 
     if split not in (*SPLITS, "user"):
         raise ValueError(f"split must be one of {', '.join(SPLITS)} or 'user' (a user's mesh); got {split!r}")
+    start, now = started_state(), git_state()
+    moved = {} if now["commit"] == start["commit"] else {"commit_at_write": now["commit"]}
     return {
-        **git_state(),
+        **start,
+        **moved,
         "split": split,
         "seed_offset": int(seed_offset),
         "seeds": [int(s) for s in seeds],
@@ -200,3 +217,6 @@ def save_figure(fig, out: str | Path) -> Path:
     fig.savefig(out, dpi=100)
     plt.close(fig)
     return Path(out)
+
+
+started_state()  # a run's commit is the one it started at
