@@ -75,7 +75,7 @@ def item_row(base, item: int, tries: int = 1) -> dict:
                 "success": bool(out.success),
                 "robust_success": bool(out.robust_success),
                 "failure_reason": out.failure_reason,
-            }  # fmt: skip
+            }
         )
     lifted = [t for t in tried if t["success"]]
     outcome = {

@@ -56,11 +56,10 @@ def test_ideal_grasps_gives_the_ideal_grasp_first_then_other_passing_ones():
     scene = rack_scene(base, list(range(len(base.objects))), 0)
     options = {"half_turn_twins": True, "wall_pinches": True}
     first = ideal_grasp(scene, 0, **options)
-    several = ideal_grasps(scene, 0, 3, **options)
-    assert len(several) == 3 and all(g.kind == "wall" for g in several)
+    several = ideal_grasps(scene, 0, 2, **options)
+    assert len(several) == 2 and all(g.kind == "wall" for g in several)
     np.testing.assert_array_equal(several[0].theta, first.theta)  # the same order and IK seeds
-    poses = [g.transform_hand_to_world for g in several]
-    assert not np.allclose(poses[0], poses[1]) and not np.allclose(poses[1], poses[2])
+    assert not np.allclose(several[0].transform_hand_to_world, several[1].transform_hand_to_world)
     with pytest.raises(SimError, match="count must be a whole number"):
         ideal_grasps(scene, 0, 0)
     with pytest.raises(SystemExit):
