@@ -12,7 +12,8 @@ reaches). So each row says whether a perfect perception would have let the rule'
 harness calibration's ideal grasps (the section rule alone) find none for a standing plate. The first grasp that
 passes the checks is not the only one: ``--tries K`` executes up to K of them per item (the wall pinches as
 ``geometric`` places them, then centred on the gripped part) and asks whether any lifts it, a bound on what
-choosing among the families' grasps could reach. Rows are appended to
+choosing among the families' grasps could reach. The ideal's checks hold the table and the item alone unless
+``--scene-obstacles`` adds the rack and the other items. Rows are appended to
 ``<out>.trials.jsonl`` as items finish (a rerun continues where it stopped); progress goes to stderr. Writes JSON
 (``--out``) with the provenance: per class and overall, the items and the ideal grasps' lifts and robust successes.
 """
@@ -32,13 +33,13 @@ from benchmarks.validation_ceiling import executed_ideal, summarise
 ROBOT = "katana_gripper"  # Table 3's robot
 
 
-def item_row(base, item: int, tries: int = 1) -> dict:
+def item_row(base, item: int, tries: int = 1, scene_obstacles: bool = False) -> dict:
     """The rule's ideal grasp (section grasps, then wall pinches; the half-turn twins) of ``item`` of the rack
     ``base`` (every item in place), executed in arm mode: its record. With ``tries`` > 1, up to that many of the
     grasps that pass the ideal's checks are executed (:func:`sim.ideal_grasps.ideal_grasps`; the wall pinches as
     ``geometric`` places them, then centred on the gripped part, ``WallGraspConfig.centre_on_grip``, every one of
     them tried in IK): ``success`` and ``robust_success`` say whether any of them lifted (held robustly), ``tried``
-    lists each one's outcome."""
+    lists each one's outcome. With ``scene_obstacles``, the ideal's checks hold the rack and the other items too."""
     from benchmarks.harness_calibration import execute
     from benchmarks.table3 import rack_scene
     from grasp_opt import WallGraspConfig
@@ -49,7 +50,9 @@ def item_row(base, item: int, tries: int = 1) -> dict:
     scene = rack_scene(base, list(range(len(base.objects))), item)
     row = {"class": scene.objects[item].spec.object_class, "item": int(item), "robot": scene.robot.name}
     if tries == 1:
-        outcome, grasp = executed_ideal(scene, item, half_turn_twins=True, wall_pinches=True)
+        outcome, grasp = executed_ideal(
+            scene, item, half_turn_twins=True, wall_pinches=True, scene_obstacles=scene_obstacles
+        )
         if grasp is not None:
             outcome["kind"] = grasp.kind
         return {**row, **outcome, "trial_s": time.perf_counter() - t0}
@@ -62,6 +65,7 @@ def item_row(base, item: int, tries: int = 1) -> dict:
             wall_pinches=True,
             wall_max_ik=None,
             wall_config=(WallGraspConfig(), WallGraspConfig(centre_on_grip=True)),
+            scene_obstacles=scene_obstacles,
         )
     except SimError as exc:
         failed = {"success": False, "robust_success": False, "failure_reason": "no_ideal_grasp", "detail": str(exc)}
@@ -101,6 +105,12 @@ def main(argv: list[str] | None = None) -> int:
         "first TRIES that pass the ideal's checks lifts it (the wall pinches also centred on the gripped part)",
     )
     p.add_argument("--out", default="results/rack_ceiling.json")
+    p.add_argument(
+        "--scene-obstacles",
+        action="store_true",
+        help="check the ideal's arm, pre-shape and path against the rack and the other items too (default: the "
+        "table and the item alone)",
+    )
     args = p.parse_args(argv)
     if args.racks < 1 or args.tries < 1 or (args.max_items is not None and args.max_items < 1):
         p.error("--racks, --tries and --max-items must be at least 1")
@@ -121,7 +131,7 @@ def main(argv: list[str] | None = None) -> int:
             wanted.add((seed, item))
             if log.done(seed=seed, item=item):
                 continue
-            row = {"seed": seed, **item_row(base, item, args.tries)}
+            row = {"seed": seed, **item_row(base, item, args.tries, args.scene_obstacles)}
             log.append(row)
             said = "robust" if row["robust_success"] else "lifted" if row["success"] else row["failure_reason"]
             print(

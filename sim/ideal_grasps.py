@@ -253,6 +253,41 @@ class IdealGrasp:
         }
 
 
+def _static_geom_box(xml: str) -> tuple[str, np.ndarray, np.ndarray]:
+    """A static part's MJCF geom (``scene.static_xml``: a box, capsule or cylinder) as a box the collision checker
+    takes: ``(name, half extents (m), transform_box_to_world)``; a capsule or cylinder is its bounding box."""
+    import xml.etree.ElementTree as ET
+
+    el = ET.fromstring(xml)
+    kind = el.get("type", "sphere")
+    size = np.array([float(v) for v in el.get("size", "").split()])
+    pos = np.array([float(v) for v in el.get("pos", "0 0 0").split()])
+    quat = np.array([float(v) for v in el.get("quat", "1 0 0 0").split()])
+    if kind == "box" and len(size) == 3:
+        half = size
+    elif kind in ("capsule", "cylinder") and len(size) == 2:
+        r, h = size
+        half = np.array([r, r, h + (r if kind == "capsule" else 0.0)])
+    else:
+        raise SimError(f"static part {el.get('name')!r}: a {kind} geom of size {el.get('size')!r} has no box form")
+    T = np.eye(4)
+    T[:3, :3] = Rotation.from_quat([quat[1], quat[2], quat[3], quat[0]]).as_matrix()
+    T[:3, 3] = pos
+    return el.get("name", "static"), half, T
+
+
+def _add_scene_obstacles(chk: CollisionChecker, scene: Scene, index: int) -> None:
+    """The scene's other objects (their pieces at their poses) and its static parts (a rack's base and tines,
+    terrain) added to ``chk``."""
+    for j, other in enumerate(scene.objects):
+        if j != index:
+            for k, h in enumerate(_object_geometry(other.spec, other.transform_object_to_world).hulls_object):
+                chk.add_convex(f"other/{j}/{k}", h, other.transform_object_to_world)
+    for xml in scene.static_xml:
+        name, half, T = _static_geom_box(xml)
+        chk.add_box(f"static/{name}", half, T)
+
+
 def _arm_checker(scene: Scene, geo_hulls, T_obj: np.ndarray) -> CollisionChecker:
     lay = scene.layout
     chk = CollisionChecker(scene.robot, margin=0.005, include_fingers=True)
@@ -297,6 +332,7 @@ def ideal_grasp(
     wall_pinches: bool = False,
     wall_max_ik: int | None = 40,
     wall_config: WallGraspConfig | tuple[WallGraspConfig, ...] | None = None,
+    scene_obstacles: bool = False,
 ) -> IdealGrasp:
     """The best-case grasp of object ``index`` (default the target) by the rule of this module's docstring.
 
@@ -306,12 +342,16 @@ def ideal_grasp(
     (:func:`grasp_opt.methods.wall_grasps.wall_grasps`, the family ``geometric`` ranks after its section grasps; each
     approach line's best first; ``wall_config``: their :class:`~grasp_opt.WallGraspConfig`, None for its defaults,
     or several, whose pinches are tried in turn) are tried the same way, the best ``wall_max_ik`` of them (None: all).
-    Both off by default: the calibration's ceiling is the section rule's.
+    Both off by default: the calibration's ceiling is the section rule's. The arm, the hand's pre-shape and the path
+    are checked against the table and the object; with ``scene_obstacles``, against the scene's other objects and
+    static parts too (a rack's tines, its other dishes).
 
     Raises :class:`SimError` naming the reason when no candidate passes (none fits the hand, or none is
     reachable and collision-free).
     """
-    found = ideal_grasps(scene, index, 1, max_ik, half_turn_twins, wall_pinches, wall_max_ik, wall_config)
+    found = ideal_grasps(
+        scene, index, 1, max_ik, half_turn_twins, wall_pinches, wall_max_ik, wall_config, scene_obstacles
+    )
     return found[0]
 
 
@@ -324,6 +364,7 @@ def ideal_grasps(
     wall_pinches: bool = False,
     wall_max_ik: int | None = 40,
     wall_config: WallGraspConfig | tuple[WallGraspConfig, ...] | None = None,
+    scene_obstacles: bool = False,
 ) -> list[IdealGrasp]:
     """The first ``count`` candidates that pass :func:`ideal_grasp`'s checks, in its order (its options), best
     first: a benchmark may execute each to ask whether any grasp of the families lifts the object. Raises
@@ -350,6 +391,8 @@ def ideal_grasps(
             f"{cap.max_opening * 100:.1f} cm)" + (", nor a wall pinch" if wall_pinches else "")
         )
     chk = _arm_checker(scene, geo.hulls_object, obj.transform_object_to_world)
+    if scene_obstacles:
+        _add_scene_obstacles(chk, scene, i)
     chk_nofingers = CollisionChecker(robot, margin=0.001, include_fingers=False)  # the palm may come close
     chk_nofingers.add_obstacles_from(chk)
     tried = 0

@@ -64,3 +64,25 @@ def test_ideal_grasps_gives_the_ideal_grasp_first_then_other_passing_ones():
         ideal_grasps(scene, 0, 0)
     with pytest.raises(SystemExit):
         main(["--tries", "0"])
+
+
+def test_the_ideal_checks_the_rack_and_the_other_dishes_where_asked():
+    import numpy as np
+    import pytest
+
+    from benchmarks.table3 import VALIDATION_KINDS, VALIDATION_RACK_SEED_BASE, rack_scene
+    from kinematics import load_robot
+    from sim.errors import SimError
+    from sim.ideal_grasps import _static_geom_box, ideal_grasp
+    from sim.scene import make_scene
+
+    name, half, T = _static_geom_box('<geom name="t" type="capsule" size="0.003 0.06" pos="0.1 0.2 0.068"/>')
+    assert name == "t" and np.allclose(half, [0.003, 0.003, 0.063]) and np.allclose(T[:3, 3], [0.1, 0.2, 0.068])
+    with pytest.raises(SimError, match="a mesh geom .* has no box form"):
+        _static_geom_box('<geom name="m" type="mesh" size="1"/>')
+    robot = load_robot("katana_gripper")
+    base = make_scene("dishwasher", robot, seed=VALIDATION_RACK_SEED_BASE + 150, kinds=VALIDATION_KINDS)
+    scene = rack_scene(base, list(range(len(base.objects))), 2)  # a bowl leaning between two plates
+    assert ideal_grasp(scene, 2, max_ik=3).kind in ("edge", "enclose")  # the table and the bowl alone: it passes
+    with pytest.raises(SimError, match="arm collides at the grasp|collision at the pre-grasp"):
+        ideal_grasp(scene, 2, max_ik=3, scene_obstacles=True)  # its approach meets the rack or a plate
