@@ -1016,14 +1016,17 @@ def validation_ceiling(results: list[Result]) -> list[str]:
 
 def rack_ceiling(results: list[Result]) -> list[str]:
     """Per file and class: the rule's families on the true shapes of the validation racks, with how many of the
-    grasps passing the ideal's checks were executed per item (``--tries``; more than one: any of them lifted)."""
+    grasps passing the ideal's checks were executed per item (``--tries``; more than one: any of them lifted) and
+    what those checks hold (``--scene-obstacles``: the rack and the other items too)."""
     rows = []
     for r in sorted(results, key=lambda r: r.name):
         tries = (r.get("config") or {}).get("tries") or 1
+        checked = "rack and items too" if (r.get("config") or {}).get("scene_obstacles") else "table and item"
         for cls, e in (r.get("summary") or {}).items():
             ideal = f"{e.get('ideal_lifts', '-')} / {e.get('ideal_robust', '-')} of {e.get('scenes', 0)}"
-            rows.append([r.robot, cls, str(tries), ideal, code(r.name)])
-    header = ["robot", "class", "grasps executed per item", "items lifted / held robustly (by any)", "file"]
+            rows.append([r.robot, cls, str(tries), checked, ideal, code(r.name)])
+    header = ["robot", "class", "grasps executed per item", "ideal's collision check", "items lifted / held robustly"]
+    header += ["file"]
     return table(header, rows)
 
 
