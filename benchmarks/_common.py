@@ -37,16 +37,23 @@ def environment() -> dict:
 
 
 def git_state(root: str | Path | None = None) -> dict:
-    """``commit`` (HEAD's hash, None outside a git checkout) and ``dirty`` (tracked files changed, or untracked files
-    outside ``results/``) of the repository at ``root`` (default: this package's)."""
+    """``commit`` (HEAD's hash, None outside a git checkout) and ``dirty`` (tracked files changed, or untracked files,
+    other than the results, ``results/``, and the prose, ``docs/`` and ``*.md``, which no run reads) of the repository
+    at ``root`` (default: this package's)."""
     root = Path(root) if root is not None else Path(__file__).resolve().parent.parent
     try:
         commit = subprocess.run(["git", "rev-parse", "HEAD"], cwd=root, capture_output=True, text=True, check=True)
         status = subprocess.run(["git", "status", "--porcelain"], cwd=root, capture_output=True, text=True, check=True)
     except (OSError, subprocess.CalledProcessError):
         return {"commit": None, "dirty": None}
-    changed = [ln for ln in status.stdout.splitlines() if ln and not ln[3:].startswith("results/")]
+    changed = [ln for ln in status.stdout.splitlines() if ln and not _prose_or_result(ln[3:].strip('"'))]
     return {"commit": commit.stdout.strip(), "dirty": bool(changed)}
+
+
+def _prose_or_result(path: str) -> bool:
+    """Whether a changed file is one no run reads: a result, or the documentation."""
+    path = path.split(" -> ")[-1]
+    return path.startswith(("results/", "docs/")) or path.endswith(".md")
 
 
 _STARTED: dict | None = None
@@ -60,6 +67,17 @@ def started_state() -> dict:
     if _STARTED is None:
         _STARTED = git_state()
     return _STARTED
+
+
+def run_state() -> dict:
+    """A result's ``commit`` (the one its process started at, :func:`started_state`) and ``dirty`` (the code differed
+    from it at the start or differs now), with ``commit_at_write`` where HEAD moved during the run."""
+    start, now = started_state(), git_state()
+    dirty = None if start["dirty"] is None else bool(start["dirty"] or now["dirty"])
+    state = {"commit": start["commit"], "dirty": dirty}
+    if now["commit"] != start["commit"]:
+        state["commit_at_write"] = now["commit"]
+    return state
 
 
 def file_sha256(path: str | Path) -> str:
@@ -80,8 +98,8 @@ def model_hashes(robot_name: str, model: str | Path | None) -> dict[str, str | N
 
 
 def provenance(split: str, seed_offset: int, seeds, robot: str, model=None, target: str = "segmented", **extra) -> dict:
-    """What a result needs to be trusted and reproduced: the commit and whether the tree was dirty when the run
-    started (:func:`started_state`; ``commit_at_write`` too where HEAD moved before the result was written), the split
+    """What a result needs to be trusted and reproduced: the commit the run started at and whether its code was dirty
+    then or since (:func:`run_state`; ``commit_at_write`` too where HEAD moved before the result was written), the split
     (:mod:`benchmarks.splits`), the seed offset and the seeds, the model files' hashes, the judge's version and
     how the target was found (``"segmented"``: the planner's segmenter; ``"oracle"``: the ground-truth mask)."""
     from benchmarks.splits import SPLITS
@@ -89,11 +107,8 @@ def provenance(split: str, seed_offset: int, seeds, robot: str, model=None, targ
 
     if split not in (*SPLITS, "user"):
         raise ValueError(f"split must be one of {', '.join(SPLITS)} or 'user' (a user's mesh); got {split!r}")
-    start, now = started_state(), git_state()
-    moved = {} if now["commit"] == start["commit"] else {"commit_at_write": now["commit"]}
     return {
-        **start,
-        **moved,
+        **run_state(),
         "split": split,
         "seed_offset": int(seed_offset),
         "seeds": [int(s) for s in seeds],

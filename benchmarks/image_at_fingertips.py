@@ -30,7 +30,7 @@ from pathlib import Path
 
 import numpy as np
 
-from benchmarks._common import environment, git_state, model_hashes, write_json
+from benchmarks._common import environment, model_hashes, run_state, write_json
 
 __all__ = [
     "FEATURE_SETS",
@@ -268,7 +268,7 @@ def main(argv: list[str] | None = None) -> int:
     payload = {
         "benchmark": "image_at_fingertips",
         "provenance": {
-            **git_state(),
+            **run_state(),
             "split": "validation",
             "seeds": sorted({int(s) for s in held["scene"].tolist()}),
             "models": model_hashes(robot_name, None),

@@ -122,6 +122,16 @@ def main(argv: list[str] | None = None) -> int:
     robot = load_robot(ROBOT)
     out = Path(args.out)
     log = TrialLog(out.with_suffix(".trials.jsonl"), ("seed", "item"))
+    for r in log.rows:  # a log is continued only by the run that made it: the same --tries and --scene-obstacles
+        tries = r.get("tries", 1 if "tried" not in r else None)  # rows before the field: more than 1 where "tried"
+        obstacles = bool(r.get("scene_obstacles", False))
+        same_tries = tries == args.tries or (tries is None and args.tries > 1)
+        if obstacles != args.scene_obstacles or not same_tries:
+            said = "more than 1" if tries is None else tries
+            p.error(
+                f"{log.path} was made with --tries {said}{' --scene-obstacles' if obstacles else ''}; these "
+                "arguments ask for another run: give it another --out"
+            )
     seeds = [VALIDATION_RACK_SEED_BASE + args.seed + k for k in range(args.racks)]
     wanted = set()
     for k, seed in enumerate(seeds):
@@ -131,7 +141,8 @@ def main(argv: list[str] | None = None) -> int:
             wanted.add((seed, item))
             if log.done(seed=seed, item=item):
                 continue
-            row = {"seed": seed, **item_row(base, item, args.tries, args.scene_obstacles)}
+            mode = {"tries": args.tries, "scene_obstacles": args.scene_obstacles}
+            row = {"seed": seed, **mode, **item_row(base, item, args.tries, args.scene_obstacles)}
             log.append(row)
             said = "robust" if row["robust_success"] else "lifted" if row["success"] else row["failure_reason"]
             print(

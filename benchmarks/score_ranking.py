@@ -24,7 +24,7 @@ from pathlib import Path
 
 import numpy as np
 
-from benchmarks._common import environment, git_state, model_hashes, write_json
+from benchmarks._common import environment, model_hashes, run_state, write_json
 from benchmarks.runner.compare import sign_test_p
 
 __all__ = ["ranking_figures", "main"]
@@ -98,7 +98,7 @@ def main(argv: list[str] | None = None) -> int:
     payload = {
         "benchmark": "score_ranking",
         "provenance": {
-            **git_state(),
+            **run_state(),
             "split": "validation",
             "seeds": seeds,
             "models": model_hashes(robot, args.model),

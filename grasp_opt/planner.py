@@ -16,6 +16,7 @@ only along the path from home, since at the grasp they are meant to touch the ob
 
 from __future__ import annotations
 
+import os
 import time
 from pathlib import Path
 
@@ -64,7 +65,7 @@ class GraspPlanner:
         if not isinstance(robot, Robot):
             hint = f" (a robot's name: pass kinematics.load_robot({robot!r}))" if isinstance(robot, str | Path) else ""
             raise PlannerInputError(f"robot must be a kinematics.Robot; got {type(robot).__name__}{hint}")
-        if not (model is None or isinstance(model, GraspModel | str | Path)):
+        if not (model is None or isinstance(model, GraspModel | str | os.PathLike)):
             raise PlannerInputError(
                 f"model must be a GraspModel, the path of a model file, 'heuristic' or None (the robot's shipped "
                 f"model); got {type(model).__name__}"

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import struct
+import warnings
 
 import numpy as np
 import pytest
@@ -80,14 +81,25 @@ def test_zero_rows_of_a_camera_frame_file_are_holes_and_of_a_world_frame_file_po
     assert Observation.load(path, frame="world").n_points == 2000  # a world point may lie at the origin
 
 
-def test_a_camera_frame_cloud_behind_the_camera_is_refused_with_the_opengl_flip(tmp_path):
+def test_a_camera_frame_cloud_behind_the_camera_warns_with_the_opengl_flip(tmp_path):
+    from grasp_opt import ImplausibleInputWarning
+
     opengl = _camera_cloud() * [1.0, -1.0, -1.0]  # y up, looking along -z
     path = write_ply(opengl, tmp_path / "gl.ply")
-    with pytest.raises(
-        ObservationError, match=r"gl\.ply: 2000 of the 2000 points lie behind the camera .*\[1, -1, -1\]"
-    ):
+    with pytest.warns(ImplausibleInputWarning, match=r"2000 of the 2000 points have z <= 0 .*\[1, -1, -1\]"):
         Observation.load(path, transform_camera_to_world=CAM)
-    assert Observation.from_camera_points(opengl * [1.0, -1.0, -1.0], CAM).n_points == 2000
+    # a body frame (ROS camera_link: x forward, z up) with that frame's own pose is moved exactly, as before
+    body = _camera_cloud()[:, [2, 0, 1]] * [1.0, -1.0, -1.0]  # x = z_cv, y = -x_cv, z = -y_cv
+    T_body = CAM.copy()
+    T_body[:3, :3] = CAM[:3, :3] @ np.array([[0.0, -1.0, 0.0], [0.0, 0.0, -1.0], [1.0, 0.0, 0.0]])
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", ImplausibleInputWarning)  # half its points have z <= 0: a warning, no error
+        obs = Observation.from_camera_points(body, T_body)
+    np.testing.assert_allclose(obs.points, _camera_cloud() @ CAM[:3, :3].T + CAM[:3, 3], atol=1e-9)
+    holes = _camera_cloud()
+    holes[:1500] = 0.0  # an organised cloud whose invalid pixels are 0 0 0: holes, not points behind the camera
+    obs = Observation.from_camera_points(holes, CAM)
+    assert obs.n_points == 500 and obs.dropped_invalid == 1500
 
 
 def test_a_point_file_without_a_frame_is_refused(tmp_path):

@@ -84,14 +84,15 @@ def test_a_skewed_K_is_refused_and_a_rounding_skew_is_taken():
     with pytest.raises(ObservationError, match=r"K is not a zero-skew pinhole \(K\[0,1\] = 25 px"):
         Observation.from_depth(_depth(), skewed, CAM)
     rounding = K.copy()
-    rounding[0, 1] = 1e-4 * K[0, 0]
+    rounding[0, 1] = 0.8  # pixels: a calibration's rounding, under a pixel's size at the image's edge
     assert Observation.from_depth(_depth(), rounding, CAM).n_points > 0
 
 
 def test_a_mask_of_numbers_is_taken_only_where_it_is_zero_or_one():
     target = np.zeros((144, 176), bool)
     target[50:60, 70:80] = True
-    for ok in (target.astype(np.uint8), target * 255, target.astype(float), target[:, :, None]):
+    ok_masks = (target.astype(np.uint8), target * 255, target.astype(np.uint16) * 65535, target.astype(np.float32))
+    for ok in (*ok_masks, target[:, :, None]):
         assert Observation.from_depth(_depth(), K, CAM, mask=ok).point_mask.sum() == 100
     probability = np.where(target, 0.95, 0.02)  # a segmentation network's output, not a mask
     labels = np.where(target, 2, 0)
@@ -203,3 +204,12 @@ def test_camera_frame_points():
     np.testing.assert_allclose(obs.points, pts_cam @ CAM[:3, :3].T + CAM[:3, 3])
     with pytest.raises(ObservationError, match="camera frame need transform_camera_to_world"):
         Observation.from_camera_points(pts_cam, None)
+
+
+def test_a_path_like_object_is_a_path(tmp_path):
+    class Where:  # any os.PathLike, e.g. pytest's tmpdir
+        def __fspath__(self):
+            return str(tmp_path / "o.npz")
+
+    Observation.from_depth(_depth(), K, CAM).save(tmp_path / "o.npz")
+    assert Observation.load(Where()).n_points > 0

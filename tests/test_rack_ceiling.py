@@ -5,6 +5,8 @@ from __future__ import annotations
 
 import json
 
+import pytest
+
 from benchmarks.rack_ceiling import main
 
 
@@ -22,6 +24,11 @@ def test_a_standing_plate_gets_an_ideal_wall_pinch_and_the_benchmark_resumes(tmp
     before = log.read_text()
     assert main(["--seed", "157", "--racks", "1", "--max-items", "1", "--out", str(out)]) == 0
     assert log.read_text() == before  # the rerun found the item done
+    assert json.loads(before)["tries"] == 1 and json.loads(before)["scene_obstacles"] is False
+    for other in (["--tries", "12"], ["--scene-obstacles"]):  # another run is not continued from this one's log
+        with pytest.raises(SystemExit):
+            main(["--seed", "157", "--racks", "1", "--max-items", "1", "--out", str(out), *other])
+        assert "was made with --tries 1; these arguments ask for another run" in capsys.readouterr().err
     capsys.readouterr()
 
 

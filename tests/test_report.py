@@ -401,10 +401,15 @@ def test_a_variant_spec_left_off_never_stands_for_its_method_in_the_readme(tmp_p
 def test_a_results_commit_is_the_one_its_run_started_at(monkeypatch):
     import benchmarks._common as common
 
-    now = common.git_state()
+    now = {"commit": common.git_state()["commit"], "dirty": False}
+    monkeypatch.setattr(common, "git_state", lambda: now)
     monkeypatch.setattr(common, "_STARTED", {"commit": "0" * 40, "dirty": False})  # as if HEAD moved since the start
     prov = common.provenance("validation", 0, [1], "katana_gripper", target="oracle")
     assert prov["commit"] == "0" * 40 and prov["dirty"] is False
     assert prov.get("commit_at_write") == now["commit"]
     monkeypatch.setattr(common, "_STARTED", now)
     assert "commit_at_write" not in common.provenance("validation", 0, [1], "katana_gripper", target="oracle")
+    monkeypatch.setattr(common, "git_state", lambda: {"commit": now["commit"], "dirty": True})  # code edited since
+    assert common.provenance("validation", 0, [1], "katana_gripper", target="oracle")["dirty"] is True
+    assert common._prose_or_result("docs/harness.md") and common._prose_or_result("results/x.json")
+    assert common._prose_or_result("CHANGELOG.md") and not common._prose_or_result("sim/harness.py")

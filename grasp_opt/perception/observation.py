@@ -19,6 +19,7 @@ Intrinsics whose field of view is implausibly wide
 
 from __future__ import annotations
 
+import os
 import warnings
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -145,8 +146,9 @@ def _check_field_of_view(shape: tuple[int, int], K: np.ndarray, K_name: str) -> 
         )
 
 
-#: The largest skew term ``K[0,1]`` taken, as a fraction of ``fx`` (a calibration's rounding); a larger one is refused.
-SKEW_TOLERANCE = 1e-3
+#: The largest skew term ``K[0,1]`` taken (pixels; ignored: it moves a pixel less than its own size at the image's edge,
+#: a calibration's rounding); a larger one is refused.
+SKEW_TOLERANCE_PX = 1.0
 
 
 def _check_K(K, name: str = "K") -> np.ndarray:
@@ -158,7 +160,7 @@ def _check_K(K, name: str = "K") -> np.ndarray:
         raise ObservationError(f"{name} must be a finite 3x3 pinhole matrix [[fx,0,cx],[0,fy,cy],[0,0,1]]")
     if K[0, 0] <= 0 or K[1, 1] <= 0 or not np.allclose(K[2], [0, 0, 1]):
         raise ObservationError(f"{name} must have positive focal lengths and last row [0, 0, 1]; got {K.tolist()}")
-    if abs(K[1, 0]) > 1e-9 or abs(K[0, 1]) > SKEW_TOLERANCE * K[0, 0]:
+    if abs(K[1, 0]) > 1e-9 or abs(K[0, 1]) > SKEW_TOLERANCE_PX:
         raise ObservationError(
             f"{name} is not a zero-skew pinhole ({name}[0,1] = {K[0, 1]:g} px, {name}[1,0] = {K[1, 0]:g}): "
             "the projections assume a pinhole without skew, as depth sensors are; undistort and rectify the image "
@@ -192,8 +194,9 @@ def _check_max_range(max_range) -> float | None:
 
 def _check_mask(mask, shape: tuple[int, int]) -> np.ndarray:
     """The target mask as an ``(H, W)`` bool image on the depth image's grid (``shape``). Booleans are taken as they
-    are, numbers only where every one is 0 or 1 (or 0 or 255, an 8-bit mask image); a probability map or an
-    instance-label image is refused with the fix, since casting it to bool would keep every non-zero pixel."""
+    are, numbers only where every one is 0 or 1 (or 0 and 255 or 65535, an 8- or 16-bit mask image); a probability
+    map or an instance-label image is refused with the fix, since casting it to bool would keep every non-zero
+    pixel."""
     m = np.asarray(mask)
     if m.ndim == 3 and m.shape[2] == 1:
         m = m[:, :, 0]
@@ -205,6 +208,8 @@ def _check_mask(mask, shape: tuple[int, int]) -> np.ndarray:
             m = m == 1
         elif np.isin(values, (0, 255)).all():
             m = m == 255
+        elif np.isin(values, (0, 65535)).all():  # a 16-bit mask image
+            m = m == 65535
         else:
             shown = ", ".join(f"{v:g}" for v in values[:4]) + (", ..." if len(values) > 4 else "")
             raise ObservationError(
@@ -407,14 +412,22 @@ class Observation:
         pts = np.asarray(points_camera, dtype=np.float64)
         if pts.ndim != 2 or pts.shape[1] != 3:
             raise ObservationError(f"points must be an (N, 3) array in metres; got shape {pts.shape}")
+        origin = np.all(pts == 0.0, axis=1)  # a return at the frame's own origin is a hole some drivers write
+        pts = pts[~origin]
         behind = int((pts[:, 2] <= 0).sum())  # NaN rows are refused by from_points below
         if len(pts) and behind > 0.5 * len(pts):
-            raise ObservationError(
-                f"{behind} of the {len(pts)} points lie behind the camera (z <= 0 in the camera frame): the camera "
-                "frame here is OpenCV's (x right, y down, z forward). A cloud in OpenGL's convention (y up, looking "
-                "along -z) needs its y and z negated: points * [1, -1, -1]"
+            warnings.warn(
+                ImplausibleInputWarning(
+                    f"{behind} of the {len(pts)} points have z <= 0 in the cloud's frame: in OpenCV's camera frame "
+                    "(x right, y down, z forward) they lie behind the camera. A cloud in OpenGL's convention (y up, "
+                    "looking along -z) needs its y and z negated (points * [1, -1, -1]); one in a body frame (ROS "
+                    "camera_link, x forward) with that frame's pose is fine"
+                ),
+                stacklevel=2,
             )
         obs = cls.from_points(pts @ T[:3, :3].T + T[:3, 3], T, **kwargs)
+        obs.dropped_invalid += int(origin.sum())
+        obs.metadata.setdefault("file_frame", "camera")  # moved to the world by its pose
         return obs
 
     @classmethod
@@ -439,8 +452,8 @@ class Observation:
         ``.json``: :func:`grasp_opt.perception.io.load_intrinsics`,
         :func:`grasp_opt.perception.io.load_transform_camera_to_world`).
         """
-        if not isinstance(path, str | Path):
-            raise ObservationError(f"path must be a file path (str or pathlib.Path); got {type(path).__name__}")
+        if not isinstance(path, str | os.PathLike):
+            raise ObservationError(f"path must be a file path (str or os.PathLike); got {type(path).__name__}")
         return load_observation(
             Path(path),
             K=K,
@@ -574,7 +587,7 @@ def load_observation(
         if T is None:
             T = transform_camera_to_world
         elif transform_camera_to_world is not None and not np.allclose(
-            np.asarray(transform_camera_to_world, dtype=np.float64), T, atol=1e-9
+            _check_transform(transform_camera_to_world, "transform_camera_to_world"), T, atol=1e-9
         ):
             raise ObservationError(
                 f"{path}: the file holds its own transform_camera_to_world, and the one passed differs; pass none "
