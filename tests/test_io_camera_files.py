@@ -366,3 +366,9 @@ def test_a_combined_camera_json_gives_both(tmp_path):
     path = _write(tmp_path, "camera.json", {"K": K640.tolist(), "transform_camera_to_world": T.tolist()})
     np.testing.assert_allclose(load_intrinsics(path), K640)
     np.testing.assert_allclose(read_camera_pose(path).transform_camera_to_world, T)
+
+
+def test_a_calibration_file_with_a_byte_order_mark_is_read(tmp_path):
+    path = tmp_path / "K.json"
+    path.write_bytes(b"\xef\xbb\xbf" + json.dumps({"fx": 525.0, "fy": 525.0, "cx": 319.5, "cy": 239.5}).encode())
+    assert read_intrinsics(path).K[0, 0] == 525.0

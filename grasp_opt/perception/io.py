@@ -536,7 +536,7 @@ def _read_calibration(path: Path, what: str) -> tuple[str, object]:
             return "array", np.load(path, allow_pickle=False)
         if path.suffix.lower() == ".npy":
             raise ObservationError(f"{path}: not a NumPy .npy file (no \\x93NUMPY header)")
-        text = raw.decode("utf-8")
+        text = raw.decode("utf-8-sig")  # a byte-order mark, as some Windows editors write, is no content
         if text.lstrip().startswith("{"):
             return "json", json.loads(text)
         lines = [ln.strip() for ln in text.splitlines() if ln.strip() and not ln.lstrip().startswith("#")]
