@@ -414,6 +414,8 @@ class Observation:
             raise ObservationError(f"points must be an (N, 3) array in metres; got shape {pts.shape}")
         origin = np.all(pts == 0.0, axis=1)  # a return at the frame's own origin is a hole some drivers write
         pts = pts[~origin]
+        if origin.any() and len(pts) == 0:
+            raise ObservationError("every point is at the camera's origin (0 0 0): the cloud holds only sensor holes")
         behind = int((pts[:, 2] <= 0).sum())  # NaN rows are refused by from_points below
         if len(pts) and behind > 0.5 * len(pts):
             warnings.warn(
@@ -612,14 +614,8 @@ def load_observation(
     if suffix in (".ply", ".pcd"):
         pts = read_ply(path) if suffix == ".ply" else read_pcd(path)
         pts, dropped = drop_nan_rows(pts)  # PCD/PLY from sensors mark holes as NaN
-        if frame != "world":  # in the camera frame a return at the camera's own origin is a hole some drivers write
-            origin = np.all(pts == 0.0, axis=1)
-            pts, dropped = pts[~origin], dropped + int(origin.sum())
         if len(pts) == 0:
-            raise ObservationError(
-                f"{path}: every point of the file is NaN/inf (or, in the camera frame, at its origin): the cloud "
-                "holds no valid point"
-            )
+            raise ObservationError(f"{path}: every point of the file is NaN/inf: the cloud holds no valid point")
         if frame is None and transform_camera_to_world is None:
             raise ObservationError(
                 f"{path}: which frame are these points in? A PLY/PCD file does not say. Pass "
@@ -638,7 +634,7 @@ def load_observation(
                 obs = Observation.from_camera_points(pts, transform_camera_to_world, **kwargs)
         except ObservationError as exc:
             raise ObservationError(f"{path}: {exc}") from exc
-        obs.dropped_invalid = dropped
+        obs.dropped_invalid += dropped  # from_camera_points counted the 0 0 0 rows
         obs.metadata["source"] = str(path)
         obs.metadata["file_frame"] = frame or "camera"
         note_calibration(obs, k_file, t_file)
