@@ -349,10 +349,17 @@ def ideal_grasp(
     Raises :class:`SimError` naming the reason when no candidate passes (none fits the hand, or none is
     reachable and collision-free).
     """
-    found = ideal_grasps(
-        scene, index, 1, max_ik, half_turn_twins, wall_pinches, wall_max_ik, wall_config, scene_obstacles
-    )
-    return found[0]
+    return ideal_grasps(
+        scene,
+        index,
+        1,
+        max_ik,
+        half_turn_twins=half_turn_twins,
+        wall_pinches=wall_pinches,
+        wall_max_ik=wall_max_ik,
+        wall_config=wall_config,
+        scene_obstacles=scene_obstacles,
+    )[0]
 
 
 def ideal_grasps(
