@@ -28,7 +28,7 @@ from collections import Counter
 from pathlib import Path
 
 from benchmarks._common import environment, provenance, write_json
-from benchmarks.validation_ceiling import executed_ideal, summarise
+from benchmarks.validation_ceiling import executed_ideal, no_ideal_grasp, summarise
 
 ROBOT = "katana_gripper"  # Table 3's robot
 
@@ -68,8 +68,7 @@ def item_row(base, item: int, tries: int = 1, scene_obstacles: bool = False) -> 
             scene_obstacles=scene_obstacles,
         )
     except SimError as exc:
-        failed = {"success": False, "robust_success": False, "failure_reason": "no_ideal_grasp", "detail": str(exc)}
-        return {**row, **failed, "tried": [], "trial_s": time.perf_counter() - t0}
+        return {**row, **no_ideal_grasp(exc), "tried": [], "trial_s": time.perf_counter() - t0}
     tried = []
     for g in grasps:
         out = execute(scene, g, "arm")

@@ -35,6 +35,11 @@ from benchmarks._common import (
 )
 
 
+def no_ideal_grasp(exc: Exception) -> dict:
+    """The record of an item the rule finds no ideal grasp for (``exc``: the ``SimError`` saying why)."""
+    return {"success": False, "robust_success": False, "failure_reason": "no_ideal_grasp", "detail": str(exc)}
+
+
 def executed_ideal(scene, index: int | None = None, **options) -> tuple[dict, object | None]:
     """The rule's ideal grasp of object ``index`` of ``scene`` (default the target; :func:`sim.ideal_grasps.ideal_grasp`
     with ``options``) executed in arm mode: the record's ``success``, ``robust_success`` and ``failure_reason``
@@ -46,8 +51,7 @@ def executed_ideal(scene, index: int | None = None, **options) -> tuple[dict, ob
     try:
         grasp = ideal_grasp(scene, index, **options)
     except SimError as exc:
-        failed = {"success": False, "robust_success": False, "failure_reason": "no_ideal_grasp", "detail": str(exc)}
-        return failed, None
+        return no_ideal_grasp(exc), None
     out = execute(scene, grasp, "arm")
     return {
         "success": bool(out.success),
