@@ -146,6 +146,16 @@ def test_a_fallback_is_named_by_the_result_and_its_summary(planner):
     assert own.ok and own.fallback is None and own.summary().startswith("grasp (geometric) at")
 
 
+def test_repeated_points_are_kept_once_in_their_first_place():
+    cloud = Observation.from_depth(depth_frame(), K, TRANSFORM_CAMERA_TO_WORLD).points
+    hover = cloud[:1] + [0.0, 0.0, 0.1]  # one point 10 cm above the scene, repeated: was planned on as an object
+    pts = np.vstack([cloud[:50], np.repeat(hover, 200, axis=0), cloud[50:], cloud[:7]])
+    obs = Observation.from_points(pts, TRANSFORM_CAMERA_TO_WORLD)
+    assert obs.dropped_duplicate == 199 + 7 and obs.n_points == len(cloud) + 1
+    np.testing.assert_array_equal(obs.points, np.vstack([cloud[:50], hover, cloud[50:]]))
+    assert Observation.from_points(cloud, TRANSFORM_CAMERA_TO_WORLD).dropped_duplicate == 0
+
+
 def test_no_return_codes_and_far_points_are_dropped_and_counted(tmp_path):
     from PIL import Image
 

@@ -78,7 +78,8 @@ def test_zero_rows_of_a_camera_frame_file_are_holes_and_of_a_world_frame_file_po
     obs = Observation.load(path, transform_camera_to_world=CAM)
     assert obs.n_points == 1500 and obs.dropped_invalid == 500
     assert not np.any(np.all(np.isclose(obs.points, CAM[:3, 3]), axis=1))  # none left at the camera's centre
-    assert Observation.load(path, frame="world").n_points == 2000  # a world point may lie at the origin
+    world = Observation.load(path, frame="world")  # a world point may lie at the origin; its 500 copies are one
+    assert world.n_points == 1501 and world.dropped_duplicate == 499 and world.dropped_invalid == 0
 
 
 def test_a_camera_frame_cloud_behind_the_camera_warns_with_the_opengl_flip(tmp_path):

@@ -9,6 +9,7 @@ Validation on construction: an empty cloud or one of fewer than :data:`MIN_CLOUD
 a point array, coordinates that look like centimetres or millimetres (with the factor to divide by), an
 image/mask whose size does not match the intrinsics, or an image that is transposed against ``K``'s
 principal point raise :class:`ObservationError`.
+Repeated rows of a point array are kept once (``dropped_duplicate``).
 Sensor holes in a depth image (0, NaN, inf, and :data:`NO_RETURN_M`, the 65535 "no return" code of 16-bit
 millimetre files) are not errors: they are dropped and counted in ``dropped_invalid``. Points farther than
 ``max_range`` from the camera (:data:`DEFAULT_MAX_RANGE_M` unless the caller says otherwise; None keeps every
@@ -248,6 +249,20 @@ def _check_image_size(shape: tuple[int, int], K: np.ndarray, what: str, K_name: 
         )
 
 
+def _first_of_each(points: np.ndarray) -> np.ndarray:
+    """``(N,)`` bool: True at each row's first occurrence in ``points`` (``(N, 3)`` float64), False at its exact
+    repeats. Rows are sorted by a hash of their bits (one stable argsort, not a lexicographic sort of three
+    columns), and neighbours in that order compared in full, so two distinct rows are never merged."""
+    bits = np.ascontiguousarray(points).view(np.uint64)
+    key = bits[:, 0] * np.uint64(0x9E3779B97F4A7C15) ^ bits[:, 1] * np.uint64(0xC2B2AE3D27D4EB4F) ^ bits[:, 2]
+    order = np.argsort(key, kind="stable")
+    ordered = points[order]
+    repeat = np.all(ordered[1:] == ordered[:-1], axis=1)
+    first = np.ones(len(points), dtype=bool)
+    first[order[1:][repeat]] = False
+    return first
+
+
 def backproject(depth: np.ndarray, K: np.ndarray) -> np.ndarray:
     """Depth image ``(H, W)`` (m) -> points ``(H*W, 3)`` in the camera frame (rows of pixels, u fastest)."""
     h, w = depth.shape
@@ -279,6 +294,7 @@ class Observation:
     mask: np.ndarray | None = None  # (H, W) bool on the depth image: the target object's pixels
     dropped_invalid: int = 0  # sensor holes: NaN/inf rows, 0 or no-return depth pixels
     dropped_far: int = 0  # points beyond ``max_range`` from the camera
+    dropped_duplicate: int = 0  # repeated rows of a point array (the same x, y, z): one of each is kept
     metadata: dict = field(default_factory=dict)
 
     # ------------------------------------------------------------------ constructors
@@ -366,7 +382,9 @@ class Observation:
 
         ``transform_camera_to_world`` defaults to a camera at 1 m above the cloud's centre (its per-axis median)
         looking down. Points farther than ``max_range`` (m; None: no limit) from the camera are dropped and
-        counted in ``dropped_far``.
+        counted in ``dropped_far``. A row repeated exactly (the same x, y, z: clouds merged from one frame twice,
+        a driver that pads its array with one point) is kept once, in its first place, and the others counted in
+        ``dropped_duplicate``: copies are not evidence of surface, and a pile of them reads as an object.
         """
         pts = np.asarray(points, dtype=np.float64)
         if pts.ndim != 2 or pts.shape[1] != 3:
@@ -394,7 +412,11 @@ class Observation:
         far = int((~near).sum())
         _warn_far(far, len(pts), max_range)
         pts = pts[near]
-        obs = cls(points=pts, transform_camera_to_world=T, dropped_far=far)
+        first = _first_of_each(pts)
+        duplicate = int(len(pts) - first.sum())
+        if duplicate:
+            pts = pts[first]
+        obs = cls(points=pts, transform_camera_to_world=T, dropped_far=far, dropped_duplicate=duplicate)
         obs._attach_rgb(rgb, rgb_K, transform_rgb_camera_to_world)
         obs._validate_points()
         return obs
