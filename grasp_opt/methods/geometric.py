@@ -221,7 +221,7 @@ class GeometricConfig:
     wall_grasps: bool = True  # a thin target: pinches across its wall (``wall_grasps``) beside the section grasps
     wall_order: str = "after"  # wall rows "after" the section grasps' (tried where none has a path), or "first"
     wall: WallGraspConfig = WallGraspConfig()  # the wall pinches' settings
-    wall_max_ik: int = 80  # the wall pinches tried with IK (each approach line's best first: ``by_direction``)
+    wall_max_ik: int = 40  # the wall pinches tried with IK (each approach line's best first: ``by_direction``)
     lift_test: bool = True  # drop section grasps whose contacts cannot carry the object up (``lift_capacity``)
     min_lift_capacity: float = 0.0  # [N per N of squeeze] the least lift capacity a section grasp keeps
     top_cap_quantile: float | None = 0.75  # the rule's seen heights capped at this local quantile (``capped_heights``)
