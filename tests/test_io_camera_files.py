@@ -372,3 +372,29 @@ def test_a_calibration_file_with_a_byte_order_mark_is_read(tmp_path):
     path = tmp_path / "K.json"
     path.write_bytes(b"\xef\xbb\xbf" + json.dumps({"fx": 525.0, "fy": 525.0, "cx": 319.5, "cy": 239.5}).encode())
     assert read_intrinsics(path).K[0, 0] == 525.0
+
+
+def test_a_pose_file_whose_block_is_not_a_rotation_is_refused_and_a_rounded_one_made_exact(tmp_path):
+    T = np.eye(4)
+    T[:3, :3] = [[0.0, 0.0, 1.0], [1.0, 0.0, 0.0], [0.0, 1.0, 0.0]]
+    T[:3, 3] = [0.1, -0.2, 0.9]
+    scaled = T.copy()
+    scaled[:3, :3] *= 1000.0  # a similarity (scale 1000): was inverted as if rigid, then refused without the file
+    with pytest.raises(ObservationError, match=r"scaled\.json: the pose's 3x3 block is not a rotation .*similarity"):
+        read_camera_pose(_write(tmp_path, "scaled.json", {"transform_world_to_camera": scaled.tolist()}))
+    mirrored = T.copy()
+    mirrored[:3, 0] *= -1.0
+    with pytest.raises(ObservationError, match=r"mirrored\.txt: .* det -1\.000.*mirrored frame"):
+        read_camera_pose(_write(tmp_path, "mirrored.txt", " ".join(map(str, mirrored.ravel()))))
+    rounded = np.round(T @ _rotation_z(0.3), 5)  # five decimals: R R^T about 1e-5 off I
+    pose = read_camera_pose(_write(tmp_path, "rounded.txt", " ".join(map(str, rounded.ravel()))))
+    R = pose.transform_camera_to_world[:3, :3]
+    np.testing.assert_allclose(R @ R.T, np.eye(3), atol=1e-12)
+    np.testing.assert_allclose(pose.transform_camera_to_world, rounded, atol=1e-4)
+
+
+def _rotation_z(angle: float) -> np.ndarray:
+    T = np.eye(4)
+    c, s = np.cos(angle), np.sin(angle)
+    T[:2, :2] = [[c, -s], [s, c]]
+    return T

@@ -869,6 +869,17 @@ def _pose_from_numbers(content, path: Path) -> np.ndarray:
     if not np.allclose(T[3], [0, 0, 0, 1]):
         hint = " It looks transposed: store it row-major." if np.allclose(T[:, 3], [0, 0, 0, 1]) else ""
         raise ObservationError(f"{path}: a 4x4 pose's last row must be [0, 0, 0, 1]; got {T[3].tolist()}.{hint}")
+    R = T[:3, :3]
+    if not np.allclose(R @ R.T, np.eye(3), atol=1e-4) or np.linalg.det(R) < 0:
+        scales = np.linalg.norm(R, axis=0)
+        raise ObservationError(
+            f"{path}: the pose's 3x3 block is not a rotation (R R^T differs from I by "
+            f"{np.abs(R @ R.T - np.eye(3)).max():.1e}, det {np.linalg.det(R):.3f}, column lengths "
+            f"{np.array2string(scales, precision=3)}): a camera pose is rigid. A scaled block is a similarity "
+            "transform (take the scale out and apply it to the points); a det of -1 is a mirrored frame"
+        )
+    U, _, Vt = np.linalg.svd(R)  # a file's rounded decimals leave R slightly off orthonormal
+    T[:3, :3] = U @ Vt
     return T
 
 
