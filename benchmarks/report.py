@@ -158,6 +158,7 @@ VARIANT_SPECS: dict[str, str] = {
         f"half_turn_control_{name}": "GeometricConfig.half_turn_twins off (replaced by on)"
         for name in ("table1_validation", "table3_validation", "table1_test", "table3_test")
     },
+    "wall_ik80_table3_validation": "GeometricConfig.wall_max_ik 80 (left 40)",
     **{
         f"masked_median{run}_control_{name}": "GeometricConfig.masked_median_px None (replaced by 9)"
         for run in ("", "2")

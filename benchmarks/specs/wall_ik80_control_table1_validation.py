@@ -1,5 +1,7 @@
 """The control of ``wall_ik80_table1_validation``: ``GeometricConfig.wall_max_ik`` 40, at the commit before the
-change, the same Table 1 validation scenes (offset 22000)."""
+change, the same Table 1 validation scenes (offset 22000).
+
+Not run: the rule of ``wall_ik80_table3_validation`` failed on its first condition (the racks)."""
 
 from benchmarks.runner import Spec
 

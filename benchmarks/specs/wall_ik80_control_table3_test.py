@@ -1,5 +1,7 @@
 """The control of ``wall_ik80_table3_test``: ``GeometricConfig.wall_max_ik`` 40, at the commit before the change,
-the same test racks (offset 146)."""
+the same test racks (offset 146).
+
+Not run: the rule of ``wall_ik80_table3_validation`` failed on its first condition (the racks)."""
 
 from benchmarks.runner import Spec
 

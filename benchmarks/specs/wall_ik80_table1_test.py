@@ -3,7 +3,9 @@ test scenes (offset 367), the Katana's ``geometric_refined``, beside ``wall_ik80
 commit before the change, same scenes). To be run only if the validation rule of ``wall_ik80_table3_validation``
 held and a validation Table 1 trial differed from its control's. Pre-registered before the run: the robust successes
 against the control's (sign test on the discordant scenes), and #23's target for the Katana (lift at 0.9 of its
-ceiling)."""
+ceiling).
+
+Not run: the rule of ``wall_ik80_table3_validation`` failed on its first condition (the racks)."""
 
 from benchmarks.runner import Spec
 

@@ -3,7 +3,9 @@ earlier Table 3 test run used (offset 146: racks 70146-70155), the Katana's ``ge
 8 rounds each), the target found by the planner's segmenter, beside ``wall_ik80_control_table3_test`` (40, the commit
 before the change, same racks). To be run only if the validation rule of ``wall_ik80_table3_validation`` held.
 Pre-registered before the run: items unloaded against the control's, and #23's targets (plates at least 85%, bowls
-75%, mugs 60% of attempts)."""
+75%, mugs 60% of attempts).
+
+Not run: the rule of ``wall_ik80_table3_validation`` failed on its first condition (the racks)."""
 
 from benchmarks.runner import Spec
 

@@ -13,7 +13,13 @@ loses against its control, and (3) ``benchmarks.geometric_speed`` (validation sp
 run back to back at the two commits on one machine gives each robot's and group's plan p90 at most 1.1 times the
 control's; where it shows a WAM plan that differs (``compare``'s theta check), the WAM's Table 1 validation (offset
 22000) is run too and must gain at least as many robust successes as it loses. Then, and only then, the test specs
-run (``wall_ik80_table3_test``; ``wall_ik80_table1_test`` where a validation Table 1 trial differed)."""
+run (``wall_ik80_table3_test``; ``wall_ik80_table1_test`` where a validation Table 1 trial differed).
+
+Measured: 10 items against the control's 10 (plates 10 of 33 attempts against 10 of 33, bowls 0 of 18 against 0 of
+18). Nine racks ran attempt for attempt the same; on the tenth (2070166) the order of the attempts differed and
+neither unloaded an item. The rule failed on its first condition: the default stays 40, and the Table 1 validation,
+``geometric_speed`` and test specs were not run (the two Table 1 runs were stopped part-way once the racks had
+decided; their partial logs were not kept)."""
 
 from benchmarks.runner import Spec
 
