@@ -43,7 +43,7 @@ MERGE_FRACTION = 1e-7
 #: estimate printed before a decomposition.
 COACD_SECONDS_PER_FACE = 0.0006
 COACD_WORST_SECONDS_PER_FACE = 0.0065
-CACHE_VERSION = "v3"  # bump when the repair pipeline changes what is decomposed
+CACHE_VERSION = "v4"  # bump when the repair pipeline changes what is decomposed
 
 
 def cache_dir() -> Path:
@@ -217,21 +217,49 @@ def _components(F: np.ndarray, n_vertices: int) -> np.ndarray:
     return labels[: len(F)]
 
 
-def _outward(V: np.ndarray, F: np.ndarray) -> tuple[np.ndarray, int]:
-    """Each component turned outward (positive signed volume); returns the faces and how many components flipped."""
+def _outward(V: np.ndarray, F: np.ndarray) -> tuple[np.ndarray, int, int]:
+    """Each component turned outward (positive signed volume), except a cavity: a component inside an odd number of
+    the others (a hollow part's inner shell), which is turned inward, so that its volume is taken off. Returns the
+    faces, how many components were turned and how many are cavities."""
     if len(F) == 0:
-        return F, 0
+        return F, 0, 0
     labels = _components(F, len(V))
     v = V[F]
     signed = np.einsum("ij,ij->i", v[:, 0], np.cross(v[:, 1], v[:, 2]))
+    comps = np.unique(labels)
+    sign = {c: 1.0 if signed[labels == c].sum() >= 0 else -1.0 for c in comps}
+    cavity = {c: False for c in comps}
+    if len(comps) > 1:
+        lo = {c: V[F[labels == c]].reshape(-1, 3).min(0) for c in comps}
+        hi = {c: V[F[labels == c]].reshape(-1, 3).max(0) for c in comps}
+        for c in comps:
+            q = V[F[labels == c][0, 0]]
+            around = 0
+            for d in comps:
+                if d == c or np.any(lo[c] < lo[d]) or np.any(hi[c] > hi[d]):  # c's box must lie in d's
+                    continue
+                around += abs(_winding_number(v[labels == d], q)) > 0.5
+            cavity[c] = around % 2 == 1
     F = F.copy()
-    flipped = 0
-    for c in np.unique(labels):
-        sel = labels == c
-        if signed[sel].sum() < 0:
+    turned = 0
+    for c in comps:
+        want = -1.0 if cavity[c] else 1.0
+        if sign[c] != want:
+            sel = labels == c
             F[sel] = F[sel][:, ::-1]
-            flipped += 1
-    return F, flipped
+            turned += 1
+    return F, turned, int(sum(cavity.values()))
+
+
+def _winding_number(triangles: np.ndarray, q: np.ndarray) -> float:
+    """The winding number of the triangles ``(M, 3, 3)`` (a closed surface: about 1 inside, 0 outside, its sign the
+    surface's orientation) about the point ``q``, from their solid angles (Van Oosterom and Strackee)."""
+    a, b, c = (triangles[:, k] - q for k in range(3))
+    la, lb, lc = (np.linalg.norm(x, axis=1) for x in (a, b, c))
+    num = np.einsum("ij,ij->i", a, np.cross(b, c))
+    den = la * lb * lc + np.einsum("ij,ij->i", a, b) * lc + np.einsum("ij,ij->i", a, c) * lb
+    den += np.einsum("ij,ij->i", b, c) * la
+    return float(2.0 * np.arctan2(num, den).sum() / (4.0 * np.pi))
 
 
 def _boundary_loops(F: np.ndarray) -> list[list[int]]:
@@ -266,9 +294,9 @@ def load_mesh_geometry(path, scale: float = 1.0) -> MeshGeometry:
     Repairs: vertices at one position merged; degenerate faces (a repeated vertex, or zero area) and
     duplicate faces (the same three vertices in any order) dropped, or every copy where the triangle is a
     two-sided sheet rather than part of a surface (see :func:`_drop_duplicates`); unused vertices dropped;
-    faces wound consistently and outward; holes up to :data:`MAX_HOLE_FRACTION` of the mesh's size closed.
-    Raises :class:`ObjectError` for an unreadable or empty file; an open mesh is returned with ``closed``
-    False.
+    faces wound consistently and outward, a closed inner shell (a hollow part's cavity) inward; holes up to
+    :data:`MAX_HOLE_FRACTION` of the mesh's size closed. Raises :class:`ObjectError` for an unreadable or empty
+    file; an open mesh is returned with ``closed`` False.
     """
     path = Path(path)
     V, F = _read_any(path)
@@ -308,7 +336,7 @@ def load_mesh_geometry(path, scale: float = 1.0) -> MeshGeometry:
     if new_faces:
         F = np.vstack([F, np.asarray(new_faces, dtype=np.int64)])
     repairs["filled_holes"] = filled
-    F, flipped = _outward(V, F)
+    F, flipped, repairs["cavities"] = _outward(V, F)
     repairs["inverted_components"] = flipped
     directed, _, inv_e, counts = _edges(F)
     bnd = directed[counts[inv_e] == 1]

@@ -132,6 +132,20 @@ def test_safe_repairs(tmp_path):
     assert obj.mass == pytest.approx(sphere.volume * 500, rel=0.01)
 
 
+def test_a_hollow_part_keeps_its_cavity_inside(tmp_path):
+    # a box with a closed inner shell (both wound outward, as a modeller exports a hollow part) and a die loose in
+    # the cavity: the shell's volume is taken off, the die's counted (the cavity was turned outward, as solid)
+    outer, inner = trimesh.creation.box((0.1, 0.1, 0.1)), trimesh.creation.box((0.08, 0.08, 0.08))
+    die = trimesh.creation.box((0.02, 0.02, 0.02))
+    trimesh.util.concatenate([outer, inner, die]).export(tmp_path / "hollow.obj")
+    geo = load_mesh_geometry(tmp_path / "hollow.obj")
+    assert geo.repairs["cavities"] == 1 and geo.repairs["inverted_components"] == 1
+    assert geo.volume() == pytest.approx(0.1**3 - 0.08**3 + 0.02**3, rel=1e-9)
+    trimesh.util.concatenate([outer, die.apply_translation([0.2, 0.0, 0.0])]).export(tmp_path / "two.obj")
+    apart = load_mesh_geometry(tmp_path / "two.obj")  # two solids side by side: no cavity
+    assert apart.repairs["cavities"] == 0 and apart.volume() == pytest.approx(0.1**3 + 0.02**3, rel=1e-9)
+
+
 def _punch(F: np.ndarray, centres) -> np.ndarray:
     """``F`` without the faces around each vertex in ``centres`` (one small hole per vertex)."""
     return F[~np.isin(F, centres).any(axis=1)]
