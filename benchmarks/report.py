@@ -160,6 +160,10 @@ VARIANT_SPECS: dict[str, str] = {
     },
     "wall_ik80_table3_validation": "GeometricConfig.wall_max_ik 80 (left 40)",
     **{
+        f"mirror_cap_{name}": "GeometricConfig.mirror_depth_cap on (left off)"
+        for name in ("table1_validation", "table3_validation", "table3_test")
+    },
+    **{
         f"masked_median{run}_control_{name}": "GeometricConfig.masked_median_px None (replaced by 9)"
         for run in ("", "2")
         for name in ("table1_validation", "table3_validation", "table1_test")
