@@ -123,6 +123,27 @@ def test_the_mirror_about_the_top_recentres_a_half_seen_dome():
     assert np.ptp(completed[:, 0]) == pytest.approx(0.2, abs=0.01)  # the full 20 cm across, along the view
 
 
+def test_the_mirror_depth_cap_holds_the_plane_where_nothing_seen_contradicts_a_far_one():
+    """A 10 x 10 cm patch seen over its whole depth, everything behind it hidden by a nearer occluder: no plane is
+    contradicted, so the far end of the run lies ``reach`` beyond the patch and doubles it; the depth cap holds the
+    plane at half the patch's larger extent from its nearest point, so the completion is no deeper than the patch."""
+    from grasp_opt.methods.geometric import visibility_mirror
+
+    T = np.eye(4)
+    T[:3, :3] = np.array([[0.0, 0.0, 1.0], [-1.0, 0.0, 0.0], [0.0, -1.0, 0.0]])  # optical axis along world +x
+    T[:3, 3] = [0.0, 0.0, 0.5]
+    K = np.array([[200.0, 0.0, 88.0], [0.0, 200.0, 72.0], [0.0, 0.0, 1.0]])
+    depth = np.full((144, 176), 0.3)  # an occluder 30 cm in front of the camera hides everything behind
+    g = np.linspace(0.0, 0.1, 11)
+    x, y = np.meshgrid(g, g - 0.05)
+    seen = np.c_[1.0 + x.ravel(), y.ravel(), 0.5 + 0.5 * x.ravel()]  # 10 cm deep along the view, 10 cm across
+    free, far = visibility_mirror(seen, depth, K, T)
+    capped, held = visibility_mirror(seen, depth, K, T, depth_cap=True)
+    assert far.violation == 0.0 and not far.capped and far.offset > 1.2
+    assert held.capped and held.offset == pytest.approx(1.05, abs=1e-9)
+    assert np.ptp(free[:, 0]) > 0.3 and np.ptp(capped[:, 0]) == pytest.approx(0.1, abs=1e-9)
+
+
 def test_the_visibility_mirror_finds_the_middle_of_a_half_seen_ball():
     """On the simulated sensor's view of a ball (raw points; the denoised ones probe the planes), the plane the
     sensor's free space contradicts least passes within 1.5 cm of the ball's centre along the view, and the

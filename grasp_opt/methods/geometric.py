@@ -215,6 +215,9 @@ class GeometricConfig:
     mirror_tolerance: float = 0.02  # [m] a mirrored point this far in front of the seen depth is a violation
     mirror_max_violation: float = 0.15  # no mirror where every plane's violated fraction exceeds this
     mirror_plane: str = "far"  # which plane of the least violated run: its "far" end or its "mean" (docstring)
+    # the mirror plane held so that the completion is no deeper along the view than the larger of the seen depth and
+    # the seen width across the view (``visibility_mirror``'s ``depth_cap``)
+    mirror_depth_cap: bool = False
     denoised_retry: bool = True  # where the raw points admit no section grasp, the denoised ones are tried
     side: str = "fallback"  # level approaches (``side_grasps``): "off", "fallback" (where no top-down grasp), "merge"
     side_weight: float = 0.0  # score added to a side grasp when ranked with the top-down ones
@@ -625,6 +628,7 @@ class MirrorChoice:
     offset: float | None
     violation: float
     scanned: int
+    capped: bool = False  # the chosen plane was moved nearer by ``depth_cap``
 
 
 def least_violated_run(fractions: np.ndarray, slack: float) -> tuple[int, int]:
@@ -653,6 +657,7 @@ def visibility_mirror(
     reach: float = 0.15,
     plane: str = "far",
     depth_median: np.ndarray | None = None,
+    depth_cap: bool = False,
 ) -> tuple[np.ndarray, MirrorChoice]:
     """``points`` (world, the seen surface of the target) completed by their mirror image about the vertical plane
     facing the camera that the sensor's view contradicts least (the symmetry prior with a visibility check, after
@@ -677,7 +682,13 @@ def visibility_mirror(
     unchanged (``offset`` None). A fully seen object (a box or a plate from above) is its own mirror there.
     ``MirrorChoice.violation`` is the least violated fraction: NaN where nothing was scanned (fewer than 10
     points, or a camera within about 6 degrees of straight above them), inf where no plane had 10 mirrored
-    points on pixels with depth."""
+    points on pixels with depth.
+
+    With ``depth_cap``, the plane is held at most half the larger of the probe points' extent along ``view`` and their
+    width across it beyond the nearest probe point (``MirrorChoice.capped`` where that moved it): a mirror image cannot
+    make a shape deeper than it is seen or wide. Without the cap, a target seen over its whole depth (a bowl tilted
+    towards the camera, seen from inside) whose back is hidden by a taller neighbour admits planes far behind it,
+    where nothing the sensor saw contradicts them, and the far end of their run doubles its depth."""
 
     if plane not in ("far", "mean"):
         raise PlannerInputError(f"visibility_mirror: plane must be 'far' or 'mean', got {plane!r}")
@@ -715,8 +726,14 @@ def visibility_mirror(
         return points, MirrorChoice(view, None, least, len(offsets))
     lo, hi = least_violated_run(fractions, 0.02)
     s = float(offsets[hi] if plane == "far" else offsets[lo : hi + 1].mean())
+    capped = False
+    if depth_cap:
+        across = np.array([-view[1], view[0], 0.0])
+        bound = float(u.min() + 0.5 * max(np.ptp(u), np.ptp(probe @ across)))
+        capped = s > bound
+        s = min(s, bound)
     mirrored = points + (2.0 * (s - points @ view))[:, None] * view
-    return np.vstack([points, mirrored]), MirrorChoice(view, s, least, len(offsets))
+    return np.vstack([points, mirrored]), MirrorChoice(view, s, least, len(offsets), capped)
 
 
 def silhouette_prism(cloud, step: float) -> tuple[np.ndarray, float] | None:
@@ -796,7 +813,9 @@ class TargetCompletion:
 
 
 def _mirror(points: np.ndarray, cloud: PreparedCloud, probe: np.ndarray | None, cfg: GeometricConfig):
-    """:func:`visibility_mirror` of ``points`` in ``cloud``'s depth image with ``cfg``'s settings."""
+    """:func:`visibility_mirror` of ``points`` in ``cloud``'s depth image with ``cfg``'s settings; the depth cap
+    (``mirror_depth_cap``) not for a :func:`standing_wall` (a plate standing in a rack, seen along its plane, is far
+    deeper than it is seen or wide)."""
     obs = cloud.observation
     return visibility_mirror(
         points,
@@ -808,6 +827,7 @@ def _mirror(points: np.ndarray, cloud: PreparedCloud, probe: np.ndarray | None, 
         cfg.mirror_max_violation,
         plane=cfg.mirror_plane,
         depth_median=cloud.depth_median,
+        depth_cap=cfg.mirror_depth_cap and not standing_wall(points, cfg),
     )
 
 
@@ -1083,7 +1103,8 @@ class GeometricGrasps(GraspMethod):
         if mirror_choice is not None:
             v = mirror_choice.violation
             diagnostics["mirror"] = {"offset_m": mirror_choice.offset, "violation": v if np.isfinite(v) else None,
-                                     "planes_scanned": mirror_choice.scanned}  # fmt: skip
+                                     "planes_scanned": mirror_choice.scanned,
+                                     "capped": mirror_choice.capped}  # fmt: skip
         return ScoredGrasps(
             self.name,
             theta,
