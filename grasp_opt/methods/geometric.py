@@ -217,7 +217,7 @@ class GeometricConfig:
     mirror_plane: str = "far"  # which plane of the least violated run: its "far" end or its "mean" (docstring)
     # the mirror plane held so that the completion is no deeper along the view than the larger of the seen depth and
     # the seen width across the view (``visibility_mirror``'s ``depth_cap``)
-    mirror_depth_cap: bool = True
+    mirror_depth_cap: bool = False
     denoised_retry: bool = True  # where the raw points admit no section grasp, the denoised ones are tried
     side: str = "fallback"  # level approaches (``side_grasps``): "off", "fallback" (where no top-down grasp), "merge"
     side_weight: float = 0.0  # score added to a side grasp when ranked with the top-down ones
