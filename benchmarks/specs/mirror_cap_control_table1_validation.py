@@ -1,7 +1,9 @@
 """The control of ``mirror_cap_table1_validation``: ``GeometricConfig.mirror_depth_cap`` off, at the commit before
 the change, fresh Table 1 validation scenes (offset 22001, ``geometric_refined``), both robots, the WAM's arm run
 only where its completions change on these scenes (the rule is pre-registered in ``mirror_cap_table3_validation``:
-at least as many robust successes gained as lost)."""
+at least as many robust successes gained as lost).
+
+Run for the Katana only (46 robust of 114); the WAM's arm was not run."""
 
 from benchmarks.runner import Spec
 

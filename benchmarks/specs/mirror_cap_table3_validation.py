@@ -16,7 +16,14 @@ racks unload at least as many items as the control's, and (2) the Katana's Table
 (``mirror_cap_table1_validation``, offset 22001, ``geometric_refined``) gains at least as many robust successes as it
 loses against its control; where the WAM's completions on the Table 1 validation scenes change (checked offline on
 the same scenes before the runs), the WAM's Table 1 validation (same offset) must gain at least as many robust
-successes as it loses too. Then the test specs run once (``mirror_cap_table3_test``, racks from offset 146)."""
+successes as it loses too. Then the test specs run once (``mirror_cap_table3_test``, racks from offset 146).
+
+Measured: 14 items against the control's 14 (plates 13 of 36 attempts each, bowls 1 of 16 each); every attempt the
+same but one plate's score (same outcome). The Katana's Table 1 validation: robust 44 against 46 (0 gained, 2 lost:
+the softball at 2022232 and the cups at 2022246), lifts 55 against 56. The rule failed on its second condition: the
+cap stays off, and the WAM's Table 1 validation and the test specs were not run. Offline before the runs (used
+scenes, offset 22000, completions only): the cap changed 9 of 114 Katana and 16 of 114 WAM completions, the WAM's
+mean absolute ``far_m`` on those 2.8 cm against 2.2 cm with it."""
 
 from benchmarks.runner import Spec
 
