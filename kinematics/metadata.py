@@ -50,6 +50,10 @@ class HandDof:
         return {j: c * value + self.offsets.get(j, 0.0) for j, c in self.joints.items()}
 
 
+#: How a finger drive holds after closing (:attr:`FingerDrive.hold`).
+HOLD_MODES = ("position", "torque")
+
+
 @dataclass(frozen=True)
 class FingerDrive:
     """The finger drives' physical figures (used by the simulator's ``sim.finger_drive``; units SI).
@@ -63,6 +67,10 @@ class FingerDrive:
     ``grip_lever``: ``primary_stall`` per newton of grip force (the force each finger presses on the object),
     so that a grip force F stands for a stall of F x ``grip_lever`` (``sim.finger_drive.HandDrive.set_stall_force``);
     e.g. 2 L (m) for two coupled fingers on one revolute drive pressing at a lever L; ``None`` when not stated.
+    ``hold``: how a stopped driven joint holds after closing (:data:`HOLD_MODES`): ``"position"`` (the default), where
+    it stopped, as a drive that is not backdrivable does (the BarrettHand's worm gears), so that a finger whose
+    object slips away presses less; ``"torque"``, on with the stall, as a motor commanded to its closed position under
+    a torque limit does, so that the finger follows the object.
     """
 
     closing_speed: float
@@ -70,6 +78,7 @@ class FingerDrive:
     coupled_speed: float | None = None
     coupled_stall: float | None = None
     grip_lever: float | None = None
+    hold: str = "position"
 
 
 @dataclass(frozen=True)
@@ -312,7 +321,10 @@ def _drive(path: Path, r: _Reader) -> FingerDrive:
         out[key] = value
     if (out["coupled_speed"] is None) != (out["coupled_stall"] is None):
         raise RobotModelError(f"{path}: fields 'drive.coupled_speed' and 'drive.coupled_stall' go together")
-    return FingerDrive(**out)
+    hold = d.raw.get("hold", "position")
+    if hold not in HOLD_MODES:
+        raise RobotModelError(f"{path}: field 'drive.hold' must be one of {', '.join(HOLD_MODES)}; got {hold!r}")
+    return FingerDrive(**out, hold=hold)
 
 
 def _names(path: Path, r: _Reader, key: str) -> tuple[str, ...]:

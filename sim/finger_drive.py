@@ -22,7 +22,11 @@ and 2). A coupled joint (the distal link) follows its joint equality while the d
 breakaway this module switches that equality off and ramps the coupled joint's own servo (an actuator on a
 fixed tendon whose length is the coupling residual, ``ctrl`` = the extra bend beyond the coupling) at
 ``drive.coupled_speed`` until its force passes ``drive.coupled_stall`` or the joint reaches its limit.
-After :meth:`HandDrive.close` returns, the frozen targets keep the grip (the servos hold).
+After :meth:`HandDrive.close` returns, the frozen targets keep the grip (the servos hold): the metadata's
+``drive.hold`` "position" (the default). With ``drive.hold`` "torque" (a motor commanded to its closed position
+under a torque limit, which presses on when its object slips away) the caller calls :meth:`HandDrive.hold` before
+every later step: it sets each driven joint's servo target where the servo pushes with that closing's stall at the
+finger's present position, so the finger keeps pressing with the stall wherever the object lets it go.
 
 The stall (``primary_stall``) is the hand metadata's unless overridden: per closing by
 ``DriveConfig.primary_stall`` (the driven joint's units), or for every closing of a :class:`HandDrive` by
@@ -134,6 +138,7 @@ class HandDrive:
             raise SimError(f"{robot.name}: hand.json has no 'drive' section (the finger drives' speed and torques)")
         self.drive = meta.drive
         self.primary_stall = float(meta.drive.primary_stall)
+        self.last_stall: float | None = None  # the stall of the last :meth:`close` (what :meth:`hold` keeps)
         self._robot_name = robot.name
         self.model = model
         self._mj = mujoco
@@ -253,6 +258,18 @@ class HandDrive:
         g, b = m.actuator_gainprm[a][0], m.actuator_biasprm[a]
         return float(-(b[0] + b[1] * data.actuator_length[a]) / g)
 
+    def hold(self, data) -> None:
+        """After :meth:`close`, a torque hold's control for the next step: each driven joint's servo target set where
+        the servo pushes with the last closing's stall at the joint's present position (``drive.hold`` "torque"; the
+        caller calls it before every step). Raises :class:`SimError` before any closing."""
+        if self.last_stall is None:
+            raise SimError("HandDrive.hold: close the hand first (hold keeps the last closing's stall)")
+        m = self.model
+        for f in self.fingers:
+            data.ctrl[f.actuator] = self._hold_ctrl(data, f.actuator) + self.last_stall / float(
+                m.actuator_gainprm[f.actuator][0]
+            )
+
     def close(self, data, step: Callable[[int], None] | None = None, config: DriveConfig | None = None) -> CloseReport:
         """Close every closing dof from where it is; return how each stopped. ``step(n)`` advances the
         simulation n steps (default ``mujoco.mj_step``; the harness passes its own, with its checks)."""
@@ -263,6 +280,7 @@ class HandDrive:
             if cfg.primary_stall is None
             else self._checked_stall(cfg.primary_stall, "DriveConfig.primary_stall")
         )
+        self.last_stall = stall
         if step is None:
 
             def step(n: int) -> None:

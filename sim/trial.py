@@ -110,12 +110,21 @@ class TrialConfig:
     disturbance_s: float = 2.0  # [s] per direction of the robust test
     disturb: bool = True  # run the 6-direction disturbance after a successful hold (robust success)
     grip_force: float | None = None  # [N] the finger drives' stall force; None: the hand metadata's drive
+    # how the fingers hold after closing ("position" or "torque", ``kinematics.metadata.FingerDrive.hold``); None: the
+    # hand metadata's drive
+    hold: str | None = None
 
     def validate(self) -> TrialConfig:
+        from kinematics.metadata import HOLD_MODES
+
         for name, value in self.__dict__.items():
             if name == "disturb":
                 if not isinstance(value, bool):
                     raise SimError(f"TrialConfig.disturb must be True or False; got {value!r}")
+                continue
+            if name == "hold":
+                if value is not None and value not in HOLD_MODES:
+                    raise SimError(f"TrialConfig.hold must be None or one of {', '.join(HOLD_MODES)}; got {value!r}")
                 continue
             if name == "grip_force" and value is None:
                 continue
@@ -255,6 +264,7 @@ class TrialRun:
         self.hand_frame_body = m.body(meta.hand_frame).id
         self.hand_root_body = m.body(meta.hand_root_body).id
         self.steps = 0
+        self._torque_hold = None  # the HandDrive whose ``hold`` runs before every step, once a torque-held hand closed
         self.p0 = self.data.xpos[self.target_body].copy()
         self.z0 = float(self.p0[2])
 
@@ -269,6 +279,8 @@ class TrialRun:
         ``approach_collision``."""
         mj, m, d = self.mj, self.model, self.data
         for _ in range(n):
+            if self._torque_hold is not None:
+                self._torque_hold.hold(d)
             mj.mj_step(m, d)
             self.steps += 1
             if watch is not None and d.ncon:
@@ -414,14 +426,18 @@ class TrialRun:
 
     def close_hand(self) -> None:
         """Close the hand with its finger drives (:mod:`sim.finger_drive`: the real drives' closing speed,
-        TorqueSwitch breakaway and non-backdrivable holding). How each finger stopped, the peak finger speed
-        and the closing time are kept in ``self.close_report`` (a :class:`sim.finger_drive.CloseReport`)."""
+        TorqueSwitch breakaway and holding). How each finger stopped, the peak finger speed and the closing time are
+        kept in ``self.close_report`` (a :class:`sim.finger_drive.CloseReport`). Where the hold is "torque"
+        (``cfg.hold``, else the hand metadata's ``drive.hold``), every later :meth:`step` first calls the drive's
+        :meth:`~sim.finger_drive.HandDrive.hold`."""
         from sim.finger_drive import HandDrive
 
         drive = HandDrive(self.model, self.robot)
         if self.cfg.grip_force is not None:
             drive.set_stall_force(self.cfg.grip_force)
         self.close_report = drive.close(self.data, self.step)
+        if (self.cfg.hold or drive.drive.hold) == "torque":
+            self._torque_hold = drive
 
 
 @dataclass(frozen=True)

@@ -143,6 +143,46 @@ def test_the_gripper_uses_the_same_interface_and_stops_at_its_grip_force(katana)
     assert rep.peak_speed < 1.05 * katana.metadata.drive.closing_speed
 
 
+def test_a_torque_hold_presses_on_where_the_object_gives_way_and_a_position_hold_does_not(katana):
+    """The Katana closed on a fixed 4 cm box; then the box stops colliding (an object slipping out of the grip).
+    Held in position, the finger moves on by the servo's stretch at the stall only; held with torque
+    (``HandDrive.hold`` before every step), it closes on towards its limit. While the box is there, the torque
+    hold presses with the stall."""
+    joint = next(iter(katana.metadata.hand_dofs[0].joints))
+    stall = katana.metadata.drive.primary_stall
+    moved = {}
+    for mode in ("position", "torque"):
+        model, data = _hand_model(katana, 0.02)
+        drive = HandDrive(model, katana)
+        drive.close(data)
+        act = model.actuator(katana.metadata.hand_dofs[0].actuator).id
+        forces = []
+        for _ in range(150):  # 0.3 s in contact
+            if mode == "torque":
+                drive.hold(data)
+            mujoco.mj_step(model, data)
+            forces.append(float(data.actuator_force[act]))
+        if mode == "torque":
+            assert np.allclose(forces[10:], stall, rtol=0.15)
+        q0 = _q(model, data, joint)
+        box = model.geom("fixed_box").id
+        model.geom_contype[box] = model.geom_conaffinity[box] = 0
+        for _ in range(250):  # 0.5 s without the box
+            if mode == "torque":
+                drive.hold(data)
+            mujoco.mj_step(model, data)
+        moved[mode] = _q(model, data, joint) - q0
+    kp = 50.0  # the gripper servo's gain (robots/katana_gripper/README.md)
+    assert moved["position"] < stall / kp + 0.02
+    assert moved["torque"] > 0.15
+
+
+def test_hold_before_any_closing_is_refused(katana):
+    model, data = _hand_model(katana, 0.02)
+    with pytest.raises(SimError, match="close the hand first"):
+        HandDrive(model, katana).hold(data)
+
+
 def test_a_hand_without_a_drive_section_is_refused(katana):
     robot = katana.placed(katana.transform_base_to_world)
     robot.metadata = dataclasses.replace(robot.metadata, drive=None)
@@ -181,3 +221,11 @@ def test_a_floating_hand_grasps_a_free_block_without_shoving_it(name, above):
     for _ in range(250):
         mujoco.mj_step(model, data)
     assert data.xpos[block][2] - z0 > 0.08
+
+
+def test_a_trial_config_names_an_unknown_hold():
+    from sim.trial import TrialConfig
+
+    assert TrialConfig(hold="torque").validate().hold == "torque"
+    with pytest.raises(SimError, match="TrialConfig.hold must be None or one of position, torque"):
+        TrialConfig(hold="stiff").validate()

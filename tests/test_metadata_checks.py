@@ -113,3 +113,12 @@ def test_a_misspelt_element_is_named_not_a_keyframe_size(folder):
     from kinematics._checks import mujoco_complaint
 
     assert "unrecognized element" in mujoco_complaint(folder / "wam_barrett.xml")  # what it adds when Pinocchio fails
+
+
+def test_a_drive_hold_mode_is_read_and_an_unknown_one_is_named(folder):
+    assert load_metadata(folder / "hand.json").drive.hold == "position"  # the default, where the file says none
+    path = _edit(folder, lambda raw: raw["drive"].update({"hold": "torque"}))
+    assert load_metadata(path).drive.hold == "torque"
+    path = _edit(folder, lambda raw: raw["drive"].update({"hold": "stiff"}))
+    with pytest.raises(RobotModelError, match=r"hand\.json: field 'drive\.hold' must be one of position, torque"):
+        load_metadata(path)
