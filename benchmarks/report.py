@@ -151,6 +151,10 @@ VARIANT_SPECS: dict[str, str] = {
     "rise_slack_table1_validation": "GeometricConfig.rule_rise_slack 0 (left None)",
     "depth_noise0_table1_validation": "the depth camera without range noise (an ablation of the sensor, not a setting)",
     **{
+        f"hold_torque_{name}": "the fingers holding with the stall (an ablation of the judge, not a setting)"
+        for name in ("table1_validation", "table3_validation")
+    },
+    **{
         f"open_top_filtered_{name}": "GeometricConfig.open_top_filtered on (left off)"
         for name in ("table1_validation", "table3_validation")
     },

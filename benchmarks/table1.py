@@ -241,7 +241,9 @@ class Table1:
     classes and validation-only shapes, e.g. ``("upturned_bowl",)``), ``mesh`` (a user mesh instead of the
     classes; split ``user``), ``mesh_scale``, ``mass`` (kg) and ``allow_open`` for it, ``depth_noise_m`` (the
     depth camera's range noise, the standard deviation on the z-depth in m; None: the sensor's default,
-    :class:`sim.sensors.DepthCameraConfig`): an ablation of the sensor, the same scenes otherwise."""
+    :class:`sim.sensors.DepthCameraConfig`): an ablation of the sensor, the same scenes otherwise; ``hold`` (how the
+    fingers hold after closing, ``"position"`` or ``"torque"``, :attr:`sim.trial.TrialConfig.hold`; None: the hand
+    metadata's): an ablation of the judge's finger drive."""
 
     name = "table1"
     key_fields = ("seed", "method", "class")
@@ -249,13 +251,14 @@ class Table1:
     together = False
     guarded = True
     options = {"model": None, "budget": None, "oracle": 0, "meshes": True, "mesh": None, "mesh_scale": 1.0,
-               "mass": None, "allow_open": False, "classes": None, "depth_noise_m": None}  # fmt: skip
+               "mass": None, "allow_open": False, "classes": None, "depth_noise_m": None, "hold": None}  # fmt: skip
 
     def prepare(self, spec, robot_name: str, methods, out: Path):
         import sim  # noqa: F401
         from benchmarks.runner import Prepared, SpecError
         from grasp_opt import GraspModel, get_method, heuristic_model
         from kinematics import load_robot
+        from kinematics.metadata import HOLD_MODES
         from sim.errors import ObjectError
         from sim.harness import TrialConfig
         from sim.mesh_objects import load_mesh_object
@@ -270,6 +273,9 @@ class Table1:
             isinstance(noise, (int, float)) and not isinstance(noise, bool) and np.isfinite(noise) and noise >= 0
         ):
             raise SpecError(f"option depth_noise_m must be a standard deviation >= 0 in metres or None; got {noise!r}")
+        hold = o["hold"]
+        if hold is not None and hold not in HOLD_MODES:
+            raise SpecError(f"option hold must be None or one of {', '.join(HOLD_MODES)}; got {hold!r}")
         if (spec.split == "user") != (o["mesh"] is not None):
             raise SpecError("split 'user' runs a mesh (option mesh) and a mesh runs split 'user'")
         try:
@@ -296,14 +302,16 @@ class Table1:
         run_id = f"{robot.name}/{method}/{spec.judge.target}/model={o['model']}/budget={o['budget']}/grip={grip}"
         if noise is not None:  # a log of the default sensor is not continued with another
             run_id += f"/depth_noise={float(noise):g}"
+        if hold is not None:  # nor a log of the hand's hold with another
+            run_id += f"/hold={hold}"
         config = {"robot": robot_name, "split": spec.split, "trials_per_class": spec.trials_per_unit, "method": method,
                   "model": o["model"], "budget": o["budget"], "target": spec.judge.target, "grip_force": grip,
                   "mesh": o["mesh"], "mesh_scale": o["mesh_scale"], "mass": o["mass"], "allow_open": o["allow_open"],
                   "seed": spec.seed_offset, "out": str(out), "oracle": o["oracle"], "classes": names,
-                  "meshes": o["meshes"], "depth_noise_m": noise}  # fmt: skip
+                  "meshes": o["meshes"], "depth_noise_m": noise, "hold": hold}  # fmt: skip
         depth = None if noise is None else DepthCameraConfig(noise_sigma=float(noise)).validate()
         state = {"trials": trials, "names": names, "model": model, "budget": o["budget"], "oracle": o["oracle"],
-                 "trial_config": TrialConfig(grip_force=grip), "depth_config": depth}  # fmt: skip
+                 "trial_config": TrialConfig(grip_force=grip, hold=hold), "depth_config": depth}  # fmt: skip
         return Prepared(
             robot,
             tuple(methods),

@@ -70,12 +70,14 @@ def unload_rack(
     grip_force=None,
     kinds: tuple[str, ...] | None = None,
     mount_raise_m: float | None = None,
+    hold: str | None = None,
 ) -> dict:
     """Unload one rack (see the module text); returns its summary. Logged rounds are replayed, not rerun.
     ``grip_force`` (N): the hand's stall force in the judge (None: hand.json's). ``kinds``: the rack's item kinds
     (the ``dishwasher`` scene kind's option; None: plates, bowls and mugs). ``mount_raise_m``: how much higher the
     robot stands than on the table scenes (the kind's option; None: its default,
-    :data:`sim.scene_kinds.dishwasher.MOUNT_RAISE_M`)."""
+    :data:`sim.scene_kinds.dishwasher.MOUNT_RAISE_M`). ``hold``: how the fingers hold after closing
+    (:attr:`sim.trial.TrialConfig.hold`; None: the hand metadata's)."""
     from sim.episode import Episode, target_observation
     from sim.harness import TrialConfig
     from sim.scene import make_scene
@@ -110,7 +112,7 @@ def unload_rack(
                 if not ep.result.ok:
                     unplannable_tries[item] += 1
                     continue
-                ep.execute(mode="arm", config=TrialConfig(grip_force=grip_force))
+                ep.execute(mode="arm", config=TrialConfig(grip_force=grip_force, hold=hold))
                 row = ep.record()
                 row.update(**approach_fields(ep.result))
                 row.update(
@@ -208,19 +210,21 @@ class Table3:
     and method (a logged round is replayed, not rerun). Split ``test`` (plates, bowls, mugs; seeds from
     :data:`SEED_BASE`) or ``validation`` (plates and bowls; seeds from :data:`VALIDATION_RACK_SEED_BASE`); no paired
     comparison (racks diverge after the first round). Options: ``model`` (a model JSON; None: the shipped one),
-    ``max_rounds`` per rack."""
+    ``max_rounds`` per rack, ``mount_raise_m`` (the ``dishwasher`` kind's), ``hold`` (how the fingers hold after
+    closing, :attr:`sim.trial.TrialConfig.hold`; None: the hand metadata's: an ablation of the judge's finger drive)."""
 
     name = "table3"
     key_fields = ("rack_seed", "round", "method")
     pair_fields = None
     together = False
     guarded = True
-    options = {"model": None, "max_rounds": 8, "mount_raise_m": None}
+    options = {"model": None, "max_rounds": 8, "mount_raise_m": None, "hold": None}
 
     def prepare(self, spec, robot_name: str, methods, out: Path):
         from benchmarks.runner import Prepared, SpecError
         from grasp_opt import GraspModel, get_method
         from kinematics import load_robot
+        from kinematics.metadata import HOLD_MODES
 
         o = {**self.options, **spec.options}
         if spec.split not in ("test", "validation"):
@@ -242,15 +246,20 @@ class Table3:
         mount = o["mount_raise_m"]
         if mount is not None and (isinstance(mount, bool) or not isinstance(mount, int | float) or mount < 0):
             raise SpecError(f"option mount_raise_m must be a number of metres >= 0 or None; got {mount!r}")
+        hold = o["hold"]
+        if hold is not None and hold not in HOLD_MODES:
+            raise SpecError(f"option hold must be None or one of {', '.join(HOLD_MODES)}; got {hold!r}")
         run_id = f"{robot.name}/{method}/{spec.judge.target}/model={o['model']}/grip={grip}"
         if mount is not None:
             run_id += f"/mount={mount:g}"
+        if hold is not None:
+            run_id += f"/hold={hold}"
         config = {"robot": robot_name, "racks": spec.trials_per_unit, "method": method, "model": o["model"],
                   "max_rounds": o["max_rounds"], "target": spec.judge.target, "grip_force": grip,
                   "seed": spec.seed_offset, "split": spec.split, "kinds": list(kinds) if kinds else None,
-                  "mount_raise_m": mount, "out": str(out)}  # fmt: skip
+                  "mount_raise_m": mount, "hold": hold, "out": str(out)}  # fmt: skip
         state = {"model": model, "max_rounds": o["max_rounds"], "grip_force": grip, "rack_seeds": rack_seeds,
-                 "racks": {}, "kinds": kinds, "mount_raise_m": mount}  # fmt: skip
+                 "racks": {}, "kinds": kinds, "mount_raise_m": mount, "hold": hold}  # fmt: skip
         return Prepared(
             robot,
             (method,),
@@ -280,6 +289,7 @@ class Table3:
             st["grip_force"],
             st["kinds"],
             st["mount_raise_m"],
+            st["hold"],
         )
 
     def describe(self, run, row: dict, log) -> str:
