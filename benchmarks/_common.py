@@ -173,6 +173,20 @@ def add_judge_arguments(parser, grip_force: bool = True) -> None:
         )
 
 
+def hold_option(value):
+    """A benchmark's option ``hold`` (how the judge's fingers hold after closing): ``value`` as
+    :class:`sim.trial.TrialConfig` checks it, or a :class:`benchmarks.runner.SpecError` naming the option."""
+    from benchmarks.runner import SpecError
+    from sim.errors import SimError
+    from sim.trial import TrialConfig
+
+    try:
+        TrialConfig(hold=value).validate()
+    except SimError as e:
+        raise SpecError(f"option hold: {e}") from None
+    return value
+
+
 def check_judge_arguments(parser, args) -> None:
     """A ``--grip-force`` that is not a positive force is a ``parser`` error."""
     grip = getattr(args, "grip_force", None)

@@ -40,7 +40,7 @@ from pathlib import Path
 
 import numpy as np
 
-from benchmarks._common import add_judge_arguments, check_judge_arguments, save_figure
+from benchmarks._common import add_judge_arguments, check_judge_arguments, hold_option, save_figure
 
 
 def trial_row(
@@ -258,7 +258,6 @@ class Table1:
         from benchmarks.runner import Prepared, SpecError
         from grasp_opt import GraspModel, get_method, heuristic_model
         from kinematics import load_robot
-        from kinematics.metadata import HOLD_MODES
         from sim.errors import ObjectError
         from sim.harness import TrialConfig
         from sim.mesh_objects import load_mesh_object
@@ -273,9 +272,7 @@ class Table1:
             isinstance(noise, (int, float)) and not isinstance(noise, bool) and np.isfinite(noise) and noise >= 0
         ):
             raise SpecError(f"option depth_noise_m must be a standard deviation >= 0 in metres or None; got {noise!r}")
-        hold = o["hold"]
-        if hold is not None and hold not in HOLD_MODES:
-            raise SpecError(f"option hold must be None or one of {', '.join(HOLD_MODES)}; got {hold!r}")
+        hold = hold_option(o["hold"])
         if (spec.split == "user") != (o["mesh"] is not None):
             raise SpecError("split 'user' runs a mesh (option mesh) and a mesh runs split 'user'")
         try:

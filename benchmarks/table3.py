@@ -38,7 +38,7 @@ from pathlib import Path
 
 import numpy as np
 
-from benchmarks._common import add_judge_arguments, check_judge_arguments, save_figure
+from benchmarks._common import add_judge_arguments, check_judge_arguments, hold_option, save_figure
 from benchmarks.splits import VALIDATION_SEED_BASE
 from benchmarks.table2 import approach_fields
 
@@ -224,7 +224,6 @@ class Table3:
         from benchmarks.runner import Prepared, SpecError
         from grasp_opt import GraspModel, get_method
         from kinematics import load_robot
-        from kinematics.metadata import HOLD_MODES
 
         o = {**self.options, **spec.options}
         if spec.split not in ("test", "validation"):
@@ -246,9 +245,7 @@ class Table3:
         mount = o["mount_raise_m"]
         if mount is not None and (isinstance(mount, bool) or not isinstance(mount, int | float) or mount < 0):
             raise SpecError(f"option mount_raise_m must be a number of metres >= 0 or None; got {mount!r}")
-        hold = o["hold"]
-        if hold is not None and hold not in HOLD_MODES:
-            raise SpecError(f"option hold must be None or one of {', '.join(HOLD_MODES)}; got {hold!r}")
+        hold = hold_option(o["hold"])
         run_id = f"{robot.name}/{method}/{spec.judge.target}/model={o['model']}/grip={grip}"
         if mount is not None:
             run_id += f"/mount={mount:g}"

@@ -264,11 +264,9 @@ class HandDrive:
         caller calls it before every step). Raises :class:`SimError` before any closing."""
         if self.last_stall is None:
             raise SimError("HandDrive.hold: close the hand first (hold keeps the last closing's stall)")
-        m = self.model
+        gains = self.model.actuator_gainprm
         for f in self.fingers:
-            data.ctrl[f.actuator] = self._hold_ctrl(data, f.actuator) + self.last_stall / float(
-                m.actuator_gainprm[f.actuator][0]
-            )
+            data.ctrl[f.actuator] = self._hold_ctrl(data, f.actuator) + self.last_stall / float(gains[f.actuator][0])
 
     def close(self, data, step: Callable[[int], None] | None = None, config: DriveConfig | None = None) -> CloseReport:
         """Close every closing dof from where it is; return how each stopped. ``step(n)`` advances the
