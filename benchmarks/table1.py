@@ -232,6 +232,34 @@ def trial_plan(
     return trials, names
 
 
+#: ``targets`` options of :class:`Table1`: every trial, or only those whose target the depth camera returns no depth on.
+TARGET_SETS = ("all", "dark")
+
+#: A target with fewer of its pixels (ground truth) carrying a depth return than this is dark (the rule reads a
+#: target of fewer than 10 points as having no depth, ``grasp_opt.methods.geometric``).
+DARK_MAX_PIXELS = 10
+
+
+def dark_target(robot, cls: str | None, mesh, seed: int, depth_config=None) -> bool:
+    """Whether the depth camera returns (almost) no depth on a trial's target: fewer than :data:`DARK_MAX_PIXELS` of
+    the target's pixels (the ground-truth mask, as the trial's episode observes it) carry a range. The harness's
+    selection, from the scene and its observation alone (no plan, no physics beyond the settling)."""
+    from sim.scene import make_scene
+
+    if isinstance(mesh, MeshFile):
+        mesh = mesh.load()
+    scene = make_scene(
+        "single",
+        robot,
+        seed=seed,
+        object_class=cls,
+        mesh_object=mesh,
+        **({} if depth_config is None else {"depth_config": depth_config}),
+    )
+    obs, truth = scene.observe()
+    return int(np.count_nonzero(truth.target_mask() & (obs.depth > 0))) < DARK_MAX_PIXELS
+
+
 class Table1:
     """Table 1 as a runner benchmark (:mod:`benchmarks.runner`): one run per robot and method; a unit is one
     trial (class or mesh, scene seed), keyed in the log by seed, method and class. Options: ``model`` (a model
@@ -243,7 +271,9 @@ class Table1:
     depth camera's range noise, the standard deviation on the z-depth in m; None: the sensor's default,
     :class:`sim.sensors.DepthCameraConfig`): an ablation of the sensor, the same scenes otherwise; ``hold`` (how the
     fingers hold after closing, ``"position"`` or ``"torque"``, :attr:`sim.trial.TrialConfig.hold`; None: the hand
-    metadata's): an ablation of the judge's finger drive."""
+    metadata's): an ablation of the judge's finger drive; ``targets`` (:data:`TARGET_SETS`: ``"all"``, or ``"dark"``:
+    only the trials whose target the depth camera returns no depth on, :func:`dark_target`, so that the few of them
+    in a split are measured by scanning many scenes)."""
 
     name = "table1"
     key_fields = ("seed", "method", "class")
@@ -251,7 +281,8 @@ class Table1:
     together = False
     guarded = True
     options = {"model": None, "budget": None, "oracle": 0, "meshes": True, "mesh": None, "mesh_scale": 1.0,
-               "mass": None, "allow_open": False, "classes": None, "depth_noise_m": None, "hold": None}  # fmt: skip
+               "mass": None, "allow_open": False, "classes": None, "depth_noise_m": None, "hold": None,
+               "targets": "all"}  # fmt: skip
 
     def prepare(self, spec, robot_name: str, methods, out: Path):
         import sim  # noqa: F401
@@ -273,6 +304,8 @@ class Table1:
         ):
             raise SpecError(f"option depth_noise_m must be a standard deviation >= 0 in metres or None; got {noise!r}")
         hold = hold_option(o["hold"])
+        if o["targets"] not in TARGET_SETS:
+            raise SpecError(f"option targets must be one of {', '.join(TARGET_SETS)}; got {o['targets']!r}")
         if (spec.split == "user") != (o["mesh"] is not None):
             raise SpecError("split 'user' runs a mesh (option mesh) and a mesh runs split 'user'")
         try:
@@ -295,18 +328,23 @@ class Table1:
                 ) from None
         classes = None if o["classes"] is None else tuple(o["classes"])
         trials, names = trial_plan(spec.split, spec.trials_per_unit, spec.seed_offset, mesh, o["meshes"], classes)
+        depth = None if noise is None else DepthCameraConfig(noise_sigma=float(noise)).validate()
+        if o["targets"] == "dark":
+            trials = [(c, m, s) for c, m, s in trials if dark_target(robot, c, m, s, depth)]
         grip = spec.judge.grip_force
         run_id = f"{robot.name}/{method}/{spec.judge.target}/model={o['model']}/budget={o['budget']}/grip={grip}"
         if noise is not None:  # a log of the default sensor is not continued with another
             run_id += f"/depth_noise={float(noise):g}"
         if hold is not None:  # nor a log of the hand's hold with another
             run_id += f"/hold={hold}"
+        if o["targets"] != "all":
+            run_id += f"/targets={o['targets']}"
         config = {"robot": robot_name, "split": spec.split, "trials_per_class": spec.trials_per_unit, "method": method,
                   "model": o["model"], "budget": o["budget"], "target": spec.judge.target, "grip_force": grip,
                   "mesh": o["mesh"], "mesh_scale": o["mesh_scale"], "mass": o["mass"], "allow_open": o["allow_open"],
                   "seed": spec.seed_offset, "out": str(out), "oracle": o["oracle"], "classes": names,
-                  "meshes": o["meshes"], "depth_noise_m": noise, "hold": hold}  # fmt: skip
-        depth = None if noise is None else DepthCameraConfig(noise_sigma=float(noise)).validate()
+                  "meshes": o["meshes"], "depth_noise_m": noise, "hold": hold,
+                  "targets": o["targets"]}  # fmt: skip
         state = {"trials": trials, "names": names, "model": model, "budget": o["budget"], "oracle": o["oracle"],
                  "trial_config": TrialConfig(grip_force=grip, hold=hold), "depth_config": depth}  # fmt: skip
         return Prepared(

@@ -18,9 +18,10 @@ from grasp_opt.methods.geometric import (
     neighbour_checker,
     neighbours_of,
     open_top,
+    silhouette_prism,
     standing_wall,
 )
-from grasp_opt.perception.cloud import masked_median_points, voxel_downsample
+from grasp_opt.perception.cloud import PreparedCloud, masked_median_points, voxel_downsample
 from kinematics import load_robot
 from kinematics.surface_samples import box_surface_points
 from sim.episode import Episode
@@ -84,6 +85,29 @@ def test_a_target_without_depth_is_taken_from_its_silhouette_and_lifts():
     depth = result.diagnostics["dark_target"]["assumed_depth_m"]
     assert 0.03 < depth < 0.09  # the ball is 5-8 cm across: as deep as its shadow is wide
     assert ep.execute(mode="floating").success
+
+
+@pytest.mark.parametrize(("cls", "seed"), [("block", 23), ("upturned_bowl", 9)])
+def test_a_dark_targets_prism_is_as_high_as_the_target_read_three_quarters_back(cls, seed):
+    ep = Episode.start("wam_barrett", "single", seed, object_class=cls, target="oracle")  # a dark target
+    assert not ep.observation.point_mask.any()
+    obj = ep.scene.objects[ep.scene.target]
+    top = obj.transform_object_to_world[2, 3] + obj.spec.extents[2] / 2  # both stand on their base
+    cloud = PreparedCloud.from_observation(ep.observation)
+    view = silhouette_prism(cloud, 0.004)
+    back = silhouette_prism(cloud, 0.004, plane_fraction=0.75)
+    (centre, depth), (points, depth_back) = view, back
+    assert depth_back == depth
+    assert points[:, 2].max() == pytest.approx(top, abs=0.01)  # the top edge's ray, read near the far side
+    assert centre[:, 2].max() > top + 0.015  # read at the centre, the ray is higher by half the depth's rise
+    cam = ep.observation.transform_camera_to_world[:3, 3]
+    horizontal = (points - cam)[:, :2]
+    along = np.linalg.norm(horizontal, axis=1)
+    assert np.ptp(along) == pytest.approx(depth, abs=0.03)  # the whole assumed footprint, foot to far side
+    with pytest.raises(PlannerInputError, match="plane_fraction"):
+        silhouette_prism(cloud, 0.004, plane_fraction=1.5)
+    with pytest.raises(PlannerInputError, match="dark_plane_fraction"):
+        GeometricConfig(dark_plane_fraction=-0.1)
 
 
 def test_without_the_silhouette_a_dark_target_falls_back_to_the_sampler():

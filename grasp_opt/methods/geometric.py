@@ -132,6 +132,7 @@ from grasp_opt.methods.section_grasps import PointObject, recheck_at, section_gr
 from grasp_opt.methods.side_grasps import side_grasps
 from grasp_opt.methods.wall_grasps import WallGraspConfig, wall_grasps, wall_normal
 from grasp_opt.perception.cloud import (
+    SUPPORT_BAND_M,
     CloudIndex,
     PreparedCloud,
     masked_median_points,
@@ -210,6 +211,9 @@ class GeometricConfig:
     mirror: bool = False  # complete the unseen back half by its mirror about the top (off: see the docstring)
     top_quantile: float = 0.9  # the target's top: its points above this height quantile
     dark_targets: bool = True  # a target without depth: the prism of its silhouette (``silhouette_prism``)
+    # where the prism's height is read: the silhouette carried onto the vertical plane this fraction of the assumed
+    # depth beyond the target's foot (``silhouette_prism``'s ``plane_fraction``; 0.5 its centre, 1 its far side)
+    dark_plane_fraction: float = 0.5
     max_sections: int = 12  # sections searched per completion, level by level over the closing axes (decisions.md)
     visibility_mirror: bool = True  # complete the unseen back by ``visibility_mirror`` (see the docstring)
     mirror_tolerance: float = 0.02  # [m] a mirrored point this far in front of the seen depth is a violation
@@ -270,6 +274,9 @@ class GeometricConfig:
             )
         if self.side not in SIDE_MODES:
             raise PlannerInputError(f"GeometricConfig.side is {self.side!r}; use one of {', '.join(SIDE_MODES)}")
+        f = self.dark_plane_fraction
+        if isinstance(f, bool) or not isinstance(f, int | float) or not 0.0 <= f <= 1.0:
+            raise PlannerInputError(f"GeometricConfig.dark_plane_fraction must be a fraction in [0, 1]; got {f!r}")
         if not np.isfinite(self.side_weight):
             raise PlannerInputError(f"GeometricConfig.side_weight must be a finite score; got {self.side_weight!r}")
         q = self.top_cap_quantile
@@ -736,19 +743,38 @@ def visibility_mirror(
     return np.vstack([points, mirrored]), MirrorChoice(view, s, least, len(offsets), capped)
 
 
-def silhouette_prism(cloud, step: float) -> tuple[np.ndarray, float] | None:
+def silhouette_prism(cloud, step: float, plane_fraction: float = 0.5) -> tuple[np.ndarray, float] | None:
     """Points ``(N, 3)`` (world) standing in for a target the sensor returned no depth on, and the assumed
     depth (m); None where its mask says nothing (:func:`grasp_opt.methods.candidates.mask_proposals` finds no
-    ``"mask_rays"`` estimate). The mask's rays meet the support plane in the target's shadow, whose near edge
-    is its foot and whose width across the view is its width; the target is taken as deep as it is wide (at
-    most as deep as the shadow, 2-25 cm), and its silhouette, carried by the rays onto the vertical plane
-    through its centre, is extruded along the view over that depth, every ``step`` m."""
+    ``"mask_rays"`` estimate, or no ray stays above the support on the chosen plane). The mask's rays meet the
+    support plane in the target's shadow, whose near edge is its foot and whose width across the view is its
+    width; the target is taken as deep as it is wide (at most as deep as the shadow, 2-25 cm). Its silhouette is
+    carried by the rays onto the vertical plane (facing the camera) ``plane_fraction`` of that depth beyond the
+    foot, and extruded along the view over the whole assumed footprint, from the foot to the far side, every
+    ``step`` m.
+
+    Where the plane lies sets the height: the silhouette's top edge is the ray over the target's top, so a box is
+    as high there as the ray is at its far side (``plane_fraction`` 1); at its centre (0.5) the ray is higher by
+    half the depth times the ray's slope (a flat plate seen 40 degrees from above comes out about 0.4 of its width
+    high); at the far side a dome comes out lower than it is."""
 
     prop = mask_proposals(cloud)
     if prop is None or prop.source != "mask_rays":
         return None
-    offsets = np.arange(-prop.depth_m / 2, prop.depth_m / 2 + 1e-9, step)
-    pool = voxel_downsample(prop.pool, step)
+    if not 0.0 <= plane_fraction <= 1.0:
+        raise PlannerInputError(f"silhouette_prism: plane_fraction must lie in [0, 1]; got {plane_fraction!r}")
+    pool = prop.pool
+    if plane_fraction != 0.5:  # ``mask_proposals`` carries the rays onto the centre plane
+        origin = cloud.observation.transform_camera_to_world[:3, 3]
+        centre = float(np.median((pool - origin) @ prop.view))
+        plane = centre + (plane_fraction - 0.5) * prop.depth_m
+        pool = origin + (pool - origin) * (plane / centre)
+        pool = pool[pool[:, 2] > cloud.support_z + SUPPORT_BAND_M]
+        if not len(pool):
+            return None
+    near, far = -plane_fraction * prop.depth_m, (1.0 - plane_fraction) * prop.depth_m
+    offsets = np.arange(near, far + 1e-9, step)
+    pool = voxel_downsample(pool, step)
     return (pool[None] + offsets[:, None, None] * prop.view).reshape(-1, 3), prop.depth_m
 
 
@@ -863,7 +889,7 @@ def complete_target(cloud: PreparedCloud, robot: Robot, config: GeometricConfig 
     base = floor - cfg.above_support
     silhouette = None
     if len(target) < 10 and cfg.dark_targets and support is not None:
-        silhouette = silhouette_prism(cloud, cfg.extrude_step)  # no depth on the target: its silhouette
+        silhouette = silhouette_prism(cloud, cfg.extrude_step, cfg.dark_plane_fraction)  # no depth: its silhouette
         if silhouette is not None:
             target = silhouette[0]
     denoised = cloud.target_points  # the denoised target above the support: a steadier surface
