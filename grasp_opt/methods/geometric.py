@@ -213,7 +213,7 @@ class GeometricConfig:
     dark_targets: bool = True  # a target without depth: the prism of its silhouette (``silhouette_prism``)
     # where the prism's height is read: the silhouette carried onto the vertical plane this fraction of the assumed
     # depth beyond the target's foot (``silhouette_prism``'s ``plane_fraction``; 0.5 its centre, 1 its far side)
-    dark_plane_fraction: float = 0.75
+    dark_plane_fraction: float = 0.5
     max_sections: int = 12  # sections searched per completion, level by level over the closing axes (decisions.md)
     visibility_mirror: bool = True  # complete the unseen back by ``visibility_mirror`` (see the docstring)
     mirror_tolerance: float = 0.02  # [m] a mirrored point this far in front of the seen depth is a violation
