@@ -163,6 +163,8 @@ VARIANT_SPECS: dict[str, str] = {
         for name in ("table1_validation", "table3_validation", "table1_test", "table3_test")
     },
     "wall_ik80_table3_validation": "GeometricConfig.wall_max_ik 80 (left 40)",
+    "dark_prism_table1_validation": "GeometricConfig.dark_plane_fraction 0.75 (left 0.5), dark targets only",
+    "dark_prism_control_table1_validation": "GeometricConfig.dark_plane_fraction 0.5, dark targets only",
     **{
         f"mirror_cap_{name}": "GeometricConfig.mirror_depth_cap on (left off)"
         for name in ("table1_validation", "table3_validation", "table3_test")

@@ -1,6 +1,8 @@
 """The control of ``dark_prism_table1_test``: ``GeometricConfig.dark_plane_fraction`` 0.5, at the commit before the
 flip, the same fresh dark test scenes (of 60 per novel class from offset 367), both robots' ``geometric_refined``.
-The comparison is pre-registered in ``dark_prism_table1_test``."""
+The comparison is pre-registered in ``dark_prism_table1_test``.
+
+Not run: the validation rule failed (``dark_prism_table1_validation``)."""
 
 from benchmarks.runner import Spec
 

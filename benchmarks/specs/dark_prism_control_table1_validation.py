@@ -1,7 +1,9 @@
 """The control of ``dark_prism_table1_validation``: ``GeometricConfig.dark_plane_fraction`` 0.5 (a dark target's
 silhouette read at its centre), at the commit before the flip, the same fresh dark validation scenes (of 100 per
 class from offset 23000, the training classes and the two domes), both robots' ``geometric_refined``. The rule is
-pre-registered in ``dark_prism_table1_validation``."""
+pre-registered in ``dark_prism_table1_validation``.
+
+Measured: 52 dark trials per robot; the WAM robust 27 (lifts 28), the Katana 0."""
 
 from benchmarks.runner import Spec
 

@@ -5,7 +5,9 @@ commit before the flip, the same scenes). To be run only if the validation rule 
 
 Pre-registered before the run, the one comparison: the WAM's robust successes on these dark trials against the
 control's (sign test on the discordant trials); lifts reported beside it, and the Katana's the same way. Lit trials
-do not change, so the change's effect on a whole Table 1 run is this one's times the share of dark trials."""
+do not change, so the change's effect on a whole Table 1 run is this one's times the share of dark trials.
+
+Not run: the validation rule failed (``dark_prism_table1_validation``)."""
 
 from benchmarks.runner import Spec
 

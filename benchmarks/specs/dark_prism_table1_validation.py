@@ -18,7 +18,12 @@ blocks, which it lifts rarely even lit) lifted 1-2 at every plane.
 Pre-registered before either ran: ``dark_plane_fraction`` 0.75 is shipped if (1) the WAM's dark trials here gain more
 robust successes than they lose against the control, and (2) the Katana's lose no more robust successes than they
 gain. Lit trials are the same in both arms by construction (the prism is built only for a target of fewer than 10
-points). Then the test specs run once (``dark_prism_table1_test``, dark targets of the 13 novel classes)."""
+points). Then the test specs run once (``dark_prism_table1_test``, dark targets of the 13 novel classes).
+
+Measured: 52 of the 500 scenes are dark for each robot. The WAM: robust 25 against the control's 27 (9 gained, 11
+lost), lifts 26 against 28 (8 : 10); the domes 14 against 11, the training classes 11 against 16. The Katana: robust
+1 against 0 (1 : 0). The rule failed on its first condition: the fraction stays 0.5 and the test specs were not run.
+The control lifted 28 of these 52 fresh dark trials, where the used ones of the dev replays had lifted 16 of 44."""
 
 from benchmarks.runner import Spec
 
