@@ -211,6 +211,34 @@ def check_fresh_seeds(seeds, out: str | Path, benchmark: str, run: str | None) -
         )
 
 
+def trial_commits(rows) -> dict[str, int]:
+    """How many of a log's ``rows`` ran at each commit (their ``commit`` field; ``"unknown"`` for rows written before
+    the runner stamped them, or outside a git checkout)."""
+    counts: dict[str, int] = {}
+    for r in rows:
+        c = r.get("commit") or "unknown"
+        counts[c] = counts.get(c, 0) + 1
+    return counts
+
+
+def check_log_commits(provenance: dict, rows, out: str | Path) -> None:
+    """Refuse to continue a reported test run (``provenance["reported"]``, set by :func:`check_test_run`) whose log at
+    ``out`` holds trials run at another commit than this run's: a test result comes from one commit, so the rest of
+    its trials cannot be run with other code. Rows without a commit (written before trials carried theirs) are
+    not held against it; a validation run may continue at another commit, and its result counts each commit's
+    trials (``provenance["trial_commits"]``)."""
+    if provenance.get("split") != "test" or not provenance.get("reported"):
+        return
+    others = sorted(c for c in trial_commits(rows) if c not in ("unknown", provenance.get("commit")))
+    if others:
+        here = str(provenance.get("commit"))[:8]
+        raise SplitProtocolError(
+            f"{out}: its log holds trials run at commit {', '.join(c[:8] for c in others)}, and this run is at {here}: "
+            f"a test result comes from one commit; continue it from a checkout of {others[0][:8]}, or move the log "
+            "aside and run the test anew at a fresh seed offset"
+        )
+
+
 def check_test_run(provenance: dict, out: str | Path, benchmark: str) -> None:
     """Refuse a test-split run from a dirty tree, or one whose configuration (``provenance["run"]``) an earlier
     ``benchmark`` test result already ran with the same seed offset (other than ``out`` itself, which a resumed

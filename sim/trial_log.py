@@ -41,11 +41,14 @@ def wilson(successes: int, trials: int, z: float = 1.96) -> tuple[float, float]:
 
 
 class TrialLog:
-    """Rows of one job, keyed by the values of ``key_fields`` (e.g. ``("seed", "method")``)."""
+    """Rows of one job, keyed by the values of ``key_fields`` (e.g. ``("seed", "method")``). ``stamp``: fields
+    written into every appended row that does not set them itself (a runner's ``{"commit": ...}``, so that a log
+    resumed at another commit says which trials ran where)."""
 
-    def __init__(self, path, key_fields: Sequence[str]):
+    def __init__(self, path, key_fields: Sequence[str], stamp: dict | None = None):
         self.path = Path(path)
         self.key_fields = tuple(key_fields)
+        self.stamp = dict(stamp or {})
         self.rows: list[dict] = []
         if self.path.is_file():
             text = self.path.read_text()
@@ -70,7 +73,8 @@ class TrialLog:
         return tuple(key.get(k) for k in self.key_fields) in self._keys
 
     def append(self, row: dict) -> None:
-        """Write ``row`` (one line, flushed) and keep it."""
+        """Write ``row`` with the log's ``stamp`` (one line, flushed) and keep it."""
+        row = {**row, **{k: v for k, v in self.stamp.items() if k not in row}}
         self.path.parent.mkdir(parents=True, exist_ok=True)
         with open(self.path, "a") as fh:
             fh.write(json.dumps(row, default=_json_default) + "\n")

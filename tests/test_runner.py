@@ -10,7 +10,7 @@ import json
 import pytest
 
 from benchmarks.runner import Comparison, Spec, SpecError, run_spec, sign_test_p
-from benchmarks.splits import SplitProtocolError, validation_dir
+from benchmarks.splits import SplitProtocolError, check_log_commits, trial_commits, validation_dir
 
 pytestmark = pytest.mark.skipif(not validation_dir().is_dir(), reason="no validation meshes (GRASP_OPT_VALIDATION)")
 
@@ -160,3 +160,27 @@ def test_table2_validation_scenes_are_their_own_seeds_with_training_class_target
     assert terrain.config["targets"] == {"clutter_terrain": ["block", "bowl"]}  # training classes, not tubes and rocks
     with pytest.raises(SpecError, match="kinds"):
         BENCHMARK.prepare(spec("validation", kinds=("clutter_moon",)), "wam_barrett", ("geometric",), tmp_path)
+
+
+def test_a_run_continued_at_another_commit_counts_each_commits_trials(tmp_path, monkeypatch):
+    spec = tiny(tmp_path, methods=("geometric",), comparison=None, trials_per_unit=2, options={"classes": ["block"]})
+    for commit in ("a" * 40, "b" * 40):  # the first trial at one commit, the second at another
+        monkeypatch.setattr("benchmarks._common._STARTED", {"commit": commit, "dirty": False})
+        err = io.StringIO()
+        run_spec(spec, limit=1, stream=err)
+    assert "continuing a log with trials run at commit aaaaaaaa; this run is at bbbbbbbb" in err.getvalue()
+    out = tmp_path / "t1_wam_barrett_geometric.json"
+    rows = [json.loads(line) for line in out.with_suffix(".trials.jsonl").read_text().splitlines()]
+    assert [r["commit"] for r in rows] == ["a" * 40, "b" * 40]
+    prov = json.loads(out.read_text())["provenance"]
+    assert prov["commit"] == "b" * 40 and prov["trial_commits"] == {"a" * 40: 1, "b" * 40: 1}
+
+
+def test_a_test_run_is_not_continued_at_another_commit():
+    prov = {"split": "test", "reported": True, "commit": "b" * 40}
+    with pytest.raises(SplitProtocolError, match="trials run at commit aaaaaaaa, and this run is at bbbbbbbb"):
+        check_log_commits(prov, [{"commit": "a" * 40}, {"commit": "b" * 40}], "results/t1.json")
+    check_log_commits(prov, [{"commit": "b" * 40}, {"seed": 1}], "results/t1.json")  # unstamped rows: not held
+    check_log_commits({**prov, "split": "validation"}, [{"commit": "a" * 40}], "results/t1.json")
+    check_log_commits({**prov, "reported": False}, [{"commit": "a" * 40}], "elsewhere/t1.json")  # a smoke run
+    assert trial_commits([{"commit": "a"}, {"commit": "a"}, {}]) == {"a": 2, "unknown": 1}

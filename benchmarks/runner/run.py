@@ -156,7 +156,7 @@ def run_spec(
     written by one run at a time (``<out>.lock``, :mod:`sim.run_lock`): a second run of it is refused while the first
     lives."""
     from benchmarks._common import environment, file_sha256, provenance
-    from benchmarks.splits import check_test_run
+    from benchmarks.splits import check_log_commits, check_test_run, trial_commits
     from sim.run_lock import RunLockError, hold_run_lock
     from sim.trial_log import TrialLog
 
@@ -203,9 +203,23 @@ def run_spec(
                 held.enter_context(hold_run_lock(path.with_suffix(".lock"), busy))
             except RunLockError as e:
                 raise SpecError(str(e)) from None
+        logs = []  # a test log of another commit is refused before any run's first trial
+        for path, _, prov in prepared:
+            log = TrialLog(path.with_suffix(".trials.jsonl"), bench.key_fields, stamp={"commit": prov["commit"]})
+            if bench.guarded:
+                check_log_commits(prov, log.rows, path)
+            logs.append(log)
         results = []
-        for path, run, prov in prepared:
-            log = TrialLog(path.with_suffix(".trials.jsonl"), bench.key_fields)
+        for (path, run, prov), log in zip(prepared, logs, strict=True):
+            earlier = sorted(set(trial_commits(log.rows)) - {"unknown", str(prov["commit"])})
+            if earlier:
+                print(
+                    f"[{bench.name}] {path}: continuing a log with trials run at commit "
+                    f"{', '.join(c[:8] for c in earlier)}; this run is at {str(prov['commit'])[:8]} (the result "
+                    "counts each commit's trials: provenance.trial_commits)",
+                    file=stream,
+                    flush=True,
+                )
             new, complete, t0 = 0, True, time.time()
             units = iter(bench.units(run, log))
             while True:
@@ -226,6 +240,7 @@ def run_spec(
                         flush=True,
                     )
             prov["seeds"] = [int(s) for s in run.seeds]
+            prov["trial_commits"] = trial_commits(log.rows)
             payload = bench.payload(run, log, prov)
             payload.update(spec=spec.as_dict(), complete=complete, **environment())
             _write(payload, path)
