@@ -2,54 +2,37 @@
 rule the harness's best-case grasps use on the true surface), ranked by the rule's own score.
 
 From the observation only: the target mask's points above the support (all points above it without a mask), as
-the sensor gave them (``raw_points``; chosen on the training classes, plates, bowls and blocks, arm mode: raw
-36 of 45 lifts against 27 denoised for wam_barrett (15 scenes each), 7 of 18 against 6 for katana_gripper (6
-each); the 5x5 median filter lowers the visible top, and the grasps with it), the largest connected cluster of them
-(points within ``cluster_radius`` of each other: stray and mixed pixels at silhouettes are left out) with every
-other cluster at least ``cluster_keep_fraction`` of its size (a plate seen edge-on in a dish rack breaks into
-two halves of 90-150 points; in 283 single-object scenes this kept a second piece once, a ski boot's),
-completed down to the support plane (each observed point extruded straight down in ``extrude_step`` steps: the
-object is taken to fill the space below what the sensor sees of it, the usual assumption for objects standing
-on a table), and sampled on a ``voxel`` grid. The centre of mass is the centroid of the completed points. The
-rule's grasps are placed by inverse kinematics in the rule's order (with ``half_turn_twins``, a grasp of a
-``half_turn_symmetric`` hand that IK does not reach is tried turned half a turn about its approach axis:
-:func:`kinematics.solve_grasp_ik`); a configuration is proposed where IK lands
-the hand within ``position_tolerance`` of the rule's hand pose and ``rotation_tolerance_deg`` of its rotation,
-and the non-finger links are clear of the rest of the cloud. The hand's clearance from the target itself is
-the rule's sweep and closure test on the completed points (3 mm), so the method's grasp checker (the
-plan context's, which the planner's straight approach uses too) holds the cloud without the target's own points
-(:func:`near_target`: with ``target_gap_shape`` "surface", the points within ``target_gap`` of a completed target
-point in 3-D, the range noise about its surface; with "column", those within ``target_gap`` of its footprint at
-any height, which also hides a neighbour beside it or anything above it); the path from the robot's start to the
-pre-grasp is checked against the whole cloud, every link. The learned score of each configuration's features
-is reported beside it (``log_p_cloud``) but does not order them: ``priority`` is the negated rule score. The
-planner then takes the first with a plan.
+the sensor gave them (``raw_points``; the 5x5 median filter lowers the visible top, and the grasps with it), the
+largest connected cluster of them (points within ``cluster_radius`` of each other: stray and mixed pixels at
+silhouettes are left out) with every other cluster at least ``cluster_keep_fraction`` of its size (a plate seen
+edge-on in a dish rack breaks into two halves of 90-150 points), completed down to the support plane (each observed
+point extruded straight down in ``extrude_step`` steps: the object is taken to fill the space below what the sensor
+sees of it, the usual assumption for objects standing on a table), and sampled on a ``voxel`` grid. The centre of
+mass is the centroid of the completed points. The rule's grasps are placed by inverse kinematics in the rule's order
+(with ``half_turn_twins``, a grasp of a ``half_turn_symmetric`` hand that IK does not reach is tried turned half a
+turn about its approach axis: :func:`kinematics.solve_grasp_ik`); a configuration is proposed where IK lands the hand
+within ``position_tolerance`` of the rule's hand pose and ``rotation_tolerance_deg`` of its rotation, and the
+non-finger links are clear of the rest of the cloud. The hand's clearance from the target itself is the rule's sweep
+and closure test on the completed points (3 mm), so the method's grasp checker (the plan context's, which the
+planner's straight approach uses too) holds the cloud without the target's own points (:func:`near_target`: with
+``target_gap_shape`` "surface", the points within ``target_gap`` of a completed target point in 3-D, the range noise
+about its surface; with "column", those within ``target_gap`` of its footprint at any height, which also hides a
+neighbour beside it or anything above it); the path from the robot's start to the pre-grasp is checked against the
+whole cloud, every link. The learned score of each configuration's features is reported beside it
+(``log_p_cloud``) but does not order them: ``priority`` is the negated rule score. The planner then takes the first
+with a plan.
 
 The unseen back half is completed by symmetry (``visibility_mirror``, on by default): the seen points and their
 mirror image about the vertical plane facing the camera that the sensor's free space contradicts least
 (:func:`visibility_mirror`; planes probed with the denoised points, the raw ones mirrored), before the completion
-to the support. A sensor sees the near side of an object, so the seen points' centroid lies 2 cm towards the
-camera on a ball or an apple and 5 cm on a helmet. On 6 scenes each of these and of plates, bowls and blocks
-(wam_barrett's view), the chosen plane lay within 1 cm of the true middle, except on helmets (up to 3.4 cm), and
-the completed centroid 0.3-1.5 cm from it. Chosen on the training classes (plates, bowls, blocks, 15 scenes each,
-arm mode): wam_barrett lifted 38 of 45 with it against 36 without, katana_gripper 16 against 15. The far end of the
-least violated run of planes (``mirror_plane`` "far") rather than its mean: the mean lies towards the camera (see
-:func:`visibility_mirror`; on apples of 8 cm, 0.6-1.2 cm, which put the hand 1 cm off their middle); on the same
-training scenes wam_barrett lifted 39 of 45 with the far end against 38, katana_gripper 16 against 16. Where no plane is
+to the support. A sensor sees the near side of an object, so the seen points' centroid lies towards the camera (2 cm
+on a ball or an apple, 5 cm on a helmet). The far end of the least violated run of planes is taken
+(``mirror_plane`` "far"; its mean lies towards the camera, see :func:`visibility_mirror`). Where no plane is
 consistent (every one has more than ``mirror_max_violation`` of its mirrored points where the sensor saw through),
 the points stay as seen. The older ``mirror`` (about the vertical plane through the target's top,
-:func:`mirror_about_top`) stays off: on the same training scenes it lifted 30 of 45 against 36 for wam_barrett and
-4 of 18 against 7 for katana_gripper; the top of a lying plate or a block is not over its middle. Also measured
-there and left out: the centre of mass under the top (22 of 45), and each height capped at the 75% (50%) quantile
-of its neighbours' within 1.5 cm, against the range noise that lifts a seen top by 2-3 cm (36 (32) of 45, against
-38 with neither; katana_gripper 17 of 45 at 75% against 16: 53 against 54 for both robots), raw points moved back
-along their rays to no nearer than the denoised surface less 1 cm (wam_barrett 32 of 45, bowls 3 of 15 against 9;
-katana_gripper 17; 49 against 54), and the target contact height (just below the widest section) taken from the
-seen sections rather than the completed ones, which are widest at the bottom for a ball as for a box (36 of 45), or
-from the top of the completed sections' widest band rather than its middle (wam_barrett 37 of 45, with the far
-mirror plane 37; katana_gripper 17: 54 against 54), and the palm alone clearing heights capped at the 75% quantile of
-their neighbours' within 1.5 cm (the fingers still clearing every point; it lowers the Katana's hand 2 cm on boxes,
-towards the ideal grasp): on 30 scenes per class, wam_barrett 76 of 90 against 76, katana_gripper 30 against 32.
+:func:`mirror_about_top`) is off by default: the top of a lying plate or a block is not over its middle. What was
+measured for these choices, and for the variants left out, is in docs/decisions.md ("Earlier choices of
+``geometric``'s completion").
 
 The tripod's poses (the rule's wide enclosures from above) are checked on the completion of the seen points with
 their heights capped at a local quantile (``top_cap_quantile``, ``top_cap_scope`` "tripod"; :func:`capped_heights`):
@@ -61,8 +44,7 @@ most ``tripod_backoff`` (``ScoredGrasps.max_backoff_m``; the other rows are free
 "cradle": then also every section grasp whose contacts do not cradle the body from below, or "all": every row): the
 tripod closes round a wide body low under its capped top, and a hand backed off closes its fingers higher up the
 body's shoulder, where a dome's surface faces up more steeply than the friction holds. With ``refine_tripod`` off
-(``ScoredGrasps.refinable``) the tripod's rows are kept as the rule placed them, not refined at all (measured, not the
-default: docs/decisions.md).
+(``ScoredGrasps.refinable``) the tripod's rows are kept as the rule placed them, not refined at all.
 
 For a hand without a tripod table (a parallel jaw; ``masked_median_scope`` "pinch"), each raw target point is first
 moved along its own pixel's ray to the median depth of the target mask's own pixels in a ``masked_median_px`` x
@@ -72,19 +54,16 @@ reads none of the background, so the target keeps its top and sides while the ra
 top (:func:`open_top`: a bowl, a cup, whose thin wall a window wider than it would erase) or a standing wall the wall
 pinches take (a plate in a rack, whose rim the silhouette's one-sided windows would move);
 ``diagnostics["sections"]["masked_median"]`` says which. The raw range noise alone can make a low closed target look
-open (its seen top spreads over 1-2 cm); with ``open_top_filtered`` (off by default; measured in docs/decisions.md)
-the raw points are kept only where the filtered points are open at the top as well (:func:`open_top` of them, at any
-height). A hand with a tripod keeps its raw points: its wide enclosures already read capped heights (below).
-Measured in docs/decisions.md.
+open (its seen top spreads over 1-2 cm); with ``open_top_filtered`` (off by default) the raw points are kept only
+where the filtered points are open at the top as well (:func:`open_top` of them, at any height). A hand with a tripod
+keeps its raw points: its wide enclosures already read capped heights (above).
 
 Where the raw points admit no section grasp, the denoised ones (completed the same way) are tried before the
 fallback (``denoised_retry``, ``diagnostics["denoised_retry"]``): the range noise spreads a target along the view,
-and a 5 cm box seen end-on looks wider than the Katana's 10.5 cm fingers open (4 of 5 Table 1 boxes fell back to the
-paper's sampler for want of a section grasp). The retry is a second section search with the same budget
-(``max_sections``), so such a plan can take up to twice as long. The budget is a count, so the same observation
-gives the same grasp under any load; ``diagnostics["sections"]`` says how many sections fit the hand and how many
-were searched. Chosen on the training classes, 30 scenes per class: wam_barrett 76
-of 90 with it against 76, katana_gripper 33 against 32.
+and a 5 cm box seen end-on can look wider than a parallel jaw opens. The retry is a second section search with the
+same budget (``max_sections``), so such a plan can take up to twice as long. The budget is a count, so the same
+observation gives the same grasp under any load; ``diagnostics["sections"]`` says how many sections fit the hand and
+how many were searched.
 
 A thin target (its seen points within 5 cm along their thinnest direction: a plate standing in a rack) also gets
 the wall pinches of :mod:`grasp_opt.methods.wall_grasps` (closing along the wall's normal onto its edge); with
@@ -105,10 +84,12 @@ ranks its grasps with the top-down ones (``side_weight`` added to their score); 
 
 Where the target has no 3-D points (a dark surface returns no depth), the rule runs on the prism of its
 silhouette (:func:`silhouette_prism`: the mask's rays meeting the support plane give the foot and width, the
-depth is taken equal to the width); ``diagnostics["dark_target"]`` gives the assumed depth. Where even that
-gives nothing or no section grasp is reachable, the method falls back to the paper's sampler (``paper``) on
-the same plan context, and says so: ``fallback`` is ``"paper"`` (the result's :meth:`~grasp_opt.GraspResult.summary`
-shows ``geometric -> paper`` and why), ``diagnostics["fallback"]`` holds the rule's rejections.
+depth is taken equal to the width, the height read where the silhouette crosses the plane
+``dark_plane_fraction`` of that depth beyond the foot); ``diagnostics["dark_target"]`` gives the assumed depth.
+Where even that gives nothing or no section grasp is reachable, the method falls back to the paper's sampler
+(``paper``) on the same plan context, and says so: ``fallback`` is ``"paper"`` (the result's
+:meth:`~grasp_opt.GraspResult.summary` shows ``geometric -> paper`` and why), ``diagnostics["fallback"]`` holds the
+rule's rejections.
 """
 
 from __future__ import annotations
