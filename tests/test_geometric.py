@@ -688,6 +688,29 @@ def test_footprint_axes_and_face_misalignment_read_a_yawed_box():
     assert np.array_equal(footprint_axes(np.zeros((2, 3))), np.eye(2))
 
 
+def test_the_rectangle_round_what_was_seen_of_a_box_finds_its_faces_where_its_principal_axes_do_not():
+    """A 6 x 12 cm box turned 35 degrees, seen only on its top and its two walls facing -y (a camera looking along
+    +y), and completed by a mirror about the plane across that view: the least-area rectangle round the seen
+    footprint has the box's sides (within the 1 degree step), the completion's principal axes turn towards the view.
+    Fewer than 3 points give the identity, and a step out of (0, 45] degrees is refused."""
+    from grasp_opt.methods.section_grasps import face_misalignment, footprint_axes, footprint_rectangle_axes
+
+    box = _yawed(box_surface_points([0.03, 0.06, 0.025], 0.003) + [0.0, 0.0, 0.025], 35.0)
+    normals_y = box[:, 1] - box[:, 1].mean()
+    seen = box[(box[:, 2] > 0.049) | (normals_y < -0.01)]  # the top, and the near half of the walls
+    mirrored = np.vstack([seen, seen * [1.0, -1.0, 1.0] + [0.0, 2 * seen[:, 1].max(), 0.0]])
+    short = [np.cos(np.radians(35.0)), np.sin(np.radians(35.0)), 0.0]
+    rect = footprint_rectangle_axes(seen)
+    assert face_misalignment(short, rect) < np.radians(1.0)
+    assert abs(rect[:, 0] @ short[:2]) > np.cos(np.radians(1.0))  # the short side's direction first
+    assert face_misalignment(short, footprint_axes(mirrored)) > np.radians(10.0)
+    assert np.array_equal(footprint_rectangle_axes(np.zeros((2, 3))), np.eye(2))
+    with pytest.raises(ValueError, match="step_deg"):
+        footprint_rectangle_axes(seen, step_deg=0.0)
+    with pytest.raises(PlannerInputError, match="pinch_face_axes is 'pca'; use one of completed, seen_rectangle"):
+        GeometricConfig(pinch_face_axes="pca")
+
+
 def test_the_face_weight_adds_its_cost_to_the_pinches_only():
     """``section_grasps`` ``face_weight``: each of the Katana's pinches of a box turned 20 degrees scores exactly
     its unweighted score plus the weight times its closing axis's angle off the box's sides, so the best closes

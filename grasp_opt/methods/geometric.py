@@ -109,7 +109,7 @@ from grasp_opt.methods.candidates import Candidates, mask_proposals
 from grasp_opt.methods.clearance import clearance_checker
 from grasp_opt.methods.family import GraspMethod, PlanContext, ScoredGrasps
 from grasp_opt.methods.paper_sampling import PaperSampling
-from grasp_opt.methods.section_grasps import PointObject, recheck_at, section_grasps
+from grasp_opt.methods.section_grasps import PointObject, footprint_rectangle_axes, recheck_at, section_grasps
 from grasp_opt.methods.side_grasps import side_grasps
 from grasp_opt.methods.wall_grasps import WallGraspConfig, wall_grasps, wall_normal
 from grasp_opt.perception.cloud import (
@@ -148,6 +148,7 @@ __all__ = [
 SIDE_MODES = ("off", "fallback", "merge")
 #: ``GeometricConfig.wall_order``: where a thin target's wall pinches rank against its section grasps.
 WALL_ORDERS = ("after", "first")
+FACE_AXES_SOURCES = ("completed", "seen_rectangle")  # GeometricConfig.pinch_face_axes
 #: What :func:`near_target` measures the gap to: the target's footprint (any height) or its completed points.
 TARGET_GAP_SHAPES = ("column", "surface")
 #: Where :attr:`GeometricConfig.top_cap_quantile` applies: every grasp of the rule, or only the tripod's (the wide
@@ -229,6 +230,10 @@ class GeometricConfig:
     # target (``section_grasps`` ``face_weight``: a parallel jaw's pads on a box's faces), for a hand without a
     # tripod table only (a parallel jaw); 0: off
     pinch_face_weight: float = 0.05
+    # the box faces the pinches turn to: "completed", the horizontal principal axes of the completed target;
+    # "seen_rectangle", the sides of the least-area rectangle round the seen points' footprint
+    # (``footprint_rectangle_axes``)
+    pinch_face_axes: str = "completed"
     refine_tripod: bool = True  # whether a refinement may move the tripod's rows at all (off: kept as placed)
     fingers_clear_on_approach: bool = True  # the open fingers kept out of the neighbours on the straight approach
     score_without_neighbours: bool = False  # a refinement's score reads the cloud less the neighbours (score_index)
@@ -305,6 +310,11 @@ class GeometricConfig:
         if not (isinstance(w, (int, float)) and not isinstance(w, bool) and np.isfinite(w) and 0.0 <= w < 0.05):
             raise PlannerInputError(
                 f"GeometricConfig.pinch_width_slack must be a distance in metres, 0 to 0.05; got {w!r}"
+            )
+        if self.pinch_face_axes not in FACE_AXES_SOURCES:
+            raise PlannerInputError(
+                f"GeometricConfig.pinch_face_axes is {self.pinch_face_axes!r}; use one of "
+                f"{', '.join(FACE_AXES_SOURCES)}"
             )
         f = self.pinch_face_weight
         if not (isinstance(f, (int, float)) and not isinstance(f, bool) and np.isfinite(f) and 0.0 <= f <= 1.0):
@@ -921,8 +931,19 @@ class GeometricGrasps(GraspMethod):
         rule_obj, tripod_obj = self._rule_objects(robot, seen, completed, base)
         rim = self._rim_depth(seen, base, report)
         face = cfg.pinch_face_weight if hand_table(robot, tripod=True) is None else 0.0
+        axes = footprint_rectangle_axes(seen) if face > 0.0 and cfg.pinch_face_axes == "seen_rectangle" else None
         return section_grasps(
-            robot, rule_obj, cfg.friction, base, cfg.max_sections, report, tripod_obj, rim, cfg.pinch_width_slack, face
+            robot,
+            rule_obj,
+            cfg.friction,
+            base,
+            cfg.max_sections,
+            report,
+            tripod_obj,
+            rim,
+            cfg.pinch_width_slack,
+            face,
+            axes,
         )
 
     def _rim_depth(self, seen: np.ndarray, base: float, report: dict) -> float | None:

@@ -66,6 +66,7 @@ __all__ = [
     "face_misalignment",
     "fitted_index",
     "footprint_axes",
+    "footprint_rectangle_axes",
     "least_width",
     "lift_capacity",
     "lift_normal",
@@ -341,6 +342,25 @@ def footprint_axes(points_world: np.ndarray) -> np.ndarray:
     return np.linalg.eigh(xy.T @ xy)[1]
 
 
+def footprint_rectangle_axes(points_world: np.ndarray, step_deg: float = 1.0) -> np.ndarray:
+    """``(2, 2)``: the sides' directions (columns, unit, in the xy plane; the shorter side's first) of the least-area
+    rectangle holding the world points' horizontal footprint, over directions ``step_deg`` apart: a box's faces seen
+    from above, from points seen on one side of it (its top face and near walls hold its corners, where their
+    principal axes follow how much of each wall was seen). Identity for fewer than 3 points."""
+    xy = np.asarray(points_world, dtype=np.float64).reshape(-1, 3)[:, :2]
+    if len(xy) < 3:
+        return np.eye(2)
+    if not (np.isfinite(step_deg) and 0.0 < step_deg <= 45.0):
+        raise ValueError(f"step_deg must be an angle in (0, 45] degrees; got {step_deg!r}")
+    t = np.radians(np.arange(0.0, 90.0, step_deg))
+    d = np.stack([np.cos(t), np.sin(t)])  # (2, K): one side's direction; the other is d turned a quarter
+    e = np.stack([-np.sin(t), np.cos(t)])
+    along, across = np.ptp(xy @ d, axis=0), np.ptp(xy @ e, axis=0)
+    k = int(np.argmin(along * across))
+    first, second = (d[:, k], e[:, k]) if along[k] <= across[k] else (e[:, k], d[:, k])
+    return np.stack([first, second], axis=1)
+
+
 def face_misalignment(closing_world: np.ndarray, axes: np.ndarray) -> float:
     """The angle (rad, 0 to pi/4) from a closing axis (world; its horizontal part) to the nearer of the two
     ``axes`` (:func:`footprint_axes`), either sense; 0 for a vertical closing axis."""
@@ -492,6 +512,7 @@ def _candidates(
     rim_contact_depth: float | None = None,
     width_slack: float = 0.0,
     face_weight: float = 0.0,
+    face_axes: np.ndarray | None = None,
 ) -> list[SectionGrasp]:
     cone = np.arctan(friction) + np.radians(CONE_SLACK_DEG)
     meta = robot.metadata
@@ -506,7 +527,7 @@ def _candidates(
     tables = [cap] if tripod is None else [cap, tripod]
     out = []
     spans = [s for s in _spans(geo, cap, band, z_floor) if s[3] - s[2] <= cap.max_opening]
-    axes = footprint_axes(P)
+    axes = footprint_axes(P) if face_axes is None else np.asarray(face_axes, dtype=np.float64)
     # level by level over every closing axis, so that a budget cut keeps every direction's low sections
     spans.sort(key=lambda s: s[0])
     report["sections"] = len(spans)
@@ -650,6 +671,7 @@ def section_grasps(
     rim_contact_depth: float | None = None,
     width_slack: float = 0.0,
     face_weight: float = 0.0,
+    face_axes: np.ndarray | None = None,
 ) -> list[SectionGrasp]:
     """Every top-down grasp of ``obj`` that passes the hand's checks (module docstring), best first.
 
@@ -661,6 +683,8 @@ def section_grasps(
     ``face_weight`` (score per rad, >= 0) is added to a pinch's score for each radian its closing axis turns from the
     nearer horizontal principal axis of ``obj``'s points (:func:`face_misalignment`): a parallel jaw's pads on a box's
     faces rather than across a corner (the tripod's enclosures are not affected; 0, the default, leaves the order).
+    ``face_axes`` ``(2, 2)`` (horizontal unit columns, world), where given, replaces those principal axes (e.g.
+    :func:`footprint_rectangle_axes` of the points the sensor saw).
 
     ``rim_contact_depth`` (m), where given, replaces the target contact height by the object's top less it (never
     below the fingertip clearance): contacts just under the rim of an object open at the top, whose completion down
@@ -680,6 +704,8 @@ def section_grasps(
         raise ValueError(f"width_slack must be a distance >= 0 in metres; got {width_slack!r}")
     if not (np.isfinite(face_weight) and face_weight >= 0.0):
         raise ValueError(f"face_weight must be a score per radian >= 0; got {face_weight!r}")
+    if face_axes is not None and np.asarray(face_axes).shape != (2, 2):
+        raise ValueError(f"face_axes must be two horizontal axes as the columns of a (2, 2) array; got {face_axes!r}")
     report = {} if report is None else report
     if support_z != 0.0:  # the rule's support is z = 0: shift the object down, the grasps back up
         shift = np.array([0.0, 0.0, support_z])
@@ -695,6 +721,7 @@ def section_grasps(
             rim_contact_depth,
             width_slack,
             face_weight,
+            face_axes,
         )
         for g in out:
             g.T[2, 3] += support_z
@@ -710,6 +737,7 @@ def section_grasps(
         rim_contact_depth,
         width_slack,
         face_weight,
+        face_axes,
     )
 
 
