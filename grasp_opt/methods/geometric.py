@@ -233,7 +233,7 @@ class GeometricConfig:
     # the box faces the pinches turn to: "completed", the horizontal principal axes of the completed target;
     # "seen_rectangle", the sides of the least-area rectangle round the seen points' footprint
     # (``footprint_rectangle_axes``)
-    pinch_face_axes: str = "seen_rectangle"
+    pinch_face_axes: str = "completed"
     refine_tripod: bool = True  # whether a refinement may move the tripod's rows at all (off: kept as placed)
     fingers_clear_on_approach: bool = True  # the open fingers kept out of the neighbours on the straight approach
     score_without_neighbours: bool = False  # a refinement's score reads the cloud less the neighbours (score_index)
