@@ -1,6 +1,8 @@
 """The control of ``face_rect_table1_test``: ``GeometricConfig.pinch_face_axes`` "completed", at the commit before the
 flip, the same fresh test scenes (offset 367), the Katana's ``geometric_refined``. The comparison is pre-registered
-in ``face_rect_table1_test``."""
+in ``face_rect_table1_test``.
+
+Not run: the rule failed on the Table 1 validation (``face_rect_table1_validation``)."""
 
 from benchmarks.runner import Spec
 

@@ -1,6 +1,8 @@
 """The control of ``face_rect_table1_validation``: ``GeometricConfig.pinch_face_axes`` "completed", at the commit
 before the flip, the same fresh Table 1 validation scenes (offset 24001), the Katana's ``geometric_refined``. The rule
-is pre-registered in ``face_rect_table1_validation``."""
+is pre-registered in ``face_rect_table1_validation``.
+
+Measured: robust 41 of 114, lifts 56."""
 
 from benchmarks.runner import Spec
 

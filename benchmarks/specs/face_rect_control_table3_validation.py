@@ -1,6 +1,8 @@
 """The control of ``face_rect_table3_validation``: ``GeometricConfig.pinch_face_axes`` "completed", at the commit
 before the flip, the Katana's validation racks from offset 180 (``geometric``). The rule is pre-registered in
-``face_rect_table1_validation``."""
+``face_rect_table1_validation``.
+
+Not run: the rule failed on the Table 1 validation (``face_rect_table1_validation``)."""
 
 from benchmarks.runner import Spec
 

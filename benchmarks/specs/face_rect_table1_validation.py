@@ -15,7 +15,12 @@ used scenes (114 trials) gained 2 robust successes (a block, a gelatin box) and 
 Pre-registered before either ran: "seen_rectangle" is shipped if (1) the Katana's Table 1 validation here gains more
 robust successes than it loses against the control, and (2) its fresh validation racks
 (``face_rect_table3_validation``, 10 from offset 180, ``geometric``) unload no fewer items than the control's. Then
-the test spec runs once (``face_rect_table1_test``)."""
+the test spec runs once (``face_rect_table1_test``).
+
+Measured: robust 37 against the control's 41 (0 gained, 4 lost: a gelatin box, the scissors, two hammers), lifts 52
+against 56 (0 : 4). The rule failed on its first condition: the axes stay "completed", and the racks and the test
+were not run. On a hammer or scissors the rectangle round the seen points is not a box's faces, and the face weight
+then turned the pinch off the handle."""
 
 from benchmarks.runner import Spec
 

@@ -1,7 +1,9 @@
 """The racks condition of ``face_rect_table1_validation`` (``GeometricConfig.pinch_face_axes`` "seen_rectangle"):
 the Katana's validation dishwasher racks from offset 180 (racks 2070180-2070189, ``geometric``), beside
 ``face_rect_control_table3_validation`` (the commit before the flip, the same racks). The rule is pre-registered in
-``face_rect_table1_validation``: no fewer items unloaded than the control."""
+``face_rect_table1_validation``: no fewer items unloaded than the control.
+
+Not run: the rule failed on the Table 1 validation (``face_rect_table1_validation``)."""
 
 from benchmarks.runner import Spec
 
