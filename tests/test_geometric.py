@@ -18,6 +18,7 @@ from grasp_opt.methods.geometric import (
     neighbour_checker,
     neighbours_of,
     open_top,
+    filtered_twins_near,
     silhouette_prism,
     standing_wall,
 )
@@ -108,6 +109,24 @@ def test_a_dark_targets_prism_is_as_high_as_the_target_read_three_quarters_back(
         silhouette_prism(cloud, 0.004, plane_fraction=1.5)
     with pytest.raises(PlannerInputError, match="dark_plane_fraction"):
         GeometricConfig(dark_plane_fraction=-0.1)
+
+
+def test_a_mask_pixel_whose_filtered_twin_lies_on_the_completion_is_the_targets_own():
+    """The Katana's completion is made of masked-median points; at the silhouette the denoised cloud (5 x 5 median,
+    background included) puts some of the mask's pixels centimetres off the target. ``filtered_twins_near`` marks
+    mask pixels only, nearly all of them, among them pixels whose denoised point lies beyond ``target_gap`` of the
+    completion (which ``near_target`` alone leaves in the grasp checker)."""
+    robot = load_robot("katana_gripper")
+    ep = Episode.start("katana_gripper", "single", 1, object_class="block", target="oracle")
+    cloud = PreparedCloud.from_observation(ep.observation)
+    cfg = GeometricConfig()
+    view = complete_target(cloud, robot, cfg)
+    assert view.masked_median
+    twins = filtered_twins_near(ep.observation, view.completed, cfg)
+    mask = ep.observation.point_mask
+    assert not twins[~mask].any() and twins[mask].mean() > 0.9
+    alone = near_target(cloud.points, view.completed, cfg.target_gap, cfg.target_gap_shape)
+    assert (twins & ~alone).any()  # denoised points off the target whose pixels are the target's
 
 
 def test_without_the_silhouette_a_dark_target_falls_back_to_the_sampler():

@@ -140,6 +140,7 @@ __all__ = [
     "by_direction",
     "mirror_about_top",
     "silhouette_prism",
+    "filtered_twins_near",
     "visibility_mirror",
     "MirrorChoice",
 ]
@@ -189,6 +190,9 @@ class GeometricConfig:
     friction: float = 0.5  # assumed friction coefficient (only reported: the antipodal excess)
     target_gap: float = 0.03  # [m] cloud points this close to the target leave the grasp checker (``near_target``)
     target_gap_shape: str = "surface"  # "column": close to its footprint, at any height; "surface": to its points
+    # where the completion was made of masked-median points, a mask pixel whose filtered point lies within
+    # ``target_gap`` of it is the target's own too, wherever its denoised point lies (``filtered_twins_near``)
+    own_pixels_by_twin: bool = False
     fallback: bool = True  # the paper's sampler where the rule proposes nothing
     mirror: bool = False  # complete the unseen back half by its mirror about the top (off: see the docstring)
     top_quantile: float = 0.9  # the target's top: its points above this height quantile
@@ -388,6 +392,22 @@ def near_target(points: np.ndarray, completed: np.ndarray, gap: float, shape: st
     else:
         near, _ = cKDTree(completed).query(points, distance_upper_bound=gap)
     return np.isfinite(near)
+
+
+def filtered_twins_near(obs, completed: np.ndarray, config: GeometricConfig) -> np.ndarray:
+    """``(N,)`` over ``obs.points``: the target mask's pixels whose masked-median point
+    (:func:`~grasp_opt.perception.cloud.masked_median_points` at ``config.masked_median_px``, the points a completion
+    of filtered points is made of) lies within ``config.target_gap`` of ``completed`` (:func:`near_target`). The
+    grasp checker reads the denoised cloud, whose 5 x 5 median at the target's silhouette mixes in the background
+    behind it: such a pixel's denoised point can lie several centimetres off the target, beside it, where its filtered
+    twin lies on it. All False without a mask, a depth image or intrinsics."""
+    out = np.zeros(len(obs.points), dtype=bool)
+    twins = None if config.masked_median_px is None else masked_median_points(obs, config.masked_median_px)
+    if twins is None or obs.point_mask is None:
+        return out
+    near = near_target(twins, completed, config.target_gap, config.target_gap_shape)
+    out[np.flatnonzero(obs.point_mask)[near]] = True
+    return out
 
 
 def body_labels(tree: cKDTree, link: float) -> np.ndarray:
@@ -1016,7 +1036,10 @@ class GeometricGrasps(GraspMethod):
             if not grasps:
                 rejected["no_section_grasp"] += 1
             pts = ctx.cloud.points
-            off_target = ~near_target(pts, completed, cfg.target_gap, cfg.target_gap_shape)
+            own = near_target(pts, completed, cfg.target_gap, cfg.target_gap_shape)
+            if cfg.own_pixels_by_twin and view.masked_median and not denoised_retry:
+                own |= filtered_twins_near(ctx.cloud.observation, completed, cfg)
+            off_target = ~own
             others = pts[off_target]
             grasp_checker = clearance_checker(r, others, ctx.config, include_fingers=ctx.config.fingers_clear_at_grasp)
         ctx.timings["section_grasps"] = time.perf_counter() - t
