@@ -192,7 +192,7 @@ class GeometricConfig:
     target_gap_shape: str = "surface"  # "column": close to its footprint, at any height; "surface": to its points
     # where the completion was made of masked-median points, a mask pixel whose filtered point lies within
     # ``target_gap`` of it is the target's own too, wherever its denoised point lies (``filtered_twins_near``)
-    own_pixels_by_twin: bool = True
+    own_pixels_by_twin: bool = False
     fallback: bool = True  # the paper's sampler where the rule proposes nothing
     mirror: bool = False  # complete the unseen back half by its mirror about the top (off: see the docstring)
     top_quantile: float = 0.9  # the target's top: its points above this height quantile
