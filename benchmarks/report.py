@@ -163,6 +163,7 @@ VARIANT_SPECS: dict[str, str] = {
         for name in ("table1_validation", "table3_validation", "table1_test", "table3_test")
     },
     "wall_ik80_table3_validation": "GeometricConfig.wall_max_ik 80 (left 40)",
+    "own_twins_table1_validation": "GeometricConfig.own_pixels_by_twin on (left off)",
     "face_rect_table1_validation": "GeometricConfig.pinch_face_axes 'seen_rectangle' (left 'completed')",
     "dark_prism_table1_validation": "GeometricConfig.dark_plane_fraction 0.75 (left 0.5), dark targets only",
     "dark_prism_control_table1_validation": "GeometricConfig.dark_plane_fraction 0.5, dark targets only",

@@ -1,6 +1,8 @@
 """The control of ``own_twins_table1_validation``: ``GeometricConfig.own_pixels_by_twin`` off, at the commit before
 the flip, the same fresh Table 1 validation scenes (offset 25001), the Katana's ``geometric_refined``. The rule is
-pre-registered in ``own_twins_table1_validation``."""
+pre-registered in ``own_twins_table1_validation``.
+
+Measured: robust 40 of 114, lifts 53."""
 
 from benchmarks.runner import Spec
 

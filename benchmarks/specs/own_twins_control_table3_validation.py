@@ -1,6 +1,8 @@
 """The control of ``own_twins_table3_validation``: ``GeometricConfig.own_pixels_by_twin`` off, at the commit before
 the flip, the Katana's validation racks from offset 180 (``geometric``). The rule is pre-registered in
-``own_twins_table1_validation``."""
+``own_twins_table1_validation``.
+
+Not run: the rule failed on the Table 1 validation (``own_twins_table1_validation``)."""
 
 from benchmarks.runner import Spec
 

@@ -13,7 +13,11 @@ with the target's mask points left out, or a 5 cm gap, the rule's grasp stood.
 Pre-registered before either ran: ``own_pixels_by_twin`` is shipped on if (1) the Katana's Table 1 validation here
 gains more robust successes than it loses against the control, and (2) its fresh validation racks
 (``own_twins_table3_validation``, 10 from offset 180, ``geometric``) unload no fewer items than the control's. Then the
-test spec runs once (``own_twins_table1_test``)."""
+test spec runs once (``own_twins_table1_test``).
+
+Measured: 5 of the 114 plans changed. Robust 40 against the control's 40 (1 gained, a lemon; 1 lost, a potted meat
+can that lifted and dropped at the shake), lifts 54 against 53 (1 : 0). The rule asked for more gained than lost and
+failed on its first condition: the option stays off, and the racks and the test were not run."""
 
 from benchmarks.runner import Spec
 

@@ -1,7 +1,9 @@
 """The racks condition of ``own_twins_table1_validation`` (``GeometricConfig.own_pixels_by_twin`` on): the Katana's
 validation dishwasher racks from offset 180 (racks 2070180-2070189, ``geometric``), beside
 ``own_twins_control_table3_validation`` (the commit before the flip, the same racks). The rule is pre-registered in
-``own_twins_table1_validation``: no fewer items unloaded than the control."""
+``own_twins_table1_validation``: no fewer items unloaded than the control.
+
+Not run: the rule failed on the Table 1 validation (``own_twins_table1_validation``)."""
 
 from benchmarks.runner import Spec
 
