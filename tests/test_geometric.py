@@ -13,12 +13,12 @@ from grasp_opt.methods.geometric import (
     capped_heights,
     complete_target,
     complete_to_support,
+    filtered_twins_near,
     largest_cluster,
     near_target,
     neighbour_checker,
     neighbours_of,
     open_top,
-    filtered_twins_near,
     silhouette_prism,
     standing_wall,
 )
