@@ -221,6 +221,12 @@ def trial_commits(rows) -> dict[str, int]:
     return counts
 
 
+def other_commits(rows, commit: str | None) -> list[str]:
+    """The commits, other than ``commit``, that some of a log's ``rows`` ran at (sorted; rows without one left
+    out)."""
+    return sorted(c for c in trial_commits(rows) if c not in ("unknown", str(commit)))
+
+
 def check_log_commits(provenance: dict, rows, out: str | Path) -> None:
     """Refuse to continue a reported test run (``provenance["reported"]``, set by :func:`check_test_run`) whose log at
     ``out`` holds trials run at another commit than this run's: a test result comes from one commit, so the rest of
@@ -229,7 +235,7 @@ def check_log_commits(provenance: dict, rows, out: str | Path) -> None:
     trials (``provenance["trial_commits"]``)."""
     if provenance.get("split") != "test" or not provenance.get("reported"):
         return
-    others = sorted(c for c in trial_commits(rows) if c not in ("unknown", provenance.get("commit")))
+    others = other_commits(rows, provenance.get("commit"))
     if others:
         here = str(provenance.get("commit"))[:8]
         raise SplitProtocolError(

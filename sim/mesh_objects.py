@@ -230,8 +230,9 @@ def _outward(V: np.ndarray, F: np.ndarray) -> tuple[np.ndarray, int, int]:
     sign = {c: 1.0 if signed[labels == c].sum() >= 0 else -1.0 for c in comps}
     cavity = {c: False for c in comps}
     if len(comps) > 1:
-        lo = {c: V[F[labels == c]].reshape(-1, 3).min(0) for c in comps}
-        hi = {c: V[F[labels == c]].reshape(-1, 3).max(0) for c in comps}
+        corners = {c: V[F[labels == c]].reshape(-1, 3) for c in comps}
+        lo = {c: p.min(0) for c, p in corners.items()}
+        hi = {c: p.max(0) for c, p in corners.items()}
         for c in comps:
             q = V[F[labels == c][0, 0]]
             around = 0

@@ -156,7 +156,7 @@ def run_spec(
     written by one run at a time (``<out>.lock``, :mod:`sim.run_lock`): a second run of it is refused while the first
     lives."""
     from benchmarks._common import environment, file_sha256, provenance
-    from benchmarks.splits import check_log_commits, check_test_run, trial_commits
+    from benchmarks.splits import check_log_commits, check_test_run, other_commits, trial_commits
     from sim.run_lock import RunLockError, hold_run_lock
     from sim.trial_log import TrialLog
 
@@ -211,7 +211,7 @@ def run_spec(
             logs.append(log)
         results = []
         for (path, run, prov), log in zip(prepared, logs, strict=True):
-            earlier = sorted(set(trial_commits(log.rows)) - {"unknown", str(prov["commit"])})
+            earlier = other_commits(log.rows, prov["commit"])
             if earlier:
                 print(
                     f"[{bench.name}] {path}: continuing a log with trials run at commit "

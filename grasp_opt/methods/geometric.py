@@ -149,7 +149,8 @@ __all__ = [
 SIDE_MODES = ("off", "fallback", "merge")
 #: ``GeometricConfig.wall_order``: where a thin target's wall pinches rank against its section grasps.
 WALL_ORDERS = ("after", "first")
-FACE_AXES_SOURCES = ("completed", "seen_rectangle")  # GeometricConfig.pinch_face_axes
+#: ``GeometricConfig.pinch_face_axes``: the axes the pinches turn to (the completion's or the seen rectangle's).
+FACE_AXES_SOURCES = ("completed", "seen_rectangle")
 #: What :func:`near_target` measures the gap to: the target's footprint (any height) or its completed points.
 TARGET_GAP_SHAPES = ("column", "surface")
 #: Where :attr:`GeometricConfig.top_cap_quantile` applies: every grasp of the rule, or only the tripod's (the wide
